@@ -1,0 +1,79 @@
+cmake_minimum_required(VERSION 3.25)
+project(Cutaway VERSION 0.1.0 LANGUAGES C CXX)
+
+option(CUTAWAY_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(CUTAWAY_BUILD_BENCH "Build the Google Benchmark targets" ON)
+option(CUTAWAY_BUILD_RENDER "Build the OpenGL renderer (EGL headless)" ON)
+option(CUTAWAY_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+option(CUTAWAY_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+if(CUTAWAY_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+# CGAL 5 is header-only; its CMake config would also force its own build flags, so we only
+# need the headers plus GMP/MPFR for exact predicates.
+find_path(CGAL_INCLUDE_DIR CGAL/Constrained_Delaunay_triangulation_2.h REQUIRED)
+find_library(GMP_LIBRARY gmp REQUIRED)
+find_library(MPFR_LIBRARY mpfr REQUIRED)
+find_path(STB_INCLUDE_DIR stb_image.h PATHS /usr/include/stb REQUIRED)
+find_path(TINYOBJ_INCLUDE_DIR tiny_obj_loader.h REQUIRED)
+find_library(TINYOBJ_LIBRARY tinyobjloader_double REQUIRED)
+find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)
+find_library(TINYGLTF_LIBRARY tinygltf REQUIRED)
+find_library(STB_LIBRARY stb REQUIRED)
+
+# ---------------------------------------------------------------- core library
+configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/cutaway/version.h @ONLY)
+
+add_library(cutaway_core
+  src/error.cpp
+  src/geometry/stroke.cpp
+  src/geometry/camera.cpp
+  src/geometry/mesh.cpp
+  src/geometry/mesh_topology.cpp
+  src/geometry/primitives.cpp
+  src/geometry/triangulate.cpp
+  src/io/atomic_file.cpp
+  src/io/mesh_io.cpp
+  src/io/obj.cpp
+  src/io/ply.cpp
+  src/io/stl.cpp
+  src/io/gltf.cpp
+  src/io/image.cpp
+  src/model/model.cpp
+  src/model/params.cpp
+  src/model/document.cpp
+  src/model/history.cpp
+  src/model/operation.cpp
+  src/model/region_operations.cpp
+)
+add_library(cutaway::core ALIAS cutaway_core)
+target_include_directories(cutaway_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>)
+target_include_directories(cutaway_core SYSTEM PRIVATE
+  ${CGAL_INCLUDE_DIR} ${STB_INCLUDE_DIR} ${TINYOBJ_INCLUDE_DIR} ${TINYGLTF_INCLUDE_DIR})
+target_link_libraries(cutaway_core
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
+  PRIVATE ${TINYOBJ_LIBRARY} ${TINYGLTF_LIBRARY} ${STB_LIBRARY} ${MPFR_LIBRARY} ${GMP_LIBRARY})
+target_compile_options(cutaway_core PRIVATE -Wall -Wextra -Wno-unused-parameter
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)  # GCC 12 reports false -Wrestrict positives inside std::string
+# CGAL's exact predicates rely on strict IEEE rounding; never let fast-math near them.
+target_compile_options(cutaway_core PRIVATE -fno-fast-math -frounding-math)

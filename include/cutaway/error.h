@@ -1,0 +1,38 @@
+#pragma once
+/// Errors raised by the Cutaway library. The library never exits or aborts: bad input at a
+/// public entry point throws cutaway::Error with a code and a message naming the value.
+
+#include <stdexcept>
+#include <string>
+
+namespace cutaway {
+
+/// What kind of failure an Error reports; the CLI maps every code but Internal to exit code 2.
+enum class ErrorCode {
+  InvalidArgument,  ///< a parameter is out of range, NaN, empty, or inconsistent
+  InvalidStroke,    ///< a stroke is empty, too short, self-intersecting or has NaN points
+  FileNotFound,     ///< a named file does not exist or cannot be opened
+  FileFormat,       ///< a file exists but is truncated, malformed, or of the wrong kind
+  Io,               ///< reading or writing failed (disk full, permission)
+  Unsupported,      ///< a valid request this build cannot serve (e.g. no EGL)
+  Cancelled,        ///< a progress callback asked to stop
+  Internal,         ///< a bug: an invariant did not hold
+};
+
+/// Short lowercase name of a code ("invalid-argument", ...), for messages and JSON.
+const char* errorCodeName(ErrorCode code);
+
+/// The one exception type thrown by Cutaway's public API.
+class Error : public std::runtime_error {
+ public:
+  Error(ErrorCode code, const std::string& message) : std::runtime_error(message), mCode(code) {}
+  ErrorCode code() const { return mCode; }
+
+ private:
+  ErrorCode mCode;
+};
+
+/// Process exit code for an error: 2 for bad input of any kind, 1 for internal errors.
+inline int exitCodeFor(ErrorCode code) { return code == ErrorCode::Internal ? 1 : 2; }
+
+}  // namespace cutaway

@@ -1,0 +1,73 @@
+#pragma once
+/// A freehand stroke: a 2D polyline in screen pixels (x right, y down), as the mouse drew it.
+
+#include <optional>
+#include <vector>
+
+#include "cutaway/geometry/types.h"
+
+namespace cutaway::geometry {
+
+/// A corner found near the end of a stroke (owada2003 section 3.3: a cut stroke that ends with
+/// a corner deactivates instead of cutting; the corner's direction picks the side).
+struct EndCorner {
+  std::size_t index = 0;  ///< index of the corner point in the stroke
+  double angleDeg = 0;    ///< turning angle at the corner, degrees in (0, 180]
+  Vec2 tail;              ///< unit direction of the short tail after the corner
+  int side = 0;           ///< +1 if the tail turns left (counter-clockwise on screen), -1 right
+};
+
+struct StrokeOptions {
+  /// A stroke is closed when its ends are within this many pixels, or within
+  /// closeFraction * length, whichever is larger.
+  double closeDistancePx = 12.0;
+  double closeFraction = 0.1;
+  /// A turning angle above this (degrees) within the last tailFraction of the stroke is a corner.
+  double cornerAngleDeg = 60.0;
+  double tailFraction = 0.25;
+};
+
+class Stroke {
+ public:
+  Stroke() = default;
+  explicit Stroke(std::vector<Vec2> points, bool closed = false);
+
+  const std::vector<Vec2>& points() const { return mPoints; }
+  std::size_t size() const { return mPoints.size(); }
+  bool empty() const { return mPoints.empty(); }
+  /// Whether the last point connects back to the first.
+  bool closed() const { return mClosed; }
+  void setClosed(bool closed) { mClosed = closed; }
+
+  /// Total length in pixels (including the closing segment when closed).
+  double length() const;
+  /// Signed area in pixels^2 of the closed polygon; positive when counter-clockwise in a
+  /// y-up frame (that is, clockwise as seen on a y-down screen).
+  double signedArea() const;
+  /// Unit vector from the first to the last point, or from the first point along the stroke
+  /// when the stroke is closed; zero for strokes shorter than a pixel.
+  Vec2 direction() const;
+
+  /// Throws Error(InvalidStroke) naming the problem: fewer than `minPoints` points, NaN or
+  /// infinite coordinates, or zero length.
+  void validate(std::size_t minPoints = 2) const;
+
+  /// New stroke with points spaced `spacing` pixels apart along the arc (spacing > 0).
+  Stroke resampled(double spacing) const;
+  /// New stroke with `iterations` passes of a [1/4, 1/2, 1/4] filter; ends stay fixed when open.
+  Stroke smoothed(int iterations = 1) const;
+  /// Whether the ends are close enough to treat the stroke as closed (see StrokeOptions).
+  bool looksClosed(const StrokeOptions& options = {}) const;
+  /// Whether any two non-adjacent segments cross (O(n^2), fine for strokes of a few hundred
+  /// points; robust orientation tests).
+  bool selfIntersects() const;
+  /// The sharpest corner in the last part of the stroke, if its turning angle exceeds the
+  /// threshold.
+  std::optional<EndCorner> endCorner(const StrokeOptions& options = {}) const;
+
+ private:
+  std::vector<Vec2> mPoints;
+  bool mClosed = false;
+};
+
+}  // namespace cutaway::geometry

@@ -1,0 +1,32 @@
+#pragma once
+/// 8-bit RGBA images and PNG files (stb_image / stb_image_write).
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "cutaway/geometry/types.h"
+
+namespace cutaway::io {
+
+struct Image {
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint8_t> rgba;  ///< width * height * 4 bytes, rows top to bottom
+
+  Image() = default;
+  Image(int w, int h) : width(w), height(h), rgba(std::size_t(w) * std::size_t(h) * 4, 0) {}
+  std::uint8_t* pixel(int x, int y) { return rgba.data() + (std::size_t(y) * std::size_t(width) + std::size_t(x)) * 4; }
+  const std::uint8_t* pixel(int x, int y) const {
+    return rgba.data() + (std::size_t(y) * std::size_t(width) + std::size_t(x)) * 4;
+  }
+};
+
+/// Loads a PNG (or any format stb_image reads) as RGBA; throws Error(FileNotFound/FileFormat)
+/// naming the file.
+Image loadImage(const std::filesystem::path& path);
+/// Writes a PNG atomically; throws Error(Io) naming the file.
+void savePng(const std::filesystem::path& path, const Image& image);
+
+}  // namespace cutaway::io

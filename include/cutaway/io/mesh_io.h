@@ -1,0 +1,50 @@
+#pragma once
+/// Mesh files: OBJ (tinyobjloader), PLY (ASCII and binary, with vertex colors), STL (ASCII
+/// and binary) and glTF 2.0 (tinygltf; .glb binary or .gltf with embedded buffers).
+/// Loaders throw Error(FileNotFound) or Error(FileFormat) with a message naming the file and
+/// what is wrong; they never crash on broken or truncated input. Writers are atomic.
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "cutaway/geometry/mesh.h"
+
+namespace cutaway::io {
+
+enum class MeshFormat { Obj, Ply, Stl, Gltf };
+
+/// Format from the file extension (case-insensitive); throws Error(FileFormat) for others.
+MeshFormat meshFormatFromPath(const std::filesystem::path& path);
+
+/// Loads any supported mesh file, chosen by extension. Coincident vertices of unindexed
+/// formats (STL) are welded; the result passes Mesh::validate().
+geometry::Mesh loadMesh(const std::filesystem::path& path);
+
+/// Parses file contents already in memory; `name` is used in messages. (Fuzzing entry points.)
+geometry::Mesh parseObj(std::string_view text, const std::string& name);
+geometry::Mesh parsePly(std::string_view bytes, const std::string& name);
+geometry::Mesh parseStl(std::string_view bytes, const std::string& name);
+geometry::Mesh parseGltf(std::string_view bytes, const std::string& name, const std::filesystem::path& baseDir = {});
+
+/// One named, colored mesh of a multi-part export (a Model's regions).
+struct MeshPart {
+  std::string name;
+  const geometry::Mesh* mesh = nullptr;
+  Color color;
+};
+
+/// Writes OBJ with one object and material per part, plus a .mtl beside it.
+void saveObj(const std::filesystem::path& path, const std::vector<MeshPart>& parts);
+/// Writes PLY, binary little-endian by default, with per-vertex colors (the part color where
+/// the mesh has none).
+void savePly(const std::filesystem::path& path, const std::vector<MeshPart>& parts, bool binary = true);
+/// Writes STL, binary by default (all parts in one solid; STL has no colors or parts).
+void saveStl(const std::filesystem::path& path, const std::vector<MeshPart>& parts, bool binary = true);
+/// Writes a binary glTF 2.0 (.glb): one node, mesh and material per part.
+void saveGlb(const std::filesystem::path& path, const std::vector<MeshPart>& parts);
+/// Writes by extension (.obj, .ply, .stl, .glb).
+void saveMesh(const std::filesystem::path& path, const std::vector<MeshPart>& parts);
+
+}  // namespace cutaway::io

@@ -1,0 +1,48 @@
+#pragma once
+/// Undo and redo over a Document: every applied operation keeps a snapshot of the Model after
+/// it (cheap: surfaces are shared and volume bricks are copy-on-write).
+
+#include <vector>
+
+#include "cutaway/model/document.h"
+#include "cutaway/model/operation.h"
+
+namespace cutaway::model {
+
+class History {
+ public:
+  /// Starts from `document`, replaying it (throws like replay()).
+  explicit History(Document document = {}, const ProgressFn& progress = {});
+
+  const Model& model() const { return mSnapshots.back(); }
+  const Document& document() const { return mDocument; }
+  Document& document() { return mDocument; }
+
+  /// Applies and records `op`; clears the redo list. On error nothing changes.
+  void apply(Operation op);
+  bool canUndo() const { return !mDocument.operations.empty(); }
+  bool canRedo() const { return !mRedo.empty(); }
+  /// Steps back one operation; the Model becomes bit-identical to what it was before it.
+  void undo();
+  /// Re-applies the last undone operation.
+  void redo();
+
+  /// Whether there are operations since the last markSaved().
+  bool dirty() const { return mStateIds.back() != mSavedId; }
+  void markSaved() { mSavedId = mStateIds.back(); }
+
+ private:
+  Document mDocument;
+  struct Undone {
+    Operation op;
+    Model model;
+    std::uint64_t id;
+  };
+  std::vector<Model> mSnapshots;  // mSnapshots[i] = model after i operations
+  std::vector<std::uint64_t> mStateIds;  // a distinct id for every state ever reached
+  std::vector<Undone> mRedo;
+  std::uint64_t mNextId = 1;
+  std::uint64_t mSavedId = 0;
+};
+
+}  // namespace cutaway::model

@@ -1,0 +1,67 @@
+#pragma once
+/// A Model is a list of Regions: solids with a material, stored as a volume and/or a surface
+/// mesh. Every feature reads and writes Regions; rendering, cutting and export take any Model.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cutaway/geometry/mesh.h"
+#include "cutaway/hash.h"
+#include "cutaway/volume/grid.h"
+
+namespace cutaway::model {
+
+struct Material {
+  Color color{0.8f, 0.8f, 0.8f, 1.0f};
+  /// Optional image file for the cut face (path as given in the Document); empty = plain color.
+  std::string texture;
+  bool operator==(const Material&) const = default;
+};
+
+struct Region {
+  std::string name;  ///< unique within a Model, non-empty
+  Material material;
+  /// Closed surface of the region; shared between undo snapshots, never modified in place.
+  std::shared_ptr<const geometry::Mesh> surface;
+  /// Signed distance (< 0 inside) or coverage volume; copy-on-write bricks.
+  std::optional<volume::ScalarGrid> volume;
+  bool visible = true;       ///< shown and exported
+  bool deactivated = false;  ///< temporarily hidden for editing inside (owada2003 section 3.3)
+  bool hollowWhenCut = false;  ///< shown as a hole rather than a filled section when cut
+
+  /// Digest of all content (name, material, flags, surface, volume).
+  void digest(Digest& d) const;
+};
+
+class Model {
+ public:
+  const std::vector<Region>& regions() const { return mRegions; }
+  std::size_t size() const { return mRegions.size(); }
+  bool empty() const { return mRegions.empty(); }
+
+  /// Index of the region named `name`, or nullopt.
+  std::optional<std::size_t> find(const std::string& name) const;
+  /// The region named `name`; throws Error(InvalidArgument) naming it when absent.
+  const Region& region(const std::string& name) const;
+  Region& region(const std::string& name);
+  /// Adds a region; throws Error(InvalidArgument) if its name is empty or already used.
+  Region& add(Region region);
+  /// Removes the region named `name`; throws when absent.
+  void remove(const std::string& name);
+  /// A name not used yet: `base`, or `base-2`, `base-3`, ...
+  std::string uniqueName(const std::string& base) const;
+
+  /// Bounds of all visible region surfaces (and volumes without a surface).
+  geometry::Box3 bounds() const;
+  /// Total triangles over region surfaces.
+  std::size_t triangleCount() const;
+  /// 64-bit digest of everything in the model; equal digests mean bit-identical models.
+  std::uint64_t digest() const;
+
+ private:
+  std::vector<Region> mRegions;
+};
+
+}  // namespace cutaway::model

@@ -1,0 +1,31 @@
+#pragma once
+/// The registry of Document operations. Each operation type is one handler that reads its
+/// parameters and strokes and edits the Model; later modules register theirs here.
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "cutaway/model/document.h"
+
+namespace cutaway::model {
+
+/// What a handler may read besides the operation itself.
+struct OperationContext {
+  std::filesystem::path baseDir;  ///< where relative paths resolve from
+};
+
+/// Edits `model` as `op` says. Handlers validate first and throw cutaway::Error naming the
+/// parameter on bad input; applyOperation() guarantees the model is unchanged when they throw.
+using OperationHandler = std::function<void(Model& model, const Operation& op, const OperationContext& ctx)>;
+
+/// Registers a handler for `type` (replacing any earlier one).
+void registerOperation(const std::string& type, OperationHandler handler);
+/// Names of all registered operation types, sorted.
+std::vector<std::string> operationTypes();
+/// Applies one operation with the strong guarantee: on any exception `model` is unchanged.
+/// Throws Error(InvalidArgument) for an unknown type.
+void applyOperation(Model& model, const Operation& op, const OperationContext& ctx = {});
+
+}  // namespace cutaway::model

@@ -1,0 +1,193 @@
+#include "cutaway/geometry/stroke.h"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "cutaway/error.h"
+
+namespace cutaway::geometry {
+
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+
+CGAL::Orientation orient(const Vec2& a, const Vec2& b, const Vec2& c) {
+  return CGAL::orientation(Kernel::Point_2(a.x(), a.y()), Kernel::Point_2(b.x(), b.y()),
+                           Kernel::Point_2(c.x(), c.y()));
+}
+
+bool onSegment(const Vec2& a, const Vec2& b, const Vec2& p) {
+  return std::min(a.x(), b.x()) <= p.x() && p.x() <= std::max(a.x(), b.x()) &&
+         std::min(a.y(), b.y()) <= p.y() && p.y() <= std::max(a.y(), b.y());
+}
+
+bool segmentsIntersect(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
+  auto o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a), o4 = orient(c, d, b);
+  if (o1 != o2 && o3 != o4 && o1 != CGAL::COLLINEAR && o2 != CGAL::COLLINEAR &&
+      o3 != CGAL::COLLINEAR && o4 != CGAL::COLLINEAR)
+    return true;
+  if (o1 == CGAL::COLLINEAR && onSegment(a, b, c)) return true;
+  if (o2 == CGAL::COLLINEAR && onSegment(a, b, d)) return true;
+  if (o3 == CGAL::COLLINEAR && onSegment(c, d, a)) return true;
+  if (o4 == CGAL::COLLINEAR && onSegment(c, d, b)) return true;
+  return false;
+}
+
+}  // namespace
+
+Stroke::Stroke(std::vector<Vec2> points, bool closed) : mPoints(std::move(points)), mClosed(closed) {}
+
+double Stroke::length() const {
+  double len = 0;
+  for (std::size_t i = 1; i < mPoints.size(); ++i) len += (mPoints[i] - mPoints[i - 1]).norm();
+  if (mClosed && mPoints.size() > 2) len += (mPoints.front() - mPoints.back()).norm();
+  return len;
+}
+
+double Stroke::signedArea() const {
+  double a = 0;
+  for (std::size_t i = 0, n = mPoints.size(); i < n; ++i) {
+    const Vec2& p = mPoints[i];
+    const Vec2& q = mPoints[(i + 1) % n];
+    a += p.x() * q.y() - q.x() * p.y();
+  }
+  return 0.5 * a;
+}
+
+Vec2 Stroke::direction() const {
+  if (mPoints.size() < 2) return Vec2::Zero();
+  Vec2 d = mClosed ? Vec2(mPoints[1] - mPoints[0]) : Vec2(mPoints.back() - mPoints.front());
+  double n = d.norm();
+  return n < 1e-12 ? Vec2::Zero() : Vec2(d / n);
+}
+
+void Stroke::validate(std::size_t minPoints) const {
+  if (mPoints.size() < minPoints) {
+    throw Error(ErrorCode::InvalidStroke, "stroke has " + std::to_string(mPoints.size()) +
+                                              " point(s); at least " + std::to_string(minPoints) +
+                                              " are needed");
+  }
+  for (std::size_t i = 0; i < mPoints.size(); ++i) {
+    if (!std::isfinite(mPoints[i].x()) || !std::isfinite(mPoints[i].y())) {
+      throw Error(ErrorCode::InvalidStroke,
+                  "stroke point " + std::to_string(i) + " is not a finite number");
+    }
+  }
+  if (length() < 1e-9) throw Error(ErrorCode::InvalidStroke, "stroke has zero length");
+}
+
+Stroke Stroke::resampled(double spacing) const {
+  if (!(spacing > 0) || !std::isfinite(spacing)) {
+    throw Error(ErrorCode::InvalidArgument,
+                "resample spacing must be a positive number of pixels, got " + std::to_string(spacing));
+  }
+  if (mPoints.size() < 2) return *this;
+  std::vector<Vec2> src = mPoints;
+  if (mClosed) src.push_back(mPoints.front());
+  std::vector<Vec2> out{src.front()};
+  double carry = 0;  // arc length since the last emitted point
+  for (std::size_t i = 1; i < src.size(); ++i) {
+    Vec2 a = src[i - 1], b = src[i];
+    double seg = (b - a).norm();
+    double t = spacing - carry;
+    while (t <= seg) {
+      out.push_back(a + (b - a) * (t / seg));
+      t += spacing;
+    }
+    carry = seg - (t - spacing);
+  }
+  if (mClosed) {
+    // Drop a last point that (nearly) repeats the first.
+    if (out.size() > 1 && (out.back() - out.front()).norm() < 0.5 * spacing) out.pop_back();
+  } else if ((out.back() - src.back()).norm() > 1e-9) {
+    if ((out.back() - src.back()).norm() < 0.5 * spacing && out.size() > 1) out.back() = src.back();
+    else out.push_back(src.back());
+  }
+  return Stroke(std::move(out), mClosed);
+}
+
+Stroke Stroke::smoothed(int iterations) const {
+  std::vector<Vec2> p = mPoints;
+  const std::size_t n = p.size();
+  if (n < 3) return *this;
+  for (int it = 0; it < iterations; ++it) {
+    std::vector<Vec2> q = p;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!mClosed && (i == 0 || i + 1 == n)) continue;
+      const Vec2& prev = p[(i + n - 1) % n];
+      const Vec2& next = p[(i + 1) % n];
+      q[i] = 0.25 * prev + 0.5 * p[i] + 0.25 * next;
+    }
+    p.swap(q);
+  }
+  return Stroke(std::move(p), mClosed);
+}
+
+bool Stroke::looksClosed(const StrokeOptions& options) const {
+  if (mPoints.size() < 3) return false;
+  Stroke open(mPoints, false);
+  double gap = (mPoints.front() - mPoints.back()).norm();
+  return gap <= std::max(options.closeDistancePx, options.closeFraction * open.length());
+}
+
+bool Stroke::selfIntersects() const {
+  const std::size_t n = mPoints.size();
+  const std::size_t segs = mClosed ? n : (n == 0 ? 0 : n - 1);
+  for (std::size_t i = 0; i < segs; ++i) {
+    const Vec2& a = mPoints[i];
+    const Vec2& b = mPoints[(i + 1) % n];
+    for (std::size_t j = i + 1; j < segs; ++j) {
+      bool adjacent = (j == i + 1) || (mClosed && i == 0 && j + 1 == segs);
+      if (adjacent) continue;
+      if (segmentsIntersect(a, b, mPoints[j], mPoints[(j + 1) % n])) return true;
+    }
+  }
+  return false;
+}
+
+std::optional<EndCorner> Stroke::endCorner(const StrokeOptions& options) const {
+  const std::size_t n = mPoints.size();
+  if (n < 3) return std::nullopt;
+  // Measure turning over a window of a few pixels so that jitter does not count as a corner.
+  const double total = Stroke(mPoints, false).length();
+  const double window = std::max(3.0, 0.03 * total);
+  std::vector<double> arc(n, 0.0);
+  for (std::size_t i = 1; i < n; ++i) arc[i] = arc[i - 1] + (mPoints[i] - mPoints[i - 1]).norm();
+  auto pointAt = [&](double s) {
+    s = std::clamp(s, 0.0, total);
+    std::size_t i = std::upper_bound(arc.begin(), arc.end(), s) - arc.begin();
+    if (i == 0) return mPoints.front();
+    if (i >= n) return mPoints.back();
+    double seg = arc[i] - arc[i - 1];
+    double t = seg > 0 ? (s - arc[i - 1]) / seg : 0;
+    return Vec2(mPoints[i - 1] + t * (mPoints[i] - mPoints[i - 1]));
+  };
+  std::optional<EndCorner> best;
+  for (std::size_t i = 1; i + 1 < n; ++i) {
+    if (arc[i] < total * (1.0 - options.tailFraction)) continue;
+    if (total - arc[i] < 0.5 * window) continue;  // the tail must have some length
+    Vec2 in = mPoints[i] - pointAt(arc[i] - window);
+    Vec2 out = pointAt(arc[i] + window) - mPoints[i];
+    if (in.norm() < 1e-9 || out.norm() < 1e-9) continue;
+    in.normalize();
+    out.normalize();
+    double cross = in.x() * out.y() - in.y() * out.x();
+    double angle = std::atan2(std::abs(cross), in.dot(out)) * 180.0 / M_PI;
+    if (angle > options.cornerAngleDeg && (!best || angle > best->angleDeg)) {
+      EndCorner c;
+      c.index = i;
+      c.angleDeg = angle;
+      Vec2 tail = mPoints.back() - mPoints[i];
+      c.tail = tail.norm() > 1e-9 ? Vec2(tail.normalized()) : out;
+      // Screen y points down, so a positive cross product in pixel coordinates is a right turn.
+      c.side = cross > 0 ? -1 : 1;
+      best = c;
+    }
+  }
+  return best;
+}
+
+}  // namespace cutaway::geometry

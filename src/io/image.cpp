@@ -1,0 +1,36 @@
+#include "cutaway/io/image.h"
+
+#include <stb/stb_image.h>
+#include <stb/stb_image_write.h>
+
+#include <cstring>
+
+#include "cutaway/error.h"
+#include "cutaway/io/atomic_file.h"
+
+namespace cutaway::io {
+
+Image loadImage(const std::filesystem::path& path) {
+  const std::string bytes = readFile(path);
+  int w = 0, h = 0, n = 0;
+  if (bytes.size() > 1u << 30) throw Error(ErrorCode::FileFormat, path.string() + ": image file too large");
+  stbi_uc* data = stbi_load_from_memory(reinterpret_cast<const stbi_uc*>(bytes.data()), int(bytes.size()), &w, &h, &n, 4);
+  if (!data)
+    throw Error(ErrorCode::FileFormat, path.string() + ": not a readable image (" + std::string(stbi_failure_reason()) + ")");
+  Image img(w, h);
+  std::memcpy(img.rgba.data(), data, img.rgba.size());
+  stbi_image_free(data);
+  return img;
+}
+
+void savePng(const std::filesystem::path& path, const Image& image) {
+  if (image.width <= 0 || image.height <= 0 || image.rgba.size() != std::size_t(image.width) * std::size_t(image.height) * 4)
+    throw Error(ErrorCode::InvalidArgument, "cannot write '" + path.string() + "': image has inconsistent size");
+  std::string out;
+  auto sink = [](void* ctx, void* data, int size) { static_cast<std::string*>(ctx)->append(static_cast<char*>(data), std::size_t(size)); };
+  if (!stbi_write_png_to_func(sink, &out, image.width, image.height, 4, image.rgba.data(), image.width * 4))
+    throw Error(ErrorCode::Io, "cannot encode PNG for '" + path.string() + "'");
+  writeFileAtomic(path, out);
+}
+
+}  // namespace cutaway::io

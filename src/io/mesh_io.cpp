@@ -1,0 +1,54 @@
+#include "cutaway/io/mesh_io.h"
+
+#include <algorithm>
+
+#include "cutaway/error.h"
+#include "cutaway/geometry/mesh_topology.h"
+#include "cutaway/io/atomic_file.h"
+
+namespace cutaway::io {
+
+MeshFormat meshFormatFromPath(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  if (ext == ".obj") return MeshFormat::Obj;
+  if (ext == ".ply") return MeshFormat::Ply;
+  if (ext == ".stl") return MeshFormat::Stl;
+  if (ext == ".glb" || ext == ".gltf") return MeshFormat::Gltf;
+  throw Error(ErrorCode::FileFormat, "'" + path.string() + "': unknown mesh format '" + ext +
+                                         "' (supported: .obj, .ply, .stl, .glb, .gltf)");
+}
+
+geometry::Mesh loadMesh(const std::filesystem::path& path) {
+  const MeshFormat format = meshFormatFromPath(path);
+  const std::string bytes = readFile(path);
+  const std::string name = path.string();
+  geometry::Mesh mesh;
+  switch (format) {
+    case MeshFormat::Obj: mesh = parseObj(bytes, name); break;
+    case MeshFormat::Ply: mesh = parsePly(bytes, name); break;
+    case MeshFormat::Stl: mesh = geometry::weldVertices(parseStl(bytes, name)); break;
+    case MeshFormat::Gltf: mesh = parseGltf(bytes, name, path.parent_path()); break;
+  }
+  try {
+    mesh.validate();
+  } catch (const Error& e) {
+    throw Error(ErrorCode::FileFormat, name + ": " + e.what());
+  }
+  return mesh;
+}
+
+void saveMesh(const std::filesystem::path& path, const std::vector<MeshPart>& parts) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  if (ext == ".gltf")
+    throw Error(ErrorCode::FileFormat, "'" + path.string() + "': write binary glTF (.glb) instead of .gltf");
+  switch (meshFormatFromPath(path)) {
+    case MeshFormat::Obj: saveObj(path, parts); break;
+    case MeshFormat::Ply: savePly(path, parts); break;
+    case MeshFormat::Stl: saveStl(path, parts); break;
+    case MeshFormat::Gltf: saveGlb(path, parts); break;
+  }
+}
+
+}  // namespace cutaway::io

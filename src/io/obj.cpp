@@ -1,0 +1,131 @@
+// OBJ through tinyobjloader (double-precision build), plus our own writer.
+
+#define TINYOBJLOADER_USE_DOUBLE
+#include <tiny_obj_loader.h>
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "cutaway/error.h"
+#include "cutaway/io/atomic_file.h"
+#include "cutaway/io/mesh_io.h"
+
+namespace cutaway::io {
+
+geometry::Mesh parseObj(std::string_view text, const std::string& name) {
+  tinyobj::ObjReaderConfig config;
+  config.triangulate = true;
+  config.vertex_color = true;
+  tinyobj::ObjReader reader;
+  // Materials are not needed for geometry; an empty MTL text keeps the parse self-contained.
+  if (!reader.ParseFromString(std::string(text), std::string(), config)) {
+    std::string err = reader.Error();
+    while (!err.empty() && (err.back() == '\n' || err.back() == '\r')) err.pop_back();
+    throw Error(ErrorCode::FileFormat, name + ": not a readable OBJ file (" + err + ")");
+  }
+  const auto& attrib = reader.GetAttrib();
+  geometry::Mesh mesh;
+  const std::size_t nv = attrib.vertices.size() / 3;
+  mesh.positions.resize(nv);
+  for (std::size_t i = 0; i < nv; ++i)
+    mesh.positions[i] = Vec3(attrib.vertices[3 * i], attrib.vertices[3 * i + 1], attrib.vertices[3 * i + 2]);
+  bool hasColor = false;
+  for (double c : attrib.colors)
+    if (c != 1.0) hasColor = true;
+  if (hasColor && attrib.colors.size() == 3 * nv) {
+    mesh.colors.resize(nv);
+    for (std::size_t i = 0; i < nv; ++i)
+      mesh.colors[i] = Color{float(attrib.colors[3 * i]), float(attrib.colors[3 * i + 1]), float(attrib.colors[3 * i + 2]), 1.f};
+  }
+  const bool hasUv = !attrib.texcoords.empty();
+  if (hasUv) mesh.uvs.assign(nv, Eigen::Vector2f(0, 0));
+  const auto& shapes = reader.GetShapes();
+  for (std::size_t s = 0; s < shapes.size(); ++s) {
+    const auto& indices = shapes[s].mesh.indices;
+    const auto& counts = shapes[s].mesh.num_face_vertices;
+    mesh.groupNames.push_back(shapes[s].name.empty() ? "group" + std::to_string(s) : shapes[s].name);
+    std::size_t offset = 0;
+    for (std::size_t f = 0; f < counts.size(); ++f) {
+      const unsigned n = counts[f];
+      if (offset + n > indices.size()) throw Error(ErrorCode::FileFormat, name + ": face " + std::to_string(f) + " is truncated");
+      if (n == 3) {
+        Tri tri{};
+        for (unsigned k = 0; k < 3; ++k) {
+          const auto& idx = indices[offset + k];
+          if (idx.vertex_index < 0 || std::size_t(idx.vertex_index) >= nv)
+            throw Error(ErrorCode::FileFormat, name + ": face " + std::to_string(f) + " uses vertex " +
+                                                   std::to_string(idx.vertex_index + 1) + " of " + std::to_string(nv));
+          tri[k] = std::uint32_t(idx.vertex_index);
+          if (hasUv && idx.texcoord_index >= 0 && std::size_t(2 * idx.texcoord_index + 1) < attrib.texcoords.size())
+            mesh.uvs[tri[k]] = Eigen::Vector2f(float(attrib.texcoords[2 * idx.texcoord_index]),
+                                               float(attrib.texcoords[2 * idx.texcoord_index + 1]));
+        }
+        mesh.triangles.push_back(tri);
+        mesh.groups.push_back(std::uint32_t(s));
+      }
+      offset += n;
+    }
+  }
+  for (std::size_t i = 0; i < nv; ++i)
+    if (!mesh.positions[i].allFinite())
+      throw Error(ErrorCode::FileFormat, name + ": vertex " + std::to_string(i + 1) + " has a non-finite coordinate");
+  if (mesh.groupNames.size() <= 1) {
+    mesh.groups.clear();
+    mesh.groupNames.clear();
+  }
+  return mesh;
+}
+
+void saveObj(const std::filesystem::path& path, const std::vector<MeshPart>& parts) {
+  std::filesystem::path mtlPath = path;
+  mtlPath.replace_extension(".mtl");
+  std::ostringstream mtl, obj;
+  char buf[256];
+  obj << "# written by Cutaway\nmtllib " << mtlPath.filename().string() << "\n";
+  std::size_t base = 1, uvBase = 1, normalBase = 1;  // OBJ numbers v, vt and vn separately
+  for (std::size_t p = 0; p < parts.size(); ++p) {
+    const auto& part = parts[p];
+    const auto& m = *part.mesh;
+    const std::string matName = "m" + std::to_string(p) + "_" + part.name;
+    std::snprintf(buf, sizeof buf, "newmtl %s\nKd %.6g %.6g %.6g\nd %.6g\n\n", matName.c_str(), part.color.r,
+                  part.color.g, part.color.b, part.color.a);
+    mtl << buf;
+    obj << "o " << part.name << "\nusemtl " << matName << "\n";
+    for (std::size_t i = 0; i < m.positions.size(); ++i) {
+      const Vec3& v = m.positions[i];
+      if (!m.colors.empty())
+        std::snprintf(buf, sizeof buf, "v %.17g %.17g %.17g %.6g %.6g %.6g\n", v.x(), v.y(), v.z(), m.colors[i].r,
+                      m.colors[i].g, m.colors[i].b);
+      else
+        std::snprintf(buf, sizeof buf, "v %.17g %.17g %.17g\n", v.x(), v.y(), v.z());
+      obj << buf;
+    }
+    for (const auto& uv : m.uvs) {
+      std::snprintf(buf, sizeof buf, "vt %.9g %.9g\n", uv.x(), uv.y());
+      obj << buf;
+    }
+    for (const auto& n : m.normals) {
+      std::snprintf(buf, sizeof buf, "vn %.9g %.9g %.9g\n", n.x(), n.y(), n.z());
+      obj << buf;
+    }
+    const bool uv = !m.uvs.empty(), nrm = !m.normals.empty();
+    for (const auto& t : m.triangles) {
+      obj << "f";
+      for (auto v : t) {
+        obj << ' ' << v + base;
+        if (uv || nrm)
+          obj << '/' << (uv ? std::to_string(v + uvBase) : std::string())
+              << (nrm ? "/" + std::to_string(v + normalBase) : std::string());
+      }
+      obj << '\n';
+    }
+    base += m.positions.size();
+    uvBase += m.uvs.size();
+    normalBase += m.normals.size();
+  }
+  writeFileAtomic(mtlPath, mtl.str());
+  writeFileAtomic(path, obj.str());
+}
+
+}  // namespace cutaway::io

@@ -1,0 +1,90 @@
+#include "cutaway/model/model.h"
+
+#include "cutaway/error.h"
+
+namespace cutaway::model {
+
+void Region::digest(Digest& d) const {
+  d.string(name);
+  d.value(material.color);
+  d.string(material.texture);
+  d.value(visible);
+  d.value(deactivated);
+  d.value(hollowWhenCut);
+  d.value(surface != nullptr);
+  if (surface) {
+    d.array(surface->positions);
+    d.array(surface->triangles);
+    d.array(surface->normals);
+    d.array(surface->colors);
+    d.array(surface->uvs);
+    d.array(surface->groups);
+    d.value(surface->groupNames.size());
+    for (const auto& g : surface->groupNames) d.string(g);
+  }
+  d.value(volume.has_value());
+  if (volume) volume->digest(d);
+}
+
+std::optional<std::size_t> Model::find(const std::string& name) const {
+  for (std::size_t i = 0; i < mRegions.size(); ++i)
+    if (mRegions[i].name == name) return i;
+  return std::nullopt;
+}
+
+const Region& Model::region(const std::string& name) const {
+  auto i = find(name);
+  if (!i) throw Error(ErrorCode::InvalidArgument, "no region named '" + name + "'");
+  return mRegions[*i];
+}
+
+Region& Model::region(const std::string& name) {
+  return const_cast<Region&>(static_cast<const Model*>(this)->region(name));
+}
+
+Region& Model::add(Region region) {
+  if (region.name.empty()) throw Error(ErrorCode::InvalidArgument, "region name must not be empty");
+  if (find(region.name)) throw Error(ErrorCode::InvalidArgument, "a region named '" + region.name + "' already exists");
+  mRegions.push_back(std::move(region));
+  return mRegions.back();
+}
+
+void Model::remove(const std::string& name) {
+  auto i = find(name);
+  if (!i) throw Error(ErrorCode::InvalidArgument, "no region named '" + name + "'");
+  mRegions.erase(mRegions.begin() + std::ptrdiff_t(*i));
+}
+
+std::string Model::uniqueName(const std::string& base) const {
+  if (!find(base)) return base;
+  for (int n = 2;; ++n) {
+    std::string candidate = base + "-" + std::to_string(n);
+    if (!find(candidate)) return candidate;
+  }
+}
+
+geometry::Box3 Model::bounds() const {
+  geometry::Box3 b;
+  for (const auto& r : mRegions) {
+    if (!r.visible) continue;
+    if (r.surface) b.extend(r.surface->bounds());
+    else if (r.volume) b.extend(r.volume->bounds());
+  }
+  return b;
+}
+
+std::size_t Model::triangleCount() const {
+  std::size_t n = 0;
+  for (const auto& r : mRegions)
+    if (r.surface) n += r.surface->triangleCount();
+  return n;
+}
+
+std::uint64_t Model::digest() const {
+  Digest d;
+  d.value(mRegions.size());
+  for (const auto& r : mRegions) r.digest(d);
+  return d.result();
+}
+
+}  // namespace cutaway::model
