@@ -63,6 +63,7 @@ add_library(cutaway_core
   src/model/history.cpp
   src/model/operation.cpp
   src/model/region_operations.cpp
+  src/model/model_export.cpp
 )
 add_library(cutaway::core ALIAS cutaway_core)
 target_include_directories(cutaway_core PUBLIC
@@ -77,3 +78,23 @@ target_compile_options(cutaway_core PRIVATE -Wall -Wextra -Wno-unused-parameter
   $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)  # GCC 12 reports false -Wrestrict positives inside std::string
 # CGAL's exact predicates rely on strict IEEE rounding; never let fast-math near them.
 target_compile_options(cutaway_core PRIVATE -fno-fast-math -frounding-math)
+
+# ---------------------------------------------------------------- renderer (OpenGL, EGL)
+if(CUTAWAY_BUILD_RENDER)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
+  add_library(cutaway_render
+    src/render/renderer.cpp
+    src/render/headless_context.cpp
+  )
+  add_library(cutaway::render ALIAS cutaway_render)
+  target_link_libraries(cutaway_render PUBLIC cutaway::core PRIVATE PkgConfig::EPOXY)
+  target_compile_options(cutaway_render PRIVATE -Wall -Wextra -Wno-unused-parameter)
+endif()
+
+# ---------------------------------------------------------------- the cutaway command
+if(CUTAWAY_BUILD_RENDER)
+  add_executable(cutaway apps/cli/main.cpp apps/cli/commands.cpp)
+  target_link_libraries(cutaway PRIVATE cutaway::core cutaway::render CLI11::CLI11)
+  target_compile_options(cutaway PRIVATE -Wall -Wextra -Wno-unused-parameter)
+endif()

@@ -2,6 +2,7 @@
 /// Basic vector types shared by every module.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
 

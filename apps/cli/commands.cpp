@@ -1,0 +1,321 @@
+#include "commands.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cutaway/error.h"
+#include "cutaway/geometry/mesh_topology.h"
+#include "cutaway/io/atomic_file.h"
+#include "cutaway/io/image.h"
+#include "cutaway/io/mesh_io.h"
+#include "cutaway/model/document.h"
+#include "cutaway/model/model_export.h"
+#include "cutaway/render/renderer.h"
+
+namespace cutaway::cli {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+bool isDocument(const fs::path& p) { return p.extension() == ".json"; }
+
+// Progress on stderr, only when a person is watching.
+ProgressFn consoleProgress(const std::string& label) {
+  if (!::isatty(2)) return {};
+  return [label](double f, std::string_view stage) {
+    std::fprintf(stderr, "\r%s: %3d%% %-24.*s", label.c_str(), int(f * 100 + 0.5), int(stage.size()), stage.data());
+    if (f >= 1.0) std::fprintf(stderr, "\n");
+    return true;
+  };
+}
+
+struct Loaded {
+  model::Model model;
+  std::optional<geometry::Camera> view;
+  std::size_t operations = 0;
+  std::vector<std::string> operationTypes;
+};
+
+Loaded load(const fs::path& path) {
+  Loaded l;
+  if (isDocument(path)) {
+    model::Document doc = model::Document::load(path);
+    l.view = doc.view;
+    l.operations = doc.operations.size();
+    for (const auto& op : doc.operations) l.operationTypes.push_back(op.type);
+    l.model = model::replay(doc, consoleProgress(path.filename().string()));
+  } else {
+    model::Region r;
+    r.name = path.stem().string().empty() ? "mesh" : path.stem().string();
+    geometry::Mesh mesh = io::loadMesh(path);
+    if (mesh.normals.empty()) mesh.computeNormals();
+    r.surface = std::make_shared<const geometry::Mesh>(std::move(mesh));
+    l.model.add(std::move(r));
+  }
+  return l;
+}
+
+std::pair<int, int> parseSize(const std::string& s) {
+  int w = 0, h = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(s.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') || w < 16 || h < 16 || w > 8192 || h > 8192)
+    throw Error(ErrorCode::InvalidArgument, "--size must be WxH with each side in [16, 8192], got '" + s + "'");
+  return {w, h};
+}
+
+geometry::Camera makeCamera(const std::string& spec, const model::Model& model, const std::optional<geometry::Camera>& view,
+                            int w, int h, bool ortho) {
+  geometry::Box3 b = model.bounds();
+  if (b.empty()) throw Error(ErrorCode::InvalidArgument, "nothing to render: the model has no visible surface");
+  const auto proj = ortho ? geometry::Projection::Orthographic : geometry::Projection::Perspective;
+  auto framed = [&](double yaw, double pitch) { return geometry::Camera::framing(b.lo, b.hi, yaw, pitch, w, h, proj); };
+  if (spec.empty()) {
+    if (view) {
+      geometry::Camera c = *view;
+      c.width = w;
+      c.height = h;
+      if (ortho) c.projection = proj;
+      return c;
+    }
+    return framed(35, 25);
+  }
+  static const std::pair<const char*, std::pair<double, double>> presets[] = {
+      {"front", {0, 0}}, {"back", {180, 0}}, {"left", {-90, 0}}, {"right", {90, 0}},
+      {"top", {0, 90}},  {"bottom", {0, -90}}, {"iso", {35, 25}}};
+  for (const auto& [name, yp] : presets)
+    if (spec == name) return framed(yp.first, yp.second);
+  double yaw = 0, pitch = 0;
+  char comma = 0, extra = 0;
+  if (std::sscanf(spec.c_str(), "%lf%c%lf%c", &yaw, &comma, &pitch, &extra) == 3 && comma == ',') {
+    if (!std::isfinite(yaw) || !std::isfinite(pitch) || pitch < -90 || pitch > 90)
+      throw Error(ErrorCode::InvalidArgument, "--camera YAW,PITCH needs finite degrees with PITCH in [-90, 90], got '" + spec + "'");
+    return framed(yaw, pitch);
+  }
+  if (fs::exists(spec)) {
+    json j;
+    try {
+      j = json::parse(io::readFile(spec));
+    } catch (const json::parse_error& e) {
+      throw Error(ErrorCode::FileFormat, spec + ": not valid JSON (" + e.what() + ")");
+    }
+    geometry::Camera c;
+    try {
+      c = j.get<geometry::Camera>();
+    } catch (const Error& e) {
+      throw Error(ErrorCode::FileFormat, spec + ": " + e.what());
+    }
+    c.width = w;
+    c.height = h;
+    return c;
+  }
+  throw Error(ErrorCode::InvalidArgument, "--camera must be front, back, left, right, top, bottom, iso, YAW,PITCH or a camera JSON file; got '" + spec + "'");
+}
+
+json boundsJson(const geometry::Box3& b) {
+  if (b.empty()) return nullptr;
+  return json{{"min", {b.lo.x(), b.lo.y(), b.lo.z()}}, {"max", {b.hi.x(), b.hi.y(), b.hi.z()}}};
+}
+
+json meshJson(const geometry::Mesh& m) {
+  auto t = geometry::analyzeTopology(m);
+  json j{{"vertices", m.vertexCount()},
+         {"triangles", m.triangleCount()},
+         {"bounds", boundsJson(m.bounds())},
+         {"components", t.components},
+         {"watertight", t.watertight()},
+         {"manifold", t.manifold()},
+         {"oriented", t.oriented()},
+         {"boundary_edges", t.boundaryEdges},
+         {"non_manifold_edges", t.nonManifoldEdges},
+         {"euler_characteristic", t.eulerCharacteristic},
+         {"area", geometry::surfaceArea(m)}};
+  j["genus"] = t.genus() >= 0 ? json(t.genus()) : json(nullptr);
+  j["volume"] = t.watertight() ? json(geometry::signedVolume(m)) : json(nullptr);
+  return j;
+}
+
+std::string fmtColor(const Color& c) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "#%02x%02x%02x", int(c.r * 255 + 0.5f), int(c.g * 255 + 0.5f), int(c.b * 255 + 0.5f));
+  return buf;
+}
+
+void printMesh(const json& m, const std::string& indent) {
+  std::cout << indent << "vertices " << m["vertices"] << ", triangles " << m["triangles"] << ", components " << m["components"] << "\n";
+  if (!m["bounds"].is_null()) {
+    const auto &lo = m["bounds"]["min"], &hi = m["bounds"]["max"];
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "%sbounds [%.4g, %.4g, %.4g] .. [%.4g, %.4g, %.4g]\n", indent.c_str(), lo[0].get<double>(),
+                  lo[1].get<double>(), lo[2].get<double>(), hi[0].get<double>(), hi[1].get<double>(), hi[2].get<double>());
+    std::cout << buf;
+  }
+  std::cout << indent << "watertight " << (m["watertight"].get<bool>() ? "yes" : "no") << ", manifold "
+            << (m["manifold"].get<bool>() ? "yes" : "no") << ", oriented " << (m["oriented"].get<bool>() ? "yes" : "no");
+  if (!m["genus"].is_null()) std::cout << ", genus " << m["genus"];
+  std::cout << "\n" << indent << "area " << m["area"].get<double>();
+  if (!m["volume"].is_null()) std::cout << ", volume " << m["volume"].get<double>();
+  std::cout << "\n";
+}
+
+json regionsJson(const model::Model& model) {
+  json regions = json::array();
+  for (const auto& r : model.regions()) {
+    json j{{"name", r.name}, {"color", fmtColor(r.material.color)}, {"visible", r.visible}, {"deactivated", r.deactivated}};
+    if (r.surface) j["surface"] = meshJson(*r.surface);
+    if (r.volume) {
+      const auto& d = r.volume->dims();
+      j["volume_grid"] = json{{"dims", {d.x(), d.y(), d.z()}}, {"voxel_size", r.volume->transform().voxelSize},
+                              {"allocated_bricks", r.volume->allocatedBricks()}, {"bricks", r.volume->brickCount()}};
+    }
+    regions.push_back(j);
+  }
+  return regions;
+}
+
+}  // namespace
+
+int runInfo(const InfoArgs& args) {
+  const fs::path path = args.file;
+  json out{{"file", path.string()}};
+  if (isDocument(path)) {
+    Loaded l = load(path);
+    out["kind"] = "document";
+    out["document_version"] = model::kDocumentVersion;
+    out["operations"] = l.operations;
+    out["operation_types"] = l.operationTypes;
+    out["regions"] = regionsJson(l.model);
+    out["digest"] = [&] {
+      Digest d;
+      d.value(l.model.digest());
+      return d.hex();
+    }();
+    if (args.json) {
+      std::cout << out.dump() << "\n";
+      return 0;
+    }
+    std::cout << path.string() << ": Cutaway document, " << l.operations << " operation(s), " << l.model.size() << " region(s)\n";
+    for (const auto& r : out["regions"]) {
+      std::cout << "  region '" << r["name"].get<std::string>() << "' " << r["color"].get<std::string>()
+                << (r["visible"].get<bool>() ? "" : " (hidden)") << (r["deactivated"].get<bool>() ? " (deactivated)" : "") << "\n";
+      if (r.contains("surface")) printMesh(r["surface"], "    ");
+      if (r.contains("volume_grid")) std::cout << "    volume " << r["volume_grid"]["dims"].dump() << "\n";
+    }
+    return 0;
+  }
+  geometry::Mesh mesh = io::loadMesh(path);
+  out["kind"] = "mesh";
+  out.update(meshJson(mesh));
+  if (args.json) {
+    std::cout << out.dump() << "\n";
+    return 0;
+  }
+  std::cout << path.string() << ": triangle mesh\n";
+  printMesh(out, "  ");
+  return 0;
+}
+
+int runRun(const RunArgs& args) {
+  const auto t0 = Clock::now();
+  std::vector<std::string> formats;
+  {
+    std::stringstream ss(args.exports);
+    std::string f;
+    while (std::getline(ss, f, ','))
+      if (!f.empty()) {
+        if (f != "obj" && f != "ply" && f != "stl" && f != "glb" && f != "png")
+          throw Error(ErrorCode::InvalidArgument, "--export: unknown format '" + f + "' (use obj, ply, stl, glb, png)");
+        formats.push_back(f);
+      }
+  }
+  auto [w, h] = parseSize(args.size);
+  // Load and replay everything before writing anything, so bad input leaves no partial output.
+  struct Job {
+    fs::path path;
+    Loaded loaded;
+    double replayMs;
+  };
+  std::vector<Job> jobs;
+  for (const auto& d : args.documents) {
+    fs::path p = d;
+    if (!isDocument(p)) throw Error(ErrorCode::InvalidArgument, "'" + d + "' is not a Document (.json)");
+    auto t = Clock::now();
+    Loaded l = load(p);
+    jobs.push_back({p, std::move(l), msSince(t)});
+  }
+  std::error_code ec;
+  fs::create_directories(args.outDir, ec);
+  if (ec) throw Error(ErrorCode::Io, "cannot create output folder '" + args.outDir + "': " + ec.message());
+
+  std::unique_ptr<render::HeadlessContext> context;
+  std::unique_ptr<render::Renderer> renderer;
+  json docs = json::array();
+  for (auto& job : jobs) {
+    json outputs = json::array();
+    const std::string stem = job.path.stem().string();
+    double exportMs = 0, renderMs = 0;
+    for (const auto& f : formats) {
+      const fs::path target = fs::path(args.outDir) / (stem + "." + f);
+      auto t = Clock::now();
+      if (f == "png") {
+        if (!renderer) {
+          context = std::make_unique<render::HeadlessContext>();
+          renderer = std::make_unique<render::Renderer>();
+        }
+        renderer->setModel(job.loaded.model);
+        geometry::Camera cam = makeCamera("", job.loaded.model, job.loaded.view, w, h, false);
+        io::savePng(target, renderer->renderImage(cam, render::RenderOptions{}));
+        renderMs += msSince(t);
+      } else {
+        model::exportModel(job.loaded.model, target);
+        exportMs += msSince(t);
+      }
+      outputs.push_back(target.string());
+      if (!args.json) std::cout << "wrote " << target.string() << "\n";
+    }
+    bool watertight = true;
+    std::size_t vertices = 0;
+    for (const auto& r : job.loaded.model.regions())
+      if (r.surface) {
+        watertight = watertight && geometry::analyzeTopology(*r.surface).watertight();
+        vertices += r.surface->vertexCount();
+      }
+    docs.push_back(json{{"file", job.path.string()},
+                        {"operations", job.loaded.operations},
+                        {"regions", job.loaded.model.size()},
+                        {"vertices", vertices},
+                        {"triangles", job.loaded.model.triangleCount()},
+                        {"watertight", watertight},
+                        {"outputs", outputs},
+                        {"ms", {{"replay", job.replayMs}, {"export", exportMs}, {"render", renderMs}}}});
+  }
+  if (args.json) std::cout << json{{"documents", docs}, {"ms", {{"total", msSince(t0)}}}}.dump() << "\n";
+  return 0;
+}
+
+int runRender(const RenderArgs& args) {
+  auto [w, h] = parseSize(args.size);
+  fs::path out = args.out;
+  if (out.extension() != ".png") throw Error(ErrorCode::InvalidArgument, "--out must name a .png file, got '" + args.out + "'");
+  Loaded l = load(args.file);
+  geometry::Camera cam = makeCamera(args.camera, l.model, l.view, w, h, args.orthographic);
+  render::RenderOptions opt;
+  opt.toon = args.toon;
+  opt.silhouettes = !args.noLines;
+  io::Image img = render::renderHeadless(l.model, cam, opt);
+  io::savePng(out, img);
+  std::cout << "wrote " << out.string() << " (" << w << "x" << h << ")\n";
+  return 0;
+}
+
+}  // namespace cutaway::cli

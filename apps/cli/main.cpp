@@ -1,0 +1,64 @@
+// cutaway: the command-line front end (batch work: inspect, replay, export, render).
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+#include <iostream>
+
+#include "commands.h"
+#include "cutaway/error.h"
+#include "cutaway/version.h"
+
+int main(int argc, char** argv) {
+  using namespace cutaway;
+  CLI::App app{"Cutaway: model, cut open and explore 3D solids with insides.", "cutaway"};
+  app.set_version_flag("--version", std::string("cutaway ") + CUTAWAY_VERSION);
+  app.require_subcommand(1);
+
+  cli::InfoArgs info;
+  auto* infoCmd = app.add_subcommand("info", "Describe a mesh or Document: counts, bounds, watertightness, regions");
+  infoCmd->add_option("FILE", info.file, "mesh (.obj .ply .stl .glb .gltf) or Document (.json)")->required();
+  infoCmd->add_flag("--json", info.json, "print one JSON object on stdout");
+
+  cli::RunArgs run;
+  auto* runCmd = app.add_subcommand("run", "Replay Documents headless and export the resulting Models");
+  runCmd->add_option("DOC", run.documents, "Document files (.json)")->required();
+  runCmd->add_option("--out", run.outDir, "output folder (created if missing)")->required();
+  runCmd->add_option("--export", run.exports, "comma-separated formats: obj,ply,stl,glb,png")->capture_default_str();
+  runCmd->add_option("--size", run.size, "PNG size WxH in pixels")->capture_default_str();
+  runCmd->add_flag("--json", run.json, "print one JSON object with the figures of the run on stdout");
+
+  cli::RenderArgs render;
+  auto* renderCmd = app.add_subcommand("render", "Render a mesh or Document to a PNG (headless OpenGL)");
+  renderCmd->add_option("FILE", render.file, "mesh or Document")->required();
+  renderCmd->add_option("--out", render.out, "PNG file to write")->required();
+  renderCmd->add_option("--camera", render.camera,
+                        "front|back|left|right|top|bottom|iso, YAW,PITCH in degrees, or a camera JSON file "
+                        "(default: the Document's view, else iso)");
+  renderCmd->add_option("--size", render.size, "image size WxH in pixels")->capture_default_str();
+  renderCmd->add_flag("--toon", render.toon, "banded toon shading");
+  renderCmd->add_flag("--no-lines", render.noLines, "no silhouette lines");
+  renderCmd->add_flag("--ortho", render.orthographic, "orthographic projection");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;  // bad command line is bad input
+  }
+
+  try {
+    if (*infoCmd) return cli::runInfo(info);
+    if (*runCmd) return cli::runRun(run);
+    if (*renderCmd) return cli::runRender(render);
+  } catch (const Error& e) {
+    std::fprintf(stderr, "cutaway: error: %s\n", e.what());
+    return exitCodeFor(e.code());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "cutaway: internal error: %s\n", e.what());
+    return 1;
+  }
+  return 1;
+}

@@ -1,0 +1,63 @@
+#pragma once
+/// The one OpenGL 3.3 core renderer, used by Studio (in its window) and by the CLI (headless,
+/// through EGL). It draws any Model: each visible region shaded in its color, silhouettes and
+/// creases as dark lines, over a soft background gradient.
+
+#include <memory>
+
+#include "cutaway/geometry/camera.h"
+#include "cutaway/io/image.h"
+#include "cutaway/model/model.h"
+
+namespace cutaway::render {
+
+struct RenderOptions {
+  Color backgroundTop{0.93f, 0.94f, 0.96f, 1.0f};
+  Color backgroundBottom{0.74f, 0.77f, 0.82f, 1.0f};
+  bool silhouettes = true;       ///< dark lines at depth and crease discontinuities
+  float lineWidthPx = 1.5f;      ///< silhouette width in output pixels, in [0.5, 8]
+  float creaseAngleDeg = 50.0f;  ///< normal change across a pixel that counts as a crease line
+  bool toon = false;             ///< banded (toon) shading instead of smooth shading
+  int supersample = 2;           ///< render at this multiple of the size, then filter down; 1..4
+};
+
+/// Needs a current OpenGL 3.3 core context on the calling thread for its whole life.
+class Renderer {
+ public:
+  Renderer();
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  /// Uploads the visible regions' surfaces (cached: unchanged surfaces are not re-sent).
+  void setModel(const model::Model& model);
+  /// Draws into framebuffer `targetFbo` (0 = the window), camera.width x camera.height pixels.
+  void draw(const geometry::Camera& camera, const RenderOptions& options, unsigned targetFbo = 0);
+  /// Draws off screen and reads the pixels back (rows top to bottom).
+  io::Image renderImage(const geometry::Camera& camera, const RenderOptions& options);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> mImpl;
+};
+
+/// Owns a headless EGL context (Mesa's surfaceless platform; llvmpipe when there is no GPU)
+/// and makes it current on construction. Throws Error(Unsupported) explaining what is missing.
+class HeadlessContext {
+ public:
+  HeadlessContext();
+  ~HeadlessContext();
+  HeadlessContext(const HeadlessContext&) = delete;
+  HeadlessContext& operator=(const HeadlessContext&) = delete;
+  /// The GL_RENDERER string, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)".
+  std::string rendererName() const;
+
+ private:
+  void* mDisplay = nullptr;
+  void* mContext = nullptr;
+};
+
+/// Renders `model` through `camera` in a temporary headless context.
+io::Image renderHeadless(const model::Model& model, const geometry::Camera& camera, const RenderOptions& options = {});
+
+}  // namespace cutaway::render

@@ -1,0 +1,381 @@
+#include "cutaway/render/renderer.h"
+
+#include <epoxy/gl.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "cutaway/error.h"
+
+namespace cutaway::render {
+
+namespace {
+
+const char* kGeometryVs = R"(#version 330 core
+layout(location = 0) in vec3 aPos;
+layout(location = 1) in vec3 aNormal;
+layout(location = 2) in vec4 aColor;
+uniform mat4 uView;
+uniform mat4 uProj;
+out vec3 vNormal;
+out vec3 vPos;
+out vec4 vColor;
+void main() {
+  vec4 p = uView * vec4(aPos, 1.0);
+  vPos = p.xyz;
+  vNormal = mat3(uView) * aNormal;
+  vColor = aColor;
+  gl_Position = uProj * p;
+}
+)";
+
+const char* kGeometryFs = R"(#version 330 core
+in vec3 vNormal;
+in vec3 vPos;
+in vec4 vColor;
+uniform vec4 uColor;
+uniform int uToon;
+layout(location = 0) out vec4 outColor;
+layout(location = 1) out vec4 outNormalDepth;
+void main() {
+  vec3 n = normalize(vNormal);
+  vec3 v = normalize(-vPos);
+  bool back = !gl_FrontFacing;
+  if (back) n = -n;  // inside walls seen through openings
+  vec3 l = normalize(vec3(-0.45, 0.65, 0.62));
+  float d = max(dot(n, l), 0.0);
+  if (uToon == 1) d = d < 0.25 ? 0.3 : (d < 0.7 ? 0.7 : 1.0);
+  float hemi = mix(0.32, 0.5, 0.5 + 0.5 * n.y);
+  float spec = uToon == 1 ? 0.0 : pow(max(dot(n, normalize(l + v)), 0.0), 48.0) * 0.22;
+  float rim = uToon == 1 ? 0.0 : pow(1.0 - max(dot(n, v), 0.0), 3.0) * 0.12;
+  vec3 base = uColor.rgb * vColor.rgb;
+  vec3 c = base * (hemi + 0.62 * d) + vec3(spec + rim);
+  if (back) c *= 0.7;
+  outColor = vec4(c, 1.0);
+  outNormalDepth = vec4(n, -vPos.z);
+}
+)";
+
+const char* kCompositeVs = R"(#version 330 core
+out vec2 vUv;
+void main() {
+  vec2 p = vec2((gl_VertexID << 1) & 2, gl_VertexID & 2);
+  vUv = p;
+  gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);
+}
+)";
+
+// Resolves the supersampled buffers to the output: background, shading, and lines where depth
+// has a kink (second difference) or the normal turns sharply.
+const char* kCompositeFs = R"(#version 330 core
+in vec2 vUv;
+uniform sampler2D uColorTex;
+uniform sampler2D uNormalDepthTex;
+uniform int uSuper;
+uniform float uRadius;
+uniform float uCreaseCos;
+uniform int uLines;
+uniform vec4 uBgTop;
+uniform vec4 uBgBottom;
+uniform vec2 uOutSize;
+out vec4 outColor;
+
+vec4 nd(ivec2 p) {
+  ivec2 size = textureSize(uNormalDepthTex, 0);
+  p = clamp(p, ivec2(0), size - 1);
+  return texelFetch(uNormalDepthTex, p, 0);
+}
+
+float edgeAt(ivec2 p) {
+  vec4 c = nd(p);
+  int r = int(max(1.0, uRadius));
+  float e = 0.0;
+  ivec2 dirs[4] = ivec2[4](ivec2(1, 0), ivec2(0, 1), ivec2(1, 1), ivec2(1, -1));
+  for (int k = 0; k < 4; ++k) {
+    vec4 a = nd(p + dirs[k] * r);
+    vec4 b = nd(p - dirs[k] * r);
+    bool ca = c.w > 0.0, aa = a.w > 0.0, ba = b.w > 0.0;
+    if (ca != aa || ca != ba) { e = 1.0; break; }
+    if (!ca) continue;
+    float lap = abs(a.w + b.w - 2.0 * c.w);
+    if (lap > 0.015 * c.w) { e = 1.0; break; }
+    if (dot(a.xyz, c.xyz) < uCreaseCos || dot(b.xyz, c.xyz) < uCreaseCos) e = max(e, 0.85);
+  }
+  return e;
+}
+
+void main() {
+  ivec2 base = ivec2(floor(gl_FragCoord.xy)) * uSuper;
+  vec3 acc = vec3(0.0);
+  for (int j = 0; j < uSuper; ++j)
+    for (int i = 0; i < uSuper; ++i) {
+      ivec2 p = base + ivec2(i, j);
+      vec4 c = nd(p);
+      vec3 col;
+      if (c.w > 0.0) col = texelFetch(uColorTex, p, 0).rgb;
+      else col = mix(uBgBottom.rgb, uBgTop.rgb, gl_FragCoord.y / uOutSize.y);
+      if (uLines == 1) col = mix(col, vec3(0.08, 0.08, 0.1), edgeAt(p));
+      acc += col;
+    }
+  outColor = vec4(acc / float(uSuper * uSuper), 1.0);
+}
+)";
+
+GLuint compile(GLenum type, const char* src) {
+  GLuint s = glCreateShader(type);
+  glShaderSource(s, 1, &src, nullptr);
+  glCompileShader(s);
+  GLint ok = 0;
+  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[2048];
+    glGetShaderInfoLog(s, sizeof log, nullptr, log);
+    glDeleteShader(s);
+    throw Error(ErrorCode::Internal, std::string("shader compile failed: ") + log);
+  }
+  return s;
+}
+
+GLuint link(const char* vs, const char* fs) {
+  GLuint v = compile(GL_VERTEX_SHADER, vs), f = compile(GL_FRAGMENT_SHADER, fs);
+  GLuint p = glCreateProgram();
+  glAttachShader(p, v);
+  glAttachShader(p, f);
+  glLinkProgram(p);
+  glDeleteShader(v);
+  glDeleteShader(f);
+  GLint ok = 0;
+  glGetProgramiv(p, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    char log[2048];
+    glGetProgramInfoLog(p, sizeof log, nullptr, log);
+    glDeleteProgram(p);
+    throw Error(ErrorCode::Internal, std::string("shader link failed: ") + log);
+  }
+  return p;
+}
+
+void setMat(GLuint prog, const char* name, const Mat4& m) {
+  Eigen::Matrix4f f = m.cast<float>();
+  glUniformMatrix4fv(glGetUniformLocation(prog, name), 1, GL_FALSE, f.data());  // column-major, as GL wants
+}
+
+void setColor(GLuint prog, const char* name, const Color& c) { glUniform4f(glGetUniformLocation(prog, name), c.r, c.g, c.b, c.a); }
+
+}  // namespace
+
+struct Renderer::Impl {
+  struct GpuMesh {
+    const geometry::Mesh* source = nullptr;  // identity of the uploaded surface
+    std::shared_ptr<const geometry::Mesh> keepAlive;
+    GLuint vao = 0, vbo = 0, ebo = 0;
+    GLsizei indexCount = 0;
+    Color color;
+  };
+  GLuint geometryProgram = 0, compositeProgram = 0, emptyVao = 0;
+  GLuint fbo = 0, colorTex = 0, normalTex = 0, depthRb = 0;
+  int fboW = 0, fboH = 0;
+  std::vector<GpuMesh> meshes;
+
+  void release(GpuMesh& m) {
+    glDeleteBuffers(1, &m.vbo);
+    glDeleteBuffers(1, &m.ebo);
+    glDeleteVertexArrays(1, &m.vao);
+  }
+
+  GpuMesh upload(const model::Region& r) {
+    const auto& mesh = *r.surface;
+    geometry::Mesh withNormals;
+    const geometry::Mesh* src = &mesh;
+    if (mesh.normals.size() != mesh.positions.size()) {
+      withNormals = mesh;
+      withNormals.computeNormals();
+      src = &withNormals;
+    }
+    std::vector<float> data;
+    data.reserve(src->positions.size() * 10);
+    for (std::size_t i = 0; i < src->positions.size(); ++i) {
+      const auto& p = src->positions[i];
+      const auto& n = src->normals[i];
+      const Color c = src->colors.empty() ? Color{} : src->colors[i];
+      const float v[10] = {float(p.x()), float(p.y()), float(p.z()), n.x(), n.y(), n.z(), c.r, c.g, c.b, c.a};
+      data.insert(data.end(), v, v + 10);
+    }
+    GpuMesh g;
+    g.source = r.surface.get();
+    g.keepAlive = r.surface;
+    g.color = r.material.color;
+    g.indexCount = GLsizei(src->triangles.size() * 3);
+    glGenVertexArrays(1, &g.vao);
+    glBindVertexArray(g.vao);
+    glGenBuffers(1, &g.vbo);
+    glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(data.size() * sizeof(float)), data.data(), GL_STATIC_DRAW);
+    glGenBuffers(1, &g.ebo);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.ebo);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(src->triangles.size() * sizeof(Tri)), src->triangles.data(), GL_STATIC_DRAW);
+    const GLsizei stride = 10 * sizeof(float);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(0));
+    glEnableVertexAttribArray(1);
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(3 * sizeof(float)));
+    glEnableVertexAttribArray(2);
+    glVertexAttribPointer(2, 4, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(6 * sizeof(float)));
+    glBindVertexArray(0);
+    return g;
+  }
+
+  void ensureFbo(int w, int h) {
+    if (fbo && fboW == w && fboH == h) return;
+    if (fbo) {
+      glDeleteFramebuffers(1, &fbo);
+      glDeleteTextures(1, &colorTex);
+      glDeleteTextures(1, &normalTex);
+      glDeleteRenderbuffers(1, &depthRb);
+    }
+    fboW = w;
+    fboH = h;
+    glGenFramebuffers(1, &fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+    auto makeTex = [&](GLuint& tex, GLint internal, GLenum format, GLenum type, GLenum attachment) {
+      glGenTextures(1, &tex);
+      glBindTexture(GL_TEXTURE_2D, tex);
+      glTexImage2D(GL_TEXTURE_2D, 0, internal, w, h, 0, format, type, nullptr);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+      glFramebufferTexture2D(GL_FRAMEBUFFER, attachment, GL_TEXTURE_2D, tex, 0);
+    };
+    makeTex(colorTex, GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, GL_COLOR_ATTACHMENT0);
+    makeTex(normalTex, GL_RGBA32F, GL_RGBA, GL_FLOAT, GL_COLOR_ATTACHMENT1);
+    glGenRenderbuffers(1, &depthRb);
+    glBindRenderbuffer(GL_RENDERBUFFER, depthRb);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, w, h);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depthRb);
+    const GLenum bufs[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+    glDrawBuffers(2, bufs);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      throw Error(ErrorCode::Unsupported, "offscreen framebuffer is incomplete on this OpenGL driver");
+  }
+};
+
+Renderer::Renderer() : mImpl(std::make_unique<Impl>()) {
+  const auto* version = reinterpret_cast<const char*>(glGetString(GL_VERSION));
+  if (!version) throw Error(ErrorCode::Unsupported, "no current OpenGL context");
+  if (epoxy_gl_version() < 33)
+    throw Error(ErrorCode::Unsupported, std::string("OpenGL 3.3 is required, the context offers ") + version);
+  mImpl->geometryProgram = link(kGeometryVs, kGeometryFs);
+  mImpl->compositeProgram = link(kCompositeVs, kCompositeFs);
+  glGenVertexArrays(1, &mImpl->emptyVao);
+}
+
+Renderer::~Renderer() {
+  for (auto& m : mImpl->meshes) mImpl->release(m);
+  if (mImpl->fbo) {
+    glDeleteFramebuffers(1, &mImpl->fbo);
+    glDeleteTextures(1, &mImpl->colorTex);
+    glDeleteTextures(1, &mImpl->normalTex);
+    glDeleteRenderbuffers(1, &mImpl->depthRb);
+  }
+  glDeleteVertexArrays(1, &mImpl->emptyVao);
+  glDeleteProgram(mImpl->geometryProgram);
+  glDeleteProgram(mImpl->compositeProgram);
+}
+
+void Renderer::setModel(const model::Model& model) {
+  std::vector<Impl::GpuMesh> next;
+  for (const auto& r : model.regions()) {
+    if (!r.visible || r.deactivated || !r.surface || r.surface->empty()) continue;
+    auto it = std::find_if(mImpl->meshes.begin(), mImpl->meshes.end(),
+                           [&](const Impl::GpuMesh& g) { return g.source == r.surface.get(); });
+    if (it != mImpl->meshes.end()) {
+      it->color = r.material.color;
+      next.push_back(*it);
+      it->source = nullptr;  // moved; do not release below
+      it->vao = it->vbo = it->ebo = 0;
+    } else {
+      next.push_back(mImpl->upload(r));
+    }
+  }
+  for (auto& m : mImpl->meshes)
+    if (m.vao) mImpl->release(m);
+  mImpl->meshes = std::move(next);
+}
+
+void Renderer::draw(const geometry::Camera& camera, const RenderOptions& options, unsigned targetFbo) {
+  camera.validate();
+  const int ss = std::clamp(options.supersample, 1, 4);
+  const int w = camera.width * ss, h = camera.height * ss;
+  mImpl->ensureFbo(w, h);
+  glBindFramebuffer(GL_FRAMEBUFFER, mImpl->fbo);
+  glViewport(0, 0, w, h);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDisable(GL_CULL_FACE);
+  const float zero[4] = {0, 0, 0, 0};
+  glClearBufferfv(GL_COLOR, 0, zero);
+  glClearBufferfv(GL_COLOR, 1, zero);
+  glClear(GL_DEPTH_BUFFER_BIT);
+  GLuint gp = mImpl->geometryProgram;
+  glUseProgram(gp);
+  setMat(gp, "uView", camera.viewMatrix());
+  setMat(gp, "uProj", camera.projectionMatrix());
+  glUniform1i(glGetUniformLocation(gp, "uToon"), options.toon ? 1 : 0);
+  for (const auto& m : mImpl->meshes) {
+    setColor(gp, "uColor", m.color);
+    glBindVertexArray(m.vao);
+    glDrawElements(GL_TRIANGLES, m.indexCount, GL_UNSIGNED_INT, nullptr);
+  }
+  glBindVertexArray(0);
+
+  glBindFramebuffer(GL_FRAMEBUFFER, targetFbo);
+  glViewport(0, 0, camera.width, camera.height);
+  glDisable(GL_DEPTH_TEST);
+  GLuint cp = mImpl->compositeProgram;
+  glUseProgram(cp);
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_2D, mImpl->colorTex);
+  glActiveTexture(GL_TEXTURE1);
+  glBindTexture(GL_TEXTURE_2D, mImpl->normalTex);
+  glUniform1i(glGetUniformLocation(cp, "uColorTex"), 0);
+  glUniform1i(glGetUniformLocation(cp, "uNormalDepthTex"), 1);
+  glUniform1i(glGetUniformLocation(cp, "uSuper"), ss);
+  glUniform1f(glGetUniformLocation(cp, "uRadius"), std::clamp(options.lineWidthPx, 0.5f, 8.0f) * float(ss) * 0.5f);
+  glUniform1f(glGetUniformLocation(cp, "uCreaseCos"), std::cos(options.creaseAngleDeg * float(M_PI) / 180.0f));
+  glUniform1i(glGetUniformLocation(cp, "uLines"), options.silhouettes ? 1 : 0);
+  setColor(cp, "uBgTop", options.backgroundTop);
+  setColor(cp, "uBgBottom", options.backgroundBottom);
+  glUniform2f(glGetUniformLocation(cp, "uOutSize"), float(camera.width), float(camera.height));
+  glBindVertexArray(mImpl->emptyVao);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glBindVertexArray(0);
+  glActiveTexture(GL_TEXTURE0);
+}
+
+io::Image Renderer::renderImage(const geometry::Camera& camera, const RenderOptions& options) {
+  camera.validate();
+  GLuint fbo = 0, tex = 0;
+  glGenFramebuffers(1, &fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+  glGenTextures(1, &tex);
+  glBindTexture(GL_TEXTURE_2D, tex);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, camera.width, camera.height, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, tex, 0);
+  draw(camera, options, fbo);
+  io::Image img(camera.width, camera.height);
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  std::vector<std::uint8_t> rows(img.rgba.size());
+  glReadPixels(0, 0, camera.width, camera.height, GL_RGBA, GL_UNSIGNED_BYTE, rows.data());
+  // GL's rows run bottom to top.
+  const std::size_t stride = std::size_t(camera.width) * 4;
+  for (int y = 0; y < camera.height; ++y)
+    std::copy_n(rows.data() + std::size_t(camera.height - 1 - y) * stride, stride, img.rgba.data() + std::size_t(y) * stride);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  glDeleteTextures(1, &tex);
+  glDeleteFramebuffers(1, &fbo);
+  return img;
+}
+
+}  // namespace cutaway::render
