@@ -98,3 +98,36 @@ if(CUTAWAY_BUILD_RENDER)
   target_link_libraries(cutaway PRIVATE cutaway::core cutaway::render CLI11::CLI11)
   target_compile_options(cutaway PRIVATE -Wall -Wextra -Wno-unused-parameter)
 endif()
+
+# ---------------------------------------------------------------- tests
+if(CUTAWAY_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  set(CUTAWAY_TEST_SOURCES
+    tests/geometry/stroke_test.cpp
+    tests/geometry/camera_test.cpp
+    tests/geometry/mesh_test.cpp
+    tests/geometry/mesh_topology_test.cpp
+    tests/geometry/primitives_test.cpp
+    tests/geometry/triangulate_test.cpp
+    tests/volume/grid_test.cpp
+    tests/model/document_test.cpp
+    tests/model/history_test.cpp
+    tests/model/region_operations_test.cpp
+    tests/io/mesh_io_test.cpp
+    tests/io/image_test.cpp
+  )
+  if(CUTAWAY_BUILD_RENDER)
+    list(APPEND CUTAWAY_TEST_SOURCES tests/render/renderer_test.cpp tests/cli/cli_test.cpp)
+  endif()
+  add_executable(cutaway-tests ${CUTAWAY_TEST_SOURCES})
+  target_include_directories(cutaway-tests PRIVATE tests)
+  target_link_libraries(cutaway-tests PRIVATE cutaway::core GTest::gtest GTest::gtest_main)
+  if(CUTAWAY_BUILD_RENDER)
+    target_link_libraries(cutaway-tests PRIVATE cutaway::render)
+    target_compile_definitions(cutaway-tests PRIVATE CUTAWAY_CLI_PATH="$<TARGET_FILE:cutaway>")
+    add_dependencies(cutaway-tests cutaway)
+  endif()
+  gtest_discover_tests(cutaway-tests DISCOVERY_TIMEOUT 60)
+endif()

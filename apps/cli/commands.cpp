@@ -54,7 +54,11 @@ Loaded load(const fs::path& path) {
     l.view = doc.view;
     l.operations = doc.operations.size();
     for (const auto& op : doc.operations) l.operationTypes.push_back(op.type);
-    l.model = model::replay(doc, consoleProgress(path.filename().string()));
+    try {
+      l.model = model::replay(doc, consoleProgress(path.filename().string()));
+    } catch (const Error& e) {
+      throw Error(e.code(), path.string() + ": " + e.what());
+    }
   } else {
     model::Region r;
     r.name = path.stem().string().empty() ? "mesh" : path.stem().string();

@@ -3,6 +3,7 @@
 #define TINYOBJLOADER_USE_DOUBLE
 #include <tiny_obj_loader.h>
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -13,7 +14,33 @@
 
 namespace cutaway::io {
 
+namespace {
+
+// tinyobjloader reads "nan" and "inf" as 0; find them first so that they are reported.
+void rejectNonFiniteVertices(std::string_view text, const std::string& name) {
+  std::size_t lineNo = 0, pos = 0;
+  while (pos < text.size()) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string_view::npos) end = text.size();
+    ++lineNo;
+    std::string_view line = text.substr(pos, end - pos);
+    if (line.size() > 2 && line[0] == 'v' && (line[1] == ' ' || line[1] == '\t')) {
+      for (char c : line.substr(2)) {
+        const char l = char(std::tolower(static_cast<unsigned char>(c)));
+        if (l == 'n' || l == 'i') {
+          throw Error(ErrorCode::FileFormat, name + ": line " + std::to_string(lineNo) + " has a non-finite coordinate: '" +
+                                                 std::string(line.substr(0, 80)) + "'");
+        }
+      }
+    }
+    pos = end + 1;
+  }
+}
+
+}  // namespace
+
 geometry::Mesh parseObj(std::string_view text, const std::string& name) {
+  rejectNonFiniteVertices(text, name);
   tinyobj::ObjReaderConfig config;
   config.triangulate = true;
   config.vertex_color = true;

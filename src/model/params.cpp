@@ -1,10 +1,19 @@
 #include "cutaway/model/params.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include "cutaway/error.h"
 
 namespace cutaway::model {
+
+namespace {
+std::string fmt(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+}  // namespace
 
 void Params::fail(const char* key, const std::string& what) const {
   throw Error(ErrorCode::InvalidArgument, std::string("parameter '") + key + "' " + what);
@@ -21,7 +30,7 @@ double Params::requiredNumber(const char* key, double lo, double hi) const {
   if (!v.is_number()) fail(key, "must be a number, got " + v.dump());
   double x = v.get<double>();
   if (!std::isfinite(x)) fail(key, "must be finite");
-  if (x < lo || x > hi) fail(key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + v.dump());
+  if (x < lo || x > hi) fail(key, "must be in [" + fmt(lo) + ", " + fmt(hi) + "], got " + v.dump());
   return x;
 }
 

@@ -1,0 +1,128 @@
+// End-to-end tests of the cutaway command: exit codes, messages, outputs.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "cutaway/io/atomic_file.h"
+#include "cutaway/io/image.h"
+#include "cutaway/io/mesh_io.h"
+#include "fixtures/mesh_fixtures.h"
+
+using namespace cutaway;
+
+namespace {
+
+struct Result {
+  int code;
+  std::string out;
+};
+
+// Runs the cutaway binary with `args`; stderr is merged into the output.
+Result runCli(const std::string& args) {
+  std::string cmd = std::string(CUTAWAY_CLI_PATH) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf;
+  while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
+  int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+
+const char* kDoc = R"({"format":"cutaway-document","version":1,"operations":[
+  {"op":"add_primitive","params":{"shape":"torus","name":"ring"}},
+  {"op":"add_primitive","params":{"shape":"sphere","radius":0.4,"center":[0,0.6,0],"color":"#4080e0"}}]})";
+
+}  // namespace
+
+TEST(Cli, VersionAndHelp) {
+  auto v = runCli("--version");
+  EXPECT_EQ(v.code, 0);
+  EXPECT_NE(v.out.find("cutaway 0."), std::string::npos);
+  auto h = runCli("--help");
+  EXPECT_EQ(h.code, 0);
+  EXPECT_NE(h.out.find("render"), std::string::npos);
+  EXPECT_EQ(runCli("").code, 2);
+  EXPECT_EQ(runCli("frobnicate").code, 2);
+  EXPECT_EQ(runCli("info --no-such-flag x").code, 2);
+}
+
+TEST(Cli, InfoReportsTopologyAsJson) {
+  fixtures::TempDir dir;
+  geometry::Mesh torus = fixtures::standardTorus();
+  io::saveMesh(dir / "t.obj", {io::MeshPart{"t", &torus, Color{}}});
+  auto r = runCli("info --json " + q(dir / "t.obj"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["triangles"], torus.triangleCount());
+  EXPECT_EQ(j["watertight"], true);
+  EXPECT_EQ(j["genus"], 1);
+  auto text = runCli("info " + q(dir / "t.obj"));
+  EXPECT_NE(text.out.find("genus 1"), std::string::npos) << text.out;
+}
+
+TEST(Cli, RunReplaysAndExportsEveryFormat) {
+  fixtures::TempDir dir;
+  std::ofstream(dir / "demo.json") << kDoc;
+  auto r = runCli("run " + q(dir / "demo.json") + " --out " + q(dir / "out") + " --export obj,ply,stl,glb,png --size 160x120 --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  auto j = nlohmann::json::parse(r.out);
+  const auto& d = j["documents"][0];
+  EXPECT_EQ(d["regions"], 2);
+  EXPECT_EQ(d["watertight"], true);
+  EXPECT_TRUE(d["ms"]["replay"].is_number());
+  for (const char* ext : {"obj", "ply", "stl", "glb", "png"}) EXPECT_TRUE(std::filesystem::exists(dir / "out" / (std::string("demo.") + ext))) << ext;
+  io::Image img = io::loadImage(dir / "out" / "demo.png");
+  EXPECT_EQ(img.width, 160);
+  geometry::Mesh glb = io::loadMesh(dir / "out" / "demo.glb");
+  EXPECT_EQ(glb.groupNames.size(), 2u);
+}
+
+TEST(Cli, TruncatedFileExitsWith2AndNamesIt) {
+  fixtures::TempDir dir;
+  geometry::Mesh torus = fixtures::standardTorus();
+  io::saveMesh(dir / "t.glb", {io::MeshPart{"t", &torus, Color{}}});
+  std::string bytes = io::readFile(dir / "t.glb");
+  std::ofstream(dir / "cut.glb", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  for (const char* cmd : {"info ", "render --out x.png "}) {
+    auto r = runCli(std::string(cmd) + q(dir / "cut.glb"));
+    EXPECT_EQ(r.code, 2) << r.out;
+    EXPECT_NE(r.out.find("cut.glb"), std::string::npos) << r.out;
+  }
+  std::ofstream(dir / "cut.json") << std::string(kDoc).substr(0, 60);
+  auto r = runCli("info " + q(dir / "cut.json"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("cut.json"), std::string::npos) << r.out;
+}
+
+TEST(Cli, BadInputLeavesNoOutput) {
+  fixtures::TempDir dir;
+  std::ofstream(dir / "good.json") << kDoc;
+  std::ofstream(dir / "bad.json") << R"({"format":"cutaway-document","version":1,"operations":[{"op":"add_primitive","params":{"shape":"sphere","radius":-2}}]})";
+  auto r = runCli("run " + q(dir / "good.json") + " " + q(dir / "bad.json") + " --out " + q(dir / "out"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("radius"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("bad.json"), std::string::npos) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+  EXPECT_EQ(runCli("render " + q(dir / "good.json") + " --out " + q(dir / "x.png") + " --camera 10,100").code, 2);
+  EXPECT_EQ(runCli("render " + q(dir / "good.json") + " --out " + q(dir / "x.png") + " --size 0x9").code, 2);
+  EXPECT_EQ(runCli("run " + q(dir / "good.json") + " --out " + q(dir / "o2") + " --export fbx").code, 2);
+  EXPECT_EQ(runCli("info " + q(dir / "nothing.obj")).code, 2);
+  EXPECT_FALSE(std::filesystem::exists(dir / "x.png"));
+}
+
+TEST(Cli, RenderWritesThePicture) {
+  fixtures::TempDir dir;
+  std::ofstream(dir / "demo.json") << kDoc;
+  auto r = runCli("render " + q(dir / "demo.json") + " --out " + q(dir / "a.png") + " --camera front --size 120x90 --toon");
+  ASSERT_EQ(r.code, 0) << r.out;
+  io::Image img = io::loadImage(dir / "a.png");
+  EXPECT_EQ(img.width, 120);
+  EXPECT_EQ(img.height, 90);
+}

@@ -1,0 +1,102 @@
+#include "cutaway/geometry/stroke.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "cutaway/error.h"
+
+using namespace cutaway;
+using namespace cutaway::geometry;
+
+namespace {
+Stroke circleStroke(double r, int n, bool closed) {
+  std::vector<Vec2> p;
+  for (int i = 0; i < n; ++i) p.emplace_back(100 + r * std::cos(2 * M_PI * i / n), 100 + r * std::sin(2 * M_PI * i / n));
+  return Stroke(p, closed);
+}
+}  // namespace
+
+TEST(Stroke, ResampleGivesEvenSpacingAndKeepsEnds) {
+  Stroke s({{0, 0}, {10, 0}, {10, 7}}, false);
+  Stroke r = s.resampled(1.0);
+  EXPECT_EQ(r.points().front(), Vec2(0, 0));
+  EXPECT_EQ(r.points().back(), Vec2(10, 7));
+  EXPECT_EQ(r.size(), 18u);
+  for (std::size_t i = 1; i + 1 < r.size(); ++i) EXPECT_NEAR((r.points()[i] - r.points()[i - 1]).norm(), 1.0, 0.3);
+  EXPECT_NEAR(r.length(), 17.0, 0.5);
+}
+
+TEST(Stroke, ResampleClosedStrokeKeepsPerimeter) {
+  Stroke c = circleStroke(50, 400, true);
+  Stroke r = c.resampled(5.0);
+  EXPECT_NEAR(r.length(), 2 * M_PI * 50, 1.0);
+  EXPECT_NEAR(double(r.size()), 2 * M_PI * 50 / 5.0, 2.0);
+}
+
+TEST(Stroke, SmoothingShrinksNoiseButKeepsOpenEnds) {
+  std::vector<Vec2> p;
+  for (int i = 0; i <= 100; ++i) p.emplace_back(i, (i % 2) ? 1.0 : -1.0);
+  Stroke s(p, false);
+  Stroke m = s.smoothed(3);
+  EXPECT_EQ(m.points().front(), p.front());
+  EXPECT_EQ(m.points().back(), p.back());
+  for (std::size_t i = 5; i < 95; ++i) EXPECT_LT(std::abs(m.points()[i].y()), 0.2);
+}
+
+TEST(Stroke, ClosedDetection) {
+  Stroke c = circleStroke(50, 60, false);  // ends 5 px apart
+  EXPECT_TRUE(c.looksClosed());
+  Stroke line({{0, 0}, {100, 0}, {200, 10}}, false);
+  EXPECT_FALSE(line.looksClosed());
+}
+
+TEST(Stroke, SelfIntersection) {
+  EXPECT_FALSE(circleStroke(50, 60, true).selfIntersects());
+  Stroke figure8({{0, 0}, {10, 10}, {20, 0}, {20, 10}, {10, 0}}, false);
+  EXPECT_TRUE(figure8.selfIntersects());
+  Stroke bowtie({{0, 0}, {10, 10}, {10, 0}, {0, 10}}, true);
+  EXPECT_TRUE(bowtie.selfIntersects());
+}
+
+TEST(Stroke, EndCornerAndItsSide) {
+  std::vector<Vec2> p;
+  for (int i = 0; i <= 100; ++i) p.emplace_back(i * 2.0, 100.0);  // rightward
+  std::vector<Vec2> up = p, down = p;
+  for (int i = 1; i <= 15; ++i) {
+    up.emplace_back(200.0, 100.0 - 2.0 * i);    // screen up = left turn when heading right
+    down.emplace_back(200.0, 100.0 + 2.0 * i);  // screen down = right turn
+  }
+  auto cu = Stroke(up).endCorner();
+  auto cd = Stroke(down).endCorner();
+  ASSERT_TRUE(cu.has_value());
+  ASSERT_TRUE(cd.has_value());
+  EXPECT_NEAR(cu->angleDeg, 90.0, 15.0);
+  EXPECT_EQ(cu->side, +1);
+  EXPECT_EQ(cd->side, -1);
+  EXPECT_NEAR(cu->tail.y(), -1.0, 1e-6);
+  EXPECT_FALSE(Stroke(p).endCorner().has_value());
+  EXPECT_FALSE(circleStroke(80, 200, false).endCorner().has_value());
+}
+
+TEST(Stroke, SignedAreaAndDirection) {
+  Stroke sq({{0, 0}, {10, 0}, {10, 10}, {0, 10}}, true);
+  EXPECT_DOUBLE_EQ(sq.signedArea(), 100.0);
+  EXPECT_EQ(Stroke({{0, 0}, {3, 4}}).direction(), Vec2(0.6, 0.8));
+}
+
+TEST(Stroke, ValidateRejectsBadStrokes) {
+  EXPECT_THROW(Stroke().validate(), Error);
+  EXPECT_THROW(Stroke({{1, 1}}).validate(), Error);
+  EXPECT_THROW(Stroke({{1, 1}, {1, 1}}).validate(), Error);
+  EXPECT_THROW(Stroke({{1, 1}, {std::nan(""), 1}}).validate(), Error);
+  try {
+    Stroke({{0, 0}, {1, std::numeric_limits<double>::infinity()}}).validate();
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::InvalidStroke);
+    EXPECT_NE(std::string(e.what()).find("point 1"), std::string::npos);
+  }
+  EXPECT_NO_THROW(Stroke({{0, 0}, {1, 1}}).validate());
+  EXPECT_THROW(Stroke({{0, 0}, {1, 1}}).resampled(0.0), Error);
+}

@@ -1,0 +1,84 @@
+#include "cutaway/volume/grid.h"
+
+#include <gtest/gtest.h>
+
+using namespace cutaway;
+using namespace cutaway::volume;
+
+TEST(Grid, EmptyGridAllocatesNothing) {
+  ScalarGrid g(Index3(512, 512, 512), 1.0f);
+  EXPECT_EQ(g.brickDims(), Index3(64, 64, 64));
+  EXPECT_EQ(g.allocatedBricks(), 0u);
+  EXPECT_EQ(g.get(10, 20, 30), 1.0f);
+  EXPECT_EQ(g.get(-1, 0, 0), 1.0f);  // outside: background
+}
+
+TEST(Grid, SetAndGetAcrossBricksWithNonMultipleDims) {
+  LabelGrid g(Index3(17, 9, 33), 0);
+  EXPECT_EQ(g.brickDims(), Index3(3, 2, 5));
+  for (int k = 0; k < 33; ++k)
+    for (int j = 0; j < 9; ++j)
+      for (int i = 0; i < 17; ++i) g.set(i, j, k, std::uint8_t((i + 3 * j + 7 * k) % 251));
+  for (int k = 0; k < 33; ++k)
+    for (int j = 0; j < 9; ++j)
+      for (int i = 0; i < 17; ++i) ASSERT_EQ(g.get(i, j, k), std::uint8_t((i + 3 * j + 7 * k) % 251));
+  EXPECT_THROW(g.set(17, 0, 0, 1), Error);
+}
+
+TEST(Grid, CopyOnWriteSharesUntilWritten) {
+  ScalarGrid a(Index3(64, 64, 64), 0.0f);
+  for (int i = 0; i < 64; ++i) a.set(i, i, i, float(i));  // 8 bricks on the diagonal
+  EXPECT_EQ(a.allocatedBricks(), 8u);
+  ScalarGrid snapshot = a;
+  const std::size_t b0 = a.brickIndex(0, 0, 0);
+  EXPECT_TRUE(a.brickShared(b0));
+  a.set(1, 1, 1, 42.0f);
+  EXPECT_FALSE(a.brickShared(b0));
+  EXPECT_EQ(snapshot.get(1, 1, 1), 1.0f);  // the snapshot keeps the old value
+  EXPECT_EQ(a.get(1, 1, 1), 42.0f);
+  EXPECT_TRUE(a.brickShared(a.brickIndex(7, 7, 7)));  // untouched bricks stay shared
+  EXPECT_FALSE(a == snapshot);
+  a.set(1, 1, 1, 1.0f);
+  EXPECT_TRUE(a == snapshot);
+  Digest da, ds;
+  a.digest(da);
+  snapshot.digest(ds);
+  EXPECT_EQ(da.result(), ds.result());
+}
+
+TEST(Grid, CompactReleasesUniformBricksWithoutChangingValues) {
+  ScalarGrid g(Index3(32, 32, 32), 0.0f);
+  Digest before;
+  for (int k = 0; k < 8; ++k)
+    for (int j = 0; j < 8; ++j)
+      for (int i = 0; i < 8; ++i) g.set(i, j, k, 5.0f);  // one whole brick of 5
+  g.set(20, 20, 20, 3.0f);
+  g.digest(before);
+  EXPECT_EQ(g.allocatedBricks(), 2u);
+  EXPECT_EQ(g.compact(), 1u);
+  EXPECT_EQ(g.allocatedBricks(), 1u);
+  EXPECT_EQ(g.get(3, 3, 3), 5.0f);
+  Digest after;
+  g.digest(after);
+  EXPECT_EQ(before.result(), after.result());
+}
+
+TEST(Grid, TransformAndTrilinearSample) {
+  GridTransform t{Vec3(-1, -1, -1), 0.5};
+  ScalarGrid g(Index3(5, 5, 5), 0.0f, t);
+  for (int k = 0; k < 5; ++k)
+    for (int j = 0; j < 5; ++j)
+      for (int i = 0; i < 5; ++i) g.set(i, j, k, float(i));  // value = voxel x
+  EXPECT_EQ(t.toWorld(Vec3(2, 2, 2)), Vec3(0, 0, 0));
+  EXPECT_EQ(t.toVoxel(Vec3(1, 1, 1)), Vec3(4, 4, 4));
+  EXPECT_NEAR(g.sample(Vec3(0.1, 0.0, 0.0)), 2.2, 1e-12);  // linear in x
+  auto b = g.bounds();
+  EXPECT_EQ(b.lo, Vec3(-1, -1, -1));
+  EXPECT_EQ(b.hi, Vec3(1, 1, 1));
+}
+
+TEST(Grid, RejectsBadResolution) {
+  EXPECT_THROW(ScalarGrid(Index3(513, 4, 4), 0.0f), Error);
+  EXPECT_THROW(ScalarGrid(Index3(0, 4, 4), 0.0f), Error);
+  EXPECT_THROW(ScalarGrid(Index3(4, 4, 4), 0.0f, GridTransform{Vec3::Zero(), 0.0}), Error);
+}
