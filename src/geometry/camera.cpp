@@ -100,21 +100,34 @@ Camera Camera::framing(const Vec3& lo, const Vec3& hi, double yawDeg, double pit
   c.projection = projection;
   c.width = width;
   c.height = height;
-  Vec3 center = 0.5 * (lo + hi);
-  double radius = std::max(0.5 * (hi - lo).norm(), 1e-6);
+  const Vec3 center = 0.5 * (lo + hi);
+  const double radius = std::max(0.5 * (hi - lo).norm(), 1e-6);
   const double yaw = yawDeg * M_PI / 180.0, pitch = pitchDeg * M_PI / 180.0;
-  Vec3 dir(std::sin(yaw) * std::cos(pitch), std::sin(pitch), std::cos(yaw) * std::cos(pitch));
-  const double aspect = double(width) / double(height);
-  const double halfFov = 0.5 * c.fovYDeg * M_PI / 180.0;
-  // Fit the bounding sphere in the narrower of the two view angles, with a small margin.
-  const double fitHalf = std::atan(std::tan(halfFov) * std::min(1.0, aspect));
-  const double distance = 1.1 * radius / std::sin(fitHalf);
-  c.target = center;
-  c.eye = center + distance * dir;
+  const Vec3 dir(std::sin(yaw) * std::cos(pitch), std::sin(pitch), std::cos(yaw) * std::cos(pitch));
   c.up = std::abs(dir.y()) > 0.999 ? Vec3(0, 0, -dir.y()) : Vec3(0, 1, 0);
+  const Vec3 back = dir;  // camera looks along -back
+  const Vec3 right = c.up.cross(back).normalized();
+  const Vec3 up = back.cross(right);
+  const double aspect = double(width) / double(height);
+  const double tanY = std::tan(0.5 * c.fovYDeg * M_PI / 180.0), tanX = tanY * aspect;
+  // Fit the eight box corners: corner (x, y, z) in the view frame about the center needs
+  // |x| <= (d - z) tanX and |y| <= (d - z) tanY at eye distance d.
+  double distance = 0, halfW = 0, halfH = 0;
+  for (int i = 0; i < 8; ++i) {
+    const Vec3 p((i & 1) ? hi.x() : lo.x(), (i & 2) ? hi.y() : lo.y(), (i & 4) ? hi.z() : lo.z());
+    const Vec3 q = p - center;
+    const double x = std::abs(q.dot(right)), y = std::abs(q.dot(up)), z = q.dot(back);
+    distance = std::max({distance, z + x / tanX, z + y / tanY});
+    halfW = std::max(halfW, x);
+    halfH = std::max(halfH, y);
+  }
+  const double margin = 1.08;
+  distance = std::max(distance * margin, radius * 1.05);
+  c.target = center;
+  c.eye = center + distance * back;
   c.zNear = std::max(distance - 2.0 * radius, distance * 1e-3);
   c.zFar = distance + 2.0 * radius;
-  c.orthoHeight = 2.2 * radius / std::min(1.0, aspect);
+  c.orthoHeight = 2.0 * margin * std::max({halfH, halfW / aspect, 1e-6});
   return c;
 }
 

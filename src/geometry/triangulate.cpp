@@ -42,7 +42,7 @@ double Triangulation2::area() const {
 Triangulation2 triangulateLoops(const std::vector<std::vector<Vec2>>& loops) {
   Triangulation2 out;
   Cdt cdt;
-  std::vector<Cdt::Vertex_handle> handles;
+  std::vector<std::pair<K::Point_2, VertexInfo>> points;
   for (std::size_t l = 0; l < loops.size(); ++l) {
     const auto& loop = loops[l];
     if (loop.size() < 3)
@@ -52,13 +52,19 @@ Triangulation2 triangulateLoops(const std::vector<std::vector<Vec2>>& loops) {
       if (!loop[i].allFinite())
         throw Error(ErrorCode::InvalidArgument, "triangulate: loop " + std::to_string(l) + " point " +
                                                     std::to_string(i) + " is not finite");
-      auto v = cdt.insert(K::Point_2(loop[i].x(), loop[i].y()));
-      const auto index = static_cast<std::uint32_t>(out.vertices.size());
+      points.emplace_back(K::Point_2(loop[i].x(), loop[i].y()), VertexInfo{static_cast<std::uint32_t>(out.vertices.size())});
       out.vertices.push_back(loop[i]);
-      // A repeated point returns the existing vertex, which keeps its first index.
-      if (v->info().index == UINT32_MAX) v->info().index = index;
-      handles.push_back(v);
     }
+  }
+  // Range insertion sorts the points spatially first: O(n log n) instead of a walk per point.
+  cdt.insert(points.begin(), points.end());
+  std::vector<Cdt::Vertex_handle> handles(points.size());
+  for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v) handles[v->info().index] = v;
+  Cdt::Face_handle hint;
+  for (std::size_t i = 0; i < handles.size(); ++i) {
+    // A repeated point kept another index; find the vertex it merged into.
+    if (handles[i] == Cdt::Vertex_handle()) handles[i] = cdt.insert(points[i].first, hint);
+    hint = handles[i]->face();
   }
   try {
     std::size_t base = 0;

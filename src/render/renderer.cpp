@@ -170,7 +170,7 @@ struct Renderer::Impl {
   struct GpuMesh {
     const geometry::Mesh* source = nullptr;  // identity of the uploaded surface
     std::shared_ptr<const geometry::Mesh> keepAlive;
-    GLuint vao = 0, vbo = 0, ebo = 0;
+    GLuint vao = 0, vbo = 0;
     GLsizei indexCount = 0;
     Color color;
   };
@@ -181,41 +181,47 @@ struct Renderer::Impl {
 
   void release(GpuMesh& m) {
     glDeleteBuffers(1, &m.vbo);
-    glDeleteBuffers(1, &m.ebo);
     glDeleteVertexArrays(1, &m.vao);
   }
 
   GpuMesh upload(const model::Region& r) {
     const auto& mesh = *r.surface;
-    geometry::Mesh withNormals;
-    const geometry::Mesh* src = &mesh;
-    if (mesh.normals.size() != mesh.positions.size()) {
-      withNormals = mesh;
-      withNormals.computeNormals();
-      src = &withNormals;
+    // Per-corner normals: average the normals of the faces around a vertex that lie within a
+    // crease angle of this face, so boxes keep hard edges and smooth surfaces stay smooth.
+    const double creaseCos = std::cos(40.0 * M_PI / 180.0);
+    const std::size_t nt = mesh.triangles.size();
+    std::vector<Vec3> faceN(nt);
+    std::vector<std::vector<std::uint32_t>> around(mesh.positions.size());
+    for (std::size_t t = 0; t < nt; ++t) {
+      const auto& tri = mesh.triangles[t];
+      faceN[t] = (mesh.positions[tri[1]] - mesh.positions[tri[0]]).cross(mesh.positions[tri[2]] - mesh.positions[tri[0]]);
+      for (auto v : tri) around[v].push_back(std::uint32_t(t));
     }
     std::vector<float> data;
-    data.reserve(src->positions.size() * 10);
-    for (std::size_t i = 0; i < src->positions.size(); ++i) {
-      const auto& p = src->positions[i];
-      const auto& n = src->normals[i];
-      const Color c = src->colors.empty() ? Color{} : src->colors[i];
-      const float v[10] = {float(p.x()), float(p.y()), float(p.z()), n.x(), n.y(), n.z(), c.r, c.g, c.b, c.a};
-      data.insert(data.end(), v, v + 10);
+    data.reserve(nt * 30);
+    for (std::size_t t = 0; t < nt; ++t) {
+      const Vec3 self = faceN[t].normalized();
+      for (auto v : mesh.triangles[t]) {
+        Vec3 n = Vec3::Zero();
+        for (auto o : around[v])
+          if (faceN[o].normalized().dot(self) >= creaseCos) n += faceN[o];
+        n = n.norm() > 0 ? Vec3(n.normalized()) : self;
+        const auto& p = mesh.positions[v];
+        const Color c = mesh.colors.empty() ? Color{} : mesh.colors[v];
+        const float vtx[10] = {float(p.x()), float(p.y()), float(p.z()), float(n.x()), float(n.y()), float(n.z()), c.r, c.g, c.b, c.a};
+        data.insert(data.end(), vtx, vtx + 10);
+      }
     }
     GpuMesh g;
     g.source = r.surface.get();
     g.keepAlive = r.surface;
     g.color = r.material.color;
-    g.indexCount = GLsizei(src->triangles.size() * 3);
+    g.indexCount = GLsizei(nt * 3);
     glGenVertexArrays(1, &g.vao);
     glBindVertexArray(g.vao);
     glGenBuffers(1, &g.vbo);
     glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
     glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(data.size() * sizeof(float)), data.data(), GL_STATIC_DRAW);
-    glGenBuffers(1, &g.ebo);
-    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.ebo);
-    glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(src->triangles.size() * sizeof(Tri)), src->triangles.data(), GL_STATIC_DRAW);
     const GLsizei stride = 10 * sizeof(float);
     glEnableVertexAttribArray(0);
     glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(0));
@@ -293,7 +299,7 @@ void Renderer::setModel(const model::Model& model) {
       it->color = r.material.color;
       next.push_back(*it);
       it->source = nullptr;  // moved; do not release below
-      it->vao = it->vbo = it->ebo = 0;
+      it->vao = it->vbo = 0;
     } else {
       next.push_back(mImpl->upload(r));
     }
@@ -325,7 +331,7 @@ void Renderer::draw(const geometry::Camera& camera, const RenderOptions& options
   for (const auto& m : mImpl->meshes) {
     setColor(gp, "uColor", m.color);
     glBindVertexArray(m.vao);
-    glDrawElements(GL_TRIANGLES, m.indexCount, GL_UNSIGNED_INT, nullptr);
+    glDrawArrays(GL_TRIANGLES, 0, m.indexCount);
   }
   glBindVertexArray(0);
 
