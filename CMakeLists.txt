@@ -57,6 +57,7 @@ add_library(cutaway_core
   src/io/stl.cpp
   src/io/gltf.cpp
   src/io/image.cpp
+  src/io/volume_file.cpp
   src/model/model.cpp
   src/model/params.cpp
   src/model/document.cpp
@@ -117,6 +118,7 @@ if(CUTAWAY_BUILD_TESTS)
     tests/model/region_operations_test.cpp
     tests/io/mesh_io_test.cpp
     tests/io/image_test.cpp
+    tests/io/volume_file_test.cpp
   )
   if(CUTAWAY_BUILD_RENDER)
     list(APPEND CUTAWAY_TEST_SOURCES tests/render/renderer_test.cpp tests/cli/cli_test.cpp)

@@ -14,6 +14,7 @@
 #include "cutaway/io/atomic_file.h"
 #include "cutaway/io/image.h"
 #include "cutaway/io/mesh_io.h"
+#include "cutaway/io/volume_file.h"
 #include "cutaway/model/document.h"
 #include "cutaway/model/model_export.h"
 #include "cutaway/render/renderer.h"
@@ -215,6 +216,41 @@ int runInfo(const InfoArgs& args) {
       if (r.contains("surface")) printMesh(r["surface"], "    ");
       if (r.contains("volume_grid")) std::cout << "    volume " << r["volume_grid"]["dims"].dump() << "\n";
     }
+    return 0;
+  }
+  if (path.extension() == ".cvol") {
+    volume::ScalarGrid g = io::loadVolume(path);
+    double lo = 1e300, hi = -1e300;
+    std::size_t inside = 0;
+    const auto& d = g.dims();
+    for (int k = 0; k < d.z(); ++k)
+      for (int j = 0; j < d.y(); ++j)
+        for (int i = 0; i < d.x(); ++i) {
+          const double v = g.get(i, j, k);
+          lo = std::min(lo, v);
+          hi = std::max(hi, v);
+          inside += v < 0;
+        }
+    const double vs = g.transform().voxelSize;
+    out["kind"] = "volume";
+    out["dims"] = {d.x(), d.y(), d.z()};
+    out["voxel_size"] = vs;
+    out["bounds"] = boundsJson(g.bounds());
+    out["bricks"] = g.brickCount();
+    out["allocated_bricks"] = g.allocatedBricks();
+    out["voxel_bytes"] = g.voxelBytes();
+    out["min"] = lo;
+    out["max"] = hi;
+    out["inside_voxels"] = inside;
+    out["inside_volume"] = double(inside) * vs * vs * vs;
+    if (args.json) {
+      std::cout << out.dump() << "\n";
+      return 0;
+    }
+    std::cout << path.string() << ": volume " << d.x() << " x " << d.y() << " x " << d.z() << ", voxel size " << vs << "\n"
+              << "  bricks " << g.brickCount() << " (" << g.allocatedBricks() << " stored, " << g.voxelBytes() / 1024 << " KiB)\n"
+              << "  values " << lo << " .. " << hi << ", inside (value < 0) " << inside << " voxels = volume "
+              << out["inside_volume"].get<double>() << "\n";
     return 0;
   }
   geometry::Mesh mesh = io::loadMesh(path);

@@ -16,8 +16,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   cli::InfoArgs info;
-  auto* infoCmd = app.add_subcommand("info", "Describe a mesh or Document: counts, bounds, watertightness, regions");
-  infoCmd->add_option("FILE", info.file, "mesh (.obj .ply .stl .glb .gltf) or Document (.json)")->required();
+  auto* infoCmd = app.add_subcommand("info", "Describe a mesh, volume or Document: counts, bounds, watertightness, regions");
+  infoCmd->add_option("FILE", info.file, "mesh (.obj .ply .stl .glb .gltf), volume (.cvol) or Document (.json)")->required();
   infoCmd->add_flag("--json", info.json, "print one JSON object on stdout");
 
   cli::RunArgs run;

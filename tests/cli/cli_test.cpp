@@ -11,6 +11,7 @@
 #include "cutaway/io/atomic_file.h"
 #include "cutaway/io/image.h"
 #include "cutaway/io/mesh_io.h"
+#include "cutaway/io/volume_file.h"
 #include "fixtures/mesh_fixtures.h"
 
 using namespace cutaway;
@@ -125,4 +126,20 @@ TEST(Cli, RenderWritesThePicture) {
   io::Image img = io::loadImage(dir / "a.png");
   EXPECT_EQ(img.width, 120);
   EXPECT_EQ(img.height, 90);
+}
+
+TEST(Cli, InfoDescribesAVolume) {
+  fixtures::TempDir dir;
+  volume::ScalarGrid g(volume::Index3(20, 20, 20), 1.0f, volume::GridTransform{Vec3::Zero(), 0.5});
+  for (int k = 0; k < 4; ++k)
+    for (int j = 0; j < 5; ++j)
+      for (int i = 0; i < 6; ++i) g.set(i, j, k, -1.0f);
+  io::saveVolume(dir / "v.cvol", g);
+  auto r = runCli("info --json " + q(dir / "v.cvol"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["kind"], "volume");
+  EXPECT_EQ(j["inside_voxels"], 120);
+  EXPECT_DOUBLE_EQ(j["inside_volume"].get<double>(), 120 * 0.125);
+  EXPECT_EQ(j["dims"][0], 20);
 }
