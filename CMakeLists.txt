@@ -120,18 +120,20 @@ if(CUTAWAY_BUILD_TESTS)
     tests/io/image_test.cpp
     tests/io/volume_file_test.cpp
   )
-  if(CUTAWAY_BUILD_RENDER)
-    list(APPEND CUTAWAY_TEST_SOURCES tests/render/renderer_test.cpp tests/cli/cli_test.cpp)
-  endif()
   add_executable(cutaway-tests ${CUTAWAY_TEST_SOURCES})
   target_include_directories(cutaway-tests PRIVATE tests)
   target_link_libraries(cutaway-tests PRIVATE cutaway::core GTest::gtest GTest::gtest_main)
-  if(CUTAWAY_BUILD_RENDER)
-    target_link_libraries(cutaway-tests PRIVATE cutaway::render)
-    target_compile_definitions(cutaway-tests PRIVATE CUTAWAY_CLI_PATH="$<TARGET_FILE:cutaway>")
-    add_dependencies(cutaway-tests cutaway)
-  endif()
   gtest_discover_tests(cutaway-tests DISCOVERY_TIMEOUT 60)
+  if(CUTAWAY_BUILD_RENDER)
+    # Renderer and CLI tests load Mesa's drivers, which keep allocations until exit; leak
+    # checking stays on for the core tests above.
+    add_executable(cutaway-render-tests tests/render/renderer_test.cpp tests/cli/cli_test.cpp)
+    target_include_directories(cutaway-render-tests PRIVATE tests)
+    target_link_libraries(cutaway-render-tests PRIVATE cutaway::core cutaway::render GTest::gtest GTest::gtest_main)
+    target_compile_definitions(cutaway-render-tests PRIVATE CUTAWAY_CLI_PATH="$<TARGET_FILE:cutaway>")
+    add_dependencies(cutaway-render-tests cutaway)
+    gtest_discover_tests(cutaway-render-tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+  endif()
 endif()
 
 # ---------------------------------------------------------------- benchmarks

@@ -42,6 +42,10 @@ if [ "$mode" = run ]; then
   build/release/bin/cutaway run examples/*.json --out out --export glb,obj,ply,stl,png
   echo "Renders and exports are in $(pwd)/out/ (open the .png files, or the .glb in any glTF viewer)."
 else
-  echo "== running every test"
+  echo "== running every test (release)"
   ctest --preset release -j "$(nproc)"
+  echo "== building and running every test again under AddressSanitizer + UBSan (debug preset)"
+  cmake --preset debug >/dev/null
+  cmake --build --preset debug -j "$(nproc)"
+  ctest --preset debug -j "$(nproc)"
 fi

@@ -1,0 +1,98 @@
+#pragma once
+/// Plane cuts through a closed outer mesh and any number of closed inner meshes
+/// (cuts-in-organs section 3.1). The side where n . x + d > 0 is removed. The result is the
+/// closed surface of the material left: the kept outer surface, a cap on each plane with holes
+/// where inner structures are, and the kept inner walls facing into their cavities. Material
+/// follows the even-odd rule over all surfaces, so an inner mesh nested inside another inner
+/// mesh is an island of material again.
+
+#include <memory>
+#include <vector>
+
+#include "cutaway/geometry/mesh.h"
+#include "cutaway/progress.h"
+
+namespace cutaway::cut {
+
+/// The half-space boundary n . x + d = 0; points with n . x + d > 0 are cut away.
+struct Plane {
+  Vec3 normal{0, 0, 1};  ///< need not be unit length, must be finite and non-zero
+  double offset = 0;     ///< d
+
+  /// Signed distance to the plane in world units (normal normalized).
+  double distance(const Vec3& p) const { return (normal.dot(p) + offset) / normal.norm(); }
+};
+
+/// Right-handed frame of a plane: origin on the plane, u and v spanning it, n its unit normal
+/// (pointing to the removed side); cap triangles are counter-clockwise in (u, v).
+struct PlaneFrame {
+  Vec3 origin, u, v, n;
+  Vec2 to2d(const Vec3& p) const { return Vec2((p - origin).dot(u), (p - origin).dot(v)); }
+  Vec3 to3d(const Vec2& q) const { return origin + q.x() * u + q.y() * v; }
+};
+
+/// The frame of a plane; throws Error(InvalidArgument) for a zero or non-finite normal/offset.
+PlaneFrame planeFrame(const Plane& plane);
+
+struct CutOptions {
+  /// Each inner structure is also returned as its own closed, capped solid (result.inner).
+  bool fillInner = false;
+};
+
+/// Which part of the input a triangle of a cut result comes from (Mesh::groups).
+enum CutGroup : std::uint32_t {
+  kGroupOuter = 0,   ///< the outer surface
+  kGroupInner = 1,   ///< inner walls (all inner meshes; see CutResult::innerOfTriangle)
+  kGroupCap = 2,     ///< cap on plane 0; plane p is kGroupCap + p
+};
+
+struct CapStats {
+  std::size_t intersectionPoints = 0;  ///< new vertices where mesh edges cross the planes
+  std::size_t capTriangles = 0;        ///< triangles on the planes
+  std::size_t loops = 0;               ///< closed cut polylines
+  std::size_t holes = 0;               ///< loops that bound a hole (clockwise in the cap frame)
+};
+
+struct CutResult {
+  /// The solid: watertight, consistently oriented (outward), groups per CutGroup.
+  geometry::Mesh solid;
+  /// With fillInner: one closed capped solid per inner mesh that the cut leaves anything of
+  /// (index matches innerIndex), groups per CutGroup with kGroupOuter for its own surface.
+  std::vector<geometry::Mesh> inner;
+  std::vector<std::size_t> innerIndex;
+  /// The frame of each plane (for texturing the caps).
+  std::vector<PlaneFrame> frames;
+  CapStats stats;
+};
+
+/// A prepared cutter: holds the input meshes and their connectivity, so repeated cuts (a plane
+/// dragged in Studio) reuse them. Inputs must be closed, consistently oriented 2-manifolds.
+class PlaneCutter {
+ public:
+  /// Throws Error(InvalidArgument) naming the mesh ("outer", "inner 2") that is empty, not
+  /// closed, not manifold, not consistently oriented, or has non-finite coordinates.
+  PlaneCutter(geometry::Mesh outer, std::vector<geometry::Mesh> inners);
+  ~PlaneCutter();
+  PlaneCutter(PlaneCutter&&) noexcept;
+  PlaneCutter& operator=(PlaneCutter&&) noexcept;
+
+  /// Cuts by the intersection of up to three kept half-spaces. Throws Error(InvalidArgument)
+  /// for 0 or more than 3 planes, a degenerate plane, or a plane set that leaves no material.
+  CutResult cut(const std::vector<Plane>& planes, const CutOptions& options = {}) const;
+
+  std::size_t innerCount() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> mImpl;
+};
+
+/// One-shot convenience: PlaneCutter(outer, inners).cut(planes, options).
+CutResult cutMeshes(const geometry::Mesh& outer, const std::vector<geometry::Mesh>& inners,
+                    const std::vector<Plane>& planes, const CutOptions& options = {});
+
+/// Cuts one closed mesh by one plane and caps it (no inner structures): the repeated-cut
+/// building block. Returns an empty mesh when everything is removed.
+geometry::Mesh cutAndCap(const geometry::Mesh& closedMesh, const Plane& plane, CapStats* stats = nullptr);
+
+}  // namespace cutaway::cut
