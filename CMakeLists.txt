@@ -65,6 +65,7 @@ add_library(cutaway_core
   src/model/operation.cpp
   src/model/region_operations.cpp
   src/model/model_export.cpp
+  src/cut/plane_cut.cpp
 )
 add_library(cutaway::core ALIAS cutaway_core)
 target_include_directories(cutaway_core PUBLIC
@@ -119,6 +120,7 @@ if(CUTAWAY_BUILD_TESTS)
     tests/io/mesh_io_test.cpp
     tests/io/image_test.cpp
     tests/io/volume_file_test.cpp
+    tests/cut/plane_cut_test.cpp
   )
   add_executable(cutaway-tests ${CUTAWAY_TEST_SOURCES})
   target_include_directories(cutaway-tests PRIVATE tests)

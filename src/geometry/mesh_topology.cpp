@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <numeric>
 #include <unordered_map>
@@ -159,6 +160,17 @@ double surfaceArea(const Mesh& mesh) {
                    .cross(mesh.positions[t[2]] - mesh.positions[t[0]])
                    .norm();
   return a;
+}
+
+double windingNumber(const Mesh& mesh, const Vec3& p) {
+  double total = 0;
+  for (const auto& t : mesh.triangles) {
+    const Vec3 a = mesh.positions[t[0]] - p, b = mesh.positions[t[1]] - p, c = mesh.positions[t[2]] - p;
+    const double la = a.norm(), lb = b.norm(), lc = c.norm();
+    // Van Oosterom and Strackee's solid angle of a triangle seen from the origin.
+    total += 2.0 * std::atan2(a.dot(b.cross(c)), la * lb * lc + a.dot(b) * lc + b.dot(c) * la + c.dot(a) * lb);
+  }
+  return total / (4.0 * M_PI);
 }
 
 Mesh weldVertices(const Mesh& mesh) {

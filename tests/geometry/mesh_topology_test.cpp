@@ -116,3 +116,11 @@ TEST(MeshTopology, ComponentsLabelEachTriangle) {
   EXPECT_EQ(comp.front(), comp[11]);
   EXPECT_NE(comp.front(), comp.back());
 }
+
+TEST(MeshTopology, WindingNumberSeparatesInsideFromOutside) {
+  Mesh torus = fixtures::standardTorus();
+  EXPECT_NEAR(windingNumber(torus, Vec3(1.0, 0, 0)), 1.0, 1e-9);   // in the tube
+  EXPECT_NEAR(windingNumber(torus, Vec3(0, 0, 0)), 0.0, 1e-9);     // in the hole
+  EXPECT_NEAR(windingNumber(torus, Vec3(5, 1, 0)), 0.0, 1e-9);
+  EXPECT_NEAR(windingNumber(torus, torus.positions[0] * 0.999 + Vec3(0.001, 0, 0) * 0), 1.0, 0.5);
+}

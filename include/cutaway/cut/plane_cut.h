@@ -42,7 +42,7 @@ struct CutOptions {
 /// Which part of the input a triangle of a cut result comes from (Mesh::groups).
 enum CutGroup : std::uint32_t {
   kGroupOuter = 0,   ///< the outer surface
-  kGroupInner = 1,   ///< inner walls (all inner meshes; see CutResult::innerOfTriangle)
+  kGroupInner = 1,   ///< inner walls (all inner meshes)
   kGroupCap = 2,     ///< cap on plane 0; plane p is kGroupCap + p
 };
 

@@ -46,6 +46,10 @@ double signedVolume(const Mesh& mesh);
 /// Total triangle area.
 double surfaceArea(const Mesh& mesh);
 
+/// Generalized winding number of a closed mesh around p: about 1 inside, 0 outside (robust
+/// where ray casting meets edges and vertices). O(triangles).
+double windingNumber(const Mesh& mesh, const Vec3& p);
+
 /// Merges vertices with bit-identical positions (as STL and unindexed formats need), keeping
 /// the first vertex's attributes, and drops triangles that become degenerate.
 Mesh weldVertices(const Mesh& mesh);
