@@ -66,6 +66,9 @@ add_library(cutaway_core
   src/model/region_operations.cpp
   src/model/model_export.cpp
   src/cut/plane_cut.cpp
+  src/cut/cap_texture.cpp
+  src/cut/cut_scene.cpp
+  src/cut/cut_operations.cpp
 )
 add_library(cutaway::core ALIAS cutaway_core)
 target_include_directories(cutaway_core PUBLIC
@@ -96,7 +99,7 @@ endif()
 
 # ---------------------------------------------------------------- the cutaway command
 if(CUTAWAY_BUILD_RENDER)
-  add_executable(cutaway apps/cli/main.cpp apps/cli/commands.cpp)
+  add_executable(cutaway apps/cli/main.cpp apps/cli/commands.cpp apps/cli/cut_command.cpp)
   target_link_libraries(cutaway PRIVATE cutaway::core cutaway::render CLI11::CLI11)
   target_compile_options(cutaway PRIVATE -Wall -Wextra -Wno-unused-parameter)
 endif()
@@ -121,6 +124,9 @@ if(CUTAWAY_BUILD_TESTS)
     tests/io/image_test.cpp
     tests/io/volume_file_test.cpp
     tests/cut/plane_cut_test.cpp
+    tests/cut/cap_texture_test.cpp
+    tests/cut/cut_scene_test.cpp
+    tests/cut/cut_operations_test.cpp
   )
   add_executable(cutaway-tests ${CUTAWAY_TEST_SOURCES})
   target_include_directories(cutaway-tests PRIVATE tests)
@@ -161,3 +167,8 @@ if(CUTAWAY_FUZZ)
     target_link_libraries(fuzz-${name} PRIVATE cutaway::core)
   endforeach()
 endif()
+
+# ---------------------------------------------------------------- example data generator
+add_executable(cutaway-make-organ-example tools/make_organ_example.cpp)
+target_include_directories(cutaway-make-organ-example PRIVATE tests)
+target_link_libraries(cutaway-make-organ-example PRIVATE cutaway::core)

@@ -30,7 +30,20 @@ struct RenderArgs {
   bool orthographic = false;
 };
 
+struct CutArgs {
+  std::string outer;
+  std::vector<std::string> inners;
+  std::vector<std::string> planes;
+  std::string images;
+  int grid = 256;
+  bool fillInner = false;
+  bool paperBlend = false;
+  std::string outDir;
+  bool json = false;
+};
+
 int runInfo(const InfoArgs& args);
+int runCut(const CutArgs& args);
 int runRun(const RunArgs& args);
 int runRender(const RenderArgs& args);
 

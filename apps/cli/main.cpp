@@ -40,6 +40,18 @@ int main(int argc, char** argv) {
   renderCmd->add_flag("--no-lines", render.noLines, "no silhouette lines");
   renderCmd->add_flag("--ortho", render.orthographic, "orthographic projection");
 
+  cli::CutArgs cut;
+  auto* cutCmd = app.add_subcommand("cut", "Cut an outer mesh and its inner meshes by up to three planes; cap and texture the cut");
+  cutCmd->add_option("OUTER", cut.outer, "closed outer mesh (.obj .ply .stl .glb)")->required();
+  cutCmd->add_option("--inner", cut.inners, "closed inner mesh (repeatable): vessels, seeds, cavities");
+  cutCmd->add_option("--plane", cut.planes, "a,b,c,d: removes the side where a*x + b*y + c*z + d > 0 (repeatable, up to 3)")->required();
+  cutCmd->add_option("--images", cut.images, "X.png,Y.png,Z.png: images on the z=0, y=0 and x=0 planes for the cap texture");
+  cutCmd->add_option("--grid", cut.grid, "cap texture grid size N (N x N texels)")->capture_default_str();
+  cutCmd->add_flag("--fill-inner", cut.fillInner, "inner structures become filled, capped solids instead of holes");
+  cutCmd->add_flag("--paper-blend", cut.paperBlend, "blend the three images with the paper's tent weights instead of inverse distance");
+  cutCmd->add_option("--out", cut.outDir, "output folder: solid.obj, cap.png, cut.glb")->required();
+  cutCmd->add_flag("--json", cut.json, "print one JSON object with the figures of the cut on stdout");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {
@@ -53,6 +65,7 @@ int main(int argc, char** argv) {
     if (*infoCmd) return cli::runInfo(info);
     if (*runCmd) return cli::runRun(run);
     if (*renderCmd) return cli::runRender(render);
+    if (*cutCmd) return cli::runCut(cut);
   } catch (const Error& e) {
     std::fprintf(stderr, "cutaway: error: %s\n", e.what());
     return exitCodeFor(e.code());

@@ -89,6 +89,28 @@ void Mesh::transform(const Mat3& m, const Vec3& t) {
     for (auto& tri : triangles) std::swap(tri[1], tri[2]);
 }
 
+Mesh Mesh::extractGroup(std::uint32_t group) const {
+  Mesh out;
+  std::vector<std::uint32_t> remap(positions.size(), UINT32_MAX);
+  for (std::size_t t = 0; t < triangles.size(); ++t) {
+    if (groups.empty() ? group != 0 : groups[t] != group) continue;
+    Tri tri{};
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t v = triangles[t][std::size_t(k)];
+      if (remap[v] == UINT32_MAX) {
+        remap[v] = std::uint32_t(out.positions.size());
+        out.positions.push_back(positions[v]);
+        if (!normals.empty()) out.normals.push_back(normals[v]);
+        if (!colors.empty()) out.colors.push_back(colors[v]);
+        if (!uvs.empty()) out.uvs.push_back(uvs[v]);
+      }
+      tri[std::size_t(k)] = remap[v];
+    }
+    out.triangles.push_back(tri);
+  }
+  return out;
+}
+
 void Mesh::setColor(const Color& c) { colors.assign(positions.size(), c); }
 
 }  // namespace cutaway::geometry

@@ -11,6 +11,7 @@
 
 #include "cutaway/error.h"
 #include "cutaway/io/atomic_file.h"
+#include "cutaway/io/image.h"
 #include "cutaway/io/mesh_io.h"
 
 namespace cutaway::io {
@@ -255,6 +256,25 @@ void saveGlb(const std::filesystem::path& path, const std::vector<MeshPart>& par
     mat.pbrMetallicRoughness.metallicFactor = 0.0;
     mat.pbrMetallicRoughness.roughnessFactor = 0.8;
     mat.doubleSided = false;
+    if (part.texture && !m.uvs.empty()) {
+      const std::string png = encodePng(*part.texture);
+      tinygltf::Image image;
+      image.mimeType = "image/png";
+      image.bufferView = addView(png.data(), png.size(), 0);
+      image.name = part.name;
+      model.images.push_back(image);
+      tinygltf::Sampler sampler;
+      sampler.magFilter = TINYGLTF_TEXTURE_FILTER_LINEAR;
+      sampler.minFilter = TINYGLTF_TEXTURE_FILTER_LINEAR;
+      sampler.wrapS = sampler.wrapT = TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE;
+      model.samplers.push_back(sampler);
+      tinygltf::Texture texture;
+      texture.source = int(model.images.size() - 1);
+      texture.sampler = int(model.samplers.size() - 1);
+      model.textures.push_back(texture);
+      mat.pbrMetallicRoughness.baseColorTexture.index = int(model.textures.size() - 1);
+      mat.pbrMetallicRoughness.baseColorFactor = {1, 1, 1, 1};
+    }
     model.materials.push_back(mat);
     prim.material = int(model.materials.size() - 1);
     tinygltf::Mesh mesh;

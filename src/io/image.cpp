@@ -23,14 +23,24 @@ Image loadImage(const std::filesystem::path& path) {
   return img;
 }
 
-void savePng(const std::filesystem::path& path, const Image& image) {
+std::string encodePng(const Image& image) {
   if (image.width <= 0 || image.height <= 0 || image.rgba.size() != std::size_t(image.width) * std::size_t(image.height) * 4)
-    throw Error(ErrorCode::InvalidArgument, "cannot write '" + path.string() + "': image has inconsistent size");
+    throw Error(ErrorCode::InvalidArgument, "image has inconsistent size " + std::to_string(image.width) + " x " + std::to_string(image.height));
   std::string out;
   auto sink = [](void* ctx, void* data, int size) { static_cast<std::string*>(ctx)->append(static_cast<char*>(data), std::size_t(size)); };
   if (!stbi_write_png_to_func(sink, &out, image.width, image.height, 4, image.rgba.data(), image.width * 4))
-    throw Error(ErrorCode::Io, "cannot encode PNG for '" + path.string() + "'");
-  writeFileAtomic(path, out);
+    throw Error(ErrorCode::Internal, "PNG encoding failed");
+  return out;
+}
+
+void savePng(const std::filesystem::path& path, const Image& image) {
+  std::string bytes;
+  try {
+    bytes = encodePng(image);
+  } catch (const Error& e) {
+    throw Error(e.code(), "cannot write '" + path.string() + "': " + e.what());
+  }
+  writeFileAtomic(path, bytes);
 }
 
 }  // namespace cutaway::io

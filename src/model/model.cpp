@@ -11,6 +11,7 @@ void Region::digest(Digest& d) const {
   d.value(visible);
   d.value(deactivated);
   d.value(hollowWhenCut);
+  d.array(groupColors);
   d.value(surface != nullptr);
   if (surface) {
     d.array(surface->positions);

@@ -9,6 +9,7 @@ namespace cutaway::model {
 
 using HandlerMap = std::map<std::string, OperationHandler>;
 void addRegionOperations(HandlerMap& handlers);  // region_operations.cpp
+void addCutOperations(HandlerMap& handlers);     // cut/cut_operations.cpp
 
 namespace {
 
@@ -23,6 +24,7 @@ Registry& registry() {
   static Registry* r = [] {
     auto* reg = new Registry;
     addRegionOperations(reg->handlers);
+    addCutOperations(reg->handlers);
     return reg;
   }();
   return *r;

@@ -172,7 +172,8 @@ struct Renderer::Impl {
     std::shared_ptr<const geometry::Mesh> keepAlive;
     GLuint vao = 0, vbo = 0;
     GLsizei indexCount = 0;
-    Color color;
+    Color color;  // what was baked into the vertices
+    std::vector<Color> groupColors;
   };
   GLuint geometryProgram = 0, compositeProgram = 0, emptyVao = 0;
   GLuint fbo = 0, colorTex = 0, normalTex = 0, depthRb = 0;
@@ -207,7 +208,10 @@ struct Renderer::Impl {
           if (faceN[o].normalized().dot(self) >= creaseCos) n += faceN[o];
         n = n.norm() > 0 ? Vec3(n.normalized()) : self;
         const auto& p = mesh.positions[v];
-        const Color c = mesh.colors.empty() ? Color{} : mesh.colors[v];
+        // Bake material (or group) color times vertex color into the vertex.
+        const Color vc = mesh.colors.empty() ? Color{} : mesh.colors[v];
+        const Color& base = !mesh.groups.empty() && mesh.groups[t] < r.groupColors.size() ? r.groupColors[mesh.groups[t]] : r.material.color;
+        const Color c{vc.r * base.r, vc.g * base.g, vc.b * base.b, vc.a * base.a};
         const float vtx[10] = {float(p.x()), float(p.y()), float(p.z()), float(n.x()), float(n.y()), float(n.z()), c.r, c.g, c.b, c.a};
         data.insert(data.end(), vtx, vtx + 10);
       }
@@ -216,6 +220,7 @@ struct Renderer::Impl {
     g.source = r.surface.get();
     g.keepAlive = r.surface;
     g.color = r.material.color;
+    g.groupColors = r.groupColors;
     g.indexCount = GLsizei(nt * 3);
     glGenVertexArrays(1, &g.vao);
     glBindVertexArray(g.vao);
@@ -293,10 +298,10 @@ void Renderer::setModel(const model::Model& model) {
   std::vector<Impl::GpuMesh> next;
   for (const auto& r : model.regions()) {
     if (!r.visible || r.deactivated || !r.surface || r.surface->empty()) continue;
-    auto it = std::find_if(mImpl->meshes.begin(), mImpl->meshes.end(),
-                           [&](const Impl::GpuMesh& g) { return g.source == r.surface.get(); });
+    auto it = std::find_if(mImpl->meshes.begin(), mImpl->meshes.end(), [&](const Impl::GpuMesh& g) {
+      return g.source == r.surface.get() && g.color == r.material.color && g.groupColors == r.groupColors;
+    });
     if (it != mImpl->meshes.end()) {
-      it->color = r.material.color;
       next.push_back(*it);
       it->source = nullptr;  // moved; do not release below
       it->vao = it->vbo = 0;
@@ -328,8 +333,8 @@ void Renderer::draw(const geometry::Camera& camera, const RenderOptions& options
   setMat(gp, "uView", camera.viewMatrix());
   setMat(gp, "uProj", camera.projectionMatrix());
   glUniform1i(glGetUniformLocation(gp, "uToon"), options.toon ? 1 : 0);
+  setColor(gp, "uColor", Color{1, 1, 1, 1});  // colors are baked into the vertices
   for (const auto& m : mImpl->meshes) {
-    setColor(gp, "uColor", m.color);
     glBindVertexArray(m.vao);
     glDrawArrays(GL_TRIANGLES, 0, m.indexCount);
   }

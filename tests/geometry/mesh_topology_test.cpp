@@ -122,5 +122,5 @@ TEST(MeshTopology, WindingNumberSeparatesInsideFromOutside) {
   EXPECT_NEAR(windingNumber(torus, Vec3(1.0, 0, 0)), 1.0, 1e-9);   // in the tube
   EXPECT_NEAR(windingNumber(torus, Vec3(0, 0, 0)), 0.0, 1e-9);     // in the hole
   EXPECT_NEAR(windingNumber(torus, Vec3(5, 1, 0)), 0.0, 1e-9);
-  EXPECT_NEAR(windingNumber(torus, torus.positions[0] * 0.999 + Vec3(0.001, 0, 0) * 0), 1.0, 0.5);
+  EXPECT_NEAR(windingNumber(torus, Vec3(1.34, 0, 0)), 1.0, 1e-6);  // just inside the outer wall
 }

@@ -54,6 +54,8 @@ struct Mesh {
   void append(const Mesh& other);
   /// Applies x -> m * x + t to positions and the inverse transpose to normals.
   void transform(const Mat3& m, const Vec3& t);
+  /// The triangles of one group as a mesh of their own (vertices compacted, attributes kept).
+  Mesh extractGroup(std::uint32_t group) const;
   /// Sets every vertex color.
   void setColor(const Color& c);
 

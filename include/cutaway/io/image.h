@@ -26,6 +26,8 @@ struct Image {
 /// Loads a PNG (or any format stb_image reads) as RGBA; throws Error(FileNotFound/FileFormat)
 /// naming the file.
 Image loadImage(const std::filesystem::path& path);
+/// PNG file bytes of an image; throws Error(InvalidArgument) for an inconsistent image.
+std::string encodePng(const Image& image);
 /// Writes a PNG atomically; throws Error(Io) naming the file.
 void savePng(const std::filesystem::path& path, const Image& image);
 

@@ -33,6 +33,8 @@ struct MeshPart {
   std::string name;
   const geometry::Mesh* mesh = nullptr;
   Color color;
+  /// Optional base-color texture (glb only; the mesh needs UVs).
+  const struct Image* texture = nullptr;
 };
 
 /// Writes OBJ with one object and material per part, plus a .mtl beside it.

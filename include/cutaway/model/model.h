@@ -30,6 +30,9 @@ struct Region {
   bool visible = true;       ///< shown and exported
   bool deactivated = false;  ///< temporarily hidden for editing inside (owada2003 section 3.3)
   bool hollowWhenCut = false;  ///< shown as a hole rather than a filled section when cut
+  /// Optional colors by surface triangle group (e.g. outer, inner walls, caps after a cut);
+  /// groups past the end use the material color.
+  std::vector<Color> groupColors;
 
   /// Digest of all content (name, material, flags, surface, volume).
   void digest(Digest& d) const;
