@@ -147,8 +147,17 @@ endif()
 # ---------------------------------------------------------------- benchmarks
 if(CUTAWAY_BUILD_BENCH)
   find_package(benchmark REQUIRED)
-  add_executable(cutaway-bench bench/geometry_bench.cpp bench/volume_bench.cpp bench/model_bench.cpp)
+  add_executable(cutaway-bench bench/geometry_bench.cpp bench/volume_bench.cpp bench/model_bench.cpp bench/cut_bench.cpp)
+  target_include_directories(cutaway-bench PRIVATE tests)
   target_link_libraries(cutaway-bench PRIVATE cutaway::core benchmark::benchmark)
+  # Optional reference for the plane-cut benchmark (apt-get install libvtk9-dev); never needed
+  # to build or test Cutaway.
+  find_package(VTK 9 QUIET COMPONENTS CommonCore CommonDataModel FiltersGeneral)
+  if(VTK_FOUND)
+    target_sources(cutaway-bench PRIVATE bench/vtk_bench.cpp)
+    target_link_libraries(cutaway-bench PRIVATE ${VTK_LIBRARIES})
+    message(STATUS "cutaway-bench: comparing plane cuts against VTK ${VTK_VERSION}")
+  endif()
 endif()
 
 # ---------------------------------------------------------------- fuzzing (clang libFuzzer)

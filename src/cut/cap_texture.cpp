@@ -2,60 +2,69 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "cutaway/error.h"
+#include "cutaway/parallel.h"
 
 namespace cutaway::cut {
 
 namespace {
 
-// Paper's pixel lookup: index = floor(t * size) with t = (max - p) / (max - min), clamped.
-int pixelIndex(double maxv, double minv, double p, int size) {
-  const double t = (maxv - p) / std::max(maxv - minv, 1e-300);
-  return std::clamp(int(std::floor(t * size)), 0, size - 1);
-}
-
-Color pixel(const io::Image& img, int row, int col) {
-  const auto* p = img.pixel(col, row);
-  return Color{p[0] / 255.f, p[1] / 255.f, p[2] / 255.f, p[3] / 255.f};
-}
+// The one implementation of the paper's image lookup and of both blends, with the per-call
+// constants hoisted out of the texture loop.
+struct OrthoSampler {
+  const OrthoImages& im;
+  Vec3 hi, inv;
+  explicit OrthoSampler(const OrthoImages& images) : im(images) {
+    hi = im.bounds.hi;
+    for (int q = 0; q < 3; ++q) inv[q] = 1.0 / std::max(im.bounds.hi[q] - im.bounds.lo[q], 1e-300);
+  }
+  static double tent(double t) {
+    t = std::clamp(t, 0.0, 1.0);
+    return 1.0 - std::abs(1.0 - 2.0 * t);
+  }
+  // floor(t * size) clamped; t is clamped first so a truncating cast is the floor (and no libm call).
+  static int index(double t, int size) { return std::min(int(std::clamp(t, 0.0, 1.0) * size), size - 1); }
+  // t_q = (max_q - p_q) / (max_q - min_q): 0.5 on the image plane through the center.
+  Vec3 t(const Vec3& p) const { return Vec3((hi.x() - p.x()) * inv.x(), (hi.y() - p.y()) * inv.y(), (hi.z() - p.z()) * inv.z()); }
+  std::array<double, 3> weights(const Vec3& tq) const {
+    const double fx = tent(tq.x()), fy = tent(tq.y()), fz = tent(tq.z());
+    if (im.blend == ImageBlend::InverseDistance) {
+      // Squared distances to the three image planes (0 on a plane, 1 on the faces); squaring
+      // rounds off the ridge where the cap crosses another image's plane.
+      const double dz = (1 - fz) * (1 - fz), dy = (1 - fy) * (1 - fy), dx = (1 - fx) * (1 - fx);
+      const double w0 = dy * dx, w1 = dz * dx, w2 = dz * dy, sum = w0 + w1 + w2;
+      if (sum > 1e-12) return {w0 / sum, w1 / sum, w2 / sum};
+      // On two image planes at once the products vanish; fall back to the paper's weights.
+    }
+    const double sum = fz + fy + fx;
+    if (sum < 1e-12) return {1.0 / 3, 1.0 / 3, 1.0 / 3};  // a box corner
+    return {fz / sum, fy / sum, fx / sum};
+  }
+  void operator()(const Vec3& p, float rgb[3]) const {
+    const Vec3 tq = t(p);
+    const std::uint8_t* c1 = im.z.pixel(index(tq.x(), im.z.width), index(tq.y(), im.z.height));
+    const std::uint8_t* c2 = im.y.pixel(index(tq.z(), im.y.width), index(tq.x(), im.y.height));
+    const std::uint8_t* c3 = im.x.pixel(index(tq.z(), im.x.width), index(tq.y(), im.x.height));
+    const auto w = weights(tq);
+    const float w0 = float(w[0]) * (1.0f / 255.0f), w1 = float(w[1]) * (1.0f / 255.0f), w2 = float(w[2]) * (1.0f / 255.0f);
+    for (int c = 0; c < 3; ++c) rgb[c] = w0 * float(c1[c]) + w1 * float(c2[c]) + w2 * float(c3[c]);
+  }
+};
 
 }  // namespace
 
 std::array<double, 3> orthoWeights(const OrthoImages& im, const Vec3& p) {
-  const Vec3 lo = im.bounds.lo, hi = im.bounds.hi;
-  // t_q in [0, 1]: 0.5 on the image plane through the center, 0 or 1 on the box faces.
-  auto t = [&](int q) { return std::clamp((hi[q] - p[q]) / std::max(hi[q] - lo[q], 1e-300), 0.0, 1.0); };
-  const double tz = t(2), ty = t(1), tx = t(0);
-  auto tent = [](double v) { return 1.0 - std::abs(1.0 - 2.0 * v); };
-  const double fz = tent(tz), fy = tent(ty), fx = tent(tx);
-  std::array<double, 3> w{};
-  if (im.blend == ImageBlend::InverseDistance) {
-    // Squared distances to the three image planes (0 on a plane, 1 on the faces); squaring
-    // rounds off the ridge where the cap crosses another image's plane.
-    const double dz = (1 - fz) * (1 - fz), dy = (1 - fy) * (1 - fy), dx = (1 - fx) * (1 - fx);
-    w = {dy * dx, dz * dx, dz * dy};
-    const double sum = w[0] + w[1] + w[2];
-    if (sum > 1e-12) {
-      for (auto& v : w) v /= sum;
-      return w;
-    }
-    // On two image planes at once the products vanish; fall back to the paper's weights.
-  }
-  const double sum = fz + fy + fx;
-  if (sum < 1e-12) return {1.0 / 3, 1.0 / 3, 1.0 / 3};  // a box corner
-  return {fz / sum, fy / sum, fx / sum};
+  const OrthoSampler sampler(im);
+  return sampler.weights(sampler.t(p));
 }
 
 Color sampleOrtho(const OrthoImages& im, const Vec3& p) {
-  const Vec3 lo = im.bounds.lo, hi = im.bounds.hi;
-  const auto w = orthoWeights(im, p);
-  const Color c1 = pixel(im.z, pixelIndex(hi.y(), lo.y(), p.y(), im.z.height), pixelIndex(hi.x(), lo.x(), p.x(), im.z.width));
-  const Color c2 = pixel(im.y, pixelIndex(hi.x(), lo.x(), p.x(), im.y.height), pixelIndex(hi.z(), lo.z(), p.z(), im.y.width));
-  const Color c3 = pixel(im.x, pixelIndex(hi.y(), lo.y(), p.y(), im.x.height), pixelIndex(hi.z(), lo.z(), p.z(), im.x.width));
-  auto mix = [&](float a, float b, float c) { return float(w[0] * a + w[1] * b + w[2] * c); };
-  return Color{mix(c1.r, c2.r, c3.r), mix(c1.g, c2.g, c3.g), mix(c1.b, c2.b, c3.b), 1.0f};
+  float rgb[3];
+  OrthoSampler{im}(p, rgb);
+  return Color{rgb[0], rgb[1], rgb[2], 1.0f};
 }
 
 Eigen::Vector2f CapTexture::uv(const Vec2& q) const {
@@ -63,8 +72,8 @@ Eigen::Vector2f CapTexture::uv(const Vec2& q) const {
   return Eigen::Vector2f(float((q.x() - lo.x()) / size.x()), float(1.0 - (q.y() - lo.y()) / size.y()));
 }
 
-CapTexture textureCap(const geometry::Mesh& mesh, std::uint32_t group, const PlaneFrame& frame, const CapMaterial& material,
-                      const CapTextureOptions& options) {
+const CapTexture& CapTexturer::texture(const geometry::Mesh& mesh, std::uint32_t group, const PlaneFrame& frame,
+                                       const CapMaterial& material, const CapTextureOptions& options) {
   if (options.columns < 1 || options.columns > 4096 || options.rows < 1 || options.rows > 4096)
     throw Error(ErrorCode::InvalidArgument, "cap texture grid must be 1..4096 on each side, got " + std::to_string(options.columns) +
                                                 " x " + std::to_string(options.rows));
@@ -72,9 +81,14 @@ CapTexture textureCap(const geometry::Mesh& mesh, std::uint32_t group, const Pla
     for (const io::Image* img : {&material.images->z, &material.images->y, &material.images->x})
       if (img->width < 1 || img->height < 1) throw Error(ErrorCode::InvalidArgument, "cap texture: an orthogonal image is empty");
   }
-  CapTexture tex;
+  CapTexture& tex = mTexture;
   const int n = options.columns, m = options.rows;
-  tex.image = io::Image(n, m);
+  const std::size_t texels = std::size_t(n) * std::size_t(m);
+  // Every texel is written below, so the buffers are only resized, never cleared.
+  tex.image.width = n;
+  tex.image.height = m;
+  tex.image.rgba.resize(texels * 4);
+  tex.coveredTexels = 0;
   bool any = false;
   tex.lo = Vec2(1e300, 1e300);
   tex.hi = Vec2(-1e300, -1e300);
@@ -89,73 +103,111 @@ CapTexture textureCap(const geometry::Mesh& mesh, std::uint32_t group, const Pla
   }
   if (!any) {
     tex.lo = tex.hi = Vec2::Zero();
+    std::fill(tex.image.rgba.begin(), tex.image.rgba.end(), 0);
     return tex;
   }
   const Vec2 size = (tex.hi - tex.lo).cwiseMax(Vec2::Constant(1e-12));
   const double du = size.x() / n, dv = size.y() / m;
-  std::vector<char> covered(std::size_t(n) * std::size_t(m), 0);
-  // Rasterize the cap triangles: a texel is covered when its center is inside a triangle.
+  mCovered.assign(texels, 0);
+  std::vector<std::uint8_t>& covered = mCovered;
+  // Scanline rasterization: a texel is covered when its center is inside a cap triangle.
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
     if (mesh.groups[t] != group) continue;
     const auto& tri = mesh.triangles[t];
-    Vec2 a = frame.to2d(mesh.positions[tri[0]]), b = frame.to2d(mesh.positions[tri[1]]), c = frame.to2d(mesh.positions[tri[2]]);
-    const double area = (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
-    if (std::abs(area) < 1e-300) continue;
-    const Vec2 lo = a.cwiseMin(b).cwiseMin(c), hi = a.cwiseMax(b).cwiseMax(c);
-    const int i0 = std::clamp(int(std::floor((lo.x() - tex.lo.x()) / du - 0.5)), 0, n - 1);
-    const int i1 = std::clamp(int(std::ceil((hi.x() - tex.lo.x()) / du - 0.5)), 0, n - 1);
-    const int j0 = std::clamp(int(std::floor((lo.y() - tex.lo.y()) / dv - 0.5)), 0, m - 1);
-    const int j1 = std::clamp(int(std::ceil((hi.y() - tex.lo.y()) / dv - 0.5)), 0, m - 1);
-    auto edge = [](const Vec2& p, const Vec2& q, const Vec2& r) { return (q - p).x() * (r - p).y() - (q - p).y() * (r - p).x(); };
-    for (int j = j0; j <= j1; ++j)
-      for (int i = i0; i <= i1; ++i) {
-        const Vec2 q(tex.lo.x() + (i + 0.5) * du, tex.lo.y() + (j + 0.5) * dv);
-        double e0 = edge(a, b, q), e1 = edge(b, c, q), e2 = edge(c, a, q);
-        if (area < 0) e0 = -e0, e1 = -e1, e2 = -e2;
-        if (e0 >= 0 && e1 >= 0 && e2 >= 0) covered[std::size_t(j) * std::size_t(n) + std::size_t(i)] = 1;
+    Vec2 q[3];
+    for (int k = 0; k < 3; ++k) {
+      const Vec2 w = frame.to2d(mesh.positions[tri[std::size_t(k)]]);
+      q[k] = Vec2((w.x() - tex.lo.x()) / du - 0.5, (w.y() - tex.lo.y()) / dv - 0.5);  // texel-center units
+    }
+    const double ylo = std::min({q[0].y(), q[1].y(), q[2].y()}), yhi = std::max({q[0].y(), q[1].y(), q[2].y()});
+    const int j0 = std::max(0, int(std::ceil(ylo))), j1 = std::min(m - 1, int(std::floor(yhi)));
+    for (int j = j0; j <= j1; ++j) {
+      double xl = 1e300, xr = -1e300;
+      for (int k = 0; k < 3; ++k) {
+        const Vec2 &a = q[k], &b = q[(k + 1) % 3];
+        if ((a.y() <= j && b.y() >= j) || (b.y() <= j && a.y() >= j)) {
+          const double x = a.y() == b.y() ? std::min(a.x(), b.x()) : a.x() + (j - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
+          const double x2 = a.y() == b.y() ? std::max(a.x(), b.x()) : x;
+          xl = std::min(xl, x);
+          xr = std::max(xr, x2);
+        }
       }
+      const int i0 = std::max(0, int(std::ceil(xl))), i1 = std::min(n - 1, int(std::floor(xr)));
+      if (i0 <= i1) std::fill(covered.begin() + std::ptrdiff_t(j) * n + i0, covered.begin() + std::ptrdiff_t(j) * n + i1 + 1, 1);
+    }
   }
-  auto store = [&](int i, int j, const Color& c) {
-    // Image rows run top (+v) to bottom.
-    auto* p = tex.image.pixel(i, m - 1 - j);
-    p[0] = std::uint8_t(std::lround(std::clamp(c.r, 0.f, 1.f) * 255));
-    p[1] = std::uint8_t(std::lround(std::clamp(c.g, 0.f, 1.f) * 255));
-    p[2] = std::uint8_t(std::lround(std::clamp(c.b, 0.f, 1.f) * 255));
+  auto texel = [&](int i, int j) { return tex.image.pixel(i, m - 1 - j); };  // image rows run from +v down
+  auto store = [&](int i, int j, float r, float g, float b) {
+    auto* p = texel(i, j);
+    p[0] = std::uint8_t(std::clamp(r, 0.f, 1.f) * 255.f + 0.5f);
+    p[1] = std::uint8_t(std::clamp(g, 0.f, 1.f) * 255.f + 0.5f);
+    p[2] = std::uint8_t(std::clamp(b, 0.f, 1.f) * 255.f + 0.5f);
     p[3] = 255;
   };
-  for (int j = 0; j < m; ++j)
+  std::optional<OrthoSampler> sampler;
+  if (material.images) sampler.emplace(*material.images);
+  mRowCount.assign(std::size_t(m), 0);
+  // Rows are independent: color them in parallel.
+  parallelFor(std::size_t(m), [&](std::size_t jj) {
+    const int j = int(jj);
+    const std::uint8_t* row = covered.data() + std::size_t(j) * std::size_t(n);
+    const Vec3 rowStart = frame.to3d(Vec2(tex.lo.x() + 0.5 * du, tex.lo.y() + (j + 0.5) * dv));
+    const Vec3 step = du * frame.u;
+    std::size_t count = 0;
     for (int i = 0; i < n; ++i) {
-      if (!covered[std::size_t(j) * std::size_t(n) + std::size_t(i)]) continue;
-      ++tex.coveredTexels;
-      const Vec3 p = frame.to3d(Vec2(tex.lo.x() + (i + 0.5) * du, tex.lo.y() + (j + 0.5) * dv));
-      Color c = material.color;
-      if (material.images) {
-        c = sampleOrtho(*material.images, p);
+      if (!row[i]) {
+        std::fill_n(texel(i, j), 4, std::uint8_t(0));
+        continue;
+      }
+      ++count;
+      const Vec3 p = rowStart + double(i) * step;
+      if (sampler) {
+        float rgb[3];
+        (*sampler)(p, rgb);
+        store(i, j, rgb[0], rgb[1], rgb[2]);
       } else if (material.grid) {
         const Vec3 v = material.grid->transform().toVoxel(p);
         const std::uint32_t rgba = material.grid->get(int(std::lround(v.x())), int(std::lround(v.y())), int(std::lround(v.z())));
-        c = Color{float(rgba & 255) / 255.f, float((rgba >> 8) & 255) / 255.f, float((rgba >> 16) & 255) / 255.f, 1.f};
+        store(i, j, float(rgba & 255) / 255.f, float((rgba >> 8) & 255) / 255.f, float((rgba >> 16) & 255) / 255.f);
+      } else {
+        store(i, j, material.color.r, material.color.g, material.color.b);
       }
-      store(i, j, c);
     }
-  // Copy edge colors outward so bilinear filtering at the cap outline does not pull in
-  // transparent texels.
-  for (int pass = 0; pass < options.dilate; ++pass) {
-    io::Image next = tex.image;
-    for (int y = 0; y < m; ++y)
-      for (int x = 0; x < n; ++x) {
-        if (tex.image.pixel(x, y)[3] != 0) continue;
-        for (auto [dx, dy] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
-          const int xx = x + dx, yy = y + dy;
-          if (xx < 0 || yy < 0 || xx >= n || yy >= m || tex.image.pixel(xx, yy)[3] == 0) continue;
-          std::copy_n(tex.image.pixel(xx, yy), 3, next.pixel(x, y));
-          next.pixel(x, y)[3] = 1;  // filled, but still marked as outside the cap
-          break;
-        }
+    mRowCount[jj] = count;
+  }, 8);
+  for (auto c : mRowCount) tex.coveredTexels += c;
+  // Copy the nearest covered color (within `dilate` texels, 4-neighbour steps) into uncovered
+  // texels, so bilinear filtering at the cap outline does not pull in transparent texels;
+  // alpha 1 marks them as outside the cap. Reads only covered texels, so rows run in parallel.
+  const int reach = std::clamp(options.dilate, 0, 8);
+  if (reach > 0) {
+    parallelFor(std::size_t(m), [&](std::size_t jj) {
+      const int j = int(jj);
+      for (int i = 0; i < n; ++i) {
+        if (covered[std::size_t(j) * std::size_t(n) + std::size_t(i)]) continue;
+        bool done = false;
+        for (int r = 1; r <= reach && !done; ++r)
+          for (int dx = -r; dx <= r && !done; ++dx) {
+            const int rest = r - std::abs(dx);
+            for (int dy : {-rest, rest}) {
+              const int x = i + dx, y = j + dy;
+              if (x < 0 || y < 0 || x >= n || y >= m || !covered[std::size_t(y) * std::size_t(n) + std::size_t(x)]) continue;
+              std::copy_n(texel(x, y), 3, texel(i, j));
+              texel(i, j)[3] = 1;
+              done = true;
+              break;
+            }
+          }
       }
-    tex.image = std::move(next);
+    }, 8);
   }
   return tex;
+}
+
+CapTexture textureCap(const geometry::Mesh& mesh, std::uint32_t group, const PlaneFrame& frame, const CapMaterial& material,
+                      const CapTextureOptions& options) {
+  CapTexturer texturer;
+  return texturer.texture(mesh, group, frame, material, options);
 }
 
 }  // namespace cutaway::cut

@@ -16,6 +16,8 @@ using geometry::Mesh;
 namespace {
 
 constexpr std::uint32_t kNone = UINT32_MAX;
+// Marks a polygon corner that is already an output index (a split point), not an input vertex.
+constexpr std::uint32_t kPointBit = 0x80000000u;
 
 // Undirected edge id of each triangle corner k (edge tri[k] -> tri[k+1]); built once per mesh so
 // that intersection points are keyed by mesh edge without hashing during a cut.
@@ -92,168 +94,278 @@ PlaneFrame planeFrame(const Plane& plane) {
 
 namespace {
 
-// Clips closed mesh `in` to the side n . x + d <= 0 and closes the opening with a cap on the
-// plane (group capGroup). Output vertices are shared between the clipped surface and the cap,
-// and every intersection point is created once per mesh edge, so the result is watertight by
-// construction.
-Mesh clipAndCap(const Mesh& in, const EdgeTable& et, const Plane& plane, std::uint32_t capGroup, CapStats& stats,
-                Workspace& ws) {
-  const PlaneFrame frame = planeFrame(plane);
-  const double len = plane.normal.norm();
-  const std::size_t nv = in.positions.size();
-  geometry::Box3 box = in.bounds();
+struct PlaneData {
+  Vec3 n;     // unit normal
+  double d;   // offset for the unit normal
+  PlaneFrame frame;
+};
+
+// Cuts closed mesh `in` by the removed region R = intersection of the planes' positive sides.
+// Every triangle is split by every plane in turn (both sides kept, so neighbours always share
+// their split points), the triangles inside R are dropped, and each plane gets a cap: the part
+// of its section that borders R. Points are created once per edge and plane, caps reuse the
+// surface's boundary vertices and the points where two planes' lines pierce the surface, so
+// the result is watertight by construction.
+Mesh cutByPlanes(const Mesh& in, const EdgeTable& firstEdges, const std::vector<Plane>& planes, CapStats& stats, Workspace& ws) {
+  const std::size_t np = planes.size();
+  std::vector<PlaneData> pd;
+  for (const auto& p : planes) {
+    const double len = p.normal.norm();
+    pd.push_back({p.normal / len, p.offset / len, planeFrame(p)});
+  }
+  const geometry::Box3 box = in.bounds();
   // Values this close to zero are on the plane; snapping per vertex keeps the topology consistent.
   const double eps = 1e-12 * std::max(1.0, (box.hi - box.lo).norm());
-  ws.s.resize(nv);
-  for (std::size_t v = 0; v < nv; ++v) {
-    double s = (plane.normal.dot(in.positions[v]) + plane.offset) / len;
-    ws.s[v] = std::abs(s) <= eps ? 0.0 : s;
-  }
-  ws.vertexOut.assign(nv, kNone);
-  ws.edgeOut.assign(et.edgeCount, kNone);
-  ws.planeEdges.clear();
-  Mesh out;
-  out.positions.reserve(nv / 2 + 64);
-  out.triangles.reserve(in.triangles.size() / 2 + 64);
-  const bool hasGroups = !in.groups.empty();
-  out.groups.reserve(out.triangles.capacity());
-  std::vector<char> onPlane;  // per output vertex
-  onPlane.reserve(out.positions.capacity());
+  const std::uint8_t allSides = std::uint8_t((1u << np) - 1);
 
-  auto keptVertex = [&](std::uint32_t v) {
-    if (ws.vertexOut[v] == kNone) {
-      ws.vertexOut[v] = std::uint32_t(out.positions.size());
-      out.positions.push_back(in.positions[v]);
-      onPlane.push_back(ws.s[v] == 0.0);
-    }
-    return ws.vertexOut[v];
-  };
-  auto edgePoint = [&](std::uint32_t e, std::uint32_t a, std::uint32_t b) {
-    if (ws.edgeOut[e] == kNone) {
-      // Interpolate from the lower index so both triangles of the edge compute the same point.
-      if (a > b) std::swap(a, b);
-      const double sa = ws.s[a], sb = ws.s[b];
-      const Vec3 p = in.positions[a] + (in.positions[b] - in.positions[a]) * (sa / (sa - sb));
-      ws.edgeOut[e] = std::uint32_t(out.positions.size());
-      out.positions.push_back(p);
-      onPlane.push_back(1);
-      ++stats.intersectionPoints;
-    }
-    return ws.edgeOut[e];
-  };
+  Mesh cur;
+  cur.positions = in.positions;
+  cur.triangles = in.triangles;
+  cur.groups = in.groups.size() == in.triangles.size() ? in.groups : std::vector<std::uint32_t>(in.triangles.size(), kGroupOuter);
+  std::vector<std::uint8_t> onPlane(cur.positions.size(), 0);  // bit i: exactly on plane i
+  std::vector<std::uint8_t> side(cur.triangles.size(), 0);     // bit i: on the removed side of plane i
+  EdgeTable built;
+  const EdgeTable* et = &firstEdges;
 
-  std::uint32_t poly[4];
-  for (std::uint32_t t = 0; t < in.triangles.size(); ++t) {
-    const Tri& tri = in.triangles[t];
-    const double s0 = ws.s[tri[0]], s1 = ws.s[tri[1]], s2 = ws.s[tri[2]];
-    if (s0 > 0 && s1 > 0 && s2 > 0) continue;
-    const std::uint32_t group = hasGroups ? in.groups[t] : 0;
-    int n = 0;
-    if (s0 <= 0 && s1 <= 0 && s2 <= 0) {
-      if (s0 == 0 && s1 == 0 && s2 == 0) {
-        // A face lying in the plane bounds kept material only if it faces the removed side.
-        const Vec3 fn = (in.positions[tri[1]] - in.positions[tri[0]]).cross(in.positions[tri[2]] - in.positions[tri[0]]);
-        if (fn.dot(frame.n) <= 0) continue;
-      }
-      for (int k = 0; k < 3; ++k) poly[n++] = keptVertex(tri[k]);
+  for (std::size_t p = 0; p < np; ++p) {
+    const auto bit = std::uint8_t(1u << p);
+    const bool last = p + 1 == np;
+    if (p > 0) {
+      built = buildEdgeTable(cur);
+      et = &built;
+    }
+    const std::size_t nv = cur.positions.size();
+    ws.s.resize(nv);
+    for (std::size_t v = 0; v < nv; ++v) {
+      const double s = pd[p].n.dot(cur.positions[v]) + pd[p].d;
+      if (std::abs(s) <= eps) onPlane[v] |= bit;
+      ws.s[v] = (onPlane[v] & bit) ? 0.0 : s;
+    }
+    ws.edgeOut.assign(et->edgeCount, kNone);
+    Mesh next;
+    // Earlier passes keep every vertex (later passes still split them); the last pass keeps
+    // only the vertices its triangles use, which also compacts the result.
+    std::vector<std::uint8_t> nextOn;
+    if (!last) {
+      next.positions = cur.positions;
+      nextOn = onPlane;
     } else {
+      next.positions.reserve(nv / 2 + 64);
+      nextOn.reserve(nv / 2 + 64);
+      ws.vertexOut.assign(nv, kNone);
+    }
+    next.triangles.reserve(cur.triangles.size() + cur.triangles.size() / 4);
+    next.groups.reserve(next.triangles.capacity());
+    std::vector<std::uint8_t> nextSide;
+    nextSide.reserve(next.triangles.capacity());
+    auto vertex = [&](std::uint32_t v) {
+      if (!last) return v;
+      if (ws.vertexOut[v] == kNone) {
+        ws.vertexOut[v] = std::uint32_t(next.positions.size());
+        next.positions.push_back(cur.positions[v]);
+        nextOn.push_back(onPlane[v]);
+      }
+      return ws.vertexOut[v];
+    };
+    auto edgePoint = [&](std::uint32_t e, std::uint32_t a, std::uint32_t b) {
+      if (ws.edgeOut[e] == kNone) {
+        // Interpolate from the lower index so both triangles of the edge compute the same point.
+        if (a > b) std::swap(a, b);
+        const double sa = ws.s[a], sb = ws.s[b];
+        const Vec3 q = cur.positions[a] + (cur.positions[b] - cur.positions[a]) * (sa / (sa - sb));
+        ws.edgeOut[e] = std::uint32_t(next.positions.size());
+        next.positions.push_back(q);
+        // On every plane both edge ends are on, and on this one.
+        nextOn.push_back(std::uint8_t((onPlane[a] & onPlane[b]) | bit));
+        ++stats.intersectionPoints;
+      }
+      return ws.edgeOut[e];
+    };
+    auto emit = [&](const std::uint32_t* poly, int n, std::uint32_t group, std::uint8_t mask) {
+      if (last && mask == allSides) return;  // inside the removed region
+      std::uint32_t v[4];
+      for (int k = 0; k < n; ++k) v[k] = poly[k] & kPointBit ? poly[k] & ~kPointBit : vertex(poly[k]);
+      for (int k = 1; k + 1 < n; ++k) {
+        next.triangles.push_back({v[0], v[k], v[k + 1]});
+        next.groups.push_back(group);
+        nextSide.push_back(mask);
+      }
+    };
+    std::uint32_t below[4], above[4];
+    for (std::uint32_t t = 0; t < cur.triangles.size(); ++t) {
+      const Tri& tri = cur.triangles[t];
+      const double s0 = ws.s[tri[0]], s1 = ws.s[tri[1]], s2 = ws.s[tri[2]];
+      const std::uint32_t group = cur.groups[t];
+      const std::uint8_t mask = side[t];
+      if (s0 >= 0 && s1 >= 0 && s2 >= 0 && !(s0 == 0 && s1 == 0 && s2 == 0)) {
+        emit(tri.data(), 3, group, std::uint8_t(mask | bit));
+        continue;
+      }
+      if (s0 <= 0 && s1 <= 0 && s2 <= 0) {
+        bool up = false;
+        if (s0 == 0 && s1 == 0 && s2 == 0) {
+          // A face lying in the plane bounds the material below it only if it faces up.
+          const Vec3 fn = (cur.positions[tri[1]] - cur.positions[tri[0]]).cross(cur.positions[tri[2]] - cur.positions[tri[0]]);
+          up = fn.dot(pd[p].n) <= 0;
+        }
+        emit(tri.data(), 3, group, up ? std::uint8_t(mask | bit) : mask);
+        continue;
+      }
+      int nb = 0, na = 0;
       for (int k = 0; k < 3; ++k) {
         const std::uint32_t a = tri[k], b = tri[(k + 1) % 3];
         const double sa = ws.s[a], sb = ws.s[b];
-        if (sa <= 0) poly[n++] = keptVertex(a);
-        if ((sa < 0 && sb > 0) || (sa > 0 && sb < 0)) poly[n++] = edgePoint(et.cornerEdge[3 * t + k], a, b);
+        if (sa <= 0) below[nb++] = a;
+        if (sa >= 0) above[na++] = a;
+        if ((sa < 0 && sb > 0) || (sa > 0 && sb < 0)) {
+          const std::uint32_t q = edgePoint(et->cornerEdge[3 * t + k], a, b) | kPointBit;
+          below[nb++] = q;
+          above[na++] = q;
+        }
       }
-      if (n < 3) continue;  // only touches the plane at a vertex or an edge
+      if (nb >= 3) emit(below, nb, group, mask);
+      if (na >= 3) emit(above, na, group, std::uint8_t(mask | bit));
     }
-    for (int k = 1; k + 1 < n; ++k) {
-      out.triangles.push_back({poly[0], poly[k], poly[k + 1]});
-      out.groups.push_back(group);
-    }
-    for (int k = 0; k < n; ++k) {
-      const std::uint32_t a = poly[k], b = poly[(k + 1) % n];
-      if (onPlane[a] && onPlane[b]) ws.planeEdges.push_back({a, b});
-    }
+    cur = std::move(next);
+    side = std::move(nextSide);
+    onPlane = std::move(nextOn);
   }
 
-  // Edges on the plane that the kept surface uses once are its boundary; twins cancel (two
-  // kept faces meeting on the plane).
-  auto key = [](const std::array<std::uint32_t, 2>& e) {
-    return (std::uint64_t(std::min(e[0], e[1])) << 32) | std::max(e[0], e[1]);
-  };
-  std::sort(ws.planeEdges.begin(), ws.planeEdges.end(), [&](const auto& x, const auto& y) { return key(x) < key(y); });
-  ws.capEdges.clear();
-  for (std::size_t i = 0; i < ws.planeEdges.size();) {
-    std::size_t j = i;
-    int net = 0;
-    const auto k = key(ws.planeEdges[i]);
-    while (j < ws.planeEdges.size() && key(ws.planeEdges[j]) == k) {
-      net += ws.planeEdges[j][0] < ws.planeEdges[j][1] ? 1 : -1;
-      ++j;
+  // Cap edges per plane. (1) Where the kept surface ends on plane i: kept edges with both ends
+  // on plane i that no kept twin cancels, reversed so the cap runs opposite to the surface.
+  std::vector<std::vector<std::array<std::uint32_t, 2>>> capEdges(np);
+  for (std::size_t i = 0; i < np; ++i) {
+    const auto bit = std::uint8_t(1u << i);
+    ws.planeEdges.clear();
+    for (const auto& tri : cur.triangles)
+      for (int k = 0; k < 3; ++k) {
+        const std::uint32_t a = tri[k], b = tri[(k + 1) % 3];
+        if ((onPlane[a] & bit) && (onPlane[b] & bit)) ws.planeEdges.push_back({a, b});
+      }
+    auto key = [](const std::array<std::uint32_t, 2>& e) { return (std::uint64_t(std::min(e[0], e[1])) << 32) | std::max(e[0], e[1]); };
+    std::sort(ws.planeEdges.begin(), ws.planeEdges.end(), [&](const auto& x, const auto& y) { return key(x) < key(y); });
+    for (std::size_t a = 0; a < ws.planeEdges.size();) {
+      std::size_t b = a;
+      int net = 0;
+      const auto k = key(ws.planeEdges[a]);
+      while (b < ws.planeEdges.size() && key(ws.planeEdges[b]) == k) {
+        net += ws.planeEdges[b][0] < ws.planeEdges[b][1] ? 1 : -1;
+        ++b;
+      }
+      if (net > 1 || net < -1) throw Error(ErrorCode::InvalidArgument, "cut: the mesh is not manifold along plane " + std::to_string(i + 1));
+      if (net != 0) {
+        const auto lo = std::uint32_t(k >> 32), hi = std::uint32_t(k & 0xffffffffu);
+        capEdges[i].push_back(net > 0 ? std::array<std::uint32_t, 2>{hi, lo} : std::array<std::uint32_t, 2>{lo, hi});
+      }
+      a = b;
     }
-    if (net > 1 || net < -1) throw Error(ErrorCode::InvalidArgument, "cut: the mesh is not manifold along the plane");
-    if (net != 0) {
-      std::uint32_t lo = std::uint32_t(k >> 32), hi = std::uint32_t(k & 0xffffffffu);
-      // The cap runs opposite to the surface boundary.
-      if (net > 0) ws.capEdges.push_back({hi, lo});
-      else ws.capEdges.push_back({lo, hi});
-    }
-    i = j;
   }
-  if (ws.capEdges.empty()) return out;
+  // (2) Where two caps meet: along the line of planes i and j, between the points where that
+  // line pierces the surface (and the corner of three planes), inside the material and on the
+  // removed region's face.
+  if (np > 1) {
+    std::uint32_t corner = kNone;
+    if (np == 3) {
+      Mat3 a;
+      a << pd[0].n.transpose(), pd[1].n.transpose(), pd[2].n.transpose();
+      if (std::abs(a.determinant()) > 1e-9) {
+        const Vec3 c = a.partialPivLu().solve(Vec3(-pd[0].d, -pd[1].d, -pd[2].d));
+        // Inside the material when an odd number of surface points lie before it on a line.
+        const Vec3 dir = pd[1].n.cross(pd[0].n).normalized();
+        int count = 0;
+        for (std::size_t v = 0; v < cur.positions.size(); ++v)
+          if ((onPlane[v] & 3) == 3 && cur.positions[v].dot(dir) < c.dot(dir)) ++count;
+        if (count % 2 == 1) {
+          corner = std::uint32_t(cur.positions.size());
+          cur.positions.push_back(c);
+          onPlane.push_back(7);
+        }
+      }
+    }
+    struct Entry {
+      double t;
+      std::uint32_t id;
+    };
+    std::vector<Entry> line;
+    for (std::size_t i = 0; i < np; ++i)
+      for (std::size_t j = 0; j < np; ++j) {
+        if (i == j) continue;
+        const Vec3 d = pd[j].n.cross(pd[i].n);
+        if (d.norm() < 1e-9) continue;  // parallel planes meet nowhere
+        const std::uint8_t both = std::uint8_t((1u << i) | (1u << j));
+        line.clear();
+        for (std::size_t v = 0; v < cur.positions.size(); ++v)
+          if ((onPlane[v] & both) == both) line.push_back({cur.positions[v].dot(d), std::uint32_t(v)});
+        std::sort(line.begin(), line.end(), [](const Entry& x, const Entry& y) { return x.t < y.t; });
+        int parity = 0;
+        for (std::size_t e = 0; e + 1 < line.size(); ++e) {
+          if (line[e].id != corner) parity ^= 1;
+          if (!parity) continue;
+          const Vec3 mid = 0.5 * (cur.positions[line[e].id] + cur.positions[line[e + 1].id]);
+          bool onFace = true;
+          for (std::size_t k = 0; k < np; ++k)
+            if (k != i && k != j && pd[k].n.dot(mid) + pd[k].d <= 0) onFace = false;
+          if (onFace) capEdges[i].push_back({line[e].id, line[e + 1].id});
+        }
+      }
+  }
 
-  // Chain cap edges into closed loops: sort by start vertex, then follow.
-  std::sort(ws.capEdges.begin(), ws.capEdges.end());
-  ws.used.assign(ws.capEdges.size(), 0);
-  auto findFrom = [&](std::uint32_t v) -> std::size_t {
-    auto it = std::lower_bound(ws.capEdges.begin(), ws.capEdges.end(), std::array<std::uint32_t, 2>{v, 0});
-    for (; it != ws.capEdges.end() && (*it)[0] == v; ++it)
-      if (!ws.used[std::size_t(it - ws.capEdges.begin())]) return std::size_t(it - ws.capEdges.begin());
-    return SIZE_MAX;
-  };
-  std::vector<std::vector<Vec2>> loops2d;
-  std::vector<std::vector<std::uint32_t>> loopIds;
-  for (std::size_t start = 0; start < ws.capEdges.size(); ++start) {
-    if (ws.used[start]) continue;
-    std::vector<std::uint32_t> ids;
-    std::size_t e = start;
-    const std::uint32_t first = ws.capEdges[start][0];
-    while (true) {
-      ws.used[e] = 1;
-      ids.push_back(ws.capEdges[e][0]);
-      const std::uint32_t next = ws.capEdges[e][1];
-      if (next == first) break;
-      e = findFrom(next);
-      if (e == SIZE_MAX) throw Error(ErrorCode::InvalidArgument, "cut: the section outline does not close (is the mesh closed?)");
+  // Chain each plane's cap edges into loops and triangulate them.
+  for (std::size_t i = 0; i < np; ++i) {
+    auto& edges = capEdges[i];
+    if (edges.empty()) continue;
+    std::sort(edges.begin(), edges.end());
+    ws.used.assign(edges.size(), 0);
+    auto findFrom = [&](std::uint32_t v) -> std::size_t {
+      auto it = std::lower_bound(edges.begin(), edges.end(), std::array<std::uint32_t, 2>{v, 0});
+      for (; it != edges.end() && (*it)[0] == v; ++it)
+        if (!ws.used[std::size_t(it - edges.begin())]) return std::size_t(it - edges.begin());
+      return SIZE_MAX;
+    };
+    std::vector<std::vector<Vec2>> loops2d;
+    std::vector<std::uint32_t> flat;
+    for (std::size_t start = 0; start < edges.size(); ++start) {
+      if (ws.used[start]) continue;
+      std::vector<std::uint32_t> ids;
+      std::size_t e = start;
+      const std::uint32_t first = edges[start][0];
+      while (true) {
+        ws.used[e] = 1;
+        ids.push_back(edges[e][0]);
+        const std::uint32_t to = edges[e][1];
+        if (to == first) break;
+        e = findFrom(to);
+        if (e == SIZE_MAX)
+          throw Error(ErrorCode::InvalidArgument, "cut: the section outline on plane " + std::to_string(i + 1) + " does not close (is the mesh closed?)");
+      }
+      if (ids.size() < 3) continue;  // a sliver with no area
+      std::vector<Vec2> pts;
+      pts.reserve(ids.size());
+      for (auto id : ids) pts.push_back(pd[i].frame.to2d(cur.positions[id]));
+      double area = 0;
+      for (std::size_t a = 0; a < pts.size(); ++a) {
+        const Vec2 &u = pts[a], &w = pts[(a + 1) % pts.size()];
+        area += u.x() * w.y() - w.x() * u.y();
+      }
+      stats.holes += area < 0;
+      ++stats.loops;
+      loops2d.push_back(std::move(pts));
+      flat.insert(flat.end(), ids.begin(), ids.end());
     }
-    std::vector<Vec2> pts;
-    pts.reserve(ids.size());
-    for (auto id : ids) pts.push_back(frame.to2d(out.positions[id]));
-    double area = 0;
-    for (std::size_t i = 0; i < pts.size(); ++i) {
-      const Vec2 &p = pts[i], &q = pts[(i + 1) % pts.size()];
-      area += p.x() * q.y() - q.x() * p.y();
+    if (loops2d.empty()) continue;
+    geometry::Triangulation2 tri;
+    try {
+      tri = geometry::triangulateLoops(loops2d);
+    } catch (const Error& e) {
+      throw Error(ErrorCode::InvalidArgument, "cut: cannot triangulate the cap on plane " + std::to_string(i + 1) + ": " + e.what());
     }
-    if (ids.size() < 3) continue;  // a sliver with no area
-    stats.holes += area < 0;
-    ++stats.loops;
-    loops2d.push_back(std::move(pts));
-    loopIds.push_back(std::move(ids));
+    for (const auto& t : tri.triangles) {
+      cur.triangles.push_back({flat[t[0]], flat[t[1]], flat[t[2]]});
+      cur.groups.push_back(kGroupCap + std::uint32_t(i));
+    }
+    stats.capTriangles += tri.triangles.size();
   }
-  if (loops2d.empty()) return out;
-  geometry::Triangulation2 tri;
-  try {
-    tri = geometry::triangulateLoops(loops2d);
-  } catch (const Error& e) {
-    throw Error(ErrorCode::InvalidArgument, std::string("cut: cannot triangulate the cap: ") + e.what());
-  }
-  std::vector<std::uint32_t> flat;
-  for (const auto& ids : loopIds) flat.insert(flat.end(), ids.begin(), ids.end());
-  for (const auto& t : tri.triangles) {
-    out.triangles.push_back({flat[t[0]], flat[t[1]], flat[t[2]]});
-    out.groups.push_back(capGroup);
-  }
-  stats.capTriangles += tri.triangles.size();
-  return out;
+  return cur;
 }
 
 }  // namespace
@@ -323,15 +435,6 @@ std::size_t PlaneCutter::innerCount() const { return mImpl->inners.size(); }
 
 namespace {
 
-Mesh cutSequence(const Mesh& mesh, const EdgeTable& firstEdges, const std::vector<Plane>& planes, CapStats& stats, Workspace& ws) {
-  Mesh current = clipAndCap(mesh, firstEdges, planes[0], kGroupCap, stats, ws);
-  for (std::size_t p = 1; p < planes.size() && !current.empty(); ++p) {
-    EdgeTable et = buildEdgeTable(current);
-    current = clipAndCap(current, et, planes[p], kGroupCap + std::uint32_t(p), stats, ws);
-  }
-  return current;
-}
-
 }  // namespace
 
 CutResult PlaneCutter::cut(const std::vector<Plane>& planes, const CutOptions& options) const {
@@ -345,11 +448,11 @@ CutResult PlaneCutter::cut(const std::vector<Plane>& planes, const CutOptions& o
       throw Error(ErrorCode::InvalidArgument, "plane " + std::to_string(p + 1) + ": " + e.what());
     }
   }
-  r.solid = cutSequence(mImpl->combined, mImpl->combinedEdges, planes, r.stats, mImpl->ws);
+  r.solid = cutByPlanes(mImpl->combined, mImpl->combinedEdges, planes, r.stats, mImpl->ws);
   if (options.fillInner) {
     for (std::size_t i = 0; i < mImpl->inners.size(); ++i) {
       CapStats ignored;
-      Mesh m = cutSequence(mImpl->inners[i], mImpl->innerEdges[i], planes, ignored, mImpl->ws);
+      Mesh m = cutByPlanes(mImpl->inners[i], mImpl->innerEdges[i], planes, ignored, mImpl->ws);
       if (m.empty()) continue;
       r.inner.push_back(std::move(m));
       r.innerIndex.push_back(i);
@@ -371,7 +474,7 @@ Mesh cutAndCap(const Mesh& closedMesh, const Plane& plane, CapStats* stats) {
   m.uvs.clear();
   m.groupNames.clear();
   if (m.groups.size() != m.triangles.size()) m.groups.assign(m.triangles.size(), kGroupOuter);
-  Mesh out = clipAndCap(m, buildEdgeTable(m), plane, kGroupCap, stats ? *stats : local, ws);
+  Mesh out = cutByPlanes(m, buildEdgeTable(m), {plane}, stats ? *stats : local, ws);
   return out;
 }
 

@@ -44,10 +44,10 @@ void main() {
   vec3 v = normalize(-vPos);
   bool back = !gl_FrontFacing;
   if (back) n = -n;  // inside walls seen through openings
-  vec3 l = normalize(vec3(-0.45, 0.65, 0.62));
+  vec3 l = normalize(vec3(-0.35, 0.45, 0.82));  // near the view direction, so faces turned to the viewer (caps) are lit
   float d = max(dot(n, l), 0.0);
   if (uToon == 1) d = d < 0.25 ? 0.3 : (d < 0.7 ? 0.7 : 1.0);
-  float hemi = mix(0.32, 0.5, 0.5 + 0.5 * n.y);
+  float hemi = mix(0.36, 0.5, 0.5 + 0.5 * n.y);
   float spec = uToon == 1 ? 0.0 : pow(max(dot(n, normalize(l + v)), 0.0), 48.0) * 0.22;
   float rim = uToon == 1 ? 0.0 : pow(1.0 - max(dot(n, v), 0.0), 3.0) * 0.12;
   vec3 base = uColor.rgb * vColor.rgb;
@@ -102,6 +102,9 @@ float edgeAt(ivec2 p) {
     float lap = abs(a.w + b.w - 2.0 * c.w);
     if (lap > 0.015 * c.w) { e = 1.0; break; }
     if (dot(a.xyz, c.xyz) < uCreaseCos || dot(b.xyz, c.xyz) < uCreaseCos) e = max(e, 0.85);
+    // Outlines between differently colored regions (a vessel section inside a cap).
+    vec3 cc = texelFetch(uColorTex, p, 0).rgb;
+    if (length(texelFetch(uColorTex, clamp(p + dirs[k] * r, ivec2(0), textureSize(uColorTex, 0) - 1), 0).rgb - cc) > 0.3) e = max(e, 0.7);
   }
   return e;
 }

@@ -166,15 +166,49 @@ TEST(PlaneCut, RepeatedCutsOnThePreviousResult) {
 }
 
 TEST(PlaneCut, WedgeAndOctantWithSeveralPlanes) {
+  // The removed region is the intersection of the planes' positive sides: one octant here.
   Mesh sphere = geometry::makeUvSphere(1.0, 128, 64);
   CutResult octant = cutMeshes(sphere, {}, {Plane{Vec3(1, 0, 0), 0}, Plane{Vec3(0, 1, 0), 0}, Plane{Vec3(0, 0, 1), 0}});
   expectClosedSolid(octant.solid, "octant");
-  const double eighth = 4.0 / 3.0 * M_PI / 8.0;
-  EXPECT_NEAR(geometry::signedVolume(octant.solid), eighth, 0.01 * eighth);
-  // Each plane's cap is a quarter disc.
+  const double ball = geometry::signedVolume(sphere);
+  EXPECT_NEAR(geometry::signedVolume(octant.solid), 7.0 / 8.0 * ball, 0.002 * ball);
+  // Each plane's cap is a quarter disc, the face of the removed octant.
   for (std::uint32_t p = 0; p < 3; ++p) EXPECT_NEAR(capArea(octant.solid, kGroupCap + p), M_PI / 4, 0.01) << p;
+  // A wedge of two oblique planes through an off-center axis, with an inner cavity.
+  Mesh cavity = geometry::makeUvSphere(0.5, 64, 32);
+  std::vector<Plane> wedge{Plane{Vec3(1, 0, 0.4), -0.1}, Plane{Vec3(-0.3, 0, 1), -0.05}};
+  CutResult w = cutMeshes(sphere, {cavity}, wedge);
+  expectClosedSolid(w.solid, "wedge");
+  // Volume check by sampling: the removed wedge of the shell.
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int inside = 0, samples = 200000;
+  for (int i = 0; i < samples; ++i) {
+    Vec3 p(u(rng), u(rng), u(rng));
+    const double r = p.norm();
+    const bool removed = wedge[0].normal.dot(p) + wedge[0].offset > 0 && wedge[1].normal.dot(p) + wedge[1].offset > 0;
+    if (r <= 1.0 && r > 0.5 && !removed) ++inside;
+  }
+  const double sampled = 8.0 * inside / samples;
+  EXPECT_NEAR(geometry::signedVolume(w.solid), sampled, 0.02 * sampled);
   EXPECT_THROW(cutMeshes(sphere, {}, {}), Error);
   EXPECT_THROW(cutMeshes(sphere, {}, std::vector<Plane>(4, Plane{})), Error);
+}
+
+TEST(PlaneCut, SeveralRandomPlanesStayWatertight) {
+  Mesh outer = fixtures::lumpyBlob(5, 48);
+  std::vector<Mesh> vessels = fixtures::vesselTree(9);
+  PlaneCutter cutter(outer, vessels);
+  std::mt19937 rng(77);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int i = 0; i < 60; ++i) {
+    std::vector<Plane> planes;
+    for (int k = 0; k < 2 + i % 2; ++k) planes.push_back(Plane{Vec3(u(rng), u(rng), u(rng)), 0.4 * u(rng)});
+    CutResult r = cutter.cut(planes);
+    if (r.solid.empty()) continue;
+    expectClosedSolid(r.solid, "planes " + std::to_string(i));
+    EXPECT_LE(geometry::signedVolume(r.solid), geometry::signedVolume(outer) + 1e-9);
+  }
 }
 
 TEST(PlaneCut, RandomPlanesThroughOrganModelsStayWatertightAndConserveVolume) {

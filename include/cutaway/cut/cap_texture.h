@@ -64,8 +64,23 @@ struct CapTexture {
   Eigen::Vector2f uv(const Vec2& q) const;
 };
 
-/// Builds the texture of the triangles of `mesh` in group `group`, which lie on `frame`'s
-/// plane. Throws Error(InvalidArgument) for grid sizes out of range.
+/// Keeps its buffers between calls, so re-texturing a cap while a plane is dragged allocates
+/// nothing once the grid size is stable.
+class CapTexturer {
+ public:
+  /// Builds the texture of the triangles of `mesh` in group `group`, which lie on `frame`'s
+  /// plane; the result stays valid until the next call. Throws Error(InvalidArgument) for grid
+  /// sizes out of range or an empty image.
+  const CapTexture& texture(const geometry::Mesh& mesh, std::uint32_t group, const PlaneFrame& frame, const CapMaterial& material,
+                            const CapTextureOptions& options = {});
+
+ private:
+  CapTexture mTexture;
+  std::vector<std::uint8_t> mCovered;
+  std::vector<std::size_t> mRowCount;
+};
+
+/// One-shot CapTexturer::texture().
 CapTexture textureCap(const geometry::Mesh& mesh, std::uint32_t group, const PlaneFrame& frame, const CapMaterial& material,
                       const CapTextureOptions& options = {});
 

@@ -1,0 +1,101 @@
+// Plane cuts at the paper's model size (liver 6,673 + vessels 22,662 triangles): geometry
+// (cut + loops + cap triangulation), cap texture at grid 256 and 1024, and the whole cut.
+
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+
+#include "cutaway/cut/cap_texture.h"
+#include "cutaway/cut/plane_cut.h"
+#include "fixtures/organ_model.h"
+
+using namespace cutaway;
+
+namespace {
+
+struct OrganFixture {
+  geometry::Mesh outer = fixtures::lumpyBlob(1, 82);
+  std::vector<geometry::Mesh> vessels = fixtures::vesselField(3, 118, 48, outer);
+  cut::PlaneCutter cutter{outer, vessels};
+  std::size_t triangles() const {
+    std::size_t n = outer.triangleCount();
+    for (const auto& v : vessels) n += v.triangleCount();
+    return n;
+  }
+};
+
+OrganFixture& organ() {
+  static OrganFixture f;
+  return f;
+}
+
+// A plane through the vessel trunk, tilted a little; the offset moves with the iteration as a
+// dragged plane would.
+cut::Plane planeAt(int i) { return cut::Plane{Vec3(0.1, 0.2, 1.0), -0.02 + 0.002 * (i % 10)}; }
+
+cut::OrthoImages tissueImages() {
+  cut::OrthoImages im;
+  for (io::Image* img : {&im.z, &im.y, &im.x}) {
+    *img = io::Image(256, 256);
+    for (int y = 0; y < 256; ++y)
+      for (int x = 0; x < 256; ++x) {
+        auto* p = img->pixel(x, y);
+        p[0] = std::uint8_t(150 + (x ^ y) % 60), p[1] = std::uint8_t(60 + x % 40), p[2] = 50, p[3] = 255;
+      }
+  }
+  im.bounds = organ().outer.bounds();
+  return im;
+}
+
+}  // namespace
+
+static void BM_Cut_Geometry(benchmark::State& state) {
+  auto& f = organ();
+  int i = 0;
+  cut::CutResult r;
+  for (auto _ : state) {
+    r = f.cutter.cut({planeAt(i++)});
+    benchmark::DoNotOptimize(r.solid.triangles.data());
+  }
+  state.counters["input_triangles"] = double(f.triangles());
+  state.counters["loops"] = double(r.stats.loops);
+  state.counters["cap_triangles"] = double(r.stats.capTriangles);
+  state.counters["intersections"] = double(r.stats.intersectionPoints);
+}
+BENCHMARK(BM_Cut_Geometry)->Unit(benchmark::kMillisecond);
+
+static void BM_Cut_Texture(benchmark::State& state) {
+  auto& f = organ();
+  const cut::CutResult r = f.cutter.cut({planeAt(0)});
+  const cut::OrthoImages images = tissueImages();
+  cut::CapMaterial material;
+  material.images = &images;
+  cut::CapTextureOptions opt;
+  opt.columns = opt.rows = int(state.range(0));
+  cut::CapTexturer texturer;
+  for (auto _ : state) benchmark::DoNotOptimize(texturer.texture(r.solid, cut::kGroupCap, r.frames[0], material, opt).coveredTexels);
+}
+BENCHMARK(BM_Cut_Texture)->Arg(256)->Arg(1024)->Unit(benchmark::kMillisecond);
+
+static void BM_Cut_Total(benchmark::State& state) {
+  auto& f = organ();
+  const cut::OrthoImages images = tissueImages();
+  cut::CapMaterial material;
+  material.images = &images;
+  cut::CapTextureOptions opt;
+  opt.columns = opt.rows = int(state.range(0));
+  cut::CapTexturer texturer;
+  int i = 0;
+  for (auto _ : state) {
+    cut::CutResult r = f.cutter.cut({planeAt(i++)});
+    benchmark::DoNotOptimize(texturer.texture(r.solid, cut::kGroupCap, r.frames[0], material, opt).coveredTexels);
+  }
+}
+BENCHMARK(BM_Cut_Total)->Arg(256)->Arg(1024)->Unit(benchmark::kMillisecond);
+
+static void BM_Cut_Octant(benchmark::State& state) {
+  auto& f = organ();
+  const std::vector<cut::Plane> planes{cut::Plane{Vec3(1, 0, 0), 0}, cut::Plane{Vec3(0, 1, 0), 0}, cut::Plane{Vec3(0, 0, 1), 0}};
+  for (auto _ : state) benchmark::DoNotOptimize(f.cutter.cut(planes));
+}
+BENCHMARK(BM_Cut_Octant)->Unit(benchmark::kMillisecond);
