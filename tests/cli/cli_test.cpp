@@ -12,6 +12,8 @@
 #include "cutaway/io/image.h"
 #include "cutaway/io/mesh_io.h"
 #include "cutaway/io/volume_file.h"
+#include "cutaway/geometry/mesh_topology.h"
+#include "cutaway/geometry/primitives.h"
 #include "fixtures/mesh_fixtures.h"
 
 using namespace cutaway;
@@ -142,4 +144,57 @@ TEST(Cli, InfoDescribesAVolume) {
   EXPECT_EQ(j["inside_voxels"], 120);
   EXPECT_DOUBLE_EQ(j["inside_volume"].get<double>(), 120 * 0.125);
   EXPECT_EQ(j["dims"][0], 20);
+}
+
+TEST(Cli, CutWritesSolidCapAndGlbWithHonestFigures) {
+  fixtures::TempDir dir;
+  geometry::Mesh outer = geometry::makeUvSphere(1.0, 64, 32);
+  geometry::Mesh inner = geometry::makeUvSphere(0.3, 32, 16);
+  io::saveMesh(dir / "outer.ply", {io::MeshPart{"o", &outer, Color{}}});
+  io::saveMesh(dir / "inner.obj", {io::MeshPart{"i", &inner, Color{}}});
+  io::Image img(8, 8);
+  for (auto& b : img.rgba) b = 200;
+  for (const char* n : {"x.png", "y.png", "z.png"}) io::savePng(dir / n, img);
+  const std::string images = " --images " + (dir / "z.png").string() + "," + (dir / "y.png").string() + "," + (dir / "x.png").string();
+  auto r = runCli("cut " + q(dir / "outer.ply") + " --inner " + q(dir / "inner.obj") + " --plane 0,1,0,-0.1 --grid 64" + images +
+                  " --out " + q(dir / "out") + " --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["loops"], 2);
+  EXPECT_EQ(j["holes"], 1);
+  EXPECT_EQ(j["grid"], 64);
+  EXPECT_EQ(j["watertight"], true);
+  EXPECT_GT(j["intersection_points"].get<int>(), 0);
+  EXPECT_GT(j["cap_triangles"].get<int>(), 0);
+  for (const char* k : {"geometry", "texture", "total"}) EXPECT_TRUE(j["ms"][k].is_number()) << k;
+  // Kept: y <= 0.1 of the ball minus y <= 0.1 of the cavity (spherical caps removed above).
+  auto below = [](double R, double h) { const double c = R - h; return 4.0 / 3.0 * M_PI * R * R * R - M_PI * c * c * (3 * R - c) / 3.0; };
+  const double expected = below(1.0, 0.1) - below(0.3, 0.1);
+  EXPECT_NEAR(j["volume"].get<double>(), expected, 0.01 * expected);
+  geometry::Mesh solid = io::loadMesh(dir / "out" / "solid.obj");
+  EXPECT_TRUE(geometry::analyzeTopology(solid).watertight());
+  io::Image cap = io::loadImage(dir / "out" / "cap.png");
+  EXPECT_EQ(cap.width, 64);
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "cut.glb"));
+}
+
+TEST(Cli, CutRejectsMissesOpenMeshesAndNaN) {
+  fixtures::TempDir dir;
+  geometry::Mesh outer = geometry::makeUvSphere(1.0, 32, 16);
+  io::saveMesh(dir / "outer.ply", {io::MeshPart{"o", &outer, Color{}}});
+  geometry::Mesh open = outer;
+  open.triangles.pop_back();
+  io::saveMesh(dir / "open.ply", {io::MeshPart{"o", &open, Color{}}});
+  auto expect2 = [&](const std::string& args, const std::string& needle) {
+    auto r = runCli("cut " + args + " --out " + q(dir / "o"));
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.out;
+    EXPECT_NE(r.out.find(needle), std::string::npos) << r.out;
+  };
+  expect2(q(dir / "outer.ply") + " --plane 0,1,0,5", "misses");
+  expect2(q(dir / "outer.ply") + " --plane 0,1,0,-5", "misses");
+  expect2(q(dir / "open.ply") + " --plane 0,1,0,0", "open.ply");
+  expect2(q(dir / "outer.ply") + " --plane 0,nan,1,0", "nan");
+  expect2(q(dir / "outer.ply") + " --plane 0,0,0,1", "zero normal");
+  expect2(q(dir / "outer.ply") + " --plane 1,2,3", "four numbers");
+  EXPECT_FALSE(std::filesystem::exists(dir / "o"));
 }
