@@ -65,6 +65,7 @@ add_library(cutaway_core
   src/model/operation.cpp
   src/model/region_operations.cpp
   src/model/model_export.cpp
+  src/volume/surface_extraction.cpp
   src/cut/plane_cut.cpp
   src/cut/cap_texture.cpp
   src/cut/cut_scene.cpp
@@ -117,6 +118,7 @@ if(CUTAWAY_BUILD_TESTS)
     tests/geometry/primitives_test.cpp
     tests/geometry/triangulate_test.cpp
     tests/volume/grid_test.cpp
+    tests/volume/surface_extraction_test.cpp
     tests/model/document_test.cpp
     tests/model/history_test.cpp
     tests/model/region_operations_test.cpp

@@ -1,0 +1,30 @@
+#pragma once
+/// Iso-surfaces of scalar grids: marching cubes with a table built in code from per-face rules
+/// (an ambiguous face always separates its inside corners), so neighbouring cells agree on
+/// every shared face and the surface is watertight, manifold and consistently oriented.
+/// Bricks that are uniform on one side of the iso value, together with their neighbours, are
+/// skipped, so empty space and solid interiors cost nothing.
+
+#include "cutaway/geometry/mesh.h"
+#include "cutaway/progress.h"
+#include "cutaway/volume/grid.h"
+
+namespace cutaway::volume {
+
+struct ExtractOptions {
+  float iso = 0.0f;  ///< the surface is where the value crosses iso; values < iso are inside
+  /// Cells outside the grid read the grid's background; with a background above iso the
+  /// surface closes at the grid's border.
+  bool closeAtBorder = true;
+};
+
+/// Triangle mesh of the iso-surface, in world coordinates, normals pointing to larger values
+/// (outward for signed distances). Threaded over bricks. Throws Error(Cancelled) if `progress`
+/// says stop.
+geometry::Mesh extractSurface(const ScalarGrid& grid, const ExtractOptions& options = {}, const ProgressFn& progress = {});
+
+/// Taubin's lambda|mu smoothing (no shrinkage): `iterations` pairs of uniform-Laplacian steps
+/// with factors lambda (> 0) and mu (< -lambda). Only positions change.
+void taubinSmooth(geometry::Mesh& mesh, int iterations = 10, double lambda = 0.5, double mu = -0.53);
+
+}  // namespace cutaway::volume

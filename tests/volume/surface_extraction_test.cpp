@@ -1,0 +1,107 @@
+#include "cutaway/volume/surface_extraction.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "cutaway/geometry/mesh_topology.h"
+
+using namespace cutaway;
+using namespace cutaway::volume;
+
+namespace {
+
+template <class F>
+ScalarGrid sampled(int n, double size, F&& f) {
+  GridTransform t{Vec3::Constant(-0.5 * size), size / (n - 1)};
+  ScalarGrid g(Index3(n, n, n), float(3 * t.voxelSize), t);
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        // Clamped to a narrow band, as sketch volumes store them, so far bricks are uniform.
+        const double band = 3 * t.voxelSize;
+        g.set(i, j, k, float(std::clamp(double(f(t.toWorld(Vec3(i, j, k)))), -band, band)));
+      }
+  g.compact();
+  return g;
+}
+
+void expectClosed(const geometry::Mesh& m, long genus, const std::string& what) {
+  auto t = geometry::analyzeTopology(m);
+  EXPECT_TRUE(t.watertight()) << what << " boundary " << t.boundaryEdges << " nonmanifold " << t.nonManifoldEdges;
+  EXPECT_TRUE(t.manifold()) << what << " nonmanifold vertices " << t.nonManifoldVertices;
+  EXPECT_TRUE(t.oriented()) << what;
+  EXPECT_EQ(t.genus(), genus) << what;
+  EXPECT_GT(geometry::signedVolume(m), 0) << what;
+}
+
+}  // namespace
+
+TEST(SurfaceExtraction, EveryCaseGivesAClosedManifold) {
+  // Each of the 256 corner patterns alone in a 2x2x2 grid, closed by the background.
+  for (int c = 1; c < 255; ++c) {
+    ScalarGrid g(Index3(2, 2, 2), 1.0f);
+    for (int q = 0; q < 8; ++q) g.set(q & 1, (q >> 1) & 1, (q >> 2) & 1, ((c >> q) & 1) ? -1.0f : 1.0f);
+    geometry::Mesh m = extractSurface(g);
+    auto t = geometry::analyzeTopology(m);
+    ASSERT_TRUE(t.watertight() && t.oriented()) << "case " << c;
+  }
+}
+
+TEST(SurfaceExtraction, SphereIsAccurateClosedGenus0) {
+  const double r = 0.8;
+  ScalarGrid g = sampled(64, 2.0, [&](const Vec3& p) { return p.norm() - r; });
+  geometry::Mesh m = extractSurface(g);
+  expectClosed(m, 0, "sphere");
+  const double exact = 4.0 / 3.0 * M_PI * r * r * r;
+  EXPECT_NEAR(geometry::signedVolume(m), exact, 0.01 * exact);
+  for (const auto& p : m.positions) EXPECT_NEAR(p.norm(), r, g.transform().voxelSize * 0.1);
+  EXPECT_LT(g.allocatedBricks(), g.brickCount());  // the interior and exterior are uniform bricks
+}
+
+TEST(SurfaceExtraction, TorusAndRandomBlobsAreClosedManifolds) {
+  ScalarGrid torus = sampled(72, 2.4, [](const Vec3& p) {
+    const double q = std::hypot(p.x(), p.z()) - 0.7;
+    return std::hypot(q, p.y()) - 0.3;
+  });
+  expectClosed(extractSurface(torus), 1, "torus");
+  // Sums of random bumps produce saddles and ambiguous faces everywhere.
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int trial = 0; trial < 5; ++trial) {
+    std::vector<Vec3> centers;
+    for (int i = 0; i < 12; ++i) centers.emplace_back(0.6 * u(rng), 0.6 * u(rng), 0.6 * u(rng));
+    ScalarGrid g = sampled(40, 2.0, [&](const Vec3& p) {
+      double f = 0;
+      for (const auto& c : centers) f += std::exp(-30 * (p - c).squaredNorm());
+      return 0.3 - f;
+    });
+    geometry::Mesh m = extractSurface(g);
+    auto t = geometry::analyzeTopology(m);
+    EXPECT_TRUE(t.watertight() && t.manifold() && t.oriented()) << trial;
+  }
+}
+
+TEST(SurfaceExtraction, ShapeTouchingTheBorderIsClosedByTheBackground) {
+  ScalarGrid g(Index3(10, 10, 10), -1.0f);  // inside everywhere, even outside the grid
+  EXPECT_TRUE(extractSurface(g).empty());
+  ScalarGrid box(Index3(10, 10, 10), 1.0f);
+  for (int k = 0; k < 10; ++k)
+    for (int j = 0; j < 10; ++j)
+      for (int i = 0; i < 10; ++i) box.set(i, j, k, -1.0f);  // fills the whole grid
+  expectClosed(extractSurface(box), 0, "full grid");
+}
+
+TEST(SurfaceExtraction, TaubinSmoothingKeepsVolumeAndTopology) {
+  ScalarGrid g = sampled(48, 2.0, [](const Vec3& p) { return std::max({std::abs(p.x()), std::abs(p.y()), std::abs(p.z())}) - 0.6; });
+  geometry::Mesh m = extractSurface(g);
+  const double before = geometry::signedVolume(m);
+  const auto topo = geometry::analyzeTopology(m);
+  taubinSmooth(m, 10);
+  EXPECT_EQ(geometry::analyzeTopology(m).eulerCharacteristic, topo.eulerCharacteristic);
+  EXPECT_NEAR(geometry::signedVolume(m), before, 0.03 * before);  // Taubin does not shrink much
+  geometry::Mesh laplace = extractSurface(g);
+  taubinSmooth(laplace, 10, 0.5, -0.0);  // plain Laplacian shrinks
+  EXPECT_LT(geometry::signedVolume(laplace), geometry::signedVolume(m));
+}
