@@ -66,6 +66,9 @@ add_library(cutaway_core
   src/model/region_operations.cpp
   src/model/model_export.cpp
   src/volume/surface_extraction.cpp
+  src/sketch/inflate.cpp
+  src/sketch/sketch_volume.cpp
+  src/sketch/sketch_operations.cpp
   src/cut/plane_cut.cpp
   src/cut/cap_texture.cpp
   src/cut/cut_scene.cpp
@@ -125,6 +128,8 @@ if(CUTAWAY_BUILD_TESTS)
     tests/io/mesh_io_test.cpp
     tests/io/image_test.cpp
     tests/io/volume_file_test.cpp
+    tests/sketch/inflate_test.cpp
+    tests/sketch/sketch_operations_test.cpp
     tests/cut/plane_cut_test.cpp
     tests/cut/cap_texture_test.cpp
     tests/cut/cut_scene_test.cpp

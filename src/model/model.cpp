@@ -12,6 +12,18 @@ void Region::digest(Digest& d) const {
   d.value(deactivated);
   d.value(hollowWhenCut);
   d.array(groupColors);
+  d.value(deactivatedParts.size());
+  for (const auto& m : deactivatedParts) {
+    d.array(m.stroke.points());
+    d.value(m.stroke.closed());
+    d.value(m.side);
+    d.value(m.camera.projection);
+    for (const Vec3* v : {&m.camera.eye, &m.camera.target, &m.camera.up})
+      for (int a = 0; a < 3; ++a) d.value((*v)[a]);
+    for (double x : {m.camera.fovYDeg, m.camera.orthoHeight, m.camera.zNear, m.camera.zFar}) d.value(x);
+    d.value(m.camera.width);
+    d.value(m.camera.height);
+  }
   d.value(surface != nullptr);
   if (surface) {
     d.array(surface->positions);

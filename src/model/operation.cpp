@@ -10,6 +10,7 @@ namespace cutaway::model {
 using HandlerMap = std::map<std::string, OperationHandler>;
 void addRegionOperations(HandlerMap& handlers);  // region_operations.cpp
 void addCutOperations(HandlerMap& handlers);     // cut/cut_operations.cpp
+void addSketchOperations(HandlerMap& handlers);  // sketch/sketch_operations.cpp
 
 namespace {
 
@@ -25,6 +26,7 @@ Registry& registry() {
     auto* reg = new Registry;
     addRegionOperations(reg->handlers);
     addCutOperations(reg->handlers);
+    addSketchOperations(reg->handlers);
     return reg;
   }();
   return *r;

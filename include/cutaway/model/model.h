@@ -7,7 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "cutaway/geometry/camera.h"
 #include "cutaway/geometry/mesh.h"
+#include "cutaway/geometry/stroke.h"
 #include "cutaway/hash.h"
 #include "cutaway/volume/grid.h"
 
@@ -20,6 +22,14 @@ struct Material {
   bool operator==(const Material&) const = default;
 };
 
+/// A screen-space region, seen through `camera`: the side of the (end-extended) stroke that
+/// `side` names (+1 left, -1 right, as the user sees the screen).
+struct ScreenMask {
+  geometry::Stroke stroke;
+  geometry::Camera camera;
+  int side = 1;
+};
+
 struct Region {
   std::string name;  ///< unique within a Model, non-empty
   Material material;
@@ -28,7 +38,10 @@ struct Region {
   /// Signed distance (< 0 inside) or coverage volume; copy-on-write bricks.
   std::optional<volume::ScalarGrid> volume;
   bool visible = true;       ///< shown and exported
-  bool deactivated = false;  ///< temporarily hidden for editing inside (owada2003 section 3.3)
+  bool deactivated = false;  ///< the whole region is temporarily hidden
+  /// Parts of the volume temporarily hidden (owada2003 section 3.3): the stored volume stays as
+  /// it is; the surface shows the volume minus these screen regions.
+  std::vector<ScreenMask> deactivatedParts;
   bool hollowWhenCut = false;  ///< shown as a hole rather than a filled section when cut
   /// Optional colors by surface triangle group (e.g. outer, inner walls, caps after a cut);
   /// groups past the end use the material color.

@@ -1,0 +1,52 @@
+#pragma once
+/// The volume side of sketch modeling (owada2003 sections 3 and 4): inflated contours added to
+/// a signed-distance grid, screen-region cuts, deactivation masks, and the smoothed surface.
+/// Grids hold distances in world units, negative inside, clamped to a narrow band so bricks far
+/// from the surface stay uniform.
+
+#include <vector>
+
+#include "cutaway/geometry/camera.h"
+#include "cutaway/geometry/mesh.h"
+#include "cutaway/model/model.h"
+#include "cutaway/sketch/inflate.h"
+#include "cutaway/volume/grid.h"
+
+namespace cutaway::sketch {
+
+/// Half-width of the stored distance band, in voxels.
+inline constexpr double kBandVoxels = 3.0;
+
+/// World length of one screen pixel at world point x (the drawing scale there).
+double pixelSize(const geometry::Camera& camera, const Vec3& x);
+
+/// A new, empty grid for a sketch whose first shape is `field` drawn through `camera` on the
+/// plane through `anchor` facing the viewer: a cube around the shape, `resolution` voxels a
+/// side (16..512).
+volume::ScalarGrid makeSketchGrid(const HeightField& field, const geometry::Camera& camera, const Vec3& anchor, int resolution);
+
+/// Adds (union) the inflated shape, symmetric about the drawing plane through `anchor`.
+/// Returns the number of voxels that changed.
+std::size_t addInflated(volume::ScalarGrid& grid, const HeightField& field, const geometry::Camera& camera, const Vec3& anchor);
+
+/// Signed screen distance (pixels) from p to the stroke with both ends extended to far beyond
+/// the screen: positive on the stroke's left as the user sees it.
+double leftDistance(const geometry::Stroke& extendedStroke, const Vec2& p);
+/// The stroke with its ends extended along their directions far past the viewport.
+geometry::Stroke extendToScreenEdges(const geometry::Stroke& stroke, const geometry::Camera& camera);
+
+/// Removes everything that projects onto the `side` of the stroke (+1 left), leaving a flat cut
+/// face along the extended stroke. Returns the number of voxels that changed.
+std::size_t cutScreenRegion(volume::ScalarGrid& grid, const geometry::Stroke& stroke, const geometry::Camera& camera, int side = 1);
+
+/// The region's volume with its deactivated parts removed (a copy; bricks are shared).
+volume::ScalarGrid activeVolume(const model::Region& region);
+
+/// The smoothed surface of a grid: marching cubes, then `smoothIterations` Taubin steps.
+geometry::Mesh sketchSurface(const volume::ScalarGrid& grid, int smoothIterations = 10);
+
+/// Automatic rotation after a cut or deactivation (owada2003 section 3.5): the camera turned so
+/// that the cut face is parallel to the screen, looking at it from the removed side.
+geometry::Camera cameraFacingCut(const geometry::Camera& camera, const geometry::Stroke& stroke, int side = 1);
+
+}  // namespace cutaway::sketch

@@ -1,0 +1,107 @@
+// Document operations of sketch modeling (owada2003): create, cut, deactivate, reactivate.
+
+#include <map>
+
+#include "cutaway/error.h"
+#include "cutaway/model/operation.h"
+#include "cutaway/model/params.h"
+#include "cutaway/sketch/sketch_volume.h"
+
+namespace cutaway::model {
+
+using HandlerMap = std::map<std::string, OperationHandler>;
+
+namespace {
+
+const geometry::Camera& requireCamera(const Operation& op) {
+  if (!op.camera) throw Error(ErrorCode::InvalidArgument, "a '" + op.type + "' operation needs the camera its strokes were drawn in");
+  return *op.camera;
+}
+
+void rebuild(Region& r, const Params& p) {
+  const int smooth = p.integer("smooth_iterations", 10, 0, 100);
+  r.surface = std::make_shared<const geometry::Mesh>(sketch::sketchSurface(sketch::activeVolume(r), smooth));
+}
+
+void create(Model& model, const Operation& op, const OperationContext&) {
+  Params p(op.params);
+  const geometry::Camera& camera = requireCamera(op);
+  if (op.strokes.empty()) throw Error(ErrorCode::InvalidStroke, "create needs at least one closed contour stroke");
+  sketch::InflateOptions io;
+  io.thickness = p.number("thickness", 1.0, 1e-3, 10.0);
+  const sketch::HeightField field = sketch::inflate(op.strokes, io);
+  const std::string name = p.string("region", "body");
+  const Vec3 anchor = p.vec3("anchor", camera.target);
+  if (!model.find(name)) {
+    Region r;
+    r.name = name;
+    r.material.color = p.color("color", Color{0.93f, 0.62f, 0.45f, 1});
+    r.volume = sketch::makeSketchGrid(field, camera, anchor, p.integer("resolution", 256, 16, volume::kMaxGridResolution));
+    model.add(std::move(r));
+  }
+  Region& r = model.region(name);
+  if (!r.volume) throw Error(ErrorCode::InvalidArgument, "region '" + name + "' has no volume to add to");
+  if (sketch::addInflated(*r.volume, field, camera, anchor) == 0)
+    throw Error(ErrorCode::InvalidStroke, "the contours lie outside region '" + name + "'s volume; nothing was added");
+  rebuild(r, p);
+}
+
+void cut(Model& model, const Operation& op, const OperationContext&) {
+  Params p(op.params);
+  const geometry::Camera& camera = requireCamera(op);
+  if (op.strokes.size() != 1) throw Error(ErrorCode::InvalidStroke, "cut takes exactly one stroke, got " + std::to_string(op.strokes.size()));
+  Region& r = model.region(p.string("region", "body"));
+  if (!r.volume) throw Error(ErrorCode::InvalidArgument, "region '" + r.name + "' has no volume to cut");
+  const int side = p.string("side", "left") == "right" ? -1 : 1;
+  // Cut what the user sees: the active volume, so deactivated parts are not cut unseen.
+  volume::ScalarGrid visible = sketch::activeVolume(r);
+  if (sketch::cutScreenRegion(visible, op.strokes[0], camera, side) == 0)
+    throw Error(ErrorCode::InvalidStroke, "the cut stroke misses region '" + r.name + "': nothing lies on its " + (side > 0 ? "left" : "right"));
+  // Apply the same cut to the stored volume (hidden parts stay as they are where not cut).
+  sketch::cutScreenRegion(*r.volume, op.strokes[0], camera, side);
+  rebuild(r, p);
+}
+
+void deactivate(Model& model, const Operation& op, const OperationContext&) {
+  Params p(op.params);
+  const geometry::Camera& camera = requireCamera(op);
+  if (op.strokes.size() != 1) throw Error(ErrorCode::InvalidStroke, "deactivate takes exactly one stroke, got " + std::to_string(op.strokes.size()));
+  Region& r = model.region(p.string("region", "body"));
+  if (!r.volume) throw Error(ErrorCode::InvalidArgument, "region '" + r.name + "' has no volume");
+  int side = 0;
+  geometry::Stroke line = op.strokes[0];
+  line.validate(2);
+  if (p.has("side")) {
+    side = p.string("side") == "right" ? -1 : 1;
+  } else {
+    // The corner at the end of the stroke picks the side: the tail points into it.
+    auto corner = op.strokes[0].endCorner();
+    if (!corner) throw Error(ErrorCode::InvalidStroke, "a deactivate stroke needs a corner at its end (or the parameter 'side')");
+    side = corner->side;
+    line = geometry::Stroke(std::vector<Vec2>(op.strokes[0].points().begin(), op.strokes[0].points().begin() + std::ptrdiff_t(corner->index) + 1));
+  }
+  volume::ScalarGrid probe = sketch::activeVolume(r);
+  if (sketch::cutScreenRegion(probe, line, camera, side) == 0)
+    throw Error(ErrorCode::InvalidStroke, "the deactivate stroke misses region '" + r.name + "'");
+  r.deactivatedParts.push_back(ScreenMask{line, camera, side});
+  rebuild(r, p);
+}
+
+void reactivate(Model& model, const Operation& op, const OperationContext&) {
+  Params p(op.params);
+  Region& r = model.region(p.string("region", "body"));
+  if (r.deactivatedParts.empty()) throw Error(ErrorCode::InvalidArgument, "region '" + r.name + "' has nothing deactivated");
+  r.deactivatedParts.clear();
+  rebuild(r, p);
+}
+
+}  // namespace
+
+void addSketchOperations(HandlerMap& h) {
+  h["create"] = create;
+  h["cut"] = cut;
+  h["deactivate"] = deactivate;
+  h["reactivate"] = reactivate;
+}
+
+}  // namespace cutaway::model

@@ -1,0 +1,215 @@
+#include "cutaway/sketch/sketch_volume.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "cutaway/error.h"
+#include "cutaway/volume/surface_extraction.h"
+
+namespace cutaway::sketch {
+
+using volume::ScalarGrid;
+
+double pixelSize(const geometry::Camera& camera, const Vec3& x) {
+  if (camera.projection == geometry::Projection::Orthographic) return camera.orthoHeight / camera.height;
+  const double depth = std::max((x - camera.eye).dot(camera.forward()), camera.zNear);
+  return 2.0 * depth * std::tan(0.5 * camera.fovYDeg * M_PI / 180.0) / camera.height;
+}
+
+namespace {
+
+Vec2 screen(const geometry::Camera& camera, const Vec3& x) {
+  const Vec3 s = camera.project(x);
+  return Vec2(s.x(), s.y());
+}
+
+double cross2(const Vec2& u, const Vec2& w) { return u.x() * w.y() - u.y() * w.x(); }
+
+// Applies `f(world, oldValue) -> newValue` to every voxel of the bricks that `touches(center,
+// halfDiagonal)` does not rule out; a brick whose new values are all equal becomes uniform.
+template <class Touches, class F>
+std::size_t updateBricks(ScalarGrid& grid, Touches&& touches, F&& f) {
+  const double vs = grid.transform().voxelSize;
+  const double halfDiag = 0.5 * std::sqrt(3.0) * (ScalarGrid::kBrickSize - 1) * vs;
+  std::size_t changed = 0;
+  std::array<float, ScalarGrid::kBrickVoxels> next;
+  for (std::size_t b = 0; b < grid.brickCount(); ++b) {
+    const volume::Index3 base = grid.brickCoord(b) * ScalarGrid::kBrickSize;
+    const Vec3 center = grid.transform().toWorld(base.cast<double>() + Vec3::Constant(0.5 * (ScalarGrid::kBrickSize - 1)));
+    const int action = touches(center, halfDiag);  // 0 skip, 1 per voxel, 2 whole brick outside
+    if (action == 0) continue;
+    const float band = float(kBandVoxels * vs);
+    if (action == 2) {
+      if (grid.brickUniform(b) && grid.brickValue(b) >= band) continue;
+      changed += ScalarGrid::kBrickVoxels;
+      grid.setBrickUniform(b, band);
+      continue;
+    }
+    const auto* data = grid.brickData(b);
+    const float uniform = grid.brickValue(b);
+    bool any = false, same = true;
+    for (int k = 0; k < 8; ++k)
+      for (int j = 0; j < 8; ++j)
+        for (int i = 0; i < 8; ++i) {
+          const int o = ScalarGrid::voxelOffset(i, j, k);
+          const float old = data ? (*data)[std::size_t(o)] : uniform;
+          const Vec3 x = grid.transform().toWorld(Vec3(base.x() + i, base.y() + j, base.z() + k));
+          const float v = std::clamp(float(f(x, old)), -band, band);
+          next[std::size_t(o)] = v;
+          if (v != old) {
+            any = true;
+            ++changed;
+          }
+          if (v != next[0]) same = false;
+        }
+    if (!any) continue;
+    if (same) grid.setBrickUniform(b, next[0]);
+    else std::copy(next.begin(), next.end(), grid.writableBrick(b).begin());
+  }
+  return changed;
+}
+
+}  // namespace
+
+ScalarGrid makeSketchGrid(const HeightField& field, const geometry::Camera& camera, const Vec3& anchor, int resolution) {
+  if (resolution < 16 || resolution > volume::kMaxGridResolution)
+    throw Error(ErrorCode::InvalidArgument, "resolution must be in [16, " + std::to_string(volume::kMaxGridResolution) + "], got " +
+                                                std::to_string(resolution));
+  const double s = pixelSize(camera, anchor);
+  const Vec2 c = field.origin() + 0.5 * field.cell() * Vec2(field.nx() - 1, field.ny() - 1);
+  const double depth = camera.project(anchor).z();
+  const Vec3 center = camera.unproject(Vec3(c.x(), c.y(), depth));
+  const double extent = std::max({double(field.nx()), double(field.ny())}) * field.cell() * s;
+  const double side = 2.0 * std::max(extent, 2.0 * field.maxHeight() * s);
+  const double voxel = side / (resolution - 1);
+  volume::GridTransform t{center - Vec3::Constant(0.5 * side), voxel};
+  return ScalarGrid(volume::Index3(resolution, resolution, resolution), float(kBandVoxels * voxel), t);
+}
+
+std::size_t addInflated(ScalarGrid& grid, const HeightField& field, const geometry::Camera& camera, const Vec3& anchor) {
+  const Vec3 fwd = camera.forward();
+  const Vec2 lo = field.origin(), hi = field.origin() + field.cell() * Vec2(field.nx() - 1, field.ny() - 1);
+  const double maxH = field.maxHeight();
+  const double band = kBandVoxels * grid.transform().voxelSize;
+  return updateBricks(
+      grid,
+      [&](const Vec3& center, double halfDiag) {
+        const double s = pixelSize(camera, center);
+        const Vec2 p = screen(camera, center);
+        const double r = (halfDiag + band) / s;
+        if (p.x() + r < lo.x() || p.y() + r < lo.y() || p.x() - r > hi.x() || p.y() - r > hi.y()) return 0;
+        if (std::abs((center - anchor).dot(fwd)) - halfDiag > maxH * s + band) return 0;
+        return 1;
+      },
+      [&](const Vec3& x, float old) {
+        const Vec2 p = screen(camera, x);
+        const double s = pixelSize(camera, x);
+        const double z = std::abs((x - anchor).dot(fwd));
+        // Distance-like: the height field's thickness, or the in-plane distance near the outline.
+        const double phi = std::max(z - field.at(p) * s, field.distance(p) * s);
+        return std::min(double(old), phi);
+      });
+}
+
+geometry::Stroke extendToScreenEdges(const geometry::Stroke& stroke, const geometry::Camera& camera) {
+  stroke.validate(2);
+  std::vector<Vec2> p = stroke.points();
+  const double far = 4.0 * (camera.width + camera.height);
+  // End directions over a few pixels, so hand jitter at the very end does not steer them.
+  auto direction = [&](bool atEnd) {
+    const std::size_t n = p.size();
+    Vec2 from = atEnd ? p[n - 1] : p[0];
+    for (std::size_t k = 1; k < n; ++k) {
+      const Vec2 q = atEnd ? p[n - 1 - k] : p[k];
+      if ((q - from).norm() >= 8.0 || k + 1 == n) return Vec2((from - q).normalized());
+    }
+    return Vec2(1, 0);
+  };
+  const Vec2 d0 = direction(false), d1 = direction(true);
+  p.insert(p.begin(), p.front() + far * d0);
+  p.push_back(p.back() + far * d1);
+  return geometry::Stroke(std::move(p), false);
+}
+
+double leftDistance(const geometry::Stroke& s, const Vec2& q) {
+  const auto& p = s.points();
+  double best = 1e300;
+  double sign = 1;
+  for (std::size_t k = 0; k + 1 < p.size(); ++k) {
+    const Vec2 a = p[k], b = p[k + 1], ab = b - a;
+    const double len2 = ab.squaredNorm();
+    if (len2 <= 0) continue;
+    const double t = std::clamp((q - a).dot(ab) / len2, 0.0, 1.0);
+    const double d = (q - (a + t * ab)).norm();
+    if (d >= best) continue;
+    best = d;
+    if (t > 0 && t < 1) {
+      sign = cross2(ab, q - a) < 0 ? 1.0 : -1.0;  // screen y points down: negative cross is left
+    } else {
+      // Nearest to a vertex: side of the mean tangent there (right for collinear neighbours too).
+      const std::size_t v = t <= 0 ? k : k + 1;
+      Vec2 tangent = ab.normalized();
+      if (v > 0 && v + 1 < p.size()) {
+        const Vec2 in = p[v] - p[v - 1], out = p[v + 1] - p[v];
+        if (in.norm() > 0 && out.norm() > 0) tangent = in.normalized() + out.normalized();
+      }
+      sign = cross2(tangent, q - p[v]) < 0 ? 1.0 : -1.0;
+    }
+  }
+  return sign * best;
+}
+
+std::size_t cutScreenRegion(ScalarGrid& grid, const geometry::Stroke& stroke, const geometry::Camera& camera, int side) {
+  const geometry::Stroke ext = extendToScreenEdges(stroke, camera);
+  const double band = kBandVoxels * grid.transform().voxelSize;
+  const double sgn = side >= 0 ? 1.0 : -1.0;
+  return updateBricks(
+      grid,
+      [&](const Vec3& center, double halfDiag) {
+        const double d = sgn * leftDistance(ext, screen(camera, center)) * pixelSize(camera, center);
+        if (d - halfDiag > band) return 2;
+        if (d + halfDiag < -band) return 0;
+        return 1;
+      },
+      [&](const Vec3& x, float old) {
+        return std::max(double(old), sgn * leftDistance(ext, screen(camera, x)) * pixelSize(camera, x));
+      });
+}
+
+ScalarGrid activeVolume(const model::Region& region) {
+  if (!region.volume) throw Error(ErrorCode::InvalidArgument, "region '" + region.name + "' has no volume");
+  ScalarGrid g = *region.volume;
+  for (const auto& m : region.deactivatedParts) cutScreenRegion(g, m.stroke, m.camera, m.side);
+  return g;
+}
+
+geometry::Mesh sketchSurface(const ScalarGrid& grid, int smoothIterations) {
+  geometry::Mesh m = volume::extractSurface(grid);
+  volume::taubinSmooth(m, smoothIterations);
+  m.computeNormals();
+  return m;
+}
+
+geometry::Camera cameraFacingCut(const geometry::Camera& camera, const geometry::Stroke& stroke, int side) {
+  stroke.validate(2);
+  const Vec2 a = stroke.points().front(), b = stroke.points().back();
+  Vec2 d = b - a;
+  if (d.norm() < 1e-9) return camera;
+  d.normalize();
+  // Screen left (y down) is (dy, -dx); screen x maps to the camera's right, screen y to its down.
+  const Vec3 fwd = camera.forward();
+  const Vec3 right = fwd.cross(camera.up).normalized();
+  const Vec3 up = right.cross(fwd);
+  const Vec2 leftScreen(d.y(), -d.x());
+  const Vec3 leftWorld = (leftScreen.x() * right - leftScreen.y() * up).normalized() * (side >= 0 ? 1.0 : -1.0);
+  const Vec3 along = (d.x() * right - d.y() * up).normalized();
+  geometry::Camera c = camera;
+  const double dist = (camera.eye - camera.target).norm();
+  // The cut face contains the view direction and the stroke; look at it from the removed side.
+  c.eye = camera.target + dist * leftWorld;
+  c.up = std::abs(along.dot(camera.up.normalized())) > 0.99 ? fwd : Vec3(camera.up);
+  if (c.forward().cross(c.up).norm() < 1e-6) c.up = up;
+  return c;
+}
+
+}  // namespace cutaway::sketch

@@ -1,0 +1,159 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "cutaway/error.h"
+#include "cutaway/geometry/mesh_topology.h"
+#include "cutaway/model/history.h"
+#include "cutaway/sketch/sketch_volume.h"
+
+using namespace cutaway;
+using namespace cutaway::model;
+using geometry::Stroke;
+
+namespace {
+
+// Looking down -z, 1 pixel = 0.005 world units, the origin at pixel (200, 200).
+geometry::Camera frontCamera() {
+  geometry::Camera c;
+  c.projection = geometry::Projection::Orthographic;
+  c.eye = Vec3(0, 0, 5);
+  c.target = Vec3(0, 0, 0);
+  c.orthoHeight = 2.0;
+  c.width = c.height = 400;
+  return c;
+}
+
+Stroke circle(double r, int n = 120, bool reverse = false, double cx = 200, double cy = 200) {
+  std::vector<Vec2> p;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * M_PI * i / n * (reverse ? -1 : 1);
+    p.emplace_back(cx + r * std::cos(a), cy + r * std::sin(a));
+  }
+  return Stroke(p, true);
+}
+
+Operation sketchOp(const std::string& type, std::vector<Stroke> strokes, nlohmann::json params = nlohmann::json::object()) {
+  if (!params.contains("resolution") && type == "create") params["resolution"] = 72;
+  return Operation{type, std::move(strokes), frontCamera(), std::move(params)};
+}
+
+const geometry::Mesh& body(const History& h) { return *h.model().region("body").surface; }
+
+void expectGenus(const geometry::Mesh& m, long genus) {
+  auto t = geometry::analyzeTopology(m);
+  EXPECT_TRUE(t.watertight() && t.manifold() && t.oriented());
+  EXPECT_EQ(t.genus(), genus);
+}
+
+}  // namespace
+
+TEST(SketchOperations, CircleGivesARotundSymmetricGenus0Solid) {
+  History h;
+  h.apply(sketchOp("create", {circle(100)}));
+  const geometry::Mesh& m = body(h);
+  expectGenus(m, 0);
+  auto b = m.bounds();
+  const double width = b.size().x(), depth = b.size().z();
+  EXPECT_NEAR(width, 1.0, 0.05);  // 200 px = 1 world unit
+  EXPECT_GE(depth / width, 0.5);
+  EXPECT_LE(depth / width, 1.1);
+  EXPECT_NEAR(b.hi.z(), -b.lo.z(), 0.02);  // front-back symmetric about the drawing plane
+  const double r = 0.5;
+  EXPECT_NEAR(geometry::signedVolume(m), 4.0 / 3.0 * M_PI * r * r * r, 0.1 * 4.0 / 3.0 * M_PI * r * r * r);
+}
+
+TEST(SketchOperations, AnnulusGivesATorus) {
+  History h;
+  h.apply(sketchOp("create", {circle(110), circle(45, 90, true)}));
+  expectGenus(body(h), 1);
+  EXPECT_EQ(geometry::analyzeTopology(body(h)).eulerCharacteristic, 0);
+}
+
+TEST(SketchOperations, CutRemovesTheLeftOfTheStrokeAndLeavesAFlatFace) {
+  History h;
+  h.apply(sketchOp("create", {circle(100)}));
+  const double before = geometry::signedVolume(body(h));
+  // An upward stroke at x = 230 px: its left (x < 230 px, world x < 0.15) is removed.
+  Stroke up({{230, 380}, {230, 200}, {230, 20}});
+  h.apply(sketchOp("cut", {up}));
+  const geometry::Mesh& m = body(h);
+  expectGenus(m, 0);
+  EXPECT_LT(geometry::signedVolume(m), before * 0.5);
+  const auto& grid = *h.model().region("body").volume;
+  const auto& d = grid.dims();
+  for (int k = 0; k < d.z(); ++k)
+    for (int j = 0; j < d.y(); ++j)
+      for (int i = 0; i < d.x(); ++i) {
+        const Vec3 x = grid.transform().toWorld(Vec3(i, j, k));
+        if (x.x() < 0.15 - 1e-9) ASSERT_GE(grid.get(i, j, k), 0.0f) << "a voxel left of the cut is still inside";
+      }
+  // The cut face is flat: every vertex on the left edge lies on the plane x = 0.15.
+  double minX = 1e9;
+  for (const auto& p : m.positions) minX = std::min(minX, p.x());
+  EXPECT_NEAR(minX, 0.15, grid.transform().voxelSize);
+  std::size_t onFace = 0;
+  for (const auto& p : m.positions)
+    if (std::abs(p.x() - 0.15) < 0.2 * grid.transform().voxelSize) ++onFace;
+  EXPECT_GT(onFace, 50u);
+}
+
+TEST(SketchOperations, DeactivateKeepsTheVolumeAndReactivateRestoresTheSurface) {
+  History h;
+  h.apply(sketchOp("create", {circle(100)}));
+  Digest before;
+  h.model().region("body").volume->digest(before);
+  const auto surfaceBefore = geometry::signedVolume(body(h));
+  // A cut line upward at x = 200 px ending in a corner turning left: the left half is hidden.
+  std::vector<Vec2> pts;
+  for (int y = 380; y >= 60; y -= 10) pts.emplace_back(200, y);
+  for (int x = 190; x >= 150; x -= 10) pts.emplace_back(x, 60);
+  h.apply(sketchOp("deactivate", {Stroke(pts)}));
+  Digest after;
+  h.model().region("body").volume->digest(after);
+  EXPECT_EQ(before.result(), after.result());
+  EXPECT_EQ(h.model().region("body").deactivatedParts.size(), 1u);
+  EXPECT_EQ(h.model().region("body").deactivatedParts[0].side, 1);
+  EXPECT_NEAR(geometry::signedVolume(body(h)), 0.5 * surfaceBefore, 0.05 * surfaceBefore);
+  for (const auto& p : body(h).positions) EXPECT_GE(p.x(), -0.01);
+  h.apply(Operation{"reactivate", {}, std::nullopt, nlohmann::json::object()});
+  EXPECT_NEAR(geometry::signedVolume(body(h)), surfaceBefore, 1e-9);
+}
+
+TEST(SketchOperations, UndoAfterEveryOperationIsBitIdentical) {
+  History h;
+  std::vector<std::uint64_t> digests{h.model().digest()};
+  h.apply(sketchOp("create", {circle(100)}));
+  digests.push_back(h.model().digest());
+  h.apply(sketchOp("create", {circle(40, 60, false, 300, 200)}));
+  digests.push_back(h.model().digest());
+  h.apply(sketchOp("cut", {Stroke({{120, 20}, {120, 380}})}));
+  digests.push_back(h.model().digest());
+  for (int i = 3; i > 0; --i) {
+    h.undo();
+    EXPECT_EQ(h.model().digest(), digests[std::size_t(i - 1)]) << i;
+  }
+  // Replaying the recorded document gives the same model.
+  for (int i = 0; i < 3; ++i) h.redo();
+  EXPECT_EQ(replay(h.document()).digest(), digests.back());
+}
+
+TEST(SketchOperations, BadStrokesLeaveTheModelUnchanged) {
+  History h;
+  h.apply(sketchOp("create", {circle(100)}));
+  const auto before = h.model().digest();
+  auto expectError = [&](const Operation& op) {
+    EXPECT_THROW(h.apply(op), Error) << op.type;
+    EXPECT_EQ(h.model().digest(), before);
+  };
+  expectError(sketchOp("create", {}));
+  expectError(sketchOp("create", {Stroke({{1, 1}})}));
+  expectError(sketchOp("create", {Stroke({{0, 0}, {100, 100}, {100, 0}, {0, 100}}, true)}));
+  expectError(sketchOp("create", {Stroke({{0, 0}, {std::nan(""), 3}, {5, 5}}, true)}));
+  expectError(sketchOp("cut", {Stroke({{5, 390}, {5, 10}})}));   // left of it there is nothing
+  expectError(sketchOp("cut", {Stroke()}));
+  expectError(sketchOp("deactivate", {Stroke({{200, 380}, {200, 20}})}));  // no corner
+  Operation noCamera = sketchOp("create", {circle(50)});
+  noCamera.camera.reset();
+  expectError(noCamera);
+}
