@@ -154,7 +154,7 @@ endif()
 # ---------------------------------------------------------------- benchmarks
 if(CUTAWAY_BUILD_BENCH)
   find_package(benchmark REQUIRED)
-  add_executable(cutaway-bench bench/geometry_bench.cpp bench/volume_bench.cpp bench/model_bench.cpp bench/cut_bench.cpp)
+  add_executable(cutaway-bench bench/geometry_bench.cpp bench/volume_bench.cpp bench/model_bench.cpp bench/cut_bench.cpp bench/sketch_bench.cpp)
   target_include_directories(cutaway-bench PRIVATE tests)
   target_link_libraries(cutaway-bench PRIVATE cutaway::core benchmark::benchmark)
   # Optional reference for the plane-cut benchmark (apt-get install libvtk9-dev); never needed

@@ -127,7 +127,8 @@ HeightField inflate(const std::vector<geometry::Stroke>& input, const InflateOpt
     }
   Eigen::SparseMatrix<double> a(unknowns, unknowns);
   a.setFromTriplets(triplets.begin(), triplets.end());
-  Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper> cg;
+  // Incomplete Cholesky preconditioning cuts the iterations several times over plain CG.
+  Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper, Eigen::IncompleteCholesky<double>> cg;
   cg.setTolerance(options.tolerance);
   cg.setMaxIterations(4 * (nx + ny) + 100);
   cg.compute(a);

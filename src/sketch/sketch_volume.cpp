@@ -18,10 +18,16 @@ double pixelSize(const geometry::Camera& camera, const Vec3& x) {
 
 namespace {
 
-Vec2 screen(const geometry::Camera& camera, const Vec3& x) {
-  const Vec3 s = camera.project(x);
-  return Vec2(s.x(), s.y());
-}
+// Camera::project with the view-projection matrix built once, for per-voxel use.
+struct Projector {
+  Mat4 viewProj;
+  double w, h;
+  explicit Projector(const geometry::Camera& c) : viewProj(c.projectionMatrix() * c.viewMatrix()), w(c.width), h(c.height) {}
+  Vec2 operator()(const Vec3& x) const {
+    const Eigen::Vector4d q = viewProj * x.homogeneous();
+    return Vec2((q.x() / q.w() + 1.0) * 0.5 * w, (1.0 - q.y() / q.w()) * 0.5 * h);
+  }
+};
 
 double cross2(const Vec2& u, const Vec2& w) { return u.x() * w.y() - u.y() * w.x(); }
 
@@ -88,6 +94,7 @@ ScalarGrid makeSketchGrid(const HeightField& field, const geometry::Camera& came
 
 std::size_t addInflated(ScalarGrid& grid, const HeightField& field, const geometry::Camera& camera, const Vec3& anchor) {
   const Vec3 fwd = camera.forward();
+  const Projector screen(camera);
   const Vec2 lo = field.origin(), hi = field.origin() + field.cell() * Vec2(field.nx() - 1, field.ny() - 1);
   const double maxH = field.maxHeight();
   const double band = kBandVoxels * grid.transform().voxelSize;
@@ -95,14 +102,14 @@ std::size_t addInflated(ScalarGrid& grid, const HeightField& field, const geomet
       grid,
       [&](const Vec3& center, double halfDiag) {
         const double s = pixelSize(camera, center);
-        const Vec2 p = screen(camera, center);
+        const Vec2 p = screen(center);
         const double r = (halfDiag + band) / s;
         if (p.x() + r < lo.x() || p.y() + r < lo.y() || p.x() - r > hi.x() || p.y() - r > hi.y()) return 0;
         if (std::abs((center - anchor).dot(fwd)) - halfDiag > maxH * s + band) return 0;
         return 1;
       },
       [&](const Vec3& x, float old) {
-        const Vec2 p = screen(camera, x);
+        const Vec2 p = screen(x);
         const double s = pixelSize(camera, x);
         const double z = std::abs((x - anchor).dot(fwd));
         // Distance-like: the height field's thickness, or the in-plane distance near the outline.
@@ -161,18 +168,19 @@ double leftDistance(const geometry::Stroke& s, const Vec2& q) {
 
 std::size_t cutScreenRegion(ScalarGrid& grid, const geometry::Stroke& stroke, const geometry::Camera& camera, int side) {
   const geometry::Stroke ext = extendToScreenEdges(stroke, camera);
+  const Projector screen(camera);
   const double band = kBandVoxels * grid.transform().voxelSize;
   const double sgn = side >= 0 ? 1.0 : -1.0;
   return updateBricks(
       grid,
       [&](const Vec3& center, double halfDiag) {
-        const double d = sgn * leftDistance(ext, screen(camera, center)) * pixelSize(camera, center);
+        const double d = sgn * leftDistance(ext, screen(center)) * pixelSize(camera, center);
         if (d - halfDiag > band) return 2;
         if (d + halfDiag < -band) return 0;
         return 1;
       },
       [&](const Vec3& x, float old) {
-        return std::max(double(old), sgn * leftDistance(ext, screen(camera, x)) * pixelSize(camera, x));
+        return std::max(double(old), sgn * leftDistance(ext, screen(x)) * pixelSize(camera, x));
       });
 }
 

@@ -192,24 +192,29 @@ geometry::Mesh extractSurface(const ScalarGrid& grid, const ExtractOptions& opti
 void taubinSmooth(geometry::Mesh& mesh, int iterations, double lambda, double mu) {
   const std::size_t nv = mesh.positions.size();
   if (nv == 0 || iterations <= 0) return;
-  // Neighbours as a compressed adjacency list (each triangle edge both ways, duplicates removed).
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
-  edges.reserve(mesh.triangles.size() * 6);
+  // Neighbours as a compressed adjacency list: each corner contributes its two triangle
+  // neighbours, then each vertex's short list is deduplicated in place.
+  std::vector<std::uint32_t> start(nv + 1, 0);
+  for (const auto& t : mesh.triangles)
+    for (auto v : t) start[v + 1] += 2;
+  std::partial_sum(start.begin(), start.end(), start.begin());
+  std::vector<std::uint32_t> adj(start.back()), fill(start.begin(), start.end() - 1);
   for (const auto& t : mesh.triangles)
     for (int k = 0; k < 3; ++k) {
-      edges.emplace_back(t[k], t[(k + 1) % 3]);
-      edges.emplace_back(t[(k + 1) % 3], t[k]);
+      const std::uint32_t v = t[k];
+      adj[fill[v]++] = t[(k + 1) % 3];
+      adj[fill[v]++] = t[(k + 2) % 3];
     }
-  std::sort(edges.begin(), edges.end());
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-  std::vector<std::uint32_t> start(nv + 1, 0), adj(edges.size());
-  for (const auto& e : edges) ++start[e.first + 1];
-  std::partial_sum(start.begin(), start.end(), start.begin());
-  for (std::size_t i = 0; i < edges.size(); ++i) adj[i] = edges[i].second;
+  std::vector<std::uint32_t> count(nv);
+  parallelFor(nv, [&](std::size_t v) {
+    auto b = adj.begin() + start[v], e = adj.begin() + start[v + 1];
+    std::sort(b, e);
+    count[v] = std::uint32_t(std::unique(b, e) - b);
+  }, 4096);
   std::vector<Vec3> next(nv);
   auto step = [&](double factor) {
     parallelFor(nv, [&](std::size_t v) {
-      const std::uint32_t b = start[v], e = start[v + 1];
+      const std::uint32_t b = start[v], e = start[v] + count[v];
       if (b == e) {
         next[v] = mesh.positions[v];
         return;

@@ -1,0 +1,67 @@
+// Sketch modeling: one Create (inflate + CSG + surface extraction + smoothing) and full surface
+// extraction throughput.
+
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+
+#include "cutaway/model/operation.h"
+#include "cutaway/sketch/sketch_volume.h"
+#include "cutaway/volume/surface_extraction.h"
+
+using namespace cutaway;
+
+namespace {
+
+geometry::Camera camera() {
+  geometry::Camera c;
+  c.projection = geometry::Projection::Orthographic;
+  c.eye = Vec3(0, 0, 5);
+  c.orthoHeight = 2.0;
+  c.width = c.height = 600;
+  return c;
+}
+
+geometry::Stroke blob(double cx, double cy, double r) {
+  std::vector<Vec2> p;
+  for (int i = 0; i < 160; ++i) {
+    const double a = 2 * M_PI * i / 160;
+    const double rr = r * (1 + 0.1 * std::sin(3 * a));
+    p.emplace_back(cx + rr * std::cos(a), cy + rr * std::sin(a));
+  }
+  return geometry::Stroke(p, true);
+}
+
+// A model with one blob, the starting point of each measured Create.
+model::Model startModel(int resolution) {
+  model::Model m;
+  model::applyOperation(m, model::Operation{"create", {blob(300, 300, 200)}, camera(), {{"resolution", resolution}}});
+  return m;
+}
+
+}  // namespace
+
+static void BM_Sketch_CreateOperation(benchmark::State& state) {
+  const int n = int(state.range(0));
+  const model::Model start = startModel(n);
+  const model::Operation add{"create", {blob(420, 200, 90)}, camera(), {{"resolution", n}}};
+  std::size_t triangles = 0;
+  for (auto _ : state) {
+    model::Model m = start;  // snapshot copy: shared bricks
+    model::applyOperation(m, add);
+    triangles = m.region("body").surface->triangleCount();
+  }
+  state.counters["triangles"] = double(triangles);
+}
+BENCHMARK(BM_Sketch_CreateOperation)->Arg(256)->Arg(512)->Unit(benchmark::kMillisecond)->Iterations(5);
+
+static void BM_Sketch_ExtractSurface(benchmark::State& state) {
+  const int n = int(state.range(0));
+  const model::Model m = startModel(n);
+  const auto& grid = *m.region("body").volume;
+  std::size_t triangles = 0;
+  for (auto _ : state) triangles = volume::extractSurface(grid).triangleCount();
+  state.counters["triangles"] = double(triangles);
+  state.counters["Mvoxels/s"] = benchmark::Counter(double(n) * n * n * 1e-6, benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_Sketch_ExtractSurface)->Arg(256)->Arg(512)->Unit(benchmark::kMillisecond);
