@@ -69,6 +69,7 @@ add_library(cutaway_core
   src/sketch/inflate.cpp
   src/sketch/sketch_volume.cpp
   src/sketch/sketch_operations.cpp
+  src/sketch/extrude.cpp
   src/cut/plane_cut.cpp
   src/cut/cap_texture.cpp
   src/cut/cut_scene.cpp
@@ -130,6 +131,7 @@ if(CUTAWAY_BUILD_TESTS)
     tests/io/volume_file_test.cpp
     tests/sketch/inflate_test.cpp
     tests/sketch/sketch_operations_test.cpp
+    tests/sketch/extrude_test.cpp
     tests/cut/plane_cut_test.cpp
     tests/cut/cap_texture_test.cpp
     tests/cut/cut_scene_test.cpp

@@ -1,10 +1,12 @@
 // Document operations of sketch modeling (owada2003): create, cut, deactivate, reactivate.
 
+#include <algorithm>
 #include <map>
 
 #include "cutaway/error.h"
 #include "cutaway/model/operation.h"
 #include "cutaway/model/params.h"
+#include "cutaway/sketch/extrude.h"
 #include "cutaway/sketch/sketch_volume.h"
 
 namespace cutaway::model {
@@ -95,9 +97,65 @@ void reactivate(Model& model, const Operation& op, const OperationContext&) {
   rebuild(r, p);
 }
 
+// The camera of the second stage: recorded in params.second_camera, or the automatic rotation.
+geometry::Camera secondCamera(const Operation& op, const sketch::SurfaceContour& contour) {
+  if (op.params.contains("second_camera")) {
+    try {
+      return op.params.at("second_camera").get<geometry::Camera>();
+    } catch (const Error& e) {
+      throw Error(ErrorCode::InvalidArgument, std::string("parameter 'second_camera': ") + e.what());
+    }
+  }
+  return sketch::cameraForExtrusion(*op.camera, contour);
+}
+
+void extrudeOp(Model& model, const Operation& op, const OperationContext&) {
+  Params p(op.params);
+  const geometry::Camera& camera = requireCamera(op);
+  if (op.strokes.size() != 2)
+    throw Error(ErrorCode::InvalidStroke, "extrude takes two strokes (the contour on the surface, then the silhouette), got " + std::to_string(op.strokes.size()));
+  Region& r = model.region(p.string("region", "body"));
+  if (!r.volume) throw Error(ErrorCode::InvalidArgument, "region '" + r.name + "' has no volume");
+  const volume::ScalarGrid active = sketch::activeVolume(r);
+  const sketch::SurfaceContour contour = sketch::projectOntoSurface(active, op.strokes[0], camera);
+  sketch::extrude(*r.volume, contour, secondCamera(op, contour), op.strokes[1]);
+  rebuild(r, p);
+}
+
+void loopExtrudeOp(Model& model, const Operation& op, const OperationContext&) {
+  Params p(op.params);
+  const geometry::Camera& camera = requireCamera(op);
+  if (op.strokes.size() != 2)
+    throw Error(ErrorCode::InvalidStroke, "loop_extrude takes two strokes (the contour on the exposed face, then the surrounding loop), got " +
+                                              std::to_string(op.strokes.size()));
+  Region& r = model.region(p.string("region", "body"));
+  if (!r.volume) throw Error(ErrorCode::InvalidArgument, "region '" + r.name + "' has no volume");
+  const sketch::SurfaceContour contour = sketch::projectOntoSurface(sketch::activeVolume(r), op.strokes[0], camera);
+  sketch::loopExtrude(*r.volume, contour, secondCamera(op, contour), op.strokes[1]);
+  rebuild(r, p);
+}
+
+void sweepOp(Model& model, const Operation& op, const OperationContext&) {
+  Params p(op.params);
+  const geometry::Camera& camera = requireCamera(op);
+  if (op.strokes.size() < 2)
+    throw Error(ErrorCode::InvalidStroke, "sweep takes one or more contours and then the path stroke, got " + std::to_string(op.strokes.size()) + " stroke(s)");
+  Region& r = model.region(p.string("region", "body"));
+  if (!r.volume) throw Error(ErrorCode::InvalidArgument, "region '" + r.name + "' has no volume");
+  const volume::ScalarGrid active = sketch::activeVolume(r);
+  std::vector<sketch::SurfaceContour> contours;
+  for (std::size_t i = 0; i + 1 < op.strokes.size(); ++i) contours.push_back(sketch::projectOntoSurface(active, op.strokes[i], camera));
+  const auto& outer = *std::max_element(contours.begin(), contours.end(), [](const auto& a, const auto& b) { return a.majorHalf < b.majorHalf; });
+  sketch::sweep(*r.volume, contours, secondCamera(op, outer), op.strokes.back());
+  rebuild(r, p);
+}
+
 }  // namespace
 
 void addSketchOperations(HandlerMap& h) {
+  h["extrude"] = extrudeOp;
+  h["loop_extrude"] = loopExtrudeOp;
+  h["sweep"] = sweepOp;
   h["create"] = create;
   h["cut"] = cut;
   h["deactivate"] = deactivate;

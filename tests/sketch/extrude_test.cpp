@@ -1,0 +1,170 @@
+#include "cutaway/sketch/extrude.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "cutaway/error.h"
+#include "cutaway/geometry/mesh_topology.h"
+#include "cutaway/model/history.h"
+#include "cutaway/sketch/sketch_volume.h"
+
+using namespace cutaway;
+using namespace cutaway::model;
+using geometry::Stroke;
+
+namespace {
+
+geometry::Camera frontCamera() {
+  geometry::Camera c;
+  c.projection = geometry::Projection::Orthographic;
+  c.eye = Vec3(0, 0, 5);
+  c.orthoHeight = 2.0;
+  c.width = c.height = 400;
+  return c;
+}
+
+Stroke circle(double r, double cx = 200, double cy = 200, bool reverse = false, int n = 96) {
+  std::vector<Vec2> p;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * M_PI * i / n * (reverse ? -1 : 1);
+    p.emplace_back(cx + r * std::cos(a), cy + r * std::sin(a));
+  }
+  return Stroke(p, true);
+}
+
+// A ball of radius 0.5 (100 px) at the origin.
+History ball() {
+  History h;
+  h.apply(Operation{"create", {circle(100)}, frontCamera(), {{"resolution", 80}}});
+  return h;
+}
+
+const geometry::Mesh& body(const History& h) { return *h.model().region("body").surface; }
+double volumeOf(const History& h) { return geometry::signedVolume(body(h)); }
+geometry::MeshTopology topo(const History& h) { return geometry::analyzeTopology(body(h)); }
+
+// The contour (radius 25 px at the screen center) projected on the ball, and the camera that
+// shows it edge-on.
+std::pair<sketch::SurfaceContour, geometry::Camera> frontContour(const History& h) {
+  auto contour = sketch::projectOntoSurface(sketch::activeVolume(h.model().region("body")), circle(25), frontCamera());
+  return {contour, sketch::cameraForExtrusion(frontCamera(), contour)};
+}
+
+// A U from one contour end to the other, bulging `depthPx` toward screen +y (-1: toward -y).
+Stroke uStroke(const Vec2& a, const Vec2& b, double depthPx, int n = 40) {
+  std::vector<Vec2> p;
+  for (int i = 0; i <= n; ++i) {
+    const double t = double(i) / n;
+    const Vec2 base = a + t * (b - a);
+    p.push_back(base + Vec2(0, depthPx * std::sin(M_PI * t)));
+  }
+  return Stroke(p);
+}
+
+}  // namespace
+
+TEST(Extrude, ContourProjectsOntoTheSurfaceAndRotationShowsItEdgeOn) {
+  History h = ball();
+  auto [contour, cam2] = frontContour(h);
+  EXPECT_NEAR(contour.center.z(), 0.48, 0.03);
+  EXPECT_GT(contour.normal.z(), 0.95);
+  EXPECT_NEAR(contour.majorHalf, 0.125, 0.02);
+  // Edge-on: the contour is perpendicular to the screen, its normal points up the screen.
+  EXPECT_NEAR(std::abs(cam2.forward().dot(contour.normal)), 0.0, 1e-9);
+  const Vec3 c = cam2.project(contour.center), up = cam2.project(contour.center + 0.1 * contour.normal);
+  EXPECT_LT(up.y(), c.y() - 5);
+  auto [a, b] = sketch::contourEnds(cam2, contour);
+  EXPECT_NEAR((a - b).norm(), 50.0, 8.0);
+  EXPECT_TRUE(sketch::isExtrusionStroke(cam2, contour, uStroke(a, b, -60)));
+  EXPECT_FALSE(sketch::isExtrusionStroke(cam2, contour, Stroke({a, a + Vec2(0, -150)})));
+  EXPECT_THROW(sketch::projectOntoSurface(sketch::activeVolume(h.model().region("body")), circle(20, 30, 30), frontCamera()), Error);
+}
+
+TEST(Extrude, OutwardAddsAProtuberance) {
+  History h = ball();
+  const double before = volumeOf(h);
+  auto [contour, cam2] = frontContour(h);
+  auto [a, b] = sketch::contourEnds(cam2, contour);
+  h.apply(Operation{"extrude", {circle(25), uStroke(a, b, -80)}, frontCamera(), {}});
+  EXPECT_GT(volumeOf(h), before * 1.01);
+  EXPECT_TRUE(topo(h).watertight());
+  EXPECT_EQ(topo(h).genus(), 0);
+  EXPECT_GT(body(h).bounds().hi.z(), 0.6);  // it sticks out of the front
+}
+
+TEST(Extrude, ShortInwardStrokeMakesADent) {
+  History h = ball();
+  const double before = volumeOf(h);
+  auto [contour, cam2] = frontContour(h);
+  auto [a, b] = sketch::contourEnds(cam2, contour);
+  h.apply(Operation{"extrude", {circle(25), uStroke(a, b, 40)}, frontCamera(), {}});
+  EXPECT_LT(volumeOf(h), before * 0.995);
+  EXPECT_EQ(topo(h).genus(), 0);
+}
+
+TEST(Extrude, InwardStrokeThroughTheSolidMakesAHole) {
+  History h = ball();
+  auto [contour, cam2] = frontContour(h);
+  auto [a, b] = sketch::contourEnds(cam2, contour);
+  // Down through the ball (200 px deep) and out of the back.
+  std::vector<Vec2> p{a, a + Vec2(0, 260), b + Vec2(0, 260), b};
+  h.apply(Operation{"extrude", {circle(25), Stroke(p)}, frontCamera(), {}});
+  EXPECT_TRUE(topo(h).watertight());
+  EXPECT_EQ(topo(h).genus(), 1);
+}
+
+TEST(Extrude, LoopExtrusionOnAnExposedFaceMakesAHollowObject) {
+  History h = ball();
+  // Deactivate the left half: a vertical line through the center with a corner turning left.
+  std::vector<Vec2> pts;
+  for (int y = 390; y >= 40; y -= 10) pts.emplace_back(200, y);
+  for (int x = 190; x >= 150; x -= 10) pts.emplace_back(x, 40);
+  const Stroke line(pts);
+  h.apply(Operation{"deactivate", {line}, frontCamera(), {}});
+  // Look at the exposed face, draw a contour on it, then a loop around its edge-on view.
+  const geometry::Camera faceCam = sketch::cameraFacingCut(frontCamera(), Stroke({pts.front(), Vec2(200, 40)}), 1);
+  auto contour = sketch::projectOntoSurface(sketch::activeVolume(h.model().region("body")), circle(40), faceCam);
+  EXPECT_GT(std::abs(contour.normal.x()), 0.95);  // on the flat face x = 0
+  const geometry::Camera loopCam = sketch::cameraForExtrusion(faceCam, contour);
+  auto [a, b] = sketch::contourEnds(loopCam, contour);
+  const Vec2 mid = 0.5 * (a + b);
+  h.apply(Operation{"loop_extrude", {circle(40), circle(0.65 * (a - b).norm(), mid.x(), mid.y())}, faceCam, {}});
+  h.apply(Operation{"reactivate", {}, std::nullopt, nlohmann::json::object()});
+  // Two closed shells: the ball and the wall of the cavity inside it.
+  auto t = topo(h);
+  EXPECT_TRUE(t.watertight() && t.oriented());
+  EXPECT_EQ(t.components, 2u);
+  std::size_t n = 0;
+  auto comp = geometry::triangleComponents(body(h), &n);
+  double inner = 0;
+  for (std::uint32_t c = 0; c < 2; ++c) {
+    geometry::Mesh part;
+    part.positions = body(h).positions;
+    for (std::size_t i = 0; i < comp.size(); ++i)
+      if (comp[i] == c) part.triangles.push_back(body(h).triangles[i]);
+    const double v = geometry::signedVolume(part);
+    if (v < 0) inner = -v;  // the cavity wall faces inward
+  }
+  EXPECT_GT(inner, 1e-4);
+}
+
+TEST(Extrude, SweepOfNestedContoursMakesATube) {
+  History h = ball();
+  auto [contour, cam2] = frontContour(h);
+  const Vec3 c = cam2.project(contour.center);
+  // Straight through the ball and out of the back.
+  const Stroke path({Vec2(c.x(), c.y()), Vec2(c.x(), c.y() + 150), Vec2(c.x(), c.y() + 260)});
+  h.apply(Operation{"sweep", {circle(30), circle(16, 200, 200, true), path}, frontCamera(), {}});
+  EXPECT_TRUE(topo(h).watertight());
+  EXPECT_EQ(topo(h).genus(), 1);
+}
+
+TEST(Extrude, BadStrokesChangeNothing) {
+  History h = ball();
+  const auto before = h.model().digest();
+  EXPECT_THROW(h.apply(Operation{"extrude", {circle(25)}, frontCamera(), {}}), Error);
+  EXPECT_THROW(h.apply(Operation{"extrude", {circle(20, 20, 20), Stroke({{0, 0}, {5, 5}})}, frontCamera(), {}}), Error);
+  EXPECT_THROW(h.apply(Operation{"sweep", {circle(25)}, frontCamera(), {}}), Error);
+  EXPECT_EQ(h.model().digest(), before);
+}
