@@ -59,7 +59,8 @@ void upgrade(json& j, int& version) { (void)j; (void)version; }
 json Document::toJson() const {
   json ops = json::array();
   for (const auto& op : operations) {
-    json o{{"op", op.type}, {"params", op.params}};
+    // A default-constructed json is null; documents always carry an object.
+    json o{{"op", op.type}, {"params", op.params.is_null() ? json::object() : op.params}};
     if (!op.strokes.empty()) {
       json strokes = json::array();
       for (const auto& s : op.strokes) strokes.push_back(strokeToJson(s));

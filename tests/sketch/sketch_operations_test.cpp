@@ -152,6 +152,8 @@ TEST(SketchOperations, BadStrokesLeaveTheModelUnchanged) {
   expectError(sketchOp("create", {Stroke({{0, 0}, {std::nan(""), 3}, {5, 5}}, true)}));
   expectError(sketchOp("cut", {Stroke({{5, 390}, {5, 10}})}));   // left of it there is nothing
   expectError(sketchOp("cut", {Stroke()}));
+  expectError(sketchOp("cut", {Stroke({{100, 100}, {300, 300}, {300, 100}, {100, 300}})}));  // crosses itself
+  expectError(sketchOp("cut", {Stroke({{std::nan(""), 100}, {300, 300}})}));
   expectError(sketchOp("deactivate", {Stroke({{200, 380}, {200, 20}})}));  // no corner
   Operation noCamera = sketchOp("create", {circle(50)});
   noCamera.camera.reset();
