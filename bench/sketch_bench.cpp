@@ -55,6 +55,23 @@ static void BM_Sketch_CreateOperation(benchmark::State& state) {
 }
 BENCHMARK(BM_Sketch_CreateOperation)->Arg(256)->Arg(512)->Unit(benchmark::kMillisecond)->Iterations(5);
 
+// The case: one Create on a blob of about 20k triangles (a volume with room around it,
+// scaled with the resolution so the blob has about the same triangle count at 256 and 512).
+static void BM_Sketch_CreateOnSmallBlob(benchmark::State& state) {
+  const int n = int(state.range(0));
+  model::Model start;
+  model::applyOperation(start, model::Operation{"create", {blob(300, 300, 150)}, camera(), {{"resolution", n}, {"domain", 5.66 * n / 256.0}}});
+  const model::Operation add{"create", {blob(400, 220, 60)}, camera(), {}};
+  std::size_t triangles = 0;
+  for (auto _ : state) {
+    model::Model m = start;
+    model::applyOperation(m, add);
+    triangles = m.region("body").surface->triangleCount();
+  }
+  state.counters["triangles"] = double(triangles);
+}
+BENCHMARK(BM_Sketch_CreateOnSmallBlob)->Arg(256)->Arg(512)->Unit(benchmark::kMillisecond)->Iterations(5);
+
 static void BM_Sketch_ExtractSurface(benchmark::State& state) {
   const int n = int(state.range(0));
   const model::Model m = startModel(n);

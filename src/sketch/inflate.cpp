@@ -1,6 +1,6 @@
 #include "cutaway/sketch/inflate.h"
 
-#include <Eigen/IterativeLinearSolvers>
+#include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 #include <algorithm>
 #include <cmath>
@@ -127,12 +127,10 @@ HeightField inflate(const std::vector<geometry::Stroke>& input, const InflateOpt
     }
   Eigen::SparseMatrix<double> a(unknowns, unknowns);
   a.setFromTriplets(triplets.begin(), triplets.end());
-  // Incomplete Cholesky preconditioning cuts the iterations several times over plain CG.
-  Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper, Eigen::IncompleteCholesky<double>> cg;
-  cg.setTolerance(options.tolerance);
-  cg.setMaxIterations(4 * (nx + ny) + 100);
-  cg.compute(a);
-  Eigen::VectorXd u = cg.solve(rhs);
+  // A sparse direct factorization: on these 2D grids it beats (preconditioned) CG several times over.
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(a);
+  if (solver.info() != Eigen::Success) throw Error(ErrorCode::Internal, "inflate: the Poisson system could not be factorized");
+  Eigen::VectorXd u = solver.solve(rhs);
   reportProgress(progress, 0.9, "inflate");
 
   std::vector<double> h(inside.size(), 0.0);

@@ -22,7 +22,10 @@ const geometry::Camera& requireCamera(const Operation& op) {
 
 void rebuild(Region& r, const Params& p) {
   const int smooth = p.integer("smooth_iterations", 10, 0, 100);
-  r.surface = std::make_shared<const geometry::Mesh>(sketch::sketchSurface(sketch::activeVolume(r), smooth));
+  // A private copy of the cache: undo snapshots keep theirs (copies share the block results).
+  auto cache = r.surfaceCache ? std::make_shared<volume::SurfaceCache>(*r.surfaceCache) : std::make_shared<volume::SurfaceCache>();
+  r.surface = std::make_shared<const geometry::Mesh>(sketch::sketchSurface(sketch::activeVolume(r), smooth, cache.get()));
+  r.surfaceCache = std::move(cache);
 }
 
 void create(Model& model, const Operation& op, const OperationContext&) {
@@ -38,7 +41,8 @@ void create(Model& model, const Operation& op, const OperationContext&) {
     Region r;
     r.name = name;
     r.material.color = p.color("color", Color{0.93f, 0.62f, 0.45f, 1});
-    r.volume = sketch::makeSketchGrid(field, camera, anchor, p.integer("resolution", 256, 16, volume::kMaxGridResolution));
+    r.volume = sketch::makeSketchGrid(field, camera, anchor, p.integer("resolution", 256, 16, volume::kMaxGridResolution),
+                                      p.number("domain", 0.0, 0.0, 1e9));
     model.add(std::move(r));
   }
   Region& r = model.region(name);

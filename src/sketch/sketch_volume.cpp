@@ -77,7 +77,7 @@ std::size_t updateBricks(ScalarGrid& grid, Touches&& touches, F&& f) {
 
 }  // namespace
 
-ScalarGrid makeSketchGrid(const HeightField& field, const geometry::Camera& camera, const Vec3& anchor, int resolution) {
+ScalarGrid makeSketchGrid(const HeightField& field, const geometry::Camera& camera, const Vec3& anchor, int resolution, double domain) {
   if (resolution < 16 || resolution > volume::kMaxGridResolution)
     throw Error(ErrorCode::InvalidArgument, "resolution must be in [16, " + std::to_string(volume::kMaxGridResolution) + "], got " +
                                                 std::to_string(resolution));
@@ -86,7 +86,8 @@ ScalarGrid makeSketchGrid(const HeightField& field, const geometry::Camera& came
   const double depth = camera.project(anchor).z();
   const Vec3 center = camera.unproject(Vec3(c.x(), c.y(), depth));
   const double extent = std::max({double(field.nx()), double(field.ny())}) * field.cell() * s;
-  const double side = 2.0 * std::max(extent, 2.0 * field.maxHeight() * s);
+  if (!(domain >= 0) || !std::isfinite(domain)) throw Error(ErrorCode::InvalidArgument, "domain must be a non-negative size, got " + std::to_string(domain));
+  const double side = domain > 0 ? domain : 2.0 * std::max(extent, 2.0 * field.maxHeight() * s);
   const double voxel = side / (resolution - 1);
   volume::GridTransform t{center - Vec3::Constant(0.5 * side), voxel};
   return ScalarGrid(volume::Index3(resolution, resolution, resolution), float(kBandVoxels * voxel), t);
@@ -191,8 +192,8 @@ ScalarGrid activeVolume(const model::Region& region) {
   return g;
 }
 
-geometry::Mesh sketchSurface(const ScalarGrid& grid, int smoothIterations) {
-  geometry::Mesh m = volume::extractSurface(grid);
+geometry::Mesh sketchSurface(const ScalarGrid& grid, int smoothIterations, volume::SurfaceCache* cache) {
+  geometry::Mesh m = volume::extractSurface(grid, {}, cache);
   volume::taubinSmooth(m, smoothIterations);
   m.computeNormals();
   return m;

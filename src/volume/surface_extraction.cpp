@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
+#include <memory>
 #include <numeric>
 #include <unordered_map>
 
@@ -71,15 +73,21 @@ const CaseTable& caseTable() {
 
 constexpr int kBlock = 8;  // cells per block side, matching the grid's bricks
 
-struct BlockOutput {
+}  // namespace
+
+namespace detail {
+struct BlockMesh {
   std::vector<std::uint64_t> keys;  // global edge key per local vertex
   std::vector<Vec3> positions;
   std::vector<Tri> triangles;
 };
+}  // namespace detail
 
+namespace {
+using BlockOutput = detail::BlockMesh;
 }  // namespace
 
-geometry::Mesh extractSurface(const ScalarGrid& grid, const ExtractOptions& options, const ProgressFn& progress) {
+geometry::Mesh extractSurface(const ScalarGrid& grid, const ExtractOptions& options, SurfaceCache* cache, const ProgressFn& progress) {
   const auto& table = caseTable();
   const Index3 dims = grid.dims();
   const float iso = options.iso;
@@ -115,19 +123,46 @@ geometry::Mesh extractSurface(const ScalarGrid& grid, const ExtractOptions& opti
     }
     return true;
   };
-  std::vector<BlockOutput> out(blockCount);
+  // Which bricks differ from the cached extraction's grid (all of them without a valid cache).
+  const bool reuse = cache && cache->mDims == dims && cache->mTransform == grid.transform() && cache->mIso == iso &&
+                     cache->mClose == options.closeAtBorder && cache->mBackground == grid.background() &&
+                     cache->mBlocks.size() == blockCount;
+  std::vector<char> brickChanged(grid.brickCount(), 1);
+  if (reuse)
+    for (std::size_t b = 0; b < grid.brickCount(); ++b) {
+      const auto* now = grid.brickData(b);
+      brickChanged[b] = now != cache->mBricks[b].get() || (!now && grid.brickValue(b) != cache->mUniform[b]);
+    }
+  // A block reads the voxels from its first cell corner to kBlock past it: bricks bc-1 .. bc+1.
+  auto blockDirty = [&](const Index3& c0) {
+    const Index3 v1 = (c0 + Index3::Constant(kBlock)).cwiseMin(dims - Index3::Ones());
+    const Index3 v0 = c0.cwiseMax(Index3::Zero());
+    for (int bz = v0.z() >> 3; bz <= v1.z() >> 3; ++bz)
+      for (int by = v0.y() >> 3; by <= v1.y() >> 3; ++by)
+        for (int bx = v0.x() >> 3; bx <= v1.x() >> 3; ++bx)
+          if (brickChanged[grid.brickIndex(bx, by, bz)]) return true;
+    return false;
+  };
+  std::vector<std::shared_ptr<const BlockOutput>> out(blockCount);
+  std::atomic<std::size_t> extracted{0};
   parallelFor(blockCount, [&](std::size_t b) {
     const Index3 bc(int(b % std::size_t(blocks.x())), int((b / std::size_t(blocks.x())) % std::size_t(blocks.y())),
                     int(b / (std::size_t(blocks.x()) * std::size_t(blocks.y()))));
     const Index3 c0 = bc * kBlock + Index3::Constant(lo);
+    if (reuse && !blockDirty(c0)) {
+      out[b] = cache->mBlocks[b];
+      return;
+    }
     if (blockEmpty(c0)) return;
+    ++extracted;
     // Load the block's (kBlock+1)^3 corner values once.
     constexpr int n = kBlock + 1;
     float v[n][n][n];
     for (int z = 0; z < n; ++z)
       for (int y = 0; y < n; ++y)
         for (int x = 0; x < n; ++x) v[z][y][x] = grid.get(c0.x() + x, c0.y() + y, c0.z() + z);
-    BlockOutput& o = out[b];
+    auto result = std::make_shared<BlockOutput>();
+    BlockOutput& o = *result;
     std::unordered_map<std::uint64_t, std::uint32_t> local;
     const Index3 end = (c0 + Index3::Constant(kBlock)).cwiseMin(Index3(lo, lo, lo) + cells);
     for (int z = c0.z(); z < end.z(); ++z)
@@ -162,21 +197,40 @@ geometry::Mesh extractSurface(const ScalarGrid& grid, const ExtractOptions& opti
             o.triangles.push_back(tri);
           }
         }
+    if (!o.triangles.empty()) out[b] = std::move(result);
   }, 4);
+  if (cache) {
+    cache->mDims = dims;
+    cache->mTransform = grid.transform();
+    cache->mIso = iso;
+    cache->mClose = options.closeAtBorder;
+    cache->mBackground = grid.background();
+    cache->mBricks.resize(grid.brickCount());
+    cache->mUniform.resize(grid.brickCount());
+    for (std::size_t b = 0; b < grid.brickCount(); ++b) {
+      cache->mBricks[b] = grid.brickStorage(b);
+      cache->mUniform[b] = grid.brickValue(b);
+    }
+    cache->mBlocks = out;
+    cache->mExtracted = extracted;
+  }
   reportProgress(progress, 0.8, "extract surface");
   // Merge blocks: vertices on block borders are shared through their global edge keys.
   geometry::Mesh mesh;
   std::size_t totalV = 0, totalT = 0;
   for (const auto& o : out) {
-    totalV += o.positions.size();
-    totalT += o.triangles.size();
+    if (!o) continue;
+    totalV += o->positions.size();
+    totalT += o->triangles.size();
   }
   mesh.positions.reserve(totalV);
   mesh.triangles.reserve(totalT);
   std::unordered_map<std::uint64_t, std::uint32_t> global;
   global.reserve(totalV / 4 + 16);
   std::vector<std::uint32_t> remap;
-  for (const auto& o : out) {
+  for (const auto& block : out) {
+    if (!block) continue;
+    const BlockOutput& o = *block;
     remap.resize(o.positions.size());
     for (std::size_t i = 0; i < o.positions.size(); ++i) {
       auto [it, inserted] = global.emplace(o.keys[i], std::uint32_t(mesh.positions.size()));

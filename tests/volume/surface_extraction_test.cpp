@@ -105,3 +105,25 @@ TEST(SurfaceExtraction, TaubinSmoothingKeepsVolumeAndTopology) {
   taubinSmooth(laplace, 10, 0.5, -0.0);  // plain Laplacian shrinks
   EXPECT_LT(geometry::signedVolume(laplace), geometry::signedVolume(m));
 }
+
+TEST(SurfaceExtraction, CacheReextractsOnlyTouchedBlocksAndGivesTheSameSurface) {
+  ScalarGrid g = sampled(96, 2.0, [](const Vec3& p) { return p.norm() - 0.7; });
+  SurfaceCache cache;
+  geometry::Mesh first = extractSurface(g, {}, &cache);
+  const std::size_t all = cache.blocksExtracted();
+  EXPECT_GT(all, 0u);
+  // Edit one corner of the sphere (a copy shares every other brick).
+  ScalarGrid edited = g;
+  for (int k = 70; k < 80; ++k)
+    for (int j = 40; j < 56; ++j)
+      for (int i = 40; i < 56; ++i) edited.set(i, j, k, 0.05f);
+  geometry::Mesh incremental = extractSurface(edited, {}, &cache);
+  EXPECT_LT(cache.blocksExtracted(), all / 4);
+  geometry::Mesh full = extractSurface(edited);
+  EXPECT_EQ(incremental.triangleCount(), full.triangleCount());
+  EXPECT_NEAR(geometry::signedVolume(incremental), geometry::signedVolume(full), 1e-12);
+  EXPECT_TRUE(geometry::analyzeTopology(incremental).watertight());
+  // An unchanged grid extracts nothing new.
+  extractSurface(edited, {}, &cache);
+  EXPECT_EQ(cache.blocksExtracted(), 0u);
+}

@@ -12,6 +12,7 @@
 #include "cutaway/geometry/stroke.h"
 #include "cutaway/hash.h"
 #include "cutaway/volume/grid.h"
+#include "cutaway/volume/surface_extraction.h"
 
 namespace cutaway::model {
 
@@ -43,6 +44,9 @@ struct Region {
   /// it is; the surface shows the volume minus these screen regions.
   std::vector<ScreenMask> deactivatedParts;
   bool hollowWhenCut = false;  ///< shown as a hole rather than a filled section when cut
+  /// Derived, not content: the block results of the last surface extraction of `volume`, so the
+  /// next operation re-extracts only the bricks it touched. Not part of the digest.
+  std::shared_ptr<const volume::SurfaceCache> surfaceCache;
   /// Optional colors by surface triangle group (e.g. outer, inner walls, caps after a cut);
   /// groups past the end use the material color.
   std::vector<Color> groupColors;

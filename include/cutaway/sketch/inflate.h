@@ -19,7 +19,6 @@ struct InflateOptions {
   double cellPx = 0.0;
   int maxCells = 160;       ///< in [16, 1024]
   double thickness = 1.0;   ///< scales the height; 1 keeps circles round, in (0, 10]
-  double tolerance = 1e-6;  ///< conjugate-gradient relative residual
 };
 
 /// The inflated height over the screen, in pixels, zero outside the region.

@@ -22,8 +22,9 @@ double pixelSize(const geometry::Camera& camera, const Vec3& x);
 
 /// A new, empty grid for a sketch whose first shape is `field` drawn through `camera` on the
 /// plane through `anchor` facing the viewer: a cube around the shape, `resolution` voxels a
-/// side (16..512).
-volume::ScalarGrid makeSketchGrid(const HeightField& field, const geometry::Camera& camera, const Vec3& anchor, int resolution);
+/// side (16..512), `domain` world units wide (0: twice the shape's size).
+volume::ScalarGrid makeSketchGrid(const HeightField& field, const geometry::Camera& camera, const Vec3& anchor, int resolution,
+                                  double domain = 0);
 
 /// Adds (union) the inflated shape, symmetric about the drawing plane through `anchor`.
 /// Returns the number of voxels that changed.
@@ -42,8 +43,9 @@ std::size_t cutScreenRegion(volume::ScalarGrid& grid, const geometry::Stroke& st
 /// The region's volume with its deactivated parts removed (a copy; bricks are shared).
 volume::ScalarGrid activeVolume(const model::Region& region);
 
-/// The smoothed surface of a grid: marching cubes, then `smoothIterations` Taubin steps.
-geometry::Mesh sketchSurface(const volume::ScalarGrid& grid, int smoothIterations = 10);
+/// The smoothed surface of a grid: marching cubes (reusing and updating `cache` when given),
+/// then `smoothIterations` Taubin steps.
+geometry::Mesh sketchSurface(const volume::ScalarGrid& grid, int smoothIterations = 10, volume::SurfaceCache* cache = nullptr);
 
 /// Automatic rotation after a cut or deactivation (owada2003 section 3.5): the camera turned so
 /// that the cut face is parallel to the screen, looking at it from the removed side.

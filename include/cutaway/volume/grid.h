@@ -118,6 +118,9 @@ class Grid {
   }
   /// Makes brick b uniform with value v, releasing its storage.
   void setBrickUniform(std::size_t b, T v) { mSlots[b] = Slot{nullptr, v}; }
+  /// Shared ownership of brick b's storage (nullptr when uniform); holding it keeps the
+  /// storage, and so its address, alive, which lets callers detect unchanged bricks.
+  std::shared_ptr<const Brick> brickStorage(std::size_t b) const { return mSlots[b].data; }
   /// Whether brick b's storage is shared with another grid (copy-on-write pending).
   bool brickShared(std::size_t b) const { return mSlots[b].data && mSlots[b].data.use_count() > 1; }
 

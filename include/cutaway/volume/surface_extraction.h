@@ -18,10 +18,37 @@ struct ExtractOptions {
   bool closeAtBorder = true;
 };
 
+namespace detail {
+struct BlockMesh;
+}
+
+/// What the last extraction of a grid produced, block by block, so the next extraction of an
+/// edited copy re-runs only the blocks whose bricks changed (copy-on-write bricks make the
+/// comparison a pointer test). Copies share the block results.
+class SurfaceCache {
+ public:
+  /// Blocks the last extraction computed (the rest came from the cache).
+  std::size_t blocksExtracted() const { return mExtracted; }
+  std::size_t blockCount() const { return mBlocks.size(); }
+
+ private:
+  friend geometry::Mesh extractSurface(const ScalarGrid&, const struct ExtractOptions&, SurfaceCache*, const ProgressFn&);
+  Index3 mDims = Index3::Zero();
+  GridTransform mTransform;
+  float mIso = 0, mBackground = 0;
+  bool mClose = true;
+  std::vector<std::shared_ptr<const ScalarGrid::Brick>> mBricks;
+  std::vector<float> mUniform;
+  std::vector<std::shared_ptr<const detail::BlockMesh>> mBlocks;
+  std::size_t mExtracted = 0;
+};
+
 /// Triangle mesh of the iso-surface, in world coordinates, normals pointing to larger values
-/// (outward for signed distances). Threaded over bricks. Throws Error(Cancelled) if `progress`
-/// says stop.
-geometry::Mesh extractSurface(const ScalarGrid& grid, const ExtractOptions& options = {}, const ProgressFn& progress = {});
+/// (outward for signed distances). Threaded over blocks. With `cache`, blocks whose bricks did
+/// not change since the cached extraction are reused, and the cache is updated. Throws
+/// Error(Cancelled) if `progress` says stop.
+geometry::Mesh extractSurface(const ScalarGrid& grid, const ExtractOptions& options = {}, SurfaceCache* cache = nullptr,
+                              const ProgressFn& progress = {});
 
 /// Taubin's lambda|mu smoothing (no shrinkage): `iterations` pairs of uniform-Laplacian steps
 /// with factors lambda (> 0) and mu (< -lambda). Only positions change.
