@@ -3,13 +3,26 @@
 
 #include <benchmark/benchmark.h>
 
+#include <atomic>
 #include <cmath>
+#include <cstdlib>
+#include <new>
 
 #include "cutaway/cut/cap_texture.h"
 #include "cutaway/cut/plane_cut.h"
 #include "fixtures/organ_model.h"
 
 using namespace cutaway;
+
+// Counts heap allocations, to report them per cut (the Studio drag loop wants none).
+static std::atomic<std::size_t> gAllocations{0};
+void* operator new(std::size_t n) {
+  ++gAllocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace {
 
@@ -53,10 +66,12 @@ static void BM_Cut_Geometry(benchmark::State& state) {
   auto& f = organ();
   int i = 0;
   cut::CutResult r;
+  const std::size_t before = gAllocations;
   for (auto _ : state) {
     r = f.cutter.cut({planeAt(i++)});
     benchmark::DoNotOptimize(r.solid.triangles.data());
   }
+  state.counters["allocs_per_cut"] = double(gAllocations - before) / double(state.iterations());
   state.counters["input_triangles"] = double(f.triangles());
   state.counters["loops"] = double(r.stats.loops);
   state.counters["cap_triangles"] = double(r.stats.capTriangles);

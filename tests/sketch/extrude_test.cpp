@@ -168,3 +168,37 @@ TEST(Extrude, BadStrokesChangeNothing) {
   EXPECT_THROW(h.apply(Operation{"sweep", {circle(25)}, frontCamera(), {}}), Error);
   EXPECT_EQ(h.model().digest(), before);
 }
+
+TEST(Extrude, UndoAfterEverySketchOperationIsBitIdentical) {
+  History h = ball();
+  std::vector<std::uint64_t> digests{h.model().digest()};
+  std::vector<std::uint64_t> volumes;
+  auto volumeDigest = [&] {
+    Digest d;
+    h.model().region("body").volume->digest(d);
+    return d.result();
+  };
+  volumes.push_back(volumeDigest());
+  auto [contour, cam2] = frontContour(h);
+  auto [a, b] = sketch::contourEnds(cam2, contour);
+  const std::vector<Operation> ops{
+      Operation{"extrude", {circle(25), uStroke(a, b, -60)}, frontCamera(), {}},
+      Operation{"extrude", {circle(20, 150, 230), uStroke(a, b, 30)}, frontCamera(), {}},
+      Operation{"sweep", {circle(18, 260, 180), Stroke({Vec2(200, 200), Vec2(200, 120)})}, frontCamera(), {}},
+      Operation{"cut", {Stroke({{60, 390}, {60, 10}})}, frontCamera(), {}},
+      Operation{"deactivate", {Stroke({{200, 390}, {200, 60}, {195, 60}, {160, 60}})}, frontCamera(), {}},
+  };
+  for (const auto& op : ops) {
+    h.apply(op);
+    digests.push_back(h.model().digest());
+    volumes.push_back(volumeDigest());
+  }
+  EXPECT_EQ(volumes[5], volumes[4]);  // deactivation leaves the stored volume as it was
+  for (std::size_t i = ops.size(); i > 0; --i) {
+    h.undo();
+    EXPECT_EQ(h.model().digest(), digests[i - 1]) << ops[i - 1].type;
+    EXPECT_EQ(volumeDigest(), volumes[i - 1]) << ops[i - 1].type;
+  }
+  for (std::size_t i = 0; i < ops.size(); ++i) h.redo();
+  EXPECT_EQ(replay(h.document()).digest(), digests.back());
+}
