@@ -73,6 +73,8 @@ const char* kCompositeFs = R"(#version 330 core
 in vec2 vUv;
 uniform sampler2D uColorTex;
 uniform sampler2D uNormalDepthTex;
+uniform sampler2D uGhostTex;
+uniform int uGhost;
 uniform int uSuper;
 uniform float uRadius;
 uniform float uCreaseCos;
@@ -86,6 +88,21 @@ vec4 nd(ivec2 p) {
   ivec2 size = textureSize(uNormalDepthTex, 0);
   p = clamp(p, ivec2(0), size - 1);
   return texelFetch(uNormalDepthTex, p, 0);
+}
+
+// Silhouettes of the hidden (deactivated) solid: where its coverage or depth jumps.
+float ghostEdge(ivec2 p) {
+  ivec2 size = textureSize(uGhostTex, 0);
+  int r = int(max(1.0, uRadius));
+  float c = texelFetch(uGhostTex, clamp(p, ivec2(0), size - 1), 0).w;
+  ivec2 dirs[4] = ivec2[4](ivec2(1, 0), ivec2(0, 1), ivec2(1, 1), ivec2(1, -1));
+  for (int k = 0; k < 4; ++k) {
+    float a = texelFetch(uGhostTex, clamp(p + dirs[k] * r, ivec2(0), size - 1), 0).w;
+    float b = texelFetch(uGhostTex, clamp(p - dirs[k] * r, ivec2(0), size - 1), 0).w;
+    if ((c > 0.0) != (a > 0.0) || (c > 0.0) != (b > 0.0)) return 1.0;
+    if (c > 0.0 && abs(a + b - 2.0 * c) > 0.015 * c) return 1.0;
+  }
+  return 0.0;
 }
 
 float edgeAt(ivec2 p) {
@@ -120,6 +137,15 @@ void main() {
       if (c.w > 0.0) col = texelFetch(uColorTex, p, 0).rgb;
       else col = mix(uBgBottom.rgb, uBgTop.rgb, gl_FragCoord.y / uOutSize.y);
       if (uLines == 1) col = mix(col, vec3(0.08, 0.08, 0.1), edgeAt(p));
+      if (uGhost == 1) {
+        // Broken lines (a checker of dashes, so lines at any angle break), where the hidden
+        // solid's outline is not already on the visible surface.
+        vec4 g = texelFetch(uGhostTex, clamp(p, ivec2(0), textureSize(uGhostTex, 0) - 1), 0);
+        bool onVisible = c.w > 0.0 && abs(g.w - c.w) < 0.01 * c.w;
+        int cell = 7 * uSuper;
+        float dash = float(((p.x / cell) + (p.y / cell)) % 2);
+        if (!onVisible && dash > 0.0) col = mix(col, vec3(0.2, 0.2, 0.25), 0.75 * ghostEdge(p));
+      }
       acc += col;
     }
   outColor = vec4(acc / float(uSuper * uSuper), 1.0);
@@ -180,8 +206,10 @@ struct Renderer::Impl {
   };
   GLuint geometryProgram = 0, compositeProgram = 0, emptyVao = 0;
   GLuint fbo = 0, colorTex = 0, normalTex = 0, depthRb = 0;
+  GLuint ghostFbo = 0, ghostColorTex = 0, ghostTex = 0, ghostDepthRb = 0;
   int fboW = 0, fboH = 0;
   std::vector<GpuMesh> meshes;
+  std::vector<GpuMesh> ghosts;  // whole solids of regions with deactivated parts
 
   void release(GpuMesh& m) {
     glDeleteBuffers(1, &m.vbo);
@@ -241,18 +269,17 @@ struct Renderer::Impl {
     return g;
   }
 
-  void ensureFbo(int w, int h) {
-    if (fbo && fboW == w && fboH == h) return;
-    if (fbo) {
-      glDeleteFramebuffers(1, &fbo);
-      glDeleteTextures(1, &colorTex);
-      glDeleteTextures(1, &normalTex);
-      glDeleteRenderbuffers(1, &depthRb);
-    }
-    fboW = w;
-    fboH = h;
-    glGenFramebuffers(1, &fbo);
-    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+  void releaseFbos() {
+    for (GLuint* f : {&fbo, &ghostFbo}) glDeleteFramebuffers(1, f);
+    for (GLuint* t : {&colorTex, &normalTex, &ghostColorTex, &ghostTex}) glDeleteTextures(1, t);
+    for (GLuint* r : {&depthRb, &ghostDepthRb}) glDeleteRenderbuffers(1, r);
+    fbo = ghostFbo = 0;
+  }
+
+  // A color + normal/depth target with its own depth buffer.
+  void makeTarget(int w, int h, GLuint& target, GLuint& color, GLuint& normal, GLuint& depth) {
+    glGenFramebuffers(1, &target);
+    glBindFramebuffer(GL_FRAMEBUFFER, target);
     auto makeTex = [&](GLuint& tex, GLint internal, GLenum format, GLenum type, GLenum attachment) {
       glGenTextures(1, &tex);
       glBindTexture(GL_TEXTURE_2D, tex);
@@ -261,16 +288,25 @@ struct Renderer::Impl {
       glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
       glFramebufferTexture2D(GL_FRAMEBUFFER, attachment, GL_TEXTURE_2D, tex, 0);
     };
-    makeTex(colorTex, GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, GL_COLOR_ATTACHMENT0);
-    makeTex(normalTex, GL_RGBA32F, GL_RGBA, GL_FLOAT, GL_COLOR_ATTACHMENT1);
-    glGenRenderbuffers(1, &depthRb);
-    glBindRenderbuffer(GL_RENDERBUFFER, depthRb);
+    makeTex(color, GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, GL_COLOR_ATTACHMENT0);
+    makeTex(normal, GL_RGBA32F, GL_RGBA, GL_FLOAT, GL_COLOR_ATTACHMENT1);
+    glGenRenderbuffers(1, &depth);
+    glBindRenderbuffer(GL_RENDERBUFFER, depth);
     glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, w, h);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depthRb);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
     const GLenum bufs[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
     glDrawBuffers(2, bufs);
     if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
       throw Error(ErrorCode::Unsupported, "offscreen framebuffer is incomplete on this OpenGL driver");
+  }
+
+  void ensureFbo(int w, int h) {
+    if (fbo && fboW == w && fboH == h) return;
+    if (fbo) releaseFbos();
+    fboW = w;
+    fboH = h;
+    makeTarget(w, h, fbo, colorTex, normalTex, depthRb);
+    makeTarget(w, h, ghostFbo, ghostColorTex, ghostTex, ghostDepthRb);
   }
 };
 
@@ -286,12 +322,8 @@ Renderer::Renderer() : mImpl(std::make_unique<Impl>()) {
 
 Renderer::~Renderer() {
   for (auto& m : mImpl->meshes) mImpl->release(m);
-  if (mImpl->fbo) {
-    glDeleteFramebuffers(1, &mImpl->fbo);
-    glDeleteTextures(1, &mImpl->colorTex);
-    glDeleteTextures(1, &mImpl->normalTex);
-    glDeleteRenderbuffers(1, &mImpl->depthRb);
-  }
+  for (auto& m : mImpl->ghosts) mImpl->release(m);
+  if (mImpl->fbo) mImpl->releaseFbos();
   glDeleteVertexArrays(1, &mImpl->emptyVao);
   glDeleteProgram(mImpl->geometryProgram);
   glDeleteProgram(mImpl->compositeProgram);
@@ -315,6 +347,25 @@ void Renderer::setModel(const model::Model& model) {
   for (auto& m : mImpl->meshes)
     if (m.vao) mImpl->release(m);
   mImpl->meshes = std::move(next);
+  // Ghosts change only with deactivation; re-upload them when they do.
+  std::vector<Impl::GpuMesh> ghosts;
+  for (const auto& r : model.regions()) {
+    if (!r.visible || r.deactivated || !r.ghostSurface || r.ghostSurface->empty()) continue;
+    auto it = std::find_if(mImpl->ghosts.begin(), mImpl->ghosts.end(), [&](const Impl::GpuMesh& g) { return g.source == r.ghostSurface.get(); });
+    if (it != mImpl->ghosts.end()) {
+      ghosts.push_back(*it);
+      it->source = nullptr;
+      it->vao = it->vbo = 0;
+    } else {
+      model::Region ghost = r;
+      ghost.surface = r.ghostSurface;
+      ghost.groupColors.clear();
+      ghosts.push_back(mImpl->upload(ghost));
+    }
+  }
+  for (auto& m : mImpl->ghosts)
+    if (m.vao) mImpl->release(m);
+  mImpl->ghosts = std::move(ghosts);
 }
 
 void Renderer::draw(const geometry::Camera& camera, const RenderOptions& options, unsigned targetFbo) {
@@ -342,6 +393,18 @@ void Renderer::draw(const geometry::Camera& camera, const RenderOptions& options
     glDrawArrays(GL_TRIANGLES, 0, m.indexCount);
   }
   glBindVertexArray(0);
+  const bool ghosts = !mImpl->ghosts.empty() && options.silhouettes;
+  if (ghosts) {
+    glBindFramebuffer(GL_FRAMEBUFFER, mImpl->ghostFbo);
+    glClearBufferfv(GL_COLOR, 0, zero);
+    glClearBufferfv(GL_COLOR, 1, zero);
+    glClear(GL_DEPTH_BUFFER_BIT);
+    for (const auto& m : mImpl->ghosts) {
+      glBindVertexArray(m.vao);
+      glDrawArrays(GL_TRIANGLES, 0, m.indexCount);
+    }
+    glBindVertexArray(0);
+  }
 
   glBindFramebuffer(GL_FRAMEBUFFER, targetFbo);
   glViewport(0, 0, camera.width, camera.height);
@@ -352,8 +415,12 @@ void Renderer::draw(const geometry::Camera& camera, const RenderOptions& options
   glBindTexture(GL_TEXTURE_2D, mImpl->colorTex);
   glActiveTexture(GL_TEXTURE1);
   glBindTexture(GL_TEXTURE_2D, mImpl->normalTex);
+  glActiveTexture(GL_TEXTURE2);
+  glBindTexture(GL_TEXTURE_2D, mImpl->ghostTex);
   glUniform1i(glGetUniformLocation(cp, "uColorTex"), 0);
   glUniform1i(glGetUniformLocation(cp, "uNormalDepthTex"), 1);
+  glUniform1i(glGetUniformLocation(cp, "uGhostTex"), 2);
+  glUniform1i(glGetUniformLocation(cp, "uGhost"), ghosts ? 1 : 0);
   glUniform1i(glGetUniformLocation(cp, "uSuper"), ss);
   glUniform1f(glGetUniformLocation(cp, "uRadius"), std::clamp(options.lineWidthPx, 0.5f, 8.0f) * float(ss) * 0.5f);
   glUniform1f(glGetUniformLocation(cp, "uCreaseCos"), std::cos(options.creaseAngleDeg * float(M_PI) / 180.0f));

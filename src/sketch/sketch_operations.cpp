@@ -26,6 +26,8 @@ void rebuild(Region& r, const Params& p) {
   auto cache = r.surfaceCache ? std::make_shared<volume::SurfaceCache>(*r.surfaceCache) : std::make_shared<volume::SurfaceCache>();
   r.surface = std::make_shared<const geometry::Mesh>(sketch::sketchSurface(sketch::activeVolume(r), smooth, cache.get()));
   r.surfaceCache = std::move(cache);
+  // While parts are hidden, keep the whole solid's surface for the broken silhouette lines.
+  r.ghostSurface = r.deactivatedParts.empty() ? nullptr : std::make_shared<const geometry::Mesh>(sketch::sketchSurface(*r.volume, smooth));
 }
 
 void create(Model& model, const Operation& op, const OperationContext&) {

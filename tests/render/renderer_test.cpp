@@ -52,3 +52,36 @@ TEST(Renderer, HiddenRegionsAreNotDrawn) {
   const auto* c = a.pixel(32, 32);
   EXPECT_NEAR(c[0], c[2], 30);
 }
+
+TEST(Renderer, DeactivatedPartsShowBrokenSilhouettes) {
+  // The visible part is a small ball; the whole (ghost) solid is a larger one around it.
+  model::Model m = sphereModel(Color{0.9f, 0.5f, 0.3f, 1});
+  model::Model withGhost;
+  model::Region r = m.regions()[0];
+  r.surface = std::make_shared<const geometry::Mesh>(geometry::makeUvSphere(0.5, 48, 24));
+  r.ghostSurface = std::make_shared<const geometry::Mesh>(geometry::makeUvSphere(1.0, 64, 32));
+  withGhost.add(r);
+  geometry::Camera cam = geometry::Camera::framing(Vec3(-1, -1, -1), Vec3(1, 1, 1), 0, 0, 240, 240);
+  auto darkOnRing = [&](const io::Image& img) {
+    // Pixels near the ghost's outline (radius ~ 1 in world, well outside the visible ball).
+    const Vec3 c = cam.project(Vec3(0, 0, 0)), e = cam.project(Vec3(1, 0, 0));
+    const double radius = e.x() - c.x();
+    int dark = 0;
+    for (int y = 0; y < img.height; ++y)
+      for (int x = 0; x < img.width; ++x) {
+        const double d = std::hypot(x + 0.5 - c.x(), y + 0.5 - c.y());
+        if (std::abs(d - radius) < 3 && luminance(img.pixel(x, y)) < 120) ++dark;
+      }
+    return dark;
+  };
+  const int dashed = darkOnRing(render::renderHeadless(withGhost, cam));
+  model::Model noGhost;
+  r.ghostSurface.reset();
+  noGhost.add(r);
+  const int plain = darkOnRing(render::renderHeadless(noGhost, cam));
+  EXPECT_GT(dashed, 40) << "broken lines along the hidden outline";
+  EXPECT_LT(plain, 5);
+  // Broken, not solid: a good share of the ring stays background.
+  const Vec3 c = cam.project(Vec3(0, 0, 0)), e = cam.project(Vec3(1, 0, 0));
+  EXPECT_LT(dashed, int(2 * M_PI * (e.x() - c.x()) * 6 * 0.8));
+}

@@ -44,6 +44,9 @@ struct Region {
   /// it is; the surface shows the volume minus these screen regions.
   std::vector<ScreenMask> deactivatedParts;
   bool hollowWhenCut = false;  ///< shown as a hole rather than a filled section when cut
+  /// Derived, not content: the whole stored volume's surface while parts are deactivated;
+  /// renderers draw its silhouette as broken lines (owada2003 section 3.3).
+  std::shared_ptr<const geometry::Mesh> ghostSurface;
   /// Derived, not content: the block results of the last surface extraction of `volume`, so the
   /// next operation re-extracts only the bricks it touched. Not part of the digest.
   std::shared_ptr<const volume::SurfaceCache> surfaceCache;
