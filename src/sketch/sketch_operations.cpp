@@ -86,10 +86,10 @@ void deactivate(Model& model, const Operation& op, const OperationContext&) {
     side = p.string("side") == "right" ? -1 : 1;
   } else {
     // The corner at the end of the stroke picks the side: the tail points into it.
-    auto corner = op.strokes[0].endCorner();
-    if (!corner) throw Error(ErrorCode::InvalidStroke, "a deactivate stroke needs a corner at its end (or the parameter 'side')");
-    side = corner->side;
-    line = geometry::Stroke(std::vector<Vec2>(op.strokes[0].points().begin(), op.strokes[0].points().begin() + std::ptrdiff_t(corner->index) + 1));
+    const sketch::CutStrokeMeaning meaning = sketch::classifyCutStroke(op.strokes[0]);
+    if (!meaning.deactivate) throw Error(ErrorCode::InvalidStroke, "a deactivate stroke needs a corner at its end (or the parameter 'side')");
+    side = meaning.side;
+    line = meaning.line;
   }
   volume::ScalarGrid probe = sketch::activeVolume(r);
   if (sketch::cutScreenRegion(probe, line, camera, side) == 0)
@@ -127,7 +127,13 @@ void extrudeOp(Model& model, const Operation& op, const OperationContext&) {
   if (!r.volume) throw Error(ErrorCode::InvalidArgument, "region '" + r.name + "' has no volume");
   const volume::ScalarGrid active = sketch::activeVolume(r);
   const sketch::SurfaceContour contour = sketch::projectOntoSurface(active, op.strokes[0], camera);
-  sketch::extrude(*r.volume, contour, secondCamera(op, contour), op.strokes[1]);
+  const geometry::Camera second = secondCamera(op, contour);
+  // The Extrusion/Sweep button of the paper: a second stroke whose ends are not near the ends
+  // of the edge-on contour is a sweep path instead.
+  if (sketch::isExtrusionStroke(second, contour, op.strokes[1], p.number("end_tolerance_px", 40.0, 0.0, 1e4)))
+    sketch::extrude(*r.volume, contour, second, op.strokes[1]);
+  else
+    sketch::sweep(*r.volume, {contour}, second, op.strokes[1]);
   rebuild(r, p);
 }
 

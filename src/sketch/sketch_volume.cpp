@@ -199,6 +199,18 @@ geometry::Mesh sketchSurface(const ScalarGrid& grid, int smoothIterations, volum
   return m;
 }
 
+CutStrokeMeaning classifyCutStroke(const geometry::Stroke& stroke) {
+  stroke.validate(2);
+  CutStrokeMeaning m;
+  m.line = stroke;
+  if (auto corner = stroke.endCorner()) {
+    m.deactivate = true;
+    m.side = corner->side;
+    m.line = geometry::Stroke(std::vector<Vec2>(stroke.points().begin(), stroke.points().begin() + std::ptrdiff_t(corner->index) + 1));
+  }
+  return m;
+}
+
 geometry::Camera cameraFacingCut(const geometry::Camera& camera, const geometry::Stroke& stroke, int side) {
   stroke.validate(2);
   const Vec2 a = stroke.points().front(), b = stroke.points().back();

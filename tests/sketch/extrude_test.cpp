@@ -202,3 +202,17 @@ TEST(Extrude, UndoAfterEverySketchOperationIsBitIdentical) {
   for (std::size_t i = 0; i < ops.size(); ++i) h.redo();
   EXPECT_EQ(replay(h.document()).digest(), digests.back());
 }
+
+TEST(Extrude, SecondStrokeAwayFromTheContourEndsIsASweep) {
+  History h = ball();
+  const double before = volumeOf(h);
+  auto [contour, cam2] = frontContour(h);
+  const Vec3 c = cam2.project(contour.center);
+  // Starts at the contour's middle, not at its ends: a sweep path going out of the surface.
+  const Stroke path({Vec2(c.x(), c.y()), Vec2(c.x() + 40, c.y() - 80), Vec2(c.x() + 60, c.y() - 160)});
+  EXPECT_FALSE(sketch::isExtrusionStroke(cam2, contour, path));
+  h.apply(Operation{"extrude", {circle(25), path}, frontCamera(), {}});
+  EXPECT_GT(volumeOf(h), before * 1.01);
+  EXPECT_EQ(topo(h).genus(), 0);
+  EXPECT_GT(body(h).bounds().hi.z(), 0.7);
+}

@@ -159,3 +159,16 @@ TEST(SketchOperations, BadStrokesLeaveTheModelUnchanged) {
   noCamera.camera.reset();
   expectError(noCamera);
 }
+
+TEST(SketchOperations, CornerAtTheEndMeansDeactivate) {
+  std::vector<Vec2> pts;
+  for (int y = 380; y >= 60; y -= 10) pts.emplace_back(200, y);
+  auto plain = sketch::classifyCutStroke(Stroke(pts));
+  EXPECT_FALSE(plain.deactivate);
+  for (int x = 210; x <= 250; x += 10) pts.emplace_back(x, 60);  // turns right at the end
+  auto cornered = sketch::classifyCutStroke(Stroke(pts));
+  EXPECT_TRUE(cornered.deactivate);
+  EXPECT_EQ(cornered.side, -1);
+  EXPECT_LT(cornered.line.size(), pts.size());
+  EXPECT_EQ(cornered.line.points().back(), Vec2(200, 60));
+}

@@ -47,6 +47,15 @@ volume::ScalarGrid activeVolume(const model::Region& region);
 /// then `smoothIterations` Taubin steps.
 geometry::Mesh sketchSurface(const volume::ScalarGrid& grid, int smoothIterations = 10, volume::SurfaceCache* cache = nullptr);
 
+/// What an open stroke across the model means (owada2003 section 3.3): a Cut, or, when it ends
+/// with a corner, a Deactivate of the side the corner turns to.
+struct CutStrokeMeaning {
+  bool deactivate = false;
+  int side = 1;                ///< +1 left, -1 right (the corner's direction for a deactivate)
+  geometry::Stroke line;       ///< the stroke without its corner tail
+};
+CutStrokeMeaning classifyCutStroke(const geometry::Stroke& stroke);
+
 /// Automatic rotation after a cut or deactivation (owada2003 section 3.5): the camera turned so
 /// that the cut face is parallel to the screen, looking at it from the removed side.
 geometry::Camera cameraFacingCut(const geometry::Camera& camera, const geometry::Stroke& stroke, int side = 1);
