@@ -8,29 +8,15 @@
 #include "cutaway/model/operation.h"
 #include "cutaway/sketch/sketch_volume.h"
 #include "cutaway/volume/surface_extraction.h"
+#include "fixtures/sketch_fixtures.h"
 
 using namespace cutaway;
 
 namespace {
 
-geometry::Camera camera() {
-  geometry::Camera c;
-  c.projection = geometry::Projection::Orthographic;
-  c.eye = Vec3(0, 0, 5);
-  c.orthoHeight = 2.0;
-  c.width = c.height = 600;
-  return c;
-}
+geometry::Camera camera() { return fixtures::frontCamera(600); }
 
-geometry::Stroke blob(double cx, double cy, double r) {
-  std::vector<Vec2> p;
-  for (int i = 0; i < 160; ++i) {
-    const double a = 2 * M_PI * i / 160;
-    const double rr = r * (1 + 0.1 * std::sin(3 * a));
-    p.emplace_back(cx + rr * std::cos(a), cy + rr * std::sin(a));
-  }
-  return geometry::Stroke(p, true);
-}
+geometry::Stroke blob(double cx, double cy, double r) { return fixtures::circleStroke(r, cx, cy, false, 160, 0.1, 3); }
 
 // A model with one blob, the starting point of each measured Create.
 model::Model startModel(int resolution) {

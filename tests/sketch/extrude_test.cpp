@@ -8,6 +8,7 @@
 #include "cutaway/geometry/mesh_topology.h"
 #include "cutaway/model/history.h"
 #include "cutaway/sketch/sketch_volume.h"
+#include "fixtures/sketch_fixtures.h"
 
 using namespace cutaway;
 using namespace cutaway::model;
@@ -15,23 +16,9 @@ using geometry::Stroke;
 
 namespace {
 
-geometry::Camera frontCamera() {
-  geometry::Camera c;
-  c.projection = geometry::Projection::Orthographic;
-  c.eye = Vec3(0, 0, 5);
-  c.orthoHeight = 2.0;
-  c.width = c.height = 400;
-  return c;
-}
+using fixtures::frontCamera;
 
-Stroke circle(double r, double cx = 200, double cy = 200, bool reverse = false, int n = 96) {
-  std::vector<Vec2> p;
-  for (int i = 0; i < n; ++i) {
-    const double a = 2 * M_PI * i / n * (reverse ? -1 : 1);
-    p.emplace_back(cx + r * std::cos(a), cy + r * std::sin(a));
-  }
-  return Stroke(p, true);
-}
+Stroke circle(double r, double cx = 200, double cy = 200, bool reverse = false) { return fixtures::circleStroke(r, cx, cy, reverse); }
 
 // A ball of radius 0.5 (100 px) at the origin.
 History ball() {

@@ -6,6 +6,7 @@
 #include "cutaway/geometry/mesh_topology.h"
 #include "cutaway/model/history.h"
 #include "cutaway/sketch/sketch_volume.h"
+#include "fixtures/sketch_fixtures.h"
 
 using namespace cutaway;
 using namespace cutaway::model;
@@ -14,23 +15,10 @@ using geometry::Stroke;
 namespace {
 
 // Looking down -z, 1 pixel = 0.005 world units, the origin at pixel (200, 200).
-geometry::Camera frontCamera() {
-  geometry::Camera c;
-  c.projection = geometry::Projection::Orthographic;
-  c.eye = Vec3(0, 0, 5);
-  c.target = Vec3(0, 0, 0);
-  c.orthoHeight = 2.0;
-  c.width = c.height = 400;
-  return c;
-}
+using fixtures::frontCamera;
 
 Stroke circle(double r, int n = 120, bool reverse = false, double cx = 200, double cy = 200) {
-  std::vector<Vec2> p;
-  for (int i = 0; i < n; ++i) {
-    const double a = 2 * M_PI * i / n * (reverse ? -1 : 1);
-    p.emplace_back(cx + r * std::cos(a), cy + r * std::sin(a));
-  }
-  return Stroke(p, true);
+  return fixtures::circleStroke(r, cx, cy, reverse, n);
 }
 
 Operation sketchOp(const std::string& type, std::vector<Stroke> strokes, nlohmann::json params = nlohmann::json::object()) {
