@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <map>
+#include <optional>
 
+#include "cutaway/cut/cap_texture.h"
 #include "cutaway/cut/plane_cut.h"
 #include "cutaway/error.h"
 #include "cutaway/geometry/mesh_topology.h"
@@ -32,7 +35,7 @@ std::vector<cut::Plane> readPlanes(const nlohmann::json& params) {
   return planes;
 }
 
-void planeCut(Model& model, const Operation& op, const OperationContext&) {
+void planeCut(Model& model, const Operation& op, const OperationContext& ctx) {
   Params p(op.params);
   const auto planes = readPlanes(op.params);
   // The outer region: named, or the first visible region with a surface.
@@ -88,6 +91,23 @@ void planeCut(Model& model, const Operation& op, const OperationContext&) {
     if (parent[i] == SIZE_MAX)
       throw Error(ErrorCode::InvalidArgument, "region '" + names[i] + "' is not inside region '" + outerName + "'");
   }
+  // Optional cap images: [z.png, y.png, x.png], on the z, y and x planes through the outer box.
+  std::optional<cut::OrthoImages> images;
+  if (p.has("cap_images")) {
+    const auto& list = op.params.at("cap_images");
+    if (!list.is_array() || list.size() != 3 || !list[0].is_string() || !list[1].is_string() || !list[2].is_string())
+      throw Error(ErrorCode::InvalidArgument, "parameter 'cap_images' must be three image paths [z, y, x]");
+    auto resolve = [&](const nlohmann::json& v) {
+      std::filesystem::path path = v.get<std::string>();
+      return path.is_relative() && !ctx.baseDir.empty() ? ctx.baseDir / path : path;
+    };
+    images.emplace();
+    images->z = io::loadImage(resolve(list[0]));
+    images->y = io::loadImage(resolve(list[1]));
+    images->x = io::loadImage(resolve(list[2]));
+    images->bounds = meshes[0]->bounds();
+    if (p.string("cap_blend", "inverse_distance") == "paper") images->blend = cut::ImageBlend::Paper;
+  }
   const bool fillOverride = p.has("fill_inner");
   const bool fillAll = p.boolean("fill_inner", false);
   auto filled = [&](std::size_t i) { return i == 0 || (fillOverride ? fillAll : !model.region(names[i]).hollowWhenCut); };
@@ -114,6 +134,22 @@ void planeCut(Model& model, const Operation& op, const OperationContext&) {
     r.surface = solids[i];
     r.groupColors = {r.material.color, wallColor};
     for (std::size_t k = 0; k < planes.size(); ++k) r.groupColors.push_back(capColor);
+    r.groupTextures.clear();
+    if (i == 0 && images) {
+      // The outer region's caps textured from the three orthogonal images (cuts-in-organs 3.2).
+      cut::CapMaterial material;
+      material.images = &*images;
+      cut::CapTextureOptions texOptions;
+      texOptions.columns = texOptions.rows = p.integer("cap_grid", 256, 1, 4096);
+      cut::CapTexturer texturer;
+      for (std::size_t k = 0; k < planes.size(); ++k) {
+        const auto group = std::uint32_t(cut::kGroupCap + k);
+        const cut::PlaneFrame frame = cut::planeFrame(planes[k]);
+        const cut::CapTexture& tex = texturer.texture(*r.surface, group, frame, material, texOptions);
+        if (tex.coveredTexels == 0) continue;
+        r.groupTextures.push_back(GroupTexture{group, std::make_shared<const io::Image>(tex.image), frame.origin, frame.u, frame.v, tex.lo, tex.hi});
+      }
+    }
   }
 }
 

@@ -12,6 +12,14 @@ void Region::digest(Digest& d) const {
   d.value(deactivated);
   d.value(hollowWhenCut);
   d.array(groupColors);
+  d.value(groupTextures.size());
+  for (const auto& t : groupTextures) {
+    d.value(t.group);
+    if (t.image) d.array(t.image->rgba);
+    for (const Vec3* x : {&t.origin, &t.u, &t.v})
+      for (int a = 0; a < 3; ++a) d.value((*x)[a]);
+    for (int a = 0; a < 2; ++a) d.value(t.lo[a]), d.value(t.hi[a]);
+  }
   d.value(deactivatedParts.size());
   for (const auto& m : deactivatedParts) {
     d.array(m.stroke.points());

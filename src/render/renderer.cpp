@@ -3,6 +3,7 @@
 #include <epoxy/gl.h>
 
 #include <algorithm>
+#include <numeric>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -17,12 +18,15 @@ const char* kGeometryVs = R"(#version 330 core
 layout(location = 0) in vec3 aPos;
 layout(location = 1) in vec3 aNormal;
 layout(location = 2) in vec4 aColor;
+layout(location = 3) in vec2 aUv;
 uniform mat4 uView;
 uniform mat4 uProj;
 out vec3 vNormal;
 out vec3 vPos;
 out vec4 vColor;
+out vec2 vUv;
 void main() {
+  vUv = aUv;
   vec4 p = uView * vec4(aPos, 1.0);
   vPos = p.xyz;
   vNormal = mat3(uView) * aNormal;
@@ -35,8 +39,11 @@ const char* kGeometryFs = R"(#version 330 core
 in vec3 vNormal;
 in vec3 vPos;
 in vec4 vColor;
+in vec2 vUv;
 uniform vec4 uColor;
 uniform int uToon;
+uniform int uTextured;
+uniform sampler2D uTex;
 layout(location = 0) out vec4 outColor;
 layout(location = 1) out vec4 outNormalDepth;
 void main() {
@@ -50,7 +57,7 @@ void main() {
   float hemi = mix(0.36, 0.5, 0.5 + 0.5 * n.y);
   float spec = uToon == 1 ? 0.0 : pow(max(dot(n, normalize(l + v)), 0.0), 48.0) * 0.22;
   float rim = uToon == 1 ? 0.0 : pow(1.0 - max(dot(n, v), 0.0), 3.0) * 0.12;
-  vec3 base = uColor.rgb * vColor.rgb;
+  vec3 base = uColor.rgb * (uTextured == 1 ? texture(uTex, vUv).rgb : vColor.rgb);
   vec3 c = base * (hemi + 0.62 * d) + vec3(spec + rim);
   if (back) c *= 0.7;
   outColor = vec4(c, 1.0);
@@ -203,6 +210,14 @@ struct Renderer::Impl {
     GLsizei indexCount = 0;
     Color color;  // what was baked into the vertices
     std::vector<Color> groupColors;
+    std::vector<std::shared_ptr<const io::Image>> images;  // identity of the group textures
+    struct Draw {
+      GLint first;
+      GLsizei count;
+      GLuint texture;  // 0: vertex colors
+    };
+    std::vector<Draw> draws;
+    std::vector<GLuint> textures;
   };
   GLuint geometryProgram = 0, compositeProgram = 0, emptyVao = 0;
   GLuint fbo = 0, colorTex = 0, normalTex = 0, depthRb = 0;
@@ -212,6 +227,8 @@ struct Renderer::Impl {
   std::vector<GpuMesh> ghosts;  // whole solids of regions with deactivated parts
 
   void release(GpuMesh& m) {
+    if (!m.textures.empty()) glDeleteTextures(GLsizei(m.textures.size()), m.textures.data());
+    m.textures.clear();
     glDeleteBuffers(1, &m.vbo);
     glDeleteVertexArrays(1, &m.vao);
   }
@@ -229,10 +246,21 @@ struct Renderer::Impl {
       faceN[t] = (mesh.positions[tri[1]] - mesh.positions[tri[0]]).cross(mesh.positions[tri[2]] - mesh.positions[tri[0]]);
       for (auto v : tri) around[v].push_back(std::uint32_t(t));
     }
+    // Untextured triangles first, then those of each textured group: one draw call each.
+    auto textureOf = [&](std::size_t t) -> int {
+      if (mesh.groups.empty()) return -1;
+      for (std::size_t k = 0; k < r.groupTextures.size(); ++k)
+        if (r.groupTextures[k].group == mesh.groups[t] && r.groupTextures[k].image) return int(k);
+      return -1;
+    };
+    std::vector<std::uint32_t> order(nt);
+    std::iota(order.begin(), order.end(), 0u);
+    std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return textureOf(a) < textureOf(b); });
     std::vector<float> data;
-    data.reserve(nt * 30);
-    for (std::size_t t = 0; t < nt; ++t) {
+    data.reserve(nt * 36);
+    for (std::uint32_t t : order) {
       const Vec3 self = faceN[t].normalized();
+      const int tex = textureOf(t);
       for (auto v : mesh.triangles[t]) {
         Vec3 n = Vec3::Zero();
         for (auto o : around[v])
@@ -243,8 +271,15 @@ struct Renderer::Impl {
         const Color vc = mesh.colors.empty() ? Color{} : mesh.colors[v];
         const Color& base = !mesh.groups.empty() && mesh.groups[t] < r.groupColors.size() ? r.groupColors[mesh.groups[t]] : r.material.color;
         const Color c{vc.r * base.r, vc.g * base.g, vc.b * base.b, vc.a * base.a};
-        const float vtx[10] = {float(p.x()), float(p.y()), float(p.z()), float(n.x()), float(n.y()), float(n.z()), c.r, c.g, c.b, c.a};
-        data.insert(data.end(), vtx, vtx + 10);
+        Eigen::Vector2f uv(0, 0);
+        if (tex >= 0) {
+          const auto& gt = r.groupTextures[std::size_t(tex)];
+          const Vec2 q((p - gt.origin).dot(gt.u), (p - gt.origin).dot(gt.v));
+          const Vec2 size = (gt.hi - gt.lo).cwiseMax(Vec2::Constant(1e-300));
+          uv = Eigen::Vector2f(float((q.x() - gt.lo.x()) / size.x()), float(1.0 - (q.y() - gt.lo.y()) / size.y()));
+        }
+        const float vtx[12] = {float(p.x()), float(p.y()), float(p.z()), float(n.x()), float(n.y()), float(n.z()), c.r, c.g, c.b, c.a, uv.x(), uv.y()};
+        data.insert(data.end(), vtx, vtx + 12);
       }
     }
     GpuMesh g;
@@ -253,18 +288,42 @@ struct Renderer::Impl {
     g.color = r.material.color;
     g.groupColors = r.groupColors;
     g.indexCount = GLsizei(nt * 3);
+    for (const auto& gt : r.groupTextures) g.images.push_back(gt.image);
+    for (std::size_t i = 0; i < order.size();) {
+      const int tex = textureOf(order[i]);
+      std::size_t j = i;
+      while (j < order.size() && textureOf(order[j]) == tex) ++j;
+      GLuint texture = 0;
+      if (tex >= 0) {
+        const io::Image& img = *r.groupTextures[std::size_t(tex)].image;
+        glGenTextures(1, &texture);
+        glBindTexture(GL_TEXTURE_2D, texture);
+        glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, img.width, img.height, 0, GL_RGBA, GL_UNSIGNED_BYTE, img.rgba.data());
+        glGenerateMipmap(GL_TEXTURE_2D);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+        g.textures.push_back(texture);
+      }
+      g.draws.push_back({GLint(i * 3), GLsizei((j - i) * 3), texture});
+      i = j;
+    }
     glGenVertexArrays(1, &g.vao);
     glBindVertexArray(g.vao);
     glGenBuffers(1, &g.vbo);
     glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
     glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(data.size() * sizeof(float)), data.data(), GL_STATIC_DRAW);
-    const GLsizei stride = 10 * sizeof(float);
+    const GLsizei stride = 12 * sizeof(float);
     glEnableVertexAttribArray(0);
     glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(0));
     glEnableVertexAttribArray(1);
     glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(3 * sizeof(float)));
     glEnableVertexAttribArray(2);
     glVertexAttribPointer(2, 4, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(6 * sizeof(float)));
+    glEnableVertexAttribArray(3);
+    glVertexAttribPointer(3, 2, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(10 * sizeof(float)));
     glBindVertexArray(0);
     return g;
   }
@@ -334,12 +393,17 @@ void Renderer::setModel(const model::Model& model) {
   for (const auto& r : model.regions()) {
     if (!r.visible || r.deactivated || !r.surface || r.surface->empty()) continue;
     auto it = std::find_if(mImpl->meshes.begin(), mImpl->meshes.end(), [&](const Impl::GpuMesh& g) {
-      return g.source == r.surface.get() && g.color == r.material.color && g.groupColors == r.groupColors;
+      if (g.source != r.surface.get() || !(g.color == r.material.color) || g.groupColors != r.groupColors) return false;
+      if (g.images.size() != r.groupTextures.size()) return false;
+      for (std::size_t k = 0; k < g.images.size(); ++k)
+        if (g.images[k] != r.groupTextures[k].image) return false;
+      return true;
     });
     if (it != mImpl->meshes.end()) {
       next.push_back(*it);
       it->source = nullptr;  // moved; do not release below
       it->vao = it->vbo = 0;
+      it->textures.clear();
     } else {
       next.push_back(mImpl->upload(r));
     }
@@ -356,10 +420,12 @@ void Renderer::setModel(const model::Model& model) {
       ghosts.push_back(*it);
       it->source = nullptr;
       it->vao = it->vbo = 0;
+      it->textures.clear();
     } else {
       model::Region ghost = r;
       ghost.surface = r.ghostSurface;
       ghost.groupColors.clear();
+      ghost.groupTextures.clear();
       ghosts.push_back(mImpl->upload(ghost));
     }
   }
@@ -388,10 +454,18 @@ void Renderer::draw(const geometry::Camera& camera, const RenderOptions& options
   setMat(gp, "uProj", camera.projectionMatrix());
   glUniform1i(glGetUniformLocation(gp, "uToon"), options.toon ? 1 : 0);
   setColor(gp, "uColor", Color{1, 1, 1, 1});  // colors are baked into the vertices
+  glUniform1i(glGetUniformLocation(gp, "uTex"), 3);
+  glActiveTexture(GL_TEXTURE3);
   for (const auto& m : mImpl->meshes) {
     glBindVertexArray(m.vao);
-    glDrawArrays(GL_TRIANGLES, 0, m.indexCount);
+    for (const auto& d : m.draws) {
+      glUniform1i(glGetUniformLocation(gp, "uTextured"), d.texture ? 1 : 0);
+      glBindTexture(GL_TEXTURE_2D, d.texture);
+      glDrawArrays(GL_TRIANGLES, d.first, d.count);
+    }
   }
+  glUniform1i(glGetUniformLocation(gp, "uTextured"), 0);
+  glActiveTexture(GL_TEXTURE0);
   glBindVertexArray(0);
   const bool ghosts = !mImpl->ghosts.empty() && options.silhouettes;
   if (ghosts) {

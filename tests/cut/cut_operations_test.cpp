@@ -2,7 +2,10 @@
 
 #include "cutaway/error.h"
 #include "cutaway/geometry/mesh_topology.h"
+#include "cutaway/cut/plane_cut.h"
+#include "cutaway/io/image.h"
 #include "cutaway/model/history.h"
+#include "fixtures/mesh_fixtures.h"
 
 using namespace cutaway;
 using namespace cutaway::model;
@@ -65,4 +68,23 @@ TEST(CutOperations, BadParametersChangeNothing) {
   EXPECT_THROW(h.apply(op("plane_cut", {{"planes", {{0, 1, 0, 0}}}, {"outer", "nope"}})), Error);
   EXPECT_THROW(h.apply(op("plane_cut", {{"planes", {{0, 1, 0, 0}}}, {"inner", {"rind"}}})), Error);
   EXPECT_EQ(h.model().digest(), before);
+}
+
+TEST(CutOperations, CapImagesTextureTheOuterCaps) {
+  fixtures::TempDir dir;
+  io::Image green(4, 4);
+  for (int i = 0; i < 16; ++i) {
+    green.rgba[std::size_t(4 * i + 1)] = 255;
+    green.rgba[std::size_t(4 * i + 3)] = 255;
+  }
+  for (const char* n : {"z.png", "y.png", "x.png"}) io::savePng(dir / n, green);
+  History h = layeredFruit(false);
+  h.document().baseDir = dir.path();
+  h.apply(op("plane_cut", {{"planes", {{0, 1, 0, 0}, {1, 0, 0, 0}}}, {"cap_images", {"z.png", "y.png", "x.png"}}, {"cap_grid", 32}}));
+  const Region& rind = h.model().region("rind");
+  ASSERT_EQ(rind.groupTextures.size(), 2u);
+  EXPECT_EQ(rind.groupTextures[0].group, cut::kGroupCap);
+  EXPECT_EQ(rind.groupTextures[0].image->width, 32);
+  EXPECT_TRUE(h.model().region("flesh").groupTextures.empty());
+  EXPECT_THROW(h.apply(op("plane_cut", {{"planes", {{0, 0, 1, 0}}}, {"cap_images", {"z.png", "missing.png", "x.png"}}})), Error);
 }

@@ -85,3 +85,27 @@ TEST(Renderer, DeactivatedPartsShowBrokenSilhouettes) {
   const Vec3 c = cam.project(Vec3(0, 0, 0)), e = cam.project(Vec3(1, 0, 0));
   EXPECT_LT(dashed, int(2 * M_PI * (e.x() - c.x()) * 6 * 0.8));
 }
+
+TEST(Renderer, GroupTexturesAreDrawn) {
+  // A box whose top face (group 1) carries a pure blue texture mapped over the face.
+  geometry::Mesh box = geometry::makeBox(Vec3(1, 1, 1));
+  box.groups.assign(box.triangles.size(), 0);
+  for (std::size_t t = 0; t < box.triangles.size(); ++t) {
+    bool top = true;
+    for (auto v : box.triangles[t]) top = top && box.positions[v].y() > 0.49;
+    if (top) box.groups[t] = 1;
+  }
+  auto blue = std::make_shared<io::Image>(2, 2);
+  for (int i = 0; i < 4; ++i) blue->rgba[std::size_t(4 * i + 2)] = 255, blue->rgba[std::size_t(4 * i + 3)] = 255;
+  model::Model m;
+  model::Region r;
+  r.name = "box";
+  r.material.color = Color{0.9f, 0.9f, 0.2f, 1};
+  r.surface = std::make_shared<const geometry::Mesh>(box);
+  r.groupTextures.push_back(model::GroupTexture{1, blue, Vec3(0, 0.5, 0), Vec3::UnitX(), Vec3::UnitZ(), Vec2(-0.5, -0.5), Vec2(0.5, 0.5)});
+  m.add(r);
+  geometry::Camera cam = geometry::Camera::framing(Vec3(-0.5, -0.5, -0.5), Vec3(0.5, 0.5, 0.5), 0, 90, 64, 64);  // from the top
+  io::Image img = render::renderHeadless(m, cam);
+  const auto* c = img.pixel(32, 32);
+  EXPECT_GT(c[2], c[0] + 60) << "the top face shows the blue texture, not the yellow material";
+}

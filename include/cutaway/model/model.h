@@ -11,6 +11,7 @@
 #include "cutaway/geometry/mesh.h"
 #include "cutaway/geometry/stroke.h"
 #include "cutaway/hash.h"
+#include "cutaway/io/image.h"
 #include "cutaway/volume/grid.h"
 #include "cutaway/volume/surface_extraction.h"
 
@@ -29,6 +30,15 @@ struct ScreenMask {
   geometry::Stroke stroke;
   geometry::Camera camera;
   int side = 1;
+};
+
+/// A texture on the triangles of one surface group, mapped by a plane frame: the texture
+/// coordinate of point p is ((p - origin) . (u, v) - lo) / (hi - lo), v flipped (a cut cap).
+struct GroupTexture {
+  std::uint32_t group = 0;
+  std::shared_ptr<const io::Image> image;
+  Vec3 origin = Vec3::Zero(), u = Vec3::UnitX(), v = Vec3::UnitY();
+  Vec2 lo = Vec2::Zero(), hi = Vec2::Ones();
 };
 
 struct Region {
@@ -53,6 +63,8 @@ struct Region {
   /// Optional colors by surface triangle group (e.g. outer, inner walls, caps after a cut);
   /// groups past the end use the material color.
   std::vector<Color> groupColors;
+  /// Optional textures by surface triangle group (cut caps); drawn instead of the color.
+  std::vector<GroupTexture> groupTextures;
 
   /// Digest of all content (name, material, flags, surface, volume).
   void digest(Digest& d) const;
