@@ -181,9 +181,28 @@ const CapTexture& CapTexturer::texture(const geometry::Mesh& mesh, std::uint32_t
   // alpha 1 marks them as outside the cap. Reads only covered texels, so rows run in parallel.
   const int reach = std::clamp(options.dilate, 0, 8);
   if (reach > 0) {
+    // Only texels within `reach` of a covered one can change: bound each row's search by the
+    // covered spans of the rows around it.
+    std::vector<int> spanLo(std::size_t(m), n), spanHi(std::size_t(m), -1);
+    for (int j = 0; j < m; ++j) {
+      const std::uint8_t* row = covered.data() + std::size_t(j) * std::size_t(n);
+      if (mRowCount[std::size_t(j)] == 0) continue;
+      int a = 0, b = n - 1;
+      while (!row[a]) ++a;
+      while (!row[b]) --b;
+      spanLo[std::size_t(j)] = a;
+      spanHi[std::size_t(j)] = b;
+    }
     parallelFor(std::size_t(m), [&](std::size_t jj) {
       const int j = int(jj);
-      for (int i = 0; i < n; ++i) {
+      int from = n, to = -1;
+      for (int y = std::max(0, j - reach); y <= std::min(m - 1, j + reach); ++y) {
+        from = std::min(from, spanLo[std::size_t(y)] - reach);
+        to = std::max(to, spanHi[std::size_t(y)] + reach);
+      }
+      from = std::max(from, 0);
+      to = std::min(to, n - 1);
+      for (int i = from; i <= to; ++i) {
         if (covered[std::size_t(j) * std::size_t(n) + std::size_t(i)]) continue;
         bool done = false;
         for (int r = 1; r <= reach && !done; ++r)

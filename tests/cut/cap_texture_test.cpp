@@ -116,3 +116,26 @@ TEST(CapTexture, SamplesAColorGrid) {
   EXPECT_EQ(b[2], 255);
   EXPECT_EQ(b[0], 0);
 }
+
+TEST(CapTexture, DilatesTheOutlineForFiltering) {
+  geometry::Mesh sphere = geometry::makeUvSphere(1.0, 128, 64);
+  CutResult r = cutMeshes(sphere, {}, {Plane{Vec3(0, 1, 0), 0.0}});
+  CapMaterial mat;
+  mat.color = Color{0.2f, 0.6f, 0.4f, 1};
+  CapTexture sharp = textureCap(r.solid, kGroupCap, r.frames[0], mat, CapTextureOptions{100, 100, 0});
+  CapTexture soft = textureCap(r.solid, kGroupCap, r.frames[0], mat, CapTextureOptions{100, 100, 2});
+  int grown = 0, wrong = 0;
+  for (int y = 0; y < 100; ++y)
+    for (int x = 0; x < 100; ++x) {
+      const auto *a = sharp.image.pixel(x, y), *b = soft.image.pixel(x, y);
+      if (a[3] == 255) wrong += b[3] != 255;  // covered texels are unchanged
+      if (a[3] == 0 && b[3] == 1) {
+        ++grown;
+        wrong += b[1] != std::uint8_t(std::lround(0.6 * 255));  // with the neighbour's color
+      }
+    }
+  EXPECT_EQ(wrong, 0);
+  EXPECT_GT(grown, 300);      // a rim around the disc's outline of about 2 * pi * 50 texels
+  EXPECT_LT(grown, 2 * 800);  // but not the whole background
+  EXPECT_EQ(soft.image.pixel(0, 0)[3], 0);
+}
