@@ -82,10 +82,10 @@ int runCut(const CutArgs& args) {
     std::string f;
     while (std::getline(ss, f, ',')) files.push_back(f);
     if (files.size() != 3) throw Error(ErrorCode::InvalidArgument, "--images needs three files X.png,Y.png,Z.png, got '" + args.images + "'");
-    // In the paper's order: the first image lies on z = 0, the second on y = 0, the third on x = 0.
-    images.z = io::loadImage(files[0]);
+    // X.png lies on the x = 0 plane, Y.png on y = 0, Z.png on z = 0 (the paper's I3, I2, I1).
+    images.x = io::loadImage(files[0]);
     images.y = io::loadImage(files[1]);
-    images.x = io::loadImage(files[2]);
+    images.z = io::loadImage(files[2]);
     images.bounds = outer.bounds();
     images.blend = args.paperBlend ? cut::ImageBlend::Paper : cut::ImageBlend::InverseDistance;
     sceneOptions.capMaterial.images = &images;

@@ -45,7 +45,7 @@ int main(int argc, char** argv) {
   cutCmd->add_option("OUTER", cut.outer, "closed outer mesh (.obj .ply .stl .glb)")->required();
   cutCmd->add_option("--inner", cut.inners, "closed inner mesh (repeatable): vessels, seeds, cavities");
   cutCmd->add_option("--plane", cut.planes, "a,b,c,d: removes the side where a*x + b*y + c*z + d > 0 (repeatable, up to 3)")->required();
-  cutCmd->add_option("--images", cut.images, "X.png,Y.png,Z.png: images on the z=0, y=0 and x=0 planes for the cap texture");
+  cutCmd->add_option("--images", cut.images, "X.png,Y.png,Z.png: the cap texture's images on the x=0, y=0 and z=0 planes through the outer box");
   cutCmd->add_option("--grid", cut.grid, "cap texture grid size N (N x N texels)")->capture_default_str();
   cutCmd->add_flag("--fill-inner", cut.fillInner, "inner structures become filled, capped solids instead of holes");
   cutCmd->add_flag("--paper-blend", cut.paperBlend, "blend the three images with the paper's tent weights instead of inverse distance");

@@ -91,20 +91,20 @@ void planeCut(Model& model, const Operation& op, const OperationContext& ctx) {
     if (parent[i] == SIZE_MAX)
       throw Error(ErrorCode::InvalidArgument, "region '" + names[i] + "' is not inside region '" + outerName + "'");
   }
-  // Optional cap images: [z.png, y.png, x.png], on the z, y and x planes through the outer box.
+  // Optional cap images: [x.png, y.png, z.png], on the x, y and z planes through the outer box.
   std::optional<cut::OrthoImages> images;
   if (p.has("cap_images")) {
     const auto& list = op.params.at("cap_images");
     if (!list.is_array() || list.size() != 3 || !list[0].is_string() || !list[1].is_string() || !list[2].is_string())
-      throw Error(ErrorCode::InvalidArgument, "parameter 'cap_images' must be three image paths [z, y, x]");
+      throw Error(ErrorCode::InvalidArgument, "parameter 'cap_images' must be three image paths [x, y, z]");
     auto resolve = [&](const nlohmann::json& v) {
       std::filesystem::path path = v.get<std::string>();
       return path.is_relative() && !ctx.baseDir.empty() ? ctx.baseDir / path : path;
     };
     images.emplace();
-    images->z = io::loadImage(resolve(list[0]));
+    images->x = io::loadImage(resolve(list[0]));
     images->y = io::loadImage(resolve(list[1]));
-    images->x = io::loadImage(resolve(list[2]));
+    images->z = io::loadImage(resolve(list[2]));
     images->bounds = meshes[0]->bounds();
     if (p.string("cap_blend", "inverse_distance") == "paper") images->blend = cut::ImageBlend::Paper;
   }

@@ -155,7 +155,7 @@ TEST(Cli, CutWritesSolidCapAndGlbWithHonestFigures) {
   io::Image img(8, 8);
   for (auto& b : img.rgba) b = 200;
   for (const char* n : {"x.png", "y.png", "z.png"}) io::savePng(dir / n, img);
-  const std::string images = " --images " + (dir / "z.png").string() + "," + (dir / "y.png").string() + "," + (dir / "x.png").string();
+  const std::string images = " --images " + (dir / "x.png").string() + "," + (dir / "y.png").string() + "," + (dir / "z.png").string();
   auto r = runCli("cut " + q(dir / "outer.ply") + " --inner " + q(dir / "inner.obj") + " --plane 0,1,0,-0.1 --grid 64" + images +
                   " --out " + q(dir / "out") + " --json");
   ASSERT_EQ(r.code, 0) << r.out;

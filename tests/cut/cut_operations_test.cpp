@@ -80,11 +80,11 @@ TEST(CutOperations, CapImagesTextureTheOuterCaps) {
   for (const char* n : {"z.png", "y.png", "x.png"}) io::savePng(dir / n, green);
   History h = layeredFruit(false);
   h.document().baseDir = dir.path();
-  h.apply(op("plane_cut", {{"planes", {{0, 1, 0, 0}, {1, 0, 0, 0}}}, {"cap_images", {"z.png", "y.png", "x.png"}}, {"cap_grid", 32}}));
+  h.apply(op("plane_cut", {{"planes", {{0, 1, 0, 0}, {1, 0, 0, 0}}}, {"cap_images", {"x.png", "y.png", "z.png"}}, {"cap_grid", 32}}));
   const Region& rind = h.model().region("rind");
   ASSERT_EQ(rind.groupTextures.size(), 2u);
   EXPECT_EQ(rind.groupTextures[0].group, cut::kGroupCap);
   EXPECT_EQ(rind.groupTextures[0].image->width, 32);
   EXPECT_TRUE(h.model().region("flesh").groupTextures.empty());
-  EXPECT_THROW(h.apply(op("plane_cut", {{"planes", {{0, 0, 1, 0}}}, {"cap_images", {"z.png", "missing.png", "x.png"}}})), Error);
+  EXPECT_THROW(h.apply(op("plane_cut", {{"planes", {{0, 0, 1, 0}}}, {"cap_images", {"x.png", "missing.png", "z.png"}}})), Error);
 }
