@@ -3,7 +3,6 @@
 
 #include <benchmark/benchmark.h>
 
-#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <new>
@@ -14,8 +13,9 @@
 
 using namespace cutaway;
 
-// Counts heap allocations, to report them per cut (the Studio drag loop wants none).
-static std::atomic<std::size_t> gAllocations{0};
+// Counts heap allocations on the calling thread, to report them per cut (the Studio drag loop
+// wants none). Thread-local and unsynchronized, so other benchmarks' threads pay nothing extra.
+static thread_local std::size_t gAllocations = 0;
 void* operator new(std::size_t n) {
   ++gAllocations;
   if (void* p = std::malloc(n ? n : 1)) return p;
