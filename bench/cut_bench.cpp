@@ -60,6 +60,16 @@ cut::OrthoImages tissueImages() {
   return im;
 }
 
+struct TissueTexturing {
+  cut::OrthoImages images = tissueImages();
+  cut::CapMaterial material;
+  cut::CapTextureOptions options;
+  explicit TissueTexturing(int grid) {
+    material.images = &images;
+    options.columns = options.rows = grid;
+  }
+};
+
 }  // namespace
 
 static void BM_Cut_Geometry(benchmark::State& state) {
@@ -82,28 +92,20 @@ BENCHMARK(BM_Cut_Geometry)->Unit(benchmark::kMillisecond);
 static void BM_Cut_Texture(benchmark::State& state) {
   auto& f = organ();
   const cut::CutResult r = f.cutter.cut({planeAt(0)});
-  const cut::OrthoImages images = tissueImages();
-  cut::CapMaterial material;
-  material.images = &images;
-  cut::CapTextureOptions opt;
-  opt.columns = opt.rows = int(state.range(0));
+  const TissueTexturing t(int(state.range(0)));
   cut::CapTexturer texturer;
-  for (auto _ : state) benchmark::DoNotOptimize(texturer.texture(r.solid, cut::kGroupCap, r.frames[0], material, opt).coveredTexels);
+  for (auto _ : state) benchmark::DoNotOptimize(texturer.texture(r.solid, cut::kGroupCap, r.frames[0], t.material, t.options).coveredTexels);
 }
 BENCHMARK(BM_Cut_Texture)->Arg(256)->Arg(1024)->Unit(benchmark::kMillisecond);
 
 static void BM_Cut_Total(benchmark::State& state) {
   auto& f = organ();
-  const cut::OrthoImages images = tissueImages();
-  cut::CapMaterial material;
-  material.images = &images;
-  cut::CapTextureOptions opt;
-  opt.columns = opt.rows = int(state.range(0));
+  const TissueTexturing t(int(state.range(0)));
   cut::CapTexturer texturer;
   int i = 0;
   for (auto _ : state) {
     cut::CutResult r = f.cutter.cut({planeAt(i++)});
-    benchmark::DoNotOptimize(texturer.texture(r.solid, cut::kGroupCap, r.frames[0], material, opt).coveredTexels);
+    benchmark::DoNotOptimize(texturer.texture(r.solid, cut::kGroupCap, r.frames[0], t.material, t.options).coveredTexels);
   }
 }
 BENCHMARK(BM_Cut_Total)->Arg(256)->Arg(1024)->Unit(benchmark::kMillisecond);

@@ -260,11 +260,15 @@ void sweepRegion(ScalarGrid& grid, const RegionField& region, const std::vector<
 
 }  // namespace
 
-void sweep(ScalarGrid& grid, const std::vector<SurfaceContour>& contours, const geometry::Camera& cam, const geometry::Stroke& path) {
+const SurfaceContour& outermostContour(const std::vector<SurfaceContour>& contours) {
   if (contours.empty()) throw Error(ErrorCode::InvalidStroke, "sweep needs at least one contour");
+  return *std::max_element(contours.begin(), contours.end(),
+                           [](const SurfaceContour& a, const SurfaceContour& b) { return a.majorHalf < b.majorHalf; });
+}
+
+void sweep(ScalarGrid& grid, const std::vector<SurfaceContour>& contours, const geometry::Camera& cam, const geometry::Stroke& path) {
+  const SurfaceContour& outer = outermostContour(contours);
   path.validate(2);
-  const SurfaceContour& outer = *std::max_element(contours.begin(), contours.end(),
-                                                  [](const SurfaceContour& a, const SurfaceContour& b) { return a.majorHalf < b.majorHalf; });
   // The path on the plane through the contours' center, starting at the center.
   geometry::Stroke p(path.points(), false);
   p = p.resampled(std::max(p.length() / 160.0, 1.0));

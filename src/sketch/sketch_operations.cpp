@@ -160,8 +160,7 @@ void sweepOp(Model& model, const Operation& op, const OperationContext&) {
   const volume::ScalarGrid active = sketch::activeVolume(r);
   std::vector<sketch::SurfaceContour> contours;
   for (std::size_t i = 0; i + 1 < op.strokes.size(); ++i) contours.push_back(sketch::projectOntoSurface(active, op.strokes[i], camera));
-  const auto& outer = *std::max_element(contours.begin(), contours.end(), [](const auto& a, const auto& b) { return a.majorHalf < b.majorHalf; });
-  sketch::sweep(*r.volume, contours, secondCamera(op, outer), op.strokes.back());
+  sketch::sweep(*r.volume, contours, secondCamera(op, sketch::outermostContour(contours)), op.strokes.back());
   rebuild(r, p);
 }
 

@@ -48,6 +48,9 @@ int extrude(volume::ScalarGrid& grid, const SurfaceContour& contour, const geome
 void loopExtrude(volume::ScalarGrid& grid, const SurfaceContour& contour, const geometry::Camera& loopCamera,
                  const geometry::Stroke& loop);
 
+/// The outermost of nested contours (the one with the largest extent); `contours` must not be empty.
+const SurfaceContour& outermostContour(const std::vector<SurfaceContour>& contours);
+
 /// Sweep of nested contours along an open path (section 4's two-pass CSG): subtracts the sweep
 /// of the outermost contour, then adds the sweeps of the regions between contours, so a pair
 /// of nested contours gives a tube. The path is drawn in `pathCamera` on the plane through the
