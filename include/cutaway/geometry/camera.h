@@ -55,6 +55,7 @@ class Camera {
   bool operator==(const Camera&) const = default;
 };
 
+/// Writes every field (the Document format's camera object).
 void to_json(nlohmann::json& j, const Camera& camera);
 /// Reads a camera; throws Error(FileFormat) naming the missing or invalid field.
 void from_json(const nlohmann::json& j, Camera& camera);

@@ -22,10 +22,13 @@ MeshFormat meshFormatFromPath(const std::filesystem::path& path);
 /// formats (STL) are welded; the result passes Mesh::validate().
 geometry::Mesh loadMesh(const std::filesystem::path& path);
 
-/// Parses file contents already in memory; `name` is used in messages. (Fuzzing entry points.)
+/// Parses OBJ text already in memory; `name` is used in messages (also a fuzzing entry point).
 geometry::Mesh parseObj(std::string_view text, const std::string& name);
+/// Parses PLY bytes (ascii or binary); throws Error(FileFormat) naming `name` and the element.
 geometry::Mesh parsePly(std::string_view bytes, const std::string& name);
+/// Parses STL bytes (binary when the size matches its triangle count, else ascii); unwelded.
 geometry::Mesh parseStl(std::string_view bytes, const std::string& name);
+/// Parses .glb or .gltf bytes; external buffers resolve from `baseDir`; images are skipped.
 geometry::Mesh parseGltf(std::string_view bytes, const std::string& name, const std::filesystem::path& baseDir = {});
 
 /// One named, colored mesh of a multi-part export (a Model's regions).

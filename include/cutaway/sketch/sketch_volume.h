@@ -54,6 +54,7 @@ struct CutStrokeMeaning {
   int side = 1;                ///< +1 left, -1 right (the corner's direction for a deactivate)
   geometry::Stroke line;       ///< the stroke without its corner tail
 };
+/// Classifies a stroke by its end corner; throws Error(InvalidStroke) for fewer than 2 points or NaN.
 CutStrokeMeaning classifyCutStroke(const geometry::Stroke& stroke);
 
 /// Automatic rotation after a cut or deactivation (owada2003 section 3.5): the camera turned so
