@@ -67,8 +67,23 @@ void requireClosed(const Mesh& m, const std::string& what) {
     throw Error(ErrorCode::InvalidArgument, what + " is not consistently oriented (" + std::to_string(t.misorientedEdges) + " edges)");
 }
 
+// Counting sort of `count` items by a vertex id below `vertices`: items of vertex v are
+// order[start[v] .. start[v + 1]).
+template <class Key>
+void bucketByVertex(std::size_t count, std::size_t vertices, Key&& key, std::vector<std::uint32_t>& start,
+                    std::vector<std::uint32_t>& order) {
+  start.assign(vertices + 1, 0);
+  for (std::size_t e = 0; e < count; ++e) ++start[key(e) + 1];
+  for (std::size_t v = 0; v < vertices; ++v) start[v + 1] += start[v];
+  order.resize(count);
+  std::vector<std::uint32_t>& fill = order;  // placed below with a moving cursor per vertex
+  std::vector<std::uint32_t> cursor(start.begin(), start.end() - 1);
+  for (std::size_t e = 0; e < count; ++e) fill[cursor[key(e)]++] = std::uint32_t(e);
+}
+
 // Scratch buffers reused from cut to cut.
 struct Workspace {
+  std::vector<std::uint32_t> start, order;
   std::vector<double> s;
   std::vector<std::uint32_t> vertexOut, edgeOut;
   std::vector<std::array<std::uint32_t, 2>> planeEdges;
@@ -242,22 +257,28 @@ Mesh cutByPlanes(const Mesh& in, const EdgeTable& firstEdges, const std::vector<
         const std::uint32_t a = tri[k], b = tri[(k + 1) % 3];
         if ((onPlane[a] & bit) && (onPlane[b] & bit)) ws.planeEdges.push_back({a, b});
       }
-    auto key = [](const std::array<std::uint32_t, 2>& e) { return (std::uint64_t(std::min(e[0], e[1])) << 32) | std::max(e[0], e[1]); };
-    std::sort(ws.planeEdges.begin(), ws.planeEdges.end(), [&](const auto& x, const auto& y) { return key(x) < key(y); });
-    for (std::size_t a = 0; a < ws.planeEdges.size();) {
-      std::size_t b = a;
-      int net = 0;
-      const auto k = key(ws.planeEdges[a]);
-      while (b < ws.planeEdges.size() && key(ws.planeEdges[b]) == k) {
-        net += ws.planeEdges[b][0] < ws.planeEdges[b][1] ? 1 : -1;
-        ++b;
+    // Twins share their lower vertex: bucket by it (a counting sort, linear), then net the
+    // directions of equal edges inside each small bucket.
+    const auto& pe = ws.planeEdges;
+    bucketByVertex(pe.size(), cur.positions.size(), [&](std::size_t e) { return std::min(pe[e][0], pe[e][1]); }, ws.start, ws.order);
+    for (std::size_t v = 0; v + 1 < ws.start.size(); ++v) {
+      const std::uint32_t b = ws.start[v], e = ws.start[v + 1];
+      for (std::uint32_t x = b; x < e; ++x) {
+        const auto& ex = pe[ws.order[x]];
+        const std::uint32_t hi = std::max(ex[0], ex[1]);
+        bool first = true;
+        int net = 0;
+        for (std::uint32_t y = b; y < e && first; ++y) {
+          const auto& ey = pe[ws.order[y]];
+          if (std::max(ey[0], ey[1]) != hi) continue;
+          if (y < x) first = false;  // this edge was netted with an earlier one
+          net += ey[0] < ey[1] ? 1 : -1;
+        }
+        if (!first) continue;
+        if (net > 1 || net < -1) throw Error(ErrorCode::InvalidArgument, "cut: the mesh is not manifold along plane " + std::to_string(i + 1));
+        const auto lo = std::uint32_t(v);
+        if (net != 0) capEdges[i].push_back(net > 0 ? std::array<std::uint32_t, 2>{hi, lo} : std::array<std::uint32_t, 2>{lo, hi});
       }
-      if (net > 1 || net < -1) throw Error(ErrorCode::InvalidArgument, "cut: the mesh is not manifold along plane " + std::to_string(i + 1));
-      if (net != 0) {
-        const auto lo = std::uint32_t(k >> 32), hi = std::uint32_t(k & 0xffffffffu);
-        capEdges[i].push_back(net > 0 ? std::array<std::uint32_t, 2>{hi, lo} : std::array<std::uint32_t, 2>{lo, hi});
-      }
-      a = b;
     }
   }
   // (2) Where two caps meet: along the line of planes i and j, between the points where that
@@ -314,12 +335,13 @@ Mesh cutByPlanes(const Mesh& in, const EdgeTable& firstEdges, const std::vector<
   for (std::size_t i = 0; i < np; ++i) {
     auto& edges = capEdges[i];
     if (edges.empty()) continue;
-    std::sort(edges.begin(), edges.end());
+    // Chain by start vertex: bucket the edges by it (linear), and take an unused edge from the
+    // bucket of each loop's current end (pinch vertices have several).
+    bucketByVertex(edges.size(), cur.positions.size(), [&](std::size_t e) { return edges[e][0]; }, ws.start, ws.order);
     ws.used.assign(edges.size(), 0);
     auto findFrom = [&](std::uint32_t v) -> std::size_t {
-      auto it = std::lower_bound(edges.begin(), edges.end(), std::array<std::uint32_t, 2>{v, 0});
-      for (; it != edges.end() && (*it)[0] == v; ++it)
-        if (!ws.used[std::size_t(it - edges.begin())]) return std::size_t(it - edges.begin());
+      for (std::uint32_t k = ws.start[v]; k < ws.start[v + 1]; ++k)
+        if (!ws.used[ws.order[k]]) return ws.order[k];
       return SIZE_MAX;
     };
     std::vector<std::vector<Vec2>> loops2d;
