@@ -43,8 +43,11 @@ int main(int argc, char** argv) {
   cli::CutArgs cut;
   auto* cutCmd = app.add_subcommand("cut", "Cut an outer mesh and its inner meshes by up to three planes; cap and texture the cut");
   cutCmd->add_option("OUTER", cut.outer, "closed outer mesh (.obj .ply .stl .glb)")->required();
-  cutCmd->add_option("--inner", cut.inners, "closed inner mesh (repeatable): vessels, seeds, cavities");
-  cutCmd->add_option("--plane", cut.planes, "a,b,c,d: removes the side where a*x + b*y + c*z + d > 0 (repeatable, up to 3)")->required();
+  // One value per occurrence, so `--inner a.obj OUTER.obj` cannot swallow the positional.
+  cutCmd->add_option("--inner", cut.inners, "closed inner mesh (repeatable): vessels, seeds, cavities")->allow_extra_args(false);
+  cutCmd->add_option("--plane", cut.planes, "a,b,c,d: removes the side where a*x + b*y + c*z + d > 0 (repeatable, up to 3)")
+      ->required()
+      ->allow_extra_args(false);
   cutCmd->add_option("--images", cut.images, "X.png,Y.png,Z.png: the cap texture's images on the x=0, y=0 and z=0 planes through the outer box");
   cutCmd->add_option("--grid", cut.grid, "cap texture grid size N (N x N texels)")->capture_default_str();
   cutCmd->add_flag("--fill-inner", cut.fillInner, "inner structures become filled, capped solids instead of holes");
