@@ -20,11 +20,14 @@ const geometry::Camera& requireCamera(const Operation& op) {
   return *op.camera;
 }
 
-void rebuild(Region& r, const Params& p) {
+// Re-extracts the region's surface from its active volume; `active` passes one an operation
+// has already computed (it must equal sketch::activeVolume(r)).
+void rebuild(Region& r, const Params& p, const volume::ScalarGrid* active = nullptr) {
   const int smooth = p.integer("smooth_iterations", 10, 0, 100);
   // A private copy of the cache: undo snapshots keep theirs (copies share the block results).
   auto cache = r.surfaceCache ? std::make_shared<volume::SurfaceCache>(*r.surfaceCache) : std::make_shared<volume::SurfaceCache>();
-  r.surface = std::make_shared<const geometry::Mesh>(sketch::sketchSurface(sketch::activeVolume(r), smooth, cache.get()));
+  r.surface = std::make_shared<const geometry::Mesh>(
+      sketch::sketchSurface(active ? *active : sketch::activeVolume(r), smooth, cache.get()));
   r.surfaceCache = std::move(cache);
   // While parts are hidden, keep the whole solid's surface for the broken silhouette lines.
   r.ghostSurface = r.deactivatedParts.empty() ? nullptr : std::make_shared<const geometry::Mesh>(sketch::sketchSurface(*r.volume, smooth));
@@ -68,8 +71,10 @@ void cut(Model& model, const Operation& op, const OperationContext&) {
   if (sketch::cutScreenRegion(visible, op.strokes[0], camera, side) == 0)
     throw Error(ErrorCode::InvalidStroke, "the cut stroke misses region '" + r.name + "': nothing lies on its " + (side > 0 ? "left" : "right"));
   // Apply the same cut to the stored volume (hidden parts stay as they are where not cut).
+  // Cuts and masks are both max with a clamped distance, so their order does not matter and
+  // `visible` is already the new active volume.
   sketch::cutScreenRegion(*r.volume, op.strokes[0], camera, side);
-  rebuild(r, p);
+  rebuild(r, p, &visible);
 }
 
 void deactivate(Model& model, const Operation& op, const OperationContext&) {
@@ -95,7 +100,7 @@ void deactivate(Model& model, const Operation& op, const OperationContext&) {
   if (sketch::cutScreenRegion(probe, line, camera, side) == 0)
     throw Error(ErrorCode::InvalidStroke, "the deactivate stroke misses region '" + r.name + "'");
   r.deactivatedParts.push_back(ScreenMask{line, camera, side});
-  rebuild(r, p);
+  rebuild(r, p, &probe);  // the probe is the active volume with the new mask
 }
 
 void reactivate(Model& model, const Operation& op, const OperationContext&) {
