@@ -43,11 +43,7 @@ cut::Plane parsePlane(const std::string& text) {
 
 geometry::Mesh loadClosed(const std::string& path, const std::string& role) {
   geometry::Mesh m = io::loadMesh(path);
-  auto t = geometry::analyzeTopology(m);
-  if (!t.watertight() || !t.manifold() || !t.oriented())
-    throw Error(ErrorCode::InvalidArgument, path + ": the " + role + " mesh must be closed, manifold and consistently oriented (" +
-                                                std::to_string(t.boundaryEdges) + " boundary edges, " + std::to_string(t.nonManifoldEdges) +
-                                                " non-manifold edges, " + std::to_string(t.misorientedEdges) + " misoriented edges)");
+  geometry::requireClosedManifold(m, path + " (the " + role + " mesh)");
   return m;
 }
 

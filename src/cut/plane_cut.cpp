@@ -49,24 +49,6 @@ EdgeTable buildEdgeTable(const Mesh& m) {
   return et;
 }
 
-void requireClosed(const Mesh& m, const std::string& what) {
-  try {
-    m.validate();
-  } catch (const Error& e) {
-    throw Error(ErrorCode::InvalidArgument, what + ": " + e.what());
-  }
-  if (m.empty()) throw Error(ErrorCode::InvalidArgument, what + " has no triangles");
-  auto t = geometry::analyzeTopology(m);
-  if (!t.watertight())
-    throw Error(ErrorCode::InvalidArgument, what + " is not closed (" + std::to_string(t.boundaryEdges) + " boundary edges, " +
-                                                std::to_string(t.nonManifoldEdges) + " non-manifold edges)");
-  if (!t.manifold())
-    throw Error(ErrorCode::InvalidArgument, what + " is not manifold (" + std::to_string(t.nonManifoldVertices) +
-                                                " non-manifold vertices, " + std::to_string(t.degenerateTriangles) + " degenerate triangles)");
-  if (!t.oriented())
-    throw Error(ErrorCode::InvalidArgument, what + " is not consistently oriented (" + std::to_string(t.misorientedEdges) + " edges)");
-}
-
 // Counting sort of `count` items by a vertex id below `vertices`: items of vertex v are
 // order[start[v] .. start[v + 1]).
 template <class Key>
@@ -402,8 +384,8 @@ struct PlaneCutter::Impl {
 };
 
 PlaneCutter::PlaneCutter(Mesh outer, std::vector<Mesh> inners) : mImpl(std::make_unique<Impl>()) {
-  requireClosed(outer, "outer mesh");
-  for (std::size_t i = 0; i < inners.size(); ++i) requireClosed(inners[i], "inner mesh " + std::to_string(i + 1));
+  geometry::requireClosedManifold(outer, "outer mesh");
+  for (std::size_t i = 0; i < inners.size(); ++i) geometry::requireClosedManifold(inners[i], "inner mesh " + std::to_string(i + 1));
   // Orient every input outward, then flip the inner ones that sit at odd nesting depth.
   auto outward = [](Mesh& m) {
     if (geometry::signedVolume(m) < 0)

@@ -1,10 +1,13 @@
 #include "cutaway/geometry/mesh_topology.h"
 
+#include "cutaway/error.h"
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <numeric>
+#include <string>
 #include <unordered_map>
 
 namespace cutaway::geometry {
@@ -140,6 +143,24 @@ MeshTopology analyzeTopology(const Mesh& mesh) {
     if (fans > 1) ++r.nonManifoldVertices;
   }
   return r;
+}
+
+void requireClosedManifold(const Mesh& m, const std::string& what) {
+  try {
+    m.validate();
+  } catch (const Error& e) {
+    throw Error(ErrorCode::InvalidArgument, what + ": " + e.what());
+  }
+  if (m.empty()) throw Error(ErrorCode::InvalidArgument, what + " has no triangles");
+  const auto t = analyzeTopology(m);
+  if (!t.watertight())
+    throw Error(ErrorCode::InvalidArgument, what + " is not closed (" + std::to_string(t.boundaryEdges) + " boundary edges, " +
+                                                std::to_string(t.nonManifoldEdges) + " non-manifold edges)");
+  if (!t.manifold())
+    throw Error(ErrorCode::InvalidArgument, what + " is not manifold (" + std::to_string(t.nonManifoldVertices) +
+                                                " non-manifold vertices, " + std::to_string(t.degenerateTriangles) + " degenerate triangles)");
+  if (!t.oriented())
+    throw Error(ErrorCode::InvalidArgument, what + " is not consistently oriented (" + std::to_string(t.misorientedEdges) + " edges)");
 }
 
 double signedVolume(const Mesh& mesh) {

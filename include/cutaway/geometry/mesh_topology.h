@@ -2,6 +2,7 @@
 /// Topology and measures of triangle meshes: watertightness, manifoldness, orientation,
 /// components, genus, volume and area.
 
+#include <string>
 #include <vector>
 
 #include "cutaway/geometry/mesh.h"
@@ -40,6 +41,11 @@ MeshTopology analyzeTopology(const Mesh& mesh);
 
 /// Component index per triangle (edge-connected); `count` receives the number of components.
 std::vector<std::uint32_t> triangleComponents(const Mesh& mesh, std::size_t* count = nullptr);
+
+/// Throws Error(InvalidArgument) starting with `what` when the mesh is empty, has bad indices or
+/// non-finite coordinates, or is not a closed, manifold, consistently oriented surface (the
+/// message gives the counts of the offending edges and vertices).
+void requireClosedManifold(const Mesh& mesh, const std::string& what);
 
 /// Signed enclosed volume (divergence theorem); positive for outward-oriented closed meshes.
 double signedVolume(const Mesh& mesh);
