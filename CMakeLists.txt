@@ -4,6 +4,7 @@ project(Cutaway VERSION 0.1.0 LANGUAGES C CXX)
 option(CUTAWAY_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CUTAWAY_BUILD_BENCH "Build the Google Benchmark targets" ON)
 option(CUTAWAY_BUILD_RENDER "Build the OpenGL renderer (EGL headless)" ON)
+option(CUTAWAY_BUILD_STUDIO "Build Cutaway Studio (GLFW + Dear ImGui)" ON)
 option(CUTAWAY_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 option(CUTAWAY_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
@@ -109,6 +110,34 @@ if(CUTAWAY_BUILD_RENDER)
   target_compile_options(cutaway PRIVATE -Wall -Wextra -Wno-unused-parameter)
 endif()
 
+# ---------------------------------------------------------------- Cutaway Studio
+if(CUTAWAY_BUILD_STUDIO AND CUTAWAY_BUILD_RENDER)
+  pkg_check_modules(GLFW REQUIRED IMPORTED_TARGET glfw3)
+  # Debian's libimgui-dev: a static library with the GLFW and OpenGL 3 backends compiled in.
+  find_path(IMGUI_INCLUDE_DIR imgui.h PATHS /usr/include/imgui REQUIRED)
+  find_path(IMGUI_BACKENDS_DIR imgui_impl_glfw.h PATHS /usr/include/imgui/backends REQUIRED)
+  find_library(IMGUI_LIBRARY imgui REQUIRED)
+  add_library(imgui_system INTERFACE)
+  target_include_directories(imgui_system SYSTEM INTERFACE ${IMGUI_INCLUDE_DIR} ${IMGUI_BACKENDS_DIR})
+  target_link_libraries(imgui_system INTERFACE ${IMGUI_LIBRARY} ${STB_LIBRARY} ${CMAKE_DL_LIBS})
+  # The application logic (no window): tools, files, history, view; tested without a display.
+  add_library(cutaway_studio_lib STATIC
+    apps/studio/studio_app.cpp
+    apps/studio/view_navigation.cpp
+    apps/studio/tool.cpp
+    apps/studio/tools/sketch_tool.cpp
+    apps/studio/tools/cut_explorer_tool.cpp
+    apps/studio/file_dialog.cpp
+    apps/studio/ui.cpp
+  )
+  target_include_directories(cutaway_studio_lib PUBLIC apps/studio)
+  target_link_libraries(cutaway_studio_lib PUBLIC cutaway::core imgui_system PkgConfig::GLFW)
+  target_compile_options(cutaway_studio_lib PRIVATE -Wall -Wextra -Wno-unused-parameter)
+  add_executable(cutaway-studio apps/studio/main.cpp)
+  target_link_libraries(cutaway-studio PRIVATE cutaway_studio_lib cutaway::render PkgConfig::EPOXY CLI11::CLI11)
+  target_compile_options(cutaway-studio PRIVATE -Wall -Wextra -Wno-unused-parameter)
+endif()
+
 # ---------------------------------------------------------------- tests
 if(CUTAWAY_BUILD_TESTS)
   enable_testing()
@@ -150,6 +179,13 @@ if(CUTAWAY_BUILD_TESTS)
     target_compile_definitions(cutaway-render-tests PRIVATE CUTAWAY_CLI_PATH="$<TARGET_FILE:cutaway>")
     add_dependencies(cutaway-render-tests cutaway)
     gtest_discover_tests(cutaway-render-tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+  endif()
+  if(TARGET cutaway_studio_lib)
+    add_executable(cutaway-studio-tests tests/studio/studio_app_test.cpp tests/studio/view_navigation_test.cpp
+                                        tests/studio/sketch_tool_test.cpp tests/studio/cut_explorer_tool_test.cpp)
+    target_include_directories(cutaway-studio-tests PRIVATE tests)
+    target_link_libraries(cutaway-studio-tests PRIVATE cutaway_studio_lib GTest::gtest GTest::gtest_main)
+    gtest_discover_tests(cutaway-studio-tests DISCOVERY_TIMEOUT 60)
   endif()
 endif()
 

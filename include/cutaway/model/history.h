@@ -30,6 +30,8 @@ class History {
   /// Whether there are operations since the last markSaved().
   bool dirty() const { return mStateIds.back() != mSavedId; }
   void markSaved() { mSavedId = mStateIds.back(); }
+  /// Marks the current state as not saved anywhere (a recovered document).
+  void markUnsaved() { mSavedId = ~std::uint64_t(0); }
 
  private:
   Document mDocument;

@@ -1,0 +1,109 @@
+#include "file_dialog.h"
+
+#include <imgui.h>
+
+#include <algorithm>
+#include <cstring>
+#include <optional>
+
+namespace cutaway::studio {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct DialogState {
+  FileRequest request;
+  fs::path dir;
+  char name[512] = {};
+  bool justOpened = true;
+  std::string problem;
+};
+
+std::optional<DialogState>& state() {
+  static std::optional<DialogState> s;
+  return s;
+}
+
+bool shown(const fs::directory_entry& e, const std::vector<std::string>& exts) {
+  if (exts.empty()) return true;
+  std::string ext = e.path().extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return std::find(exts.begin(), exts.end(), ext) != exts.end();
+}
+
+}  // namespace
+
+void requestFile(FileRequest request) {
+  DialogState s;
+  s.dir = fs::current_path();
+  std::snprintf(s.name, sizeof(s.name), "%s", request.defaultName.c_str());
+  s.request = std::move(request);
+  state() = std::move(s);
+}
+
+bool drawFileDialog() {
+  auto& st = state();
+  if (!st) return false;
+  DialogState& s = *st;
+  const char* id = "Choose a file##cutaway-file-dialog";
+  if (s.justOpened) {
+    ImGui::OpenPopup(id);
+    s.justOpened = false;
+  }
+  ImGui::SetNextWindowSize(ImVec2(620, 440), ImGuiCond_Appearing);
+  bool open = true;
+  std::optional<fs::path> chosen;
+  if (ImGui::BeginPopupModal(id, &open)) {
+    ImGui::TextUnformatted(s.request.title.c_str());
+    ImGui::TextDisabled("%s", s.dir.string().c_str());
+    if (ImGui::Button("Up") && s.dir.has_parent_path()) s.dir = s.dir.parent_path();
+    ImGui::BeginChild("files", ImVec2(0, -64), true);
+    std::vector<fs::directory_entry> dirs, files;
+    std::error_code ec;
+    for (fs::directory_iterator it(s.dir, ec), end; !ec && it != end; it.increment(ec)) {
+      if (it->path().filename().string().starts_with(".")) continue;
+      std::error_code e2;
+      if (it->is_directory(e2)) dirs.push_back(*it);
+      else if (shown(*it, s.request.extensions)) files.push_back(*it);
+    }
+    auto byName = [](const fs::directory_entry& a, const fs::directory_entry& b) { return a.path().filename() < b.path().filename(); };
+    std::sort(dirs.begin(), dirs.end(), byName);
+    std::sort(files.begin(), files.end(), byName);
+    for (const auto& d : dirs)
+      if (ImGui::Selectable(("[dir] " + d.path().filename().string()).c_str(), false, ImGuiSelectableFlags_AllowDoubleClick) &&
+          ImGui::IsMouseDoubleClicked(0))
+        s.dir = d.path();
+    for (const auto& f : files) {
+      const std::string n = f.path().filename().string();
+      if (ImGui::Selectable(n.c_str(), n == s.name, ImGuiSelectableFlags_AllowDoubleClick)) {
+        std::snprintf(s.name, sizeof(s.name), "%s", n.c_str());
+        if (ImGui::IsMouseDoubleClicked(0)) chosen = f.path();
+      }
+    }
+    ImGui::EndChild();
+    ImGui::SetNextItemWidth(-150);
+    const bool enter = ImGui::InputText("##name", s.name, sizeof(s.name), ImGuiInputTextFlags_EnterReturnsTrue);
+    ImGui::SameLine();
+    if ((ImGui::Button(s.request.save ? "Save" : "Open") || enter) && std::strlen(s.name) > 0) {
+      fs::path p = fs::path(s.name).is_absolute() ? fs::path(s.name) : s.dir / s.name;
+      if (!s.request.save && !fs::exists(p, ec)) s.problem = "No such file: " + p.string();
+      else chosen = p;
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Cancel")) open = false;
+    if (!s.problem.empty()) ImGui::TextColored(ImVec4(0.8f, 0.2f, 0.2f, 1), "%s", s.problem.c_str());
+    if (chosen || !open) ImGui::CloseCurrentPopup();
+    ImGui::EndPopup();
+  } else {
+    open = false;
+  }
+  if (chosen || !open) {
+    FileRequest req = std::move(s.request);
+    st.reset();
+    if (chosen && req.chosen) req.chosen(*chosen);
+  }
+  return st.has_value();
+}
+
+}  // namespace cutaway::studio

@@ -1,0 +1,536 @@
+#include "studio_app.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "cutaway/error.h"
+#include "cutaway/io/atomic_file.h"
+#include "cutaway/model/model_export.h"
+
+namespace cutaway::studio {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path defaultHome() {
+  if (const char* h = std::getenv("CUTAWAY_STUDIO_HOME"); h && *h) return h;
+  if (const char* x = std::getenv("XDG_STATE_HOME"); x && *x) return fs::path(x) / "cutaway-studio";
+  if (const char* home = std::getenv("HOME"); home && *home) return fs::path(home) / ".local/state/cutaway-studio";
+  return fs::temp_directory_path() / "cutaway-studio";
+}
+
+bool isMeshFile(const fs::path& p) {
+  std::string ext = p.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return ext == ".obj" || ext == ".ply" || ext == ".stl" || ext == ".glb" || ext == ".gltf";
+}
+
+// Paths inside operations are resolved from the document's folder; a document saved somewhere
+// else keeps working when they are made absolute first.
+void absolutizePaths(model::Document& doc) {
+  const fs::path base = doc.baseDir.empty() ? fs::current_path() : fs::absolute(doc.baseDir);
+  auto fix = [&](nlohmann::json& v) {
+    if (v.is_string() && fs::path(v.get<std::string>()).is_relative()) v = (base / v.get<std::string>()).lexically_normal().string();
+  };
+  for (auto& op : doc.operations) {
+    if (op.params.contains("path")) fix(op.params["path"]);
+    if (op.params.contains("cap_images") && op.params["cap_images"].is_array())
+      for (auto& v : op.params["cap_images"]) fix(v);
+  }
+}
+
+}  // namespace
+
+StudioApp::StudioApp(StudioOptions options) : mOptions(std::move(options)) {
+  mHome = mOptions.home.empty() ? defaultHome() : mOptions.home;
+  std::error_code ec;
+  fs::create_directories(mHome, ec);
+  mHistory = std::make_unique<model::History>();
+  mCamera.width = std::max(1, mOptions.viewWidth);
+  mCamera.height = std::max(1, mOptions.viewHeight);
+  mCamera.eye = Vec3(0, 0, 6);
+  mTools = makeTools();
+  loadRecent();
+  mRecoveryOffered = fs::exists(recoveryPath(), ec);
+  tool().activated(*this);
+}
+
+StudioApp::~StudioApp() {
+  if (mJob) {
+    mJob->cancel = true;
+    if (mJob->done.valid()) mJob->done.wait();
+  }
+}
+
+const model::Model& StudioApp::displayModel() const {
+  if (const model::Model* p = tool().preview(*this)) return *p;
+  return model();
+}
+
+bool StudioApp::apply(model::Operation op) {
+  try {
+    mHistory->apply(op);
+  } catch (const std::exception& e) {
+    if (std::getenv("CUTAWAY_STUDIO_TRACE")) {
+      model::Document d;
+      d.operations.push_back(op);
+      std::fprintf(stderr, "failed: %s\n%s\n", e.what(), d.toJson().dump().c_str());
+    }
+    error(e.what());
+    return false;
+  }
+  afterChange();
+  return true;
+}
+
+void StudioApp::undo() {
+  if (!canUndo()) return note("Nothing to undo");
+  mHistory->undo();
+  afterChange(true);
+}
+
+void StudioApp::redo() {
+  if (!canRedo()) return note("Nothing to redo");
+  mHistory->redo();
+  afterChange(true);
+}
+
+void StudioApp::afterChange(bool documentReplaced) {
+  touchDisplay();
+  ++mDocumentVersion;
+  if (documentReplaced)
+    for (auto& t : mTools) t->documentChanged(*this);
+  writeRecovery();
+}
+
+void StudioApp::writeRecovery() {
+  std::error_code ec;
+  if (!dirty()) {
+    fs::remove(recoveryPath(), ec);
+    return;
+  }
+  try {
+    model::Document doc = document();
+    absolutizePaths(doc);
+    doc.view = mCamera;
+    doc.metadata["recovery_of"] = mPath.string();
+    doc.save(recoveryPath());
+  } catch (const std::exception& e) {
+    note(std::string("Autosave failed: ") + e.what());
+  }
+}
+
+fs::path StudioApp::recoveryPath() const { return mHome / "recovery.json"; }
+
+void StudioApp::recover() {
+  mRecoveryOffered = false;
+  model::Document doc;
+  try {
+    doc = model::Document::load(recoveryPath());
+  } catch (const std::exception& e) {
+    error(std::string("The recovery file cannot be read: ") + e.what());
+    return;
+  }
+  fs::path original = doc.metadata.value("recovery_of", std::string());
+  doc.metadata.erase("recovery_of");
+  startJob("Recovering", [doc, original, this](Job& job) mutable {
+    auto h = std::make_shared<model::History>(std::move(doc), [&job](double f, std::string_view) {
+      job.fraction = f;
+      return !job.cancel;
+    });
+    job.finish = [this, h, original]() mutable {
+      mHistory = std::make_unique<model::History>(std::move(*h));
+      mHistory->markUnsaved();
+      mPath = original;
+      if (mHistory->document().view) {
+        const int w = mCamera.width, hgt = mCamera.height;
+        mCamera = *mHistory->document().view;
+        mCamera.width = w;
+        mCamera.height = hgt;
+      }
+      afterChange(true);
+      note("Recovered the unsaved work of the last session");
+    };
+  }, {});
+}
+
+void StudioApp::discardRecovery() {
+  mRecoveryOffered = false;
+  std::error_code ec;
+  fs::remove(recoveryPath(), ec);
+}
+
+void StudioApp::shutdown() {
+  waitForJob();
+  std::error_code ec;
+  if (!mRecoveryOffered) fs::remove(recoveryPath(), ec);
+}
+
+void StudioApp::newDocument() {
+  mHistory = std::make_unique<model::History>();
+  mPath.clear();
+  afterChange(true);
+  note("New document");
+}
+
+bool StudioApp::open(const fs::path& path) {
+  model::Document doc;
+  try {
+    doc = model::Document::load(path);
+  } catch (const std::exception& e) {
+    error(e.what());
+    return false;
+  }
+  startJob("Opening " + path.filename().string(), [doc, path, this](Job& job) mutable {
+    auto h = std::make_shared<model::History>(std::move(doc), [&job](double f, std::string_view) {
+      job.fraction = f;
+      return !job.cancel;
+    });
+    job.finish = [this, h, path]() mutable {
+      mHistory = std::make_unique<model::History>(std::move(*h));
+      mPath = path;
+      addRecent(path);
+      if (mHistory->document().view) {
+        const int w = mCamera.width, hgt = mCamera.height;
+        mCamera = *mHistory->document().view;
+        mCamera.width = w;
+        mCamera.height = hgt;
+        ++mViewVersion;
+      } else {
+        frame();
+      }
+      afterChange(true);
+      note("Opened " + path.string());
+    };
+  }, {});
+  return true;
+}
+
+bool StudioApp::openAny(const fs::path& path) { return isMeshFile(path) ? importMesh(path) : open(path); }
+
+bool StudioApp::save() {
+  if (mPath.empty()) {
+    saveAsRequested = true;
+    return false;
+  }
+  return saveAs(mPath);
+}
+
+bool StudioApp::saveAs(const fs::path& path) {
+  try {
+    model::Document& doc = mHistory->document();
+    absolutizePaths(doc);
+    doc.view = mCamera;
+    doc.save(path);  // atomic: a failed save leaves the old file as it was
+  } catch (const std::exception& e) {
+    error(e.what());
+    return false;
+  }
+  mHistory->markSaved();
+  mPath = path;
+  addRecent(path);
+  std::error_code ec;
+  fs::remove(recoveryPath(), ec);
+  note("Saved " + path.string());
+  return true;
+}
+
+bool StudioApp::importMesh(const fs::path& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) {
+    error("Cannot import '" + path.string() + "': no such file");
+    return false;
+  }
+  model::Operation op;
+  op.type = "import_mesh";
+  op.params["path"] = fs::absolute(path).lexically_normal().string();
+  op.params["name"] = model().uniqueName(path.stem().string().empty() ? "mesh" : path.stem().string());
+  if (!apply(std::move(op))) return false;
+  frame();
+  note("Imported " + path.string());
+  return true;
+}
+
+bool StudioApp::exportModel(const fs::path& path) {
+  try {
+    model::exportModel(displayModel(), path);
+  } catch (const std::exception& e) {
+    error(e.what());
+    return false;
+  }
+  note("Exported " + path.string());
+  return true;
+}
+
+void StudioApp::requestNew() {
+  if (!dirty()) return newDocument();
+  mPending = PendingAction{"start a new document", [this] { newDocument(); }};
+}
+
+void StudioApp::requestOpen(const fs::path& path) {
+  if (!dirty() || isMeshFile(path)) {
+    openAny(path);
+    return;
+  }
+  mPending = PendingAction{"open " + path.filename().string(), [this, path] { open(path); }};
+}
+
+void StudioApp::requestQuit() {
+  if (!dirty()) {
+    mQuit = true;
+    return;
+  }
+  mPending = PendingAction{"quit", [this] { mQuit = true; }};
+}
+
+void StudioApp::resolvePending(Answer answer) {
+  if (!mPending) return;
+  PendingAction action = std::move(*mPending);
+  mPending.reset();
+  if (answer == Answer::Cancel) return;
+  if (answer == Answer::Save && !save()) {
+    if (saveAsRequested) mPending = std::move(action);  // ask for a name, then come back here
+    return;
+  }
+  action.run();
+}
+
+void StudioApp::addRecent(const fs::path& path) {
+  const fs::path p = fs::absolute(path).lexically_normal();
+  mRecent.erase(std::remove(mRecent.begin(), mRecent.end(), p), mRecent.end());
+  mRecent.insert(mRecent.begin(), p);
+  if (mRecent.size() > 8) mRecent.resize(8);
+  saveRecent();
+}
+
+void StudioApp::loadRecent() {
+  std::ifstream in(mHome / "recent.json");
+  if (!in) return;
+  try {
+    const auto j = nlohmann::json::parse(in);
+    for (const auto& v : j)
+      if (v.is_string()) mRecent.emplace_back(v.get<std::string>());
+  } catch (const std::exception&) {
+    mRecent.clear();  // a broken list is only a convenience lost
+  }
+}
+
+void StudioApp::saveRecent() {
+  nlohmann::json j = nlohmann::json::array();
+  for (const auto& p : mRecent) j.push_back(p.string());
+  try {
+    io::writeFileAtomic(mHome / "recent.json", j.dump(1));
+  } catch (const std::exception&) {
+  }
+}
+
+void StudioApp::startJob(std::string label, std::function<void(Job&)> work, std::function<void()>) {
+  waitForJob();
+  mJob = std::make_unique<Job>();
+  mJob->label = std::move(label);
+  Job* job = mJob.get();
+  mJob->done = std::async(std::launch::async, [work, job] { work(*job); });
+}
+
+void StudioApp::waitForJob() {
+  if (!mJob) return;
+  mJob->done.wait();
+  update(mNow);
+}
+
+void StudioApp::setViewSize(int width, int height) {
+  width = std::max(1, width);
+  height = std::max(1, height);
+  if (width == mCamera.width && height == mCamera.height) return;
+  mCamera.width = width;
+  mCamera.height = height;
+  ++mViewVersion;
+}
+
+void StudioApp::frame() {
+  mAnimation.stop();
+  const model::Model& m = displayModel();
+  bool any = false;
+  Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+  for (const auto& r : m.regions()) {
+    if (!r.visible || !r.surface || r.surface->empty()) continue;
+    const auto b = r.surface->bounds();
+    lo = lo.cwiseMin(b.lo);
+    hi = hi.cwiseMax(b.hi);
+    any = true;
+  }
+  if (!any) return note("Nothing to frame");
+  frameBox(mCamera, lo, hi);
+  ++mViewVersion;
+}
+
+void StudioApp::animateTo(const geometry::Camera& to, double seconds) {
+  geometry::Camera target = to;
+  target.width = mCamera.width;
+  target.height = mCamera.height;
+  mAnimation.start(mCamera, target, mNow, seconds);
+}
+
+void StudioApp::update(double now) {
+  mNow = now;
+  if (mAnimation.active()) {
+    mCamera = mAnimation.at(now);
+    ++mViewVersion;
+  }
+  if (mJob && mJob->done.valid() && mJob->done.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
+    std::unique_ptr<Job> job = std::move(mJob);
+    try {
+      job->done.get();
+      if (job->finish) job->finish();
+    } catch (const Error& e) {
+      if (e.code() == ErrorCode::Cancelled) note(job->label + ": cancelled");
+      else error(job->label + ": " + e.what());
+    } catch (const std::exception& e) {
+      error(job->label + ": " + e.what());
+    }
+  }
+}
+
+void StudioApp::mouseDown(MouseButton button, double x, double y) {
+  if (mDragButton) return;
+  mDragButton = button;
+  mLast = Vec2(x, y);
+  if (button != MouseButton::Left) {
+    mAnimation.stop();
+    return;
+  }
+  mNote.clear();
+  try {
+    mToolDrag = tool().pointerDown(*this, Vec2(x, y));
+  } catch (const std::exception& e) {
+    error(e.what());
+    mToolDrag = true;  // swallow the rest of the press
+  }
+  if (!mToolDrag) mLive = {Vec2(x, y)};
+}
+
+void StudioApp::mouseMove(double x, double y) {
+  if (!mDragButton) return;
+  const Vec2 p(x, y);
+  const Vec2 d = p - mLast;
+  switch (*mDragButton) {
+    case MouseButton::Left:
+      if (mToolDrag) {
+        try {
+          tool().pointerDrag(*this, p);
+        } catch (const std::exception& e) {
+          error(e.what());
+        }
+      } else if (!mLive.empty() && (p - mLive.back()).norm() >= 1.5) {
+        mLive.push_back(p);
+      }
+      break;
+    case MouseButton::Right:
+      orbit(mCamera, d.x(), d.y());
+      ++mViewVersion;
+      break;
+    case MouseButton::Middle:
+      pan(mCamera, d.x(), d.y());
+      ++mViewVersion;
+      break;
+  }
+  mLast = p;
+}
+
+void StudioApp::mouseUp(MouseButton button, double x, double y) {
+  if (!mDragButton || *mDragButton != button) return;
+  mDragButton.reset();
+  if (button != MouseButton::Left) return;
+  if (mToolDrag) {
+    mToolDrag = false;
+    try {
+      tool().pointerUp(*this, Vec2(x, y));
+    } catch (const std::exception& e) {
+      error(e.what());
+    }
+    return;
+  }
+  std::vector<Vec2> points = std::move(mLive);
+  mLive.clear();
+  if (points.empty()) return;  // cancelled with Esc
+  if ((points.back() - Vec2(x, y)).norm() >= 1.5) points.emplace_back(x, y);
+  if (std::getenv("CUTAWAY_STUDIO_TRACE")) {
+    std::fprintf(stderr, "stroke %zu points:", points.size());
+    for (const auto& q : points) std::fprintf(stderr, " %.0f,%.0f", q.x(), q.y());
+    std::fprintf(stderr, "\n");
+  }
+  geometry::Stroke s(points);
+  if (points.size() < 3 || s.length() < 6.0) return;  // a click, not a stroke
+  if (s.looksClosed()) {
+    // Drop the end points that overlap the start so the closing segment is not doubled.
+    while (points.size() > 3 && (points.back() - points.front()).norm() < 3.0) points.pop_back();
+    s = geometry::Stroke(points, true);
+  }
+  try {
+    tool().stroke(*this, s);
+  } catch (const std::exception& e) {
+    error(e.what());
+  }
+}
+
+void StudioApp::scroll(double steps) {
+  mAnimation.stop();
+  zoom(mCamera, steps);
+  ++mViewVersion;
+}
+
+void StudioApp::cancel() {
+  if (!mLive.empty()) {
+    mLive.clear();
+    note("Stroke cancelled");
+    return;
+  }
+  if (mJob) {
+    cancelJob();
+    return;
+  }
+  if (tool().cancel(*this)) note("Cancelled");
+}
+
+void StudioApp::setTool(std::size_t index) {
+  if (index >= mTools.size() || index == mToolIndex) return;
+  tool().deactivated(*this);
+  mToolIndex = index;
+  tool().activated(*this);
+  touchDisplay();
+}
+
+bool StudioApp::command(const std::string& name) {
+  if (name == "new") requestNew();
+  else if (name == "undo") undo();
+  else if (name == "redo") redo();
+  else if (name == "frame") frame();
+  else if (name == "save") save();
+  else if (name == "help") showHelp = !showHelp;
+  else if (name == "toon") toon = !toon;
+  else if (name == "lines") silhouettes = !silhouettes;
+  else if (name == "quit") requestQuit();
+  else {
+    try {
+      return tool().command(*this, name);
+    } catch (const std::exception& e) {
+      error(e.what());
+    }
+  }
+  return true;
+}
+
+std::string StudioApp::statusLine() const {
+  if (mJob) return mJob->label + "...";
+  if (!mNote.empty()) return mNote;
+  return tool().hint(*this);
+}
+
+void StudioApp::error(std::string text) { mError = std::move(text); }
+void StudioApp::note(std::string text) { mNote = std::move(text); }
+
+}  // namespace cutaway::studio

@@ -1,0 +1,205 @@
+#pragma once
+/// Cutaway Studio's state and logic without a window: the Document and its undo history, the
+/// view camera and its animation, stroke capture, the tools, files (open, save, autosave to a
+/// recovery file, recent files, import, export) and the messages shown to the user. main.cpp
+/// feeds it GLFW events and ui.cpp draws it; tests drive it directly.
+
+#include <atomic>
+#include <filesystem>
+#include <functional>
+#include <future>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cutaway/geometry/camera.h"
+#include "cutaway/model/history.h"
+#include "tool.h"
+#include "view_navigation.h"
+
+namespace cutaway::studio {
+
+struct StudioOptions {
+  /// Folder for the recovery file and the recent-files list; empty: $CUTAWAY_STUDIO_HOME, else
+  /// $XDG_STATE_HOME/cutaway-studio, else ~/.local/state/cutaway-studio.
+  std::filesystem::path home;
+  int viewWidth = 1280, viewHeight = 800;
+};
+
+enum class MouseButton { Left, Right, Middle };
+
+/// An action that would lose unsaved changes waits for the user's answer.
+struct PendingAction {
+  std::string what;  ///< "open FILE", "start a new document", "quit"
+  std::function<void()> run;
+};
+
+class StudioApp {
+ public:
+  explicit StudioApp(StudioOptions options = {});
+  ~StudioApp();
+
+  // ------------------------------------------------------------------ document
+  const model::Model& model() const { return mHistory->model(); }
+  const model::Document& document() const { return mHistory->document(); }
+  /// What the view shows: the current tool's preview, or the Document's model.
+  const model::Model& displayModel() const;
+  /// Counts every change of displayModel() (for caching on the GPU side).
+  std::uint64_t displayVersion() const { return mDisplayVersion; }
+  void touchDisplay() { ++mDisplayVersion; }
+  /// Counts every change of the Document's model (apply, undo, redo, open, new).
+  std::uint64_t documentVersion() const { return mDocumentVersion; }
+
+  /// Applies and records an operation; on failure shows the message, leaves the model as it
+  /// was and returns false.
+  bool apply(model::Operation op);
+  bool canUndo() const { return mHistory->canUndo(); }
+  bool canRedo() const { return mHistory->canRedo(); }
+  void undo();
+  void redo();
+  bool dirty() const { return mHistory->dirty(); }
+
+  // ------------------------------------------------------------------ files
+  const std::filesystem::path& documentPath() const { return mPath; }
+  /// Starts over with an empty document (no prompt; see requestNew()).
+  void newDocument();
+  /// Opens a Document, replaying it in the background with progress (see job()); the current
+  /// document stays until the replay succeeds. Returns false when the file cannot be read.
+  bool open(const std::filesystem::path& path);
+  /// Opens a Document (.json) or imports a mesh (.obj .ply .stl .glb .gltf), by extension.
+  bool openAny(const std::filesystem::path& path);
+  /// Saves to documentPath() (asks for a name through saveAsRequested() when there is none).
+  bool save();
+  bool saveAs(const std::filesystem::path& path);
+  /// Imports a mesh file as a new region (an import_mesh operation with the absolute path).
+  bool importMesh(const std::filesystem::path& path);
+  /// Exports the shown model by extension (.obj .ply .stl .glb), atomically.
+  bool exportModel(const std::filesystem::path& path);
+  /// Set by save() when a name is needed; the UI opens the Save As dialog and clears it.
+  bool saveAsRequested = false;
+  const std::vector<std::filesystem::path>& recentFiles() const { return mRecent; }
+
+  /// Guarded actions: run at once when nothing is unsaved, else wait in pendingAction() for
+  /// resolvePending(save / discard / cancel).
+  void requestNew();
+  void requestOpen(const std::filesystem::path& path);
+  void requestQuit();
+  const std::optional<PendingAction>& pendingAction() const { return mPending; }
+  enum class Answer { Save, Discard, Cancel };
+  void resolvePending(Answer answer);
+  bool quitRequested() const { return mQuit; }
+
+  /// The recovery file (autosaved after every change, removed on save and on clean exit).
+  std::filesystem::path recoveryPath() const;
+  /// Whether a recovery file from an earlier session waits to be offered.
+  bool recoveryOffered() const { return mRecoveryOffered; }
+  void recover();
+  void discardRecovery();
+  /// Called on a clean exit: removes the recovery file.
+  void shutdown();
+
+  // ------------------------------------------------------------------ long work
+  struct Job {
+    std::string label;
+    std::atomic<double> fraction{0};
+    std::atomic<bool> cancel{false};
+    std::future<void> done;
+    std::function<void()> finish;  ///< runs on the UI thread when done succeeds
+  };
+  /// The background job in progress, or nullptr.
+  Job* job() { return mJob.get(); }
+  void cancelJob() {
+    if (mJob) mJob->cancel = true;
+  }
+  /// Blocks until the background job ends (tests, quitting).
+  void waitForJob();
+
+  // ------------------------------------------------------------------ view
+  geometry::Camera& camera() { return mCamera; }
+  const geometry::Camera& camera() const { return mCamera; }
+  void setViewSize(int width, int height);
+  /// Fits the shown model in the view (key F).
+  void frame();
+  /// The automatic rotation: animates the view to `to` over `seconds` (eased).
+  void animateTo(const geometry::Camera& to, double seconds = 0.5);
+  bool animating() const { return mAnimation.active(); }
+  /// The final camera of an animation in progress, or the current camera.
+  const geometry::Camera& settledCamera() const { return mAnimation.active() ? mAnimation.destination() : mCamera; }
+  /// Advances the animation and finished jobs; `now` in seconds (any monotonic clock).
+  void update(double now);
+  double now() const { return mNow; }
+  /// Increments whenever the view moves (tools drop strokes drawn in an older view).
+  std::uint64_t viewVersion() const { return mViewVersion; }
+
+  // ------------------------------------------------------------------ input
+  void mouseDown(MouseButton button, double x, double y);
+  void mouseMove(double x, double y);
+  void mouseUp(MouseButton button, double x, double y);
+  void scroll(double steps);
+  /// Esc: cancels the stroke being drawn, else the tool's pending input.
+  void cancel();
+  /// The stroke being drawn (view pixels), empty when none.
+  const std::vector<Vec2>& liveStroke() const { return mLive; }
+
+  // ------------------------------------------------------------------ tools and commands
+  const std::vector<std::unique_ptr<Tool>>& tools() const { return mTools; }
+  Tool& tool() { return *mTools[mToolIndex]; }
+  const Tool& tool() const { return *mTools[mToolIndex]; }
+  std::size_t toolIndex() const { return mToolIndex; }
+  void setTool(std::size_t index);
+  /// Global commands ("new", "undo", "redo", "frame", "save", "reactivate"...) and then the
+  /// tool's; returns false for an unknown command.
+  bool command(const std::string& name);
+  /// The status line: the last message, else the tool's hint.
+  std::string statusLine() const;
+
+  // ------------------------------------------------------------------ messages
+  /// An error for the message box (the model is unchanged).
+  void error(std::string text);
+  /// A short note on the status line.
+  void note(std::string text);
+  const std::string& errorMessage() const { return mError; }
+  void clearError() { mError.clear(); }
+
+  /// Display settings the UI edits.
+  bool toon = true;
+  bool silhouettes = true;
+  bool showHelp = false;
+
+ private:
+  void afterChange(bool documentReplaced = false);
+  void writeRecovery();
+  void addRecent(const std::filesystem::path& path);
+  void loadRecent();
+  void saveRecent();
+  void startJob(std::string label, std::function<void(Job&)> work, std::function<void()> finish);
+
+  StudioOptions mOptions;
+  std::filesystem::path mHome;
+  std::unique_ptr<model::History> mHistory;
+  std::filesystem::path mPath;
+  std::vector<std::filesystem::path> mRecent;
+  std::optional<PendingAction> mPending;
+  bool mQuit = false;
+  bool mRecoveryOffered = false;
+  std::unique_ptr<Job> mJob;
+
+  geometry::Camera mCamera;
+  CameraAnimation mAnimation;
+  double mNow = 0;
+  std::uint64_t mViewVersion = 0;
+  std::uint64_t mDisplayVersion = 1;
+  std::uint64_t mDocumentVersion = 1;
+
+  std::optional<MouseButton> mDragButton;
+  bool mToolDrag = false;
+  Vec2 mLast = Vec2::Zero();
+  std::vector<Vec2> mLive;
+
+  std::vector<std::unique_ptr<Tool>> mTools;
+  std::size_t mToolIndex = 0;
+  std::string mError, mNote;
+};
+
+}  // namespace cutaway::studio

@@ -1,0 +1,92 @@
+#pragma once
+/// A Studio tool: one file that turns strokes (and drags of its own handles) into Document
+/// operations and draws its overlay. Tools never touch OpenGL or the window; their overlay is a
+/// list of screen-space shapes that the UI draws, so their logic is tested without a window.
+/// Adding a tool: write tools/<name>_tool.cpp with a make function, list it in makeTools().
+
+#include <array>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cutaway/geometry/stroke.h"
+#include "cutaway/model/model.h"
+
+namespace cutaway::studio {
+
+class StudioApp;
+
+/// Screen-space shapes in view pixels (origin top-left, y down).
+struct Overlay {
+  struct Line {
+    std::vector<Vec2> points;
+    Color color{0.1f, 0.1f, 0.15f, 1};
+    float width = 2.0f;
+    bool closed = false;
+    bool dashed = false;
+  };
+  struct Disc {
+    Vec2 center;
+    float radius = 6.0f;
+    Color color{0.1f, 0.1f, 0.15f, 1};
+    bool filled = true;
+  };
+  struct Label {
+    Vec2 at;
+    std::string text;
+    Color color{0.1f, 0.1f, 0.15f, 1};
+  };
+  std::vector<Line> lines;
+  std::vector<Disc> discs;
+  std::vector<Label> labels;
+};
+
+/// A button a tool shows in the toolbar; pressing it (or its key) sends `command`.
+struct ToolButton {
+  std::string label;
+  std::string command;
+  std::string shortcut;  ///< shown next to the label, e.g. "C"
+  bool enabled = true;
+  std::string tooltip;
+};
+
+class Tool {
+ public:
+  virtual ~Tool() = default;
+  /// Name in the toolbar and menus, e.g. "Sketch".
+  virtual std::string name() const = 0;
+  /// What the next stroke will do, for the status line.
+  virtual std::string hint(const StudioApp& app) const = 0;
+  /// A finished stroke, in view pixels of app.camera().
+  virtual void stroke(StudioApp& app, const geometry::Stroke& stroke) = 0;
+  /// Left press at `p`: return true to take the drag (a handle of the tool) instead of a stroke.
+  virtual bool pointerDown(StudioApp& app, const Vec2& p) { return false; }
+  virtual void pointerDrag(StudioApp& app, const Vec2& p) {}
+  virtual void pointerUp(StudioApp& app, const Vec2& p) {}
+  /// Esc with no stroke in progress: forget pending input. Returns whether there was any.
+  virtual bool cancel(StudioApp& app) { return false; }
+  /// A toolbar command; returns false when the tool does not know it.
+  virtual bool command(StudioApp& app, const std::string& command) { return false; }
+  virtual std::vector<ToolButton> buttons(const StudioApp& app) const { return {}; }
+  virtual void overlay(const StudioApp& app, Overlay& out) const {}
+  /// The tool's settings as Dear ImGui widgets (called inside the tool panel window).
+  virtual void panel(StudioApp& app) {}
+  virtual void activated(StudioApp& app) {}
+  virtual void deactivated(StudioApp& app) {}
+  /// The Document changed under the tool (undo, redo, open, new): drop stale pending input.
+  virtual void documentChanged(StudioApp& app) {}
+  /// A model to show instead of the Document's (a live preview), or nullptr.
+  virtual const model::Model* preview(const StudioApp& app) const { return nullptr; }
+};
+
+std::unique_ptr<Tool> makeSketchTool();
+std::unique_ptr<Tool> makeCutExplorerTool();
+
+/// Sets the cut explorer's three cap images (x, y, z); other tools ignore it.
+void setCutImages(Tool& tool, const std::array<std::filesystem::path, 3>& images);
+
+/// Every tool, in toolbar order.
+std::vector<std::unique_ptr<Tool>> makeTools();
+
+}  // namespace cutaway::studio

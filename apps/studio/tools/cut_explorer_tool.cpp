@@ -1,0 +1,378 @@
+// The cut explorer (cuts-in-organs): up to three cutting planes over the current model (sketched
+// or imported), dragged with a gizmo or placed by a stroke; the cut, its caps (textured from
+// three orthogonal images or in the region colors) and the inner structures (hollow or filled)
+// update while dragging. "Apply cut" records the cut in the Document as a plane_cut operation.
+
+#include <imgui.h>
+
+#include <algorithm>
+#include <array>
+#include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
+
+#include "../file_dialog.h"
+#include "../studio_app.h"
+#include "../tool.h"
+#include "cutaway/cut/plane_cut.h"
+#include "cutaway/error.h"
+#include "cutaway/model/operation.h"
+
+namespace cutaway::studio {
+
+namespace {
+
+enum class Drag { None, Move, Turn };
+enum class InnerMode { PerRegion = 0, Hollow = 1, Filled = 2 };
+
+geometry::Box3 modelBounds(const model::Model& m) {
+  geometry::Box3 box;
+  for (const auto& r : m.regions())
+    if (r.visible && r.surface && !r.surface->empty()) {
+      const auto b = r.surface->bounds();
+      box.extend(b.lo);
+      box.extend(b.hi);
+    }
+  return box;
+}
+
+class CutExplorerTool final : public Tool {
+ public:
+  std::string name() const override { return "Cut explorer"; }
+
+  std::string hint(const StudioApp& app) const override {
+    if (modelBounds(app.model()).empty()) return "Open or import a model (an outer mesh and its inner meshes), or sketch one, to explore it by cuts";
+    std::string h = "Drag the round handle to move the plane, the arrow tip to turn it, or draw a stroke across the model to place it; Apply cut records it";
+    if (!mProblem.empty()) h = mProblem + "  |  " + h;
+    return h;
+  }
+
+  void activated(StudioApp& app) override {
+    if (mPlanes.empty()) resetPlanes(app);
+    invalidate();
+  }
+
+  void documentChanged(StudioApp& app) override {
+    invalidate();
+    if (mPlanes.empty() || mCenterless) resetPlanes(app);
+  }
+
+  bool pointerDown(StudioApp& app, const Vec2& p) override {
+    if (mPlanes.empty()) return false;
+    const Gizmo g = gizmo(app, mSelected);
+    if ((p - g.tip).norm() <= 12) mDrag = Drag::Turn;
+    else if ((p - g.center).norm() <= 14) mDrag = Drag::Move;
+    else return false;
+    mDragStart = p;
+    mStartPlane = mPlanes[mSelected];
+    return true;
+  }
+
+  void pointerDrag(StudioApp& app, const Vec2& p) override {
+    if (mDrag == Drag::None) return;
+    const geometry::Camera& cam = app.camera();
+    cut::Plane& plane = mPlanes[mSelected];
+    const Vec3 c = centerOn(app, mStartPlane);
+    const Vec3 n = mStartPlane.normal.normalized();
+    if (mDrag == Drag::Move) {
+      // Follow the mouse along the normal's screen direction.
+      const Vec2 s = cam.project(c + n).head<2>() - cam.project(c).head<2>();
+      double t = 0;
+      if (s.squaredNorm() > 1e-6) t = (p - mDragStart).dot(s) / s.squaredNorm();
+      else t = -(p.y() - mDragStart.y()) * worldPerPixel(app, c);
+      plane.normal = n;
+      plane.offset = mStartPlane.offset / mStartPlane.normal.norm() - t;
+    } else {
+      // The arrow tip follows the mouse on the plane through the center facing the viewer.
+      const geometry::Ray ray = cam.ray(p.x(), p.y());
+      const Vec3 f = cam.forward();
+      const double denom = ray.direction.dot(f);
+      if (std::abs(denom) < 1e-9) return;
+      const Vec3 q = ray.origin + ray.direction * ((c - ray.origin).dot(f) / denom);
+      Vec3 dir = q - c;
+      if (dir.norm() < 1e-9) return;
+      dir.normalize();
+      // Keep the normal turned a little toward the viewer side it started on, so the cap stays in view.
+      plane.normal = dir;
+      plane.offset = -dir.dot(c);
+    }
+    invalidate();
+  }
+
+  void pointerUp(StudioApp& app, const Vec2& p) override {
+    pointerDrag(app, p);
+    mDrag = Drag::None;
+  }
+
+  void stroke(StudioApp& app, const geometry::Stroke& s) override {
+    if (s.closed()) {
+      app.note("Draw an open stroke across the model to place the cutting plane");
+      return;
+    }
+    if (mPlanes.empty()) mPlanes.emplace_back();
+    mPlanes[mSelected] = planeFromStroke(app.camera(), s, centerOn(app, mPlanes[mSelected]));
+    invalidate();
+  }
+
+  bool command(StudioApp& app, const std::string& c) override {
+    if (c == "add_plane") {
+      if (mPlanes.size() >= 3) return app.error("At most three cutting planes"), true;
+      cut::Plane p = defaultPlane(app);
+      // A new plane turned a quarter around the view axis from the last one: a wedge.
+      if (!mPlanes.empty()) {
+        const Vec3 f = app.camera().forward();
+        const Vec3 n = Eigen::AngleAxisd(M_PI / 2, f) * mPlanes.back().normal.normalized();
+        const Vec3 ctr = centerOn(app, mPlanes.back());
+        p = cut::Plane{n, -n.dot(ctr)};
+      }
+      mPlanes.push_back(p);
+      mSelected = mPlanes.size() - 1;
+      invalidate();
+      return true;
+    }
+    if (c == "remove_plane") {
+      if (mPlanes.size() <= 1) return app.error("The explorer keeps at least one plane; switch tools to stop cutting"), true;
+      mPlanes.erase(mPlanes.begin() + long(mSelected));
+      mSelected = std::min(mSelected, mPlanes.size() - 1);
+      invalidate();
+      return true;
+    }
+    if (c == "reset_planes") return resetPlanes(app), invalidate(), true;
+    if (c == "apply_cut") {
+      if (!ensurePreview(app)) return app.error("This cut cannot be applied: " + mProblem), true;
+      if (app.apply(cutOperation())) {
+        mPlanes.clear();
+        mCenterless = true;
+        app.setTool(0);
+        app.note("Cut applied; Undo brings the whole model back");
+      }
+      return true;
+    }
+    return false;
+  }
+
+  std::vector<ToolButton> buttons(const StudioApp& app) const override {
+    const bool model = !modelBounds(app.model()).empty();
+    return {
+        {"Add plane", "add_plane", "P", model && mPlanes.size() < 3, "Add a cutting plane (up to three: wedges and octants)"},
+        {"Remove plane", "remove_plane", "", mPlanes.size() > 1, "Remove the selected plane"},
+        {"Reset plane", "reset_planes", "", model, "One plane through the middle of the model"},
+        {"Apply cut", "apply_cut", "Enter", model && mPreview.has_value(), "Record this cut in the document (undo restores the model)"},
+        {"Undo", "undo", "Ctrl+Z", app.canUndo(), "Undo the last operation"},
+    };
+  }
+
+  void overlay(const StudioApp& app, Overlay& out) const override {
+    if (modelBounds(app.model()).empty()) return;
+    for (std::size_t i = 0; i < mPlanes.size(); ++i) {
+      const Gizmo g = gizmo(app, i);
+      const bool sel = i == mSelected;
+      const Color c = sel ? Color{0.95f, 0.55f, 0.1f, 1} : Color{0.3f, 0.3f, 0.35f, 0.8f};
+      out.lines.push_back({g.outline, c, sel ? 2.0f : 1.2f, true, !sel});
+      if (!sel) continue;
+      out.lines.push_back({{g.center, g.tip}, c, 3.0f, false, false});
+      out.discs.push_back({g.center, 9.0f, c, true});
+      out.discs.push_back({g.tip, 7.0f, Color{0.15f, 0.45f, 0.85f, 1}, true});
+    }
+  }
+
+  void panel(StudioApp& app) override {
+    for (std::size_t i = 0; i < mPlanes.size(); ++i) {
+      ImGui::PushID(int(i));
+      if (ImGui::RadioButton(("Plane " + std::to_string(i + 1)).c_str(), mSelected == i)) mSelected = i;
+      float v[4] = {float(mPlanes[i].normal.x()), float(mPlanes[i].normal.y()), float(mPlanes[i].normal.z()), float(mPlanes[i].offset)};
+      ImGui::SetNextItemWidth(-1);
+      if (ImGui::InputFloat4("##abcd", v, "%.3f", ImGuiInputTextFlags_EnterReturnsTrue)) {
+        const Vec3 n(v[0], v[1], v[2]);
+        if (n.allFinite() && n.norm() > 1e-9 && std::isfinite(v[3])) {
+          mPlanes[i] = cut::Plane{n, double(v[3])};
+          invalidate();
+        } else {
+          app.error("A plane needs a non-zero normal (a, b, c) and a finite d");
+        }
+      }
+      ImGui::PopID();
+    }
+    ImGui::Separator();
+    ImGui::TextUnformatted("Inner structures");
+    int mode = int(mInner);
+    bool changed = ImGui::RadioButton("As set per region", &mode, 0);
+    changed |= ImGui::RadioButton("All hollow", &mode, 1);
+    changed |= ImGui::RadioButton("All filled", &mode, 2);
+    if (changed) {
+      mInner = InnerMode(mode);
+      invalidate();
+    }
+    ImGui::Separator();
+    ImGui::TextUnformatted("Cap texture (x, y, z images)");
+    const char* axes[3] = {"x", "y", "z"};
+    for (int k = 0; k < 3; ++k) {
+      ImGui::PushID(k);
+      const std::string label = mImages[k].empty() ? std::string("(none)") : mImages[k].filename().string();
+      if (ImGui::Button((std::string(axes[k]) + ": " + label).c_str(), ImVec2(-1, 0)))
+        requestFile(FileRequest{std::string("Cap image on the ") + axes[k] + " = 0 plane", {".png", ".jpg", ".jpeg", ".bmp", ".tga"}, false, "",
+                                [this, k](const std::filesystem::path& p) {
+                                  mImages[k] = p;
+                                  invalidate();
+                                }});
+      ImGui::PopID();
+    }
+    if (ImGui::Button("Use region colors")) {
+      for (auto& p : mImages) p.clear();
+      invalidate();
+    }
+    if (ImGui::SliderInt("Cap grid", &mGrid, 32, 1024)) invalidate();
+  }
+
+  const model::Model* preview(const StudioApp& app) const override {
+    auto* self = const_cast<CutExplorerTool*>(this);
+    return self->ensurePreview(app) ? &*mPreview : nullptr;
+  }
+
+  /// For tests and the command line.
+  void setImages(const std::array<std::filesystem::path, 3>& images) {
+    mImages = images;
+    invalidate();
+  }
+
+ private:
+  struct Gizmo {
+    Vec2 center, tip;
+    std::vector<Vec2> outline;
+  };
+
+  void invalidate() { mStale = true; }
+
+  // The preview is recomputed when the planes, the settings or the Document's model change.
+  bool ensurePreview(const StudioApp& app) {
+    const std::uint64_t key = app.documentVersion();
+    if (!mStale && key == mKey) return mPreview.has_value();
+    mStale = false;
+    mKey = key;
+    mProblem.clear();
+    if (mPlanes.empty() || modelBounds(app.model()).empty()) {
+      mPreview.reset();
+      return false;
+    }
+    try {
+      model::Model m = app.model();
+      model::applyOperation(m, cutOperation(), model::OperationContext{app.document().baseDir});
+      mPreview = std::move(m);
+    } catch (const std::exception& e) {
+      mProblem = e.what();
+      // Keep showing the last good cut while the plane is dragged through a bad position.
+    }
+    return mPreview.has_value();
+  }
+
+  model::Operation cutOperation() const {
+    model::Operation op;
+    op.type = "plane_cut";
+    nlohmann::json planes = nlohmann::json::array();
+    for (const auto& p : mPlanes) {
+      const double len = p.normal.norm();
+      planes.push_back({p.normal.x() / len, p.normal.y() / len, p.normal.z() / len, p.offset / len});
+    }
+    op.params["planes"] = planes;
+    if (mInner != InnerMode::PerRegion) op.params["fill_inner"] = mInner == InnerMode::Filled;
+    if (!mImages[0].empty() && !mImages[1].empty() && !mImages[2].empty()) {
+      op.params["cap_images"] = {std::filesystem::absolute(mImages[0]).string(), std::filesystem::absolute(mImages[1]).string(),
+                                 std::filesystem::absolute(mImages[2]).string()};
+      op.params["cap_grid"] = mGrid;
+    }
+    return op;
+  }
+
+  Vec3 center(const StudioApp& app) const {
+    const auto b = modelBounds(app.model());
+    return b.empty() ? Vec3::Zero() : Vec3(0.5 * (b.lo + b.hi));
+  }
+  double size(const StudioApp& app) const {
+    const auto b = modelBounds(app.model());
+    return b.empty() ? 1.0 : std::max((b.hi - b.lo).norm(), 1e-6);
+  }
+  // The model's center projected onto the plane: where the gizmo sits.
+  Vec3 centerOn(const StudioApp& app, const cut::Plane& p) const {
+    const Vec3 n = p.normal.normalized();
+    const Vec3 m = center(app);
+    return m - n * p.distance(m);
+  }
+  double worldPerPixel(const StudioApp& app, const Vec3& at) const {
+    const geometry::Camera& c = app.camera();
+    const Vec3 a = c.project(at);
+    const Vec3 b = c.unproject(Vec3(a.x(), a.y() + 1, a.z()));
+    return (b - at).norm();
+  }
+
+  cut::Plane defaultPlane(const StudioApp& app) const {
+    // Facing right and a little toward the viewer, through the middle: the cap is in view.
+    const geometry::Camera& cam = app.settledCamera();
+    const Vec3 f = cam.forward();
+    Vec3 right = f.cross(cam.up);
+    if (right.norm() < 1e-9) right = f.unitOrthogonal();
+    const Vec3 n = (right.normalized() - 0.7 * f).normalized();
+    return cut::Plane{n, -n.dot(center(app))};
+  }
+
+  void resetPlanes(StudioApp& app) {
+    mPlanes.clear();
+    mSelected = 0;
+    mCenterless = modelBounds(app.model()).empty();
+    if (!mCenterless) mPlanes.push_back(defaultPlane(app));
+  }
+
+  Gizmo gizmo(const StudioApp& app, std::size_t i) const {
+    const geometry::Camera& cam = app.camera();
+    const cut::Plane& p = mPlanes[i];
+    const Vec3 n = p.normal.normalized();
+    const Vec3 c = centerOn(app, p);
+    const double s = size(app);
+    Gizmo g;
+    g.center = cam.project(c).head<2>();
+    g.tip = cam.project(c + n * (0.3 * s)).head<2>();
+    const Vec3 u = n.unitOrthogonal(), v = n.cross(u);
+    const double h = 0.45 * s;
+    for (const Vec3& corner : std::array<Vec3, 4>{Vec3(c + h * (u + v)), Vec3(c + h * (-u + v)), Vec3(c + h * (-u - v)), Vec3(c + h * (u - v))}) g.outline.push_back(cam.project(corner).head<2>());
+    return g;
+  }
+
+  static cut::Plane planeFromStroke(const geometry::Camera& cam, const geometry::Stroke& s, const Vec3& depthPoint) {
+    s.validate(2);
+    const Vec2 a = s.points().front(), b = s.points().back();
+    if ((b - a).norm() < 4) throw Error(ErrorCode::InvalidStroke, "the stroke is too short to place a plane: draw across the model");
+    const double depth = cam.project(depthPoint).z();
+    const Vec3 pa = cam.unproject(Vec3(a.x(), a.y(), depth)), pb = cam.unproject(Vec3(b.x(), b.y(), depth));
+    const Vec3 dir = cam.ray(0.5 * (a.x() + b.x()), 0.5 * (a.y() + b.y())).direction;
+    Vec3 n = (pb - pa).cross(dir).normalized();
+    cut::Plane plane{n, -n.dot(pa)};
+    // The side left of the stroke as the user sees it is removed, as with the sketch Cut.
+    const Vec2 d = (b - a).normalized();
+    const Vec2 left = 0.5 * (a + b) + 20.0 * Vec2(d.y(), -d.x());
+    const Vec3 q = cam.unproject(Vec3(left.x(), left.y(), depth));
+    if (plane.distance(q) < 0) plane = cut::Plane{-n, n.dot(pa)};
+    return plane;
+  }
+
+  std::vector<cut::Plane> mPlanes;
+  std::size_t mSelected = 0;
+  bool mCenterless = true;
+  Drag mDrag = Drag::None;
+  Vec2 mDragStart = Vec2::Zero();
+  cut::Plane mStartPlane;
+  InnerMode mInner = InnerMode::PerRegion;
+  std::array<std::filesystem::path, 3> mImages;
+  int mGrid = 256;
+  bool mStale = true;
+  std::uint64_t mKey = 0;
+  std::optional<model::Model> mPreview;
+  std::string mProblem;
+};
+
+}  // namespace
+
+std::unique_ptr<Tool> makeCutExplorerTool() { return std::make_unique<CutExplorerTool>(); }
+
+void setCutImages(Tool& tool, const std::array<std::filesystem::path, 3>& images) {
+  if (auto* t = dynamic_cast<CutExplorerTool*>(&tool)) t->setImages(images);
+}
+
+}  // namespace cutaway::studio

@@ -1,0 +1,201 @@
+// The sketch tool (owada2003 section 3): closed contours and the Create and Extrusion/Sweep
+// buttons, then the second stroke in the automatically rotated view; open strokes across the
+// model cut it, or deactivate the side their end corner turns to.
+
+#include <imgui.h>
+
+#include <nlohmann/json.hpp>
+
+#include "../studio_app.h"
+#include "../tool.h"
+#include "cutaway/error.h"
+#include "cutaway/sketch/extrude.h"
+#include "cutaway/sketch/sketch_volume.h"
+
+namespace cutaway::studio {
+
+namespace {
+
+constexpr const char* kRegion = "body";
+
+class SketchTool final : public Tool {
+ public:
+  std::string name() const override { return "Sketch"; }
+
+  std::string hint(const StudioApp& app) const override {
+    if (mAwaiting) {
+      if (mContours.size() > 1) return "Draw the sweep path (an open stroke); Esc cancels";
+      return "Draw the silhouette from one marked end to the other (extrusion), an open path (sweep), or a loop around the contour (loop extrusion); Esc cancels";
+    }
+    if (!contoursCurrent(app) || mContours.empty()) {
+      if (!hasBody(app)) return "Draw a closed contour (nested contours make holes), then press Create";
+      return "Draw a contour on the model, or a stroke across it to cut (end it with a corner to deactivate the side the corner turns to)";
+    }
+    return std::to_string(mContours.size()) + " contour(s): Create inflates them; Extrusion/Sweep works from them on the surface; Esc drops them";
+  }
+
+  void stroke(StudioApp& app, const geometry::Stroke& s) override {
+    if (mAwaiting) return secondStroke(app, s);
+    if (!contoursCurrent(app)) mContours.clear();
+    if (s.closed()) {
+      if (mContours.empty()) mCamera = app.camera();
+      mContours.push_back(s);
+      mView = app.viewVersion();
+      return;
+    }
+    if (!hasBody(app)) {
+      app.note("Close the contour: end the stroke near where it started");
+      return;
+    }
+    mContours.clear();
+    const sketch::CutStrokeMeaning meaning = sketch::classifyCutStroke(s);
+    model::Operation op;
+    op.type = meaning.deactivate ? "deactivate" : "cut";
+    op.camera = app.camera();
+    op.strokes = {s};
+    op.params["region"] = kRegion;
+    const geometry::Camera before = app.camera();
+    if (!app.apply(std::move(op))) return;
+    // Automatic rotation: the new face turned parallel to the screen (section 3.5).
+    app.animateTo(sketch::cameraFacingCut(before, meaning.deactivate ? meaning.line : s, meaning.deactivate ? meaning.side : 1));
+  }
+
+  bool cancel(StudioApp& app) override {
+    const bool any = mAwaiting || !mContours.empty();
+    reset();
+    return any;
+  }
+
+  bool command(StudioApp& app, const std::string& c) override {
+    if (c == "create") return create(app), true;
+    if (c == "extrude_sweep") return extrudeSweep(app), true;
+    if (c == "reactivate") {
+      model::Operation op;
+      op.type = "reactivate";
+      op.params["region"] = kRegion;
+      app.apply(std::move(op));
+      return true;
+    }
+    return false;
+  }
+
+  std::vector<ToolButton> buttons(const StudioApp& app) const override {
+    const bool contours = contoursCurrent(app) && !mContours.empty() && !mAwaiting;
+    const auto* body = app.model().find(kRegion) ? &app.model().region(kRegion) : nullptr;
+    return {
+        {"New", "new", "Ctrl+N", true, "Start over with an empty document"},
+        {"Create", "create", "C", contours, "Inflate the closed contours into a solid (nested contours leave holes)"},
+        {"Extrusion/Sweep", "extrude_sweep", "E", contours && hasBody(app),
+         "Rotate the contours edge-on, then draw a silhouette (extrude), a path (sweep) or a loop (hollow)"},
+        {"Undo", "undo", "Ctrl+Z", app.canUndo(), "Undo the last operation"},
+        {"Redo", "redo", "Ctrl+Shift+Z", app.canRedo(), "Redo"},
+        {"Reactivate", "reactivate", "R", body && !body->deactivatedParts.empty(), "Show the deactivated parts again"},
+    };
+  }
+
+  void overlay(const StudioApp& app, Overlay& out) const override {
+    const Color ink{0.12f, 0.22f, 0.55f, 1};
+    if (mAwaiting) {
+      // The contours as the rotated view sees them, and the ends the silhouette should join.
+      for (const auto& c : mProjected) {
+        Overlay::Line line;
+        line.color = ink;
+        line.closed = true;
+        for (const Vec3& p : c.points) line.points.push_back(app.camera().project(p).head<2>());
+        out.lines.push_back(std::move(line));
+      }
+      if (mProjected.size() == 1) {
+        const auto [a, b] = sketch::contourEnds(app.camera(), mProjected[0]);
+        out.discs.push_back({a, 7.0f, Color{0.85f, 0.2f, 0.15f, 1}, true});
+        out.discs.push_back({b, 7.0f, Color{0.85f, 0.2f, 0.15f, 1}, true});
+      }
+      return;
+    }
+    if (!contoursCurrent(app)) return;
+    for (const auto& s : mContours) out.lines.push_back({s.points(), ink, 2.5f, true, false});
+  }
+
+  void panel(StudioApp& app) override {
+    ImGui::TextUnformatted("New solid");
+    ImGui::SliderInt("Resolution", &mResolution, 64, 512, "%d voxels");
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("Voxels on a side of the volume the first Create makes");
+    ImGui::SliderFloat("Thickness", &mThickness, 0.2f, 3.0f, "%.2f");
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("Inflation scale: 1 turns a circle into a sphere");
+  }
+
+  void documentChanged(StudioApp&) override { reset(); }
+  void deactivated(StudioApp&) override { reset(); }
+
+ private:
+  static bool hasBody(const StudioApp& app) {
+    const auto i = app.model().find(kRegion);
+    return i && app.model().regions()[*i].volume.has_value();
+  }
+  bool contoursCurrent(const StudioApp& app) const { return mView == app.viewVersion(); }
+
+  void reset() {
+    mContours.clear();
+    mProjected.clear();
+    mAwaiting = false;
+  }
+
+  void create(StudioApp& app) {
+    if (!contoursCurrent(app) || mContours.empty() || mAwaiting) {
+      app.error("Create needs closed contours: draw one or more, then press Create");
+      return;
+    }
+    model::Operation op;
+    op.type = "create";
+    op.camera = mCamera;
+    op.strokes = mContours;
+    op.params["region"] = kRegion;
+    op.params["thickness"] = double(mThickness);
+    if (!hasBody(app)) op.params["resolution"] = mResolution;
+    if (app.apply(std::move(op))) reset();
+  }
+
+  void extrudeSweep(StudioApp& app) {
+    if (!contoursCurrent(app) || mContours.empty() || mAwaiting) {
+      app.error("Extrusion/Sweep needs contours drawn on the model: draw them, then press Extrusion/Sweep");
+      return;
+    }
+    if (!hasBody(app)) {
+      app.error("Extrusion/Sweep works on a solid: Create one first");
+      return;
+    }
+    const volume::ScalarGrid active = sketch::activeVolume(app.model().region(kRegion));
+    std::vector<sketch::SurfaceContour> projected;
+    for (const auto& s : mContours) projected.push_back(sketch::projectOntoSurface(active, s, mCamera));
+    mProjected = std::move(projected);
+    mAwaiting = true;
+    app.animateTo(sketch::cameraForExtrusion(mCamera, sketch::outermostContour(mProjected)));
+  }
+
+  void secondStroke(StudioApp& app, const geometry::Stroke& s) {
+    model::Operation op;
+    if (mContours.size() == 1) op.type = s.closed() ? "loop_extrude" : "extrude";
+    else if (s.closed()) return app.error("A sweep path is an open stroke; this one is closed");
+    else op.type = "sweep";
+    op.camera = mCamera;
+    op.strokes = mContours;
+    op.strokes.push_back(s);
+    op.params["region"] = kRegion;
+    // The camera the second stroke was drawn in, so replay does not depend on the animation.
+    op.params["second_camera"] = app.camera();
+    if (app.apply(std::move(op))) reset();
+  }
+
+  std::vector<geometry::Stroke> mContours;
+  geometry::Camera mCamera;
+  std::uint64_t mView = ~std::uint64_t(0);
+  bool mAwaiting = false;
+  std::vector<sketch::SurfaceContour> mProjected;
+  int mResolution = 256;
+  float mThickness = 1.0f;
+};
+
+}  // namespace
+
+std::unique_ptr<Tool> makeSketchTool() { return std::make_unique<SketchTool>(); }
+
+}  // namespace cutaway::studio

@@ -1,0 +1,378 @@
+#include "ui.h"
+
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "file_dialog.h"
+
+namespace cutaway::studio {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+ImU32 toU32(const Color& c) { return ImGui::ColorConvertFloat4ToU32(ImVec4(c.r, c.g, c.b, c.a)); }
+
+std::string hex(const Color& c) {
+  char buf[8];
+  auto b = [](float v) { return int(std::lround(std::clamp(v, 0.0f, 1.0f) * 255)); };
+  std::snprintf(buf, sizeof(buf), "#%02x%02x%02x", b(c.r), b(c.g), b(c.b));
+  return buf;
+}
+
+void openDialog(StudioApp& app) {
+  requestFile({"Open a document, or import a mesh", {".json", ".obj", ".ply", ".stl", ".glb", ".gltf"}, false, "",
+               [&app](const fs::path& p) { app.requestOpen(p); }});
+}
+void saveAsDialog(StudioApp& app) {
+  const std::string name = app.documentPath().empty() ? "untitled.json" : app.documentPath().filename().string();
+  requestFile({"Save the document as", {".json"}, true, name, [&app](const fs::path& p) {
+                 fs::path q = p;
+                 if (q.extension().empty()) q += ".json";
+                 if (app.saveAs(q) && app.pendingAction()) app.resolvePending(StudioApp::Answer::Discard);
+               }});
+}
+void importDialog(StudioApp& app) {
+  requestFile({"Import a mesh as a new region", {".obj", ".ply", ".stl", ".glb", ".gltf"}, false, "", [&app](const fs::path& p) { app.importMesh(p); }});
+}
+void exportDialog(StudioApp& app) {
+  requestFile({"Export the model (.obj .ply .stl .glb by extension)", {".obj", ".ply", ".stl", ".glb"}, true, "model.glb",
+               [&app](const fs::path& p) { app.exportModel(p); }});
+}
+void screenshotDialog(UiState& ui) {
+  requestFile({"Save a screenshot (PNG)", {".png"}, true, "screenshot.png", [&ui](const fs::path& p) {
+                 fs::path q = p;
+                 if (q.extension() != ".png") q += ".png";
+                 ui.screenshot = q;
+               }});
+}
+
+void menuBar(StudioApp& app, UiState& ui) {
+  if (!ImGui::BeginMainMenuBar()) return;
+  if (ImGui::BeginMenu("File")) {
+    if (ImGui::MenuItem("New", "Ctrl+N")) app.requestNew();
+    if (ImGui::MenuItem("Open...", "Ctrl+O")) openDialog(app);
+    if (ImGui::BeginMenu("Open recent", !app.recentFiles().empty())) {
+      for (const auto& p : app.recentFiles())
+        if (ImGui::MenuItem(p.string().c_str())) app.requestOpen(p);
+      ImGui::EndMenu();
+    }
+    if (ImGui::MenuItem("Save", "Ctrl+S")) app.save();
+    if (ImGui::MenuItem("Save As...", "Ctrl+Shift+S")) saveAsDialog(app);
+    ImGui::Separator();
+    if (ImGui::MenuItem("Import mesh...", "Ctrl+I")) importDialog(app);
+    if (ImGui::MenuItem("Export...", "Ctrl+E")) exportDialog(app);
+    if (ImGui::MenuItem("Screenshot...", "F12")) screenshotDialog(ui);
+    ImGui::Separator();
+    if (ImGui::MenuItem("Quit", "Ctrl+Q")) app.requestQuit();
+    ImGui::EndMenu();
+  }
+  if (ImGui::BeginMenu("Edit")) {
+    if (ImGui::MenuItem("Undo", "Ctrl+Z", false, app.canUndo())) app.undo();
+    if (ImGui::MenuItem("Redo", "Ctrl+Shift+Z", false, app.canRedo())) app.redo();
+    ImGui::EndMenu();
+  }
+  if (ImGui::BeginMenu("View")) {
+    if (ImGui::MenuItem("Frame the model", "F")) app.frame();
+    ImGui::MenuItem("Toon shading", "T", &app.toon);
+    ImGui::MenuItem("Silhouettes", "L", &app.silhouettes);
+    ImGui::MenuItem("Shortcuts", "F1", &app.showHelp);
+    ImGui::EndMenu();
+  }
+  if (ImGui::BeginMenu("Tools")) {
+    for (std::size_t i = 0; i < app.tools().size(); ++i)
+      if (ImGui::MenuItem(app.tools()[i]->name().c_str(), std::to_string(i + 1).c_str(), app.toolIndex() == i)) app.setTool(i);
+    ImGui::EndMenu();
+  }
+  const std::string title = (app.documentPath().empty() ? std::string("untitled") : app.documentPath().filename().string()) + (app.dirty() ? " *" : "");
+  ImGui::SameLine(ImGui::GetWindowWidth() - ImGui::CalcTextSize(title.c_str()).x - 16);
+  ImGui::TextDisabled("%s", title.c_str());
+  ImGui::EndMainMenuBar();
+}
+
+void toolbar(StudioApp& app) {
+  const float top = ImGui::GetFrameHeight();
+  ImGui::SetNextWindowPos(ImVec2(0, top), ImGuiCond_Always);
+  ImGui::SetNextWindowSize(ImVec2(210, 0), ImGuiCond_Always);
+  ImGui::Begin("Tools", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_AlwaysAutoResize);
+  for (std::size_t i = 0; i < app.tools().size(); ++i) {
+    if (i) ImGui::SameLine();
+    const bool sel = app.toolIndex() == i;
+    if (sel) ImGui::PushStyleColor(ImGuiCol_Button, ImGui::GetStyleColorVec4(ImGuiCol_ButtonActive));
+    if (ImGui::Button(app.tools()[i]->name().c_str())) app.setTool(i);
+    if (sel) ImGui::PopStyleColor();
+  }
+  ImGui::Separator();
+  for (const ToolButton& b : app.tool().buttons(app)) {
+    if (!b.enabled) ImGui::BeginDisabled();
+    if (ImGui::Button(b.label.c_str(), ImVec2(-1, 30))) app.command(b.command);
+    if (!b.enabled) ImGui::EndDisabled();
+    if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+      ImGui::SetTooltip("%s%s%s%s", b.tooltip.c_str(), b.shortcut.empty() ? "" : "  (", b.shortcut.c_str(), b.shortcut.empty() ? "" : ")");
+  }
+  if (ImGui::CollapsingHeader("Settings")) app.tool().panel(app);
+  ImGui::End();
+}
+
+void regionsPanel(StudioApp& app) {
+  const ImVec2 size = ImGui::GetIO().DisplaySize;
+  ImGui::SetNextWindowPos(ImVec2(size.x - 250, ImGui::GetFrameHeight()), ImGuiCond_Always);
+  ImGui::SetNextWindowSize(ImVec2(250, 0), ImGuiCond_Always);
+  ImGui::Begin("Regions", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_AlwaysAutoResize);
+  const auto& regions = app.model().regions();
+  if (regions.empty()) ImGui::TextDisabled("No regions yet");
+  for (std::size_t i = 0; i < regions.size(); ++i) {
+    const model::Region& r = regions[i];
+    ImGui::PushID(int(i));
+    float col[3] = {r.material.color.r, r.material.color.g, r.material.color.b};
+    if (ImGui::ColorEdit3("##color", col, ImGuiColorEditFlags_NoInputs)) {
+      model::Operation op;
+      op.type = "set_material";
+      op.params["region"] = r.name;
+      op.params["color"] = hex(Color{col[0], col[1], col[2], 1});
+      app.apply(std::move(op));
+    }
+    ImGui::SameLine();
+    bool visible = r.visible;
+    if (ImGui::Checkbox("##visible", &visible)) {
+      model::Operation op;
+      op.type = "set_flags";
+      op.params["region"] = r.name;
+      op.params["visible"] = visible;
+      app.apply(std::move(op));
+    }
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("Visible");
+    ImGui::SameLine();
+    ImGui::TextUnformatted(r.name.c_str());
+    if (i > 0) {
+      ImGui::SameLine(170);
+      int hollow = r.hollowWhenCut ? 1 : 0;
+      ImGui::SetNextItemWidth(70);
+      if (ImGui::Combo("##cut", &hollow, "filled\0hollow\0")) {
+        model::Operation op;
+        op.type = "set_flags";
+        op.params["region"] = r.name;
+        op.params["hollow_when_cut"] = hollow == 1;
+        app.apply(std::move(op));
+      }
+      if (ImGui::IsItemHovered()) ImGui::SetTooltip("When cut: a filled section, or a hole in the region around it");
+    }
+    ImGui::PopID();
+  }
+  ImGui::End();
+}
+
+void statusLine(StudioApp& app, const UiState& ui) {
+  const ImVec2 size = ImGui::GetIO().DisplaySize;
+  const float h = ImGui::GetFrameHeight() + 8;
+  ImGui::SetNextWindowPos(ImVec2(0, size.y - h), ImGuiCond_Always);
+  ImGui::SetNextWindowSize(ImVec2(size.x, h), ImGuiCond_Always);
+  ImGui::Begin("##status", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings);
+  ImGui::TextUnformatted(app.statusLine().c_str());
+  char right[96];
+  std::snprintf(right, sizeof(right), "%zu triangles  %.0f ms", ui.triangles, ui.frameMs);
+  ImGui::SameLine(std::max(ImGui::GetCursorPosX() + 20, size.x - ImGui::CalcTextSize(right).x - 16));
+  ImGui::TextDisabled("%s", right);
+  ImGui::End();
+}
+
+void overlays(StudioApp& app) {
+  ImDrawList* dl = ImGui::GetBackgroundDrawList();
+  Overlay o;
+  app.tool().overlay(app, o);
+  const ImVec2 scale = ImGui::GetIO().DisplayFramebufferScale;
+  auto pt = [&](const Vec2& p) { return ImVec2(float(p.x()) / scale.x, float(p.y()) / scale.y); };
+  for (const auto& l : o.lines) {
+    const std::size_t n = l.points.size();
+    if (n < 2) continue;
+    const std::size_t segs = l.closed ? n : n - 1;
+    if (!l.dashed) {
+      std::vector<ImVec2> pts;
+      for (const auto& p : l.points) pts.push_back(pt(p));
+      dl->AddPolyline(pts.data(), int(pts.size()), toU32(l.color), l.closed ? ImDrawFlags_Closed : 0, l.width);
+      continue;
+    }
+    for (std::size_t i = 0; i < segs; ++i) {
+      const Vec2 a = l.points[i], b = l.points[(i + 1) % n];
+      const double len = (b - a).norm();
+      for (double t = 0; t < len; t += 12) {
+        const Vec2 p = a + (b - a) * (t / len), q = a + (b - a) * (std::min(t + 6, len) / len);
+        dl->AddLine(pt(p), pt(q), toU32(l.color), l.width);
+      }
+    }
+  }
+  for (const auto& d : o.discs) {
+    if (d.filled) dl->AddCircleFilled(pt(d.center), d.radius, toU32(d.color));
+    else dl->AddCircle(pt(d.center), d.radius, toU32(d.color), 0, 2);
+    dl->AddCircle(pt(d.center), d.radius, IM_COL32(255, 255, 255, 200), 0, 1.5f);
+  }
+  for (const auto& t : o.labels) dl->AddText(pt(t.at), toU32(t.color), t.text.c_str());
+  const auto& live = app.liveStroke();
+  if (live.size() >= 2) {
+    std::vector<ImVec2> pts;
+    for (const auto& p : live) pts.push_back(pt(p));
+    dl->AddPolyline(pts.data(), int(pts.size()), IM_COL32(25, 35, 90, 255), 0, 2.5f);
+  }
+}
+
+void dialogs(StudioApp& app) {
+  if (app.recoveryOffered() && !ImGui::IsPopupOpen("Recover unsaved work?")) ImGui::OpenPopup("Recover unsaved work?");
+  if (ImGui::BeginPopupModal("Recover unsaved work?", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    ImGui::TextUnformatted("Cutaway Studio did not close cleanly last time.\nRecover the work that was not saved?");
+    if (ImGui::Button("Recover", ImVec2(120, 0))) {
+      app.recover();
+      ImGui::CloseCurrentPopup();
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Discard", ImVec2(120, 0))) {
+      app.discardRecovery();
+      ImGui::CloseCurrentPopup();
+    }
+    ImGui::EndPopup();
+  }
+  if (app.pendingAction() && !app.saveAsRequested && !ImGui::IsPopupOpen("Unsaved changes")) ImGui::OpenPopup("Unsaved changes");
+  if (ImGui::BeginPopupModal("Unsaved changes", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    if (!app.pendingAction()) {
+      ImGui::CloseCurrentPopup();
+    } else {
+      ImGui::Text("Save the changes to %s before you %s?", app.documentPath().empty() ? "this document" : app.documentPath().filename().string().c_str(),
+                  app.pendingAction()->what.c_str());
+      if (ImGui::Button("Save", ImVec2(110, 0))) {
+        app.resolvePending(StudioApp::Answer::Save);
+        ImGui::CloseCurrentPopup();
+      }
+      ImGui::SameLine();
+      if (ImGui::Button("Don't save", ImVec2(110, 0))) {
+        app.resolvePending(StudioApp::Answer::Discard);
+        ImGui::CloseCurrentPopup();
+      }
+      ImGui::SameLine();
+      if (ImGui::Button("Cancel", ImVec2(110, 0)) || ImGui::IsKeyPressed(GLFW_KEY_ESCAPE)) {
+        app.resolvePending(StudioApp::Answer::Cancel);
+        ImGui::CloseCurrentPopup();
+      }
+    }
+    ImGui::EndPopup();
+  }
+  if (app.saveAsRequested) {
+    app.saveAsRequested = false;
+    saveAsDialog(app);
+  }
+  if (StudioApp::Job* job = app.job()) {
+    if (!ImGui::IsPopupOpen("Working")) ImGui::OpenPopup("Working");
+    if (ImGui::BeginPopupModal("Working", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+      ImGui::TextUnformatted(job->label.c_str());
+      ImGui::ProgressBar(float(job->fraction.load()), ImVec2(300, 0));
+      if (ImGui::Button("Cancel")) app.cancelJob();
+      ImGui::EndPopup();
+    }
+  } else if (ImGui::IsPopupOpen("Working")) {
+    if (ImGui::BeginPopupModal("Working")) {
+      ImGui::CloseCurrentPopup();
+      ImGui::EndPopup();
+    }
+  }
+  if (!app.errorMessage().empty() && !ImGui::IsPopupOpen("Message")) ImGui::OpenPopup("Message");
+  if (ImGui::BeginPopupModal("Message", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    ImGui::PushTextWrapPos(520);
+    ImGui::TextUnformatted(app.errorMessage().c_str());
+    ImGui::PopTextWrapPos();
+    ImGui::TextDisabled("Nothing was changed.");
+    if (ImGui::Button("OK", ImVec2(120, 0)) || ImGui::IsKeyPressed(GLFW_KEY_ENTER) || ImGui::IsKeyPressed(GLFW_KEY_ESCAPE)) {
+      app.clearError();
+      ImGui::CloseCurrentPopup();
+    }
+    ImGui::EndPopup();
+  }
+}
+
+void help(StudioApp& app) {
+  if (!app.showHelp) return;
+  const ImVec2 size = ImGui::GetIO().DisplaySize;
+  ImGui::SetNextWindowPos(ImVec2(size.x * 0.5f, size.y * 0.5f), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
+  ImGui::Begin("Shortcuts (F1)", &app.showHelp, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoCollapse);
+  if (ImGui::BeginTable("keys", 2)) {
+    for (const auto& [k, what] : shortcutList()) {
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(k);
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(what);
+    }
+    ImGui::EndTable();
+  }
+  ImGui::End();
+}
+
+}  // namespace
+
+const std::vector<std::pair<const char*, const char*>>& shortcutList() {
+  static const std::vector<std::pair<const char*, const char*>> list = {
+      {"Left drag", "draw a stroke (or drag a handle of the cut explorer)"},
+      {"Right drag", "rotate the view"},
+      {"Middle drag", "pan"},
+      {"Wheel", "zoom"},
+      {"C", "Create: inflate the closed contours"},
+      {"E", "Extrusion/Sweep: rotate the contours edge-on for the second stroke"},
+      {"R", "Reactivate the deactivated parts"},
+      {"P / Enter", "cut explorer: add a plane / apply the cut"},
+      {"1, 2", "Sketch tool, Cut explorer"},
+      {"Esc", "cancel the stroke, then the pending contours"},
+      {"F", "frame the model"},
+      {"T / L", "toon shading / silhouettes on or off"},
+      {"Ctrl+Z, Ctrl+Shift+Z", "undo, redo (Ctrl+Y too)"},
+      {"Ctrl+N / Ctrl+O", "new document / open (documents and meshes; or drop files on the window)"},
+      {"Ctrl+S / Ctrl+Shift+S", "save / save as"},
+      {"Ctrl+I / Ctrl+E", "import a mesh / export obj, ply, stl or glb"},
+      {"F12", "screenshot to PNG"},
+      {"F1", "this list"},
+      {"Ctrl+Q", "quit"},
+  };
+  return list;
+}
+
+void handleShortcuts(StudioApp& app, UiState& ui) {
+  const ImGuiIO& io = ImGui::GetIO();
+  if (io.WantTextInput || ImGui::IsPopupOpen(nullptr, ImGuiPopupFlags_AnyPopupId)) return;
+  const bool ctrl = io.KeyCtrl, shift = io.KeyShift;
+  auto pressed = [](int key) { return ImGui::IsKeyPressed(key, false); };
+  if (ctrl) {
+    if (pressed(GLFW_KEY_Z)) shift ? app.redo() : app.undo();
+    if (pressed(GLFW_KEY_Y)) app.redo();
+    if (pressed(GLFW_KEY_N)) app.requestNew();
+    if (pressed(GLFW_KEY_O)) openDialog(app);
+    if (pressed(GLFW_KEY_S)) shift ? saveAsDialog(app) : (void)app.save();
+    if (pressed(GLFW_KEY_I)) importDialog(app);
+    if (pressed(GLFW_KEY_E)) exportDialog(app);
+    if (pressed(GLFW_KEY_Q)) app.requestQuit();
+    return;
+  }
+  if (pressed(GLFW_KEY_ESCAPE)) app.cancel();
+  if (pressed(GLFW_KEY_F)) app.frame();
+  if (pressed(GLFW_KEY_F1)) app.showHelp = !app.showHelp;
+  if (pressed(GLFW_KEY_F12)) screenshotDialog(ui);
+  if (pressed(GLFW_KEY_T)) app.toon = !app.toon;
+  if (pressed(GLFW_KEY_L)) app.silhouettes = !app.silhouettes;
+  if (pressed(GLFW_KEY_C)) app.command("create");
+  if (pressed(GLFW_KEY_E)) app.command("extrude_sweep");
+  if (pressed(GLFW_KEY_R)) app.command("reactivate");
+  if (pressed(GLFW_KEY_P)) app.command("add_plane");
+  if (pressed(GLFW_KEY_ENTER) || pressed(GLFW_KEY_KP_ENTER)) app.command("apply_cut");
+  for (std::size_t i = 0; i < app.tools().size() && i < 9; ++i)
+    if (pressed(GLFW_KEY_1 + int(i))) app.setTool(i);
+}
+
+void drawUi(StudioApp& app, UiState& ui) {
+  menuBar(app, ui);
+  toolbar(app);
+  regionsPanel(app);
+  statusLine(app, ui);
+  overlays(app);
+  help(app);
+  dialogs(app);
+  drawFileDialog();
+}
+
+}  // namespace cutaway::studio
