@@ -186,6 +186,17 @@ if(CUTAWAY_BUILD_TESTS)
     target_include_directories(cutaway-studio-tests PRIVATE tests)
     target_link_libraries(cutaway-studio-tests PRIVATE cutaway_studio_lib GTest::gtest GTest::gtest_main)
     gtest_discover_tests(cutaway-studio-tests DISCOVERY_TIMEOUT 60)
+    # End to end in a real window: Xvfb + Mesa's software renderer, driven by xdotool.
+    add_executable(cutaway-studio-e2e-tests tests/studio/studio_e2e_test.cpp)
+    target_include_directories(cutaway-studio-e2e-tests PRIVATE tests)
+    target_link_libraries(cutaway-studio-e2e-tests PRIVATE cutaway::core GTest::gtest GTest::gtest_main)
+    target_compile_definitions(cutaway-studio-e2e-tests PRIVATE CUTAWAY_STUDIO_PATH="$<TARGET_FILE:cutaway-studio>"
+                               CUTAWAY_CLI_PATH="$<TARGET_FILE:cutaway>" CUTAWAY_E2E_GENUS=1)
+    add_dependencies(cutaway-studio-e2e-tests cutaway-studio cutaway)
+    find_program(XVFB_RUN xvfb-run REQUIRED)
+    add_test(NAME studio_end_to_end
+             COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24" $<TARGET_FILE:cutaway-studio-e2e-tests>)
+    set_tests_properties(studio_end_to_end PROPERTIES TIMEOUT 600 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0" RUN_SERIAL TRUE)
   endif()
 endif()
 

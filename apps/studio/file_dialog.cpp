@@ -17,6 +17,7 @@ struct DialogState {
   fs::path dir;
   char name[512] = {};
   bool justOpened = true;
+  bool focusName = true;
   std::string problem;
 };
 
@@ -41,6 +42,8 @@ void requestFile(FileRequest request) {
   s.request = std::move(request);
   state() = std::move(s);
 }
+
+bool fileDialogOpen() { return state().has_value(); }
 
 bool drawFileDialog() {
   auto& st = state();
@@ -83,6 +86,10 @@ bool drawFileDialog() {
     }
     ImGui::EndChild();
     ImGui::SetNextItemWidth(-150);
+    if (s.focusName) {
+      ImGui::SetKeyboardFocusHere();  // type a name (or a whole path) at once
+      s.focusName = false;
+    }
     const bool enter = ImGui::InputText("##name", s.name, sizeof(s.name), ImGuiInputTextFlags_EnterReturnsTrue);
     ImGui::SameLine();
     if ((ImGui::Button(s.request.save ? "Save" : "Open") || enter) && std::strlen(s.name) > 0) {

@@ -21,5 +21,7 @@ struct FileRequest {
 void requestFile(FileRequest request);
 /// Draws the dialog of the open request, if any. Returns whether one is open.
 bool drawFileDialog();
+/// Whether a file request is open.
+bool fileDialogOpen();
 
 }  // namespace cutaway::studio

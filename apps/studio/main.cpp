@@ -9,6 +9,7 @@
 #include <imgui_impl_opengl3.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -28,6 +29,7 @@ using namespace cutaway::studio;
 namespace {
 
 StudioApp* gApp = nullptr;
+UiState* gUi = nullptr;
 // The pointer position of the last motion event. glfwGetCursorPos asks the X server for the
 // pointer's position now, which is already ahead of the queued events on a fast stroke.
 Vec2 gPointer = Vec2::Zero();
@@ -67,6 +69,35 @@ void onScroll(GLFWwindow*, double, double dy) {
 void onDrop(GLFWwindow*, int count, const char** paths) {
   if (!gApp) return;
   for (int i = 0; i < count; ++i) gApp->requestOpen(paths[i]);
+}
+
+// Dear ImGui 1.86 samples key state once a frame, so a key pressed and released between two
+// frames (a quick tap on a slow software-rendered frame, or xdotool) would never be seen. A
+// release of a key pressed since the last frame is held back and delivered after the frame.
+struct KeyEvent {
+  GLFWwindow* window;
+  int key, scancode, action, mods;
+};
+std::vector<int> gPressedThisFrame;
+std::vector<KeyEvent> gHeldReleases;
+
+void onKey(GLFWwindow* w, int key, int scancode, int action, int mods) {
+  if (action == GLFW_RELEASE && std::find(gPressedThisFrame.begin(), gPressedThisFrame.end(), key) != gPressedThisFrame.end()) {
+    gHeldReleases.push_back({w, key, scancode, action, mods});
+    return;
+  }
+  ImGui_ImplGlfw_KeyCallback(w, key, scancode, action, mods);
+  if (action == GLFW_PRESS) {
+    gPressedThisFrame.push_back(key);
+    if (gApp && gUi) handleKey(*gApp, *gUi, key, mods);
+  }
+}
+
+void deliverHeldReleases() {
+  gPressedThisFrame.clear();
+  std::vector<KeyEvent> held = std::move(gHeldReleases);
+  gHeldReleases.clear();
+  for (const auto& e : held) ImGui_ImplGlfw_KeyCallback(e.window, e.key, e.scancode, e.action, e.mods);
 }
 
 void onClose(GLFWwindow* w) {
@@ -164,12 +195,14 @@ int main(int argc, char** argv) {
     options.viewHeight = fh;
     StudioApp app(options);
     gApp = &app;
-    if (cutTool) app.setTool(1);
+    for (const auto& f : files) {
+      app.openAny(f);
+      app.waitForJob();
+    }
+    if (!files.empty()) app.frame();
     if (!capImages.empty())
       for (auto& t : app.tools()) setCutImages(*t, images);
-    for (const auto& f : files) app.openAny(f);
-    app.waitForJob();
-    if (!files.empty()) app.frame();
+    if (cutTool) app.setTool(1);
 
     glfwSetMouseButtonCallback(window, onMouseButton);
     glfwSetCursorPosCallback(window, onCursor);
@@ -185,9 +218,12 @@ int main(int argc, char** argv) {
     ImGui::GetStyle().FrameRounding = 3;
     ImGui_ImplGlfw_InitForOpenGL(window, true);  // chains to the callbacks above
     ImGui_ImplOpenGL3_Init("#version 330 core");
+    glfwSetKeyCallback(window, onKey);  // replaces the backend's; onKey forwards to it
 
     render::Renderer renderer;
     UiState ui;
+    gUi = &ui;
+    std::string windowTitle = "Cutaway Studio";
     const auto t0 = std::chrono::steady_clock::now();
     auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
     while (!app.quitRequested()) {
@@ -204,7 +240,6 @@ int main(int argc, char** argv) {
       ImGui_ImplOpenGL3_NewFrame();
       ImGui_ImplGlfw_NewFrame();
       ImGui::NewFrame();
-      handleShortcuts(app, ui);
       drawUi(app, ui);
       ImGui::Render();
 
@@ -229,10 +264,15 @@ int main(int argc, char** argv) {
         ui.screenshot.reset();
       }
       glfwSwapBuffers(window);
+      deliverHeldReleases();
+      const std::string title = "Cutaway Studio - " + (app.documentPath().empty() ? std::string("untitled") : app.documentPath().filename().string()) +
+                                (app.dirty() ? " *" : "");
+      if (title != windowTitle) glfwSetWindowTitle(window, (windowTitle = title).c_str());
       ui.frameMs = (seconds() - start) * 1000.0;
     }
     app.shutdown();
     gApp = nullptr;
+    gUi = nullptr;
     ImGui_ImplOpenGL3_Shutdown();
     ImGui_ImplGlfw_Shutdown();
     ImGui::DestroyContext();

@@ -80,7 +80,7 @@ bool StudioApp::apply(model::Operation op) {
       d.operations.push_back(op);
       std::fprintf(stderr, "failed: %s\n%s\n", e.what(), d.toJson().dump().c_str());
     }
-    error(e.what());
+    error(std::string(e.what()) + "\n\nNothing was changed.");
     return false;
   }
   afterChange();
@@ -372,6 +372,11 @@ void StudioApp::animateTo(const geometry::Camera& to, double seconds) {
   geometry::Camera target = to;
   target.width = mCamera.width;
   target.height = mCamera.height;
+  try {
+    target.validate();
+  } catch (const std::exception& e) {
+    return note(std::string("No automatic rotation: ") + e.what());
+  }
   mAnimation.start(mCamera, target, mNow, seconds);
 }
 

@@ -4,6 +4,8 @@
 #include <imgui.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <nlohmann/json.hpp>
 
 #include "file_dialog.h"
@@ -240,6 +242,7 @@ void dialogs(StudioApp& app) {
     } else {
       ImGui::Text("Save the changes to %s before you %s?", app.documentPath().empty() ? "this document" : app.documentPath().filename().string().c_str(),
                   app.pendingAction()->what.c_str());
+      ImGui::TextDisabled("Enter: save, D: don't save, Esc: cancel");
       if (ImGui::Button("Save", ImVec2(110, 0))) {
         app.resolvePending(StudioApp::Answer::Save);
         ImGui::CloseCurrentPopup();
@@ -250,7 +253,7 @@ void dialogs(StudioApp& app) {
         ImGui::CloseCurrentPopup();
       }
       ImGui::SameLine();
-      if (ImGui::Button("Cancel", ImVec2(110, 0)) || ImGui::IsKeyPressed(GLFW_KEY_ESCAPE)) {
+      if (ImGui::Button("Cancel", ImVec2(110, 0))) {
         app.resolvePending(StudioApp::Answer::Cancel);
         ImGui::CloseCurrentPopup();
       }
@@ -277,11 +280,11 @@ void dialogs(StudioApp& app) {
   }
   if (!app.errorMessage().empty() && !ImGui::IsPopupOpen("Message")) ImGui::OpenPopup("Message");
   if (ImGui::BeginPopupModal("Message", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    if (app.errorMessage().empty()) ImGui::CloseCurrentPopup();  // answered by a key
     ImGui::PushTextWrapPos(520);
     ImGui::TextUnformatted(app.errorMessage().c_str());
     ImGui::PopTextWrapPos();
-    ImGui::TextDisabled("Nothing was changed.");
-    if (ImGui::Button("OK", ImVec2(120, 0)) || ImGui::IsKeyPressed(GLFW_KEY_ENTER) || ImGui::IsKeyPressed(GLFW_KEY_ESCAPE)) {
+    if (ImGui::Button("OK", ImVec2(120, 0))) {
       app.clearError();
       ImGui::CloseCurrentPopup();
     }
@@ -333,35 +336,61 @@ const std::vector<std::pair<const char*, const char*>>& shortcutList() {
   return list;
 }
 
-void handleShortcuts(StudioApp& app, UiState& ui) {
-  const ImGuiIO& io = ImGui::GetIO();
-  if (io.WantTextInput || ImGui::IsPopupOpen(nullptr, ImGuiPopupFlags_AnyPopupId)) return;
-  const bool ctrl = io.KeyCtrl, shift = io.KeyShift;
-  auto pressed = [](int key) { return ImGui::IsKeyPressed(key, false); };
-  if (ctrl) {
-    if (pressed(GLFW_KEY_Z)) shift ? app.redo() : app.undo();
-    if (pressed(GLFW_KEY_Y)) app.redo();
-    if (pressed(GLFW_KEY_N)) app.requestNew();
-    if (pressed(GLFW_KEY_O)) openDialog(app);
-    if (pressed(GLFW_KEY_S)) shift ? saveAsDialog(app) : (void)app.save();
-    if (pressed(GLFW_KEY_I)) importDialog(app);
-    if (pressed(GLFW_KEY_E)) exportDialog(app);
-    if (pressed(GLFW_KEY_Q)) app.requestQuit();
-    return;
+bool handleKey(StudioApp& app, UiState& ui, int key, int mods) {
+  const bool ctrl = mods & GLFW_MOD_CONTROL, shift = mods & GLFW_MOD_SHIFT;
+  // Answers to the open dialogs first.
+  if (!app.errorMessage().empty()) {
+    if (key == GLFW_KEY_ENTER || key == GLFW_KEY_ESCAPE || key == GLFW_KEY_KP_ENTER) app.clearError();
+    return true;
   }
-  if (pressed(GLFW_KEY_ESCAPE)) app.cancel();
-  if (pressed(GLFW_KEY_F)) app.frame();
-  if (pressed(GLFW_KEY_F1)) app.showHelp = !app.showHelp;
-  if (pressed(GLFW_KEY_F12)) screenshotDialog(ui);
-  if (pressed(GLFW_KEY_T)) app.toon = !app.toon;
-  if (pressed(GLFW_KEY_L)) app.silhouettes = !app.silhouettes;
-  if (pressed(GLFW_KEY_C)) app.command("create");
-  if (pressed(GLFW_KEY_E)) app.command("extrude_sweep");
-  if (pressed(GLFW_KEY_R)) app.command("reactivate");
-  if (pressed(GLFW_KEY_P)) app.command("add_plane");
-  if (pressed(GLFW_KEY_ENTER) || pressed(GLFW_KEY_KP_ENTER)) app.command("apply_cut");
-  for (std::size_t i = 0; i < app.tools().size() && i < 9; ++i)
-    if (pressed(GLFW_KEY_1 + int(i))) app.setTool(i);
+  if (app.pendingAction() && !app.saveAsRequested && !fileDialogOpen()) {
+    if (key == GLFW_KEY_ENTER || key == GLFW_KEY_KP_ENTER) app.resolvePending(StudioApp::Answer::Save);
+    else if (key == GLFW_KEY_D || key == GLFW_KEY_N) app.resolvePending(StudioApp::Answer::Discard);
+    else if (key == GLFW_KEY_ESCAPE) app.resolvePending(StudioApp::Answer::Cancel);
+    return true;
+  }
+  if (app.job()) {
+    if (key == GLFW_KEY_ESCAPE) app.cancelJob();
+    return true;
+  }
+  // Text fields and the other dialogs keep their keys.
+  if (ImGui::GetIO().WantTextInput || ImGui::IsPopupOpen(nullptr, ImGuiPopupFlags_AnyPopupId)) {
+    if (std::getenv("CUTAWAY_STUDIO_TRACE")) std::fprintf(stderr, "key %d ignored: text %d popup %d\n", key, ImGui::GetIO().WantTextInput, ImGui::IsPopupOpen(nullptr, ImGuiPopupFlags_AnyPopupId));
+    return false;
+  }
+  if (ctrl) {
+    switch (key) {
+      case GLFW_KEY_Z: shift ? app.redo() : app.undo(); return true;
+      case GLFW_KEY_Y: app.redo(); return true;
+      case GLFW_KEY_N: app.requestNew(); return true;
+      case GLFW_KEY_O: openDialog(app); return true;
+      case GLFW_KEY_S: shift ? saveAsDialog(app) : (void)app.save(); return true;
+      case GLFW_KEY_I: importDialog(app); return true;
+      case GLFW_KEY_E: exportDialog(app); return true;
+      case GLFW_KEY_Q: app.requestQuit(); return true;
+      default: return false;
+    }
+  }
+  switch (key) {
+    case GLFW_KEY_ESCAPE: app.cancel(); return true;
+    case GLFW_KEY_F: app.frame(); return true;
+    case GLFW_KEY_F1: app.showHelp = !app.showHelp; return true;
+    case GLFW_KEY_F12: screenshotDialog(ui); return true;
+    case GLFW_KEY_T: app.toon = !app.toon; return true;
+    case GLFW_KEY_L: app.silhouettes = !app.silhouettes; return true;
+    case GLFW_KEY_C: app.command("create"); return true;
+    case GLFW_KEY_E: app.command("extrude_sweep"); return true;
+    case GLFW_KEY_R: app.command("reactivate"); return true;
+    case GLFW_KEY_P: app.command("add_plane"); return true;
+    case GLFW_KEY_ENTER:
+    case GLFW_KEY_KP_ENTER: app.command("apply_cut"); return true;
+    default: break;
+  }
+  if (key >= GLFW_KEY_1 && key <= GLFW_KEY_9 && std::size_t(key - GLFW_KEY_1) < app.tools().size()) {
+    app.setTool(std::size_t(key - GLFW_KEY_1));
+    return true;
+  }
+  return false;
 }
 
 void drawUi(StudioApp& app, UiState& ui) {

@@ -19,8 +19,10 @@ struct UiState {
 
 /// Builds this frame's interface (between ImGui::NewFrame and ImGui::Render).
 void drawUi(StudioApp& app, UiState& ui);
-/// Keyboard shortcuts (when no text field has the keyboard); see the help overlay.
-void handleShortcuts(StudioApp& app, UiState& ui);
+/// A key press (GLFW key and modifiers), handled as it arrives: Dear ImGui 1.86 samples keys
+/// once a frame and would miss a press and release between two frames. Answers the open
+/// dialog first, then the shortcuts (see the help overlay). Returns whether it was used.
+bool handleKey(StudioApp& app, UiState& ui, int key, int mods);
 /// Every shortcut, for the help overlay and docs: {keys, what}.
 const std::vector<std::pair<const char*, const char*>>& shortcutList();
 

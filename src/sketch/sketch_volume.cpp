@@ -228,8 +228,13 @@ geometry::Camera cameraFacingCut(const geometry::Camera& camera, const geometry:
   const double dist = (camera.eye - camera.target).norm();
   // The cut face contains the view direction and the stroke; look at it from the removed side.
   c.eye = camera.target + dist * leftWorld;
-  c.up = std::abs(along.dot(camera.up.normalized())) > 0.99 ? fwd : Vec3(camera.up);
-  if (c.forward().cross(c.up).norm() < 1e-6) c.up = up;
+  // Keep the old up where it stays clear of the new view direction; a cut across the screen
+  // (the face seen from above or below) takes the old view direction as up instead.
+  const Vec3 f = c.forward();
+  Vec3 u = up - up.dot(f) * f;
+  if (u.norm() < 0.3) u = fwd - fwd.dot(f) * f;
+  c.up = u.normalized();
+  (void)along;
   return c;
 }
 

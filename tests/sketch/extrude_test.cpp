@@ -203,3 +203,26 @@ TEST(Extrude, SecondStrokeAwayFromTheContourEndsIsASweep) {
   EXPECT_EQ(topo(h).genus(), 0);
   EXPECT_GT(body(h).bounds().hi.z(), 0.7);
 }
+
+namespace cutaway {
+namespace {
+// A cut across the screen turns the view to look at the face from above or below: the old up
+// would be the view direction, so the camera must pick another (a bug seen in Studio).
+TEST(CameraFacingCut, HorizontalAndVerticalStrokesGiveValidCameras) {
+  geometry::Camera cam = fixtures::frontCamera();
+  cam.up = Vec3(0, 1, 0.01).normalized();  // slightly off, as after an animation
+  for (const auto& [a, b] : std::vector<std::pair<Vec2, Vec2>>{{{20, 200}, {380, 200}}, {{380, 200}, {20, 200}}, {{200, 20}, {200, 380}}, {{30, 40}, {370, 350}}}) {
+    for (int side : {1, -1}) {
+      const geometry::Camera c = sketch::cameraFacingCut(cam, geometry::Stroke({a, b}), side);
+      EXPECT_NO_THROW(c.validate());
+      EXPECT_NEAR(c.forward().dot(c.up), 0.0, 1e-9);
+      // The face contains the stroke's direction and the old view direction: the new view is
+      // perpendicular to both.
+      const Vec3 along = cam.unproject(Vec3(b.x(), b.y(), 0.5)) - cam.unproject(Vec3(a.x(), a.y(), 0.5));
+      EXPECT_NEAR(c.forward().dot(along.normalized()), 0.0, 1e-6);
+      EXPECT_NEAR(c.forward().dot(cam.forward()), 0.0, 1e-2);
+    }
+  }
+}
+}  // namespace
+}  // namespace cutaway

@@ -249,6 +249,7 @@ class CutExplorerTool final : public Tool {
     mStale = false;
     mKey = key;
     mProblem.clear();
+    if (mCenterless && mPlanes.empty()) resetPlanes(app);  // the first model arrived
     if (mPlanes.empty() || modelBounds(app.model()).empty()) {
       mPreview.reset();
       return false;
@@ -313,7 +314,7 @@ class CutExplorerTool final : public Tool {
     return cut::Plane{n, -n.dot(center(app))};
   }
 
-  void resetPlanes(StudioApp& app) {
+  void resetPlanes(const StudioApp& app) {
     mPlanes.clear();
     mSelected = 0;
     mCenterless = modelBounds(app.model()).empty();
