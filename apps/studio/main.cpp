@@ -136,6 +136,8 @@ int main(int argc, char** argv) {
   cli.add_option("--cap-images", capImages, "X.png,Y.png,Z.png: cap texture images on the x, y and z planes (cut explorer)");
   cli.add_option("--home", home, "folder for the recovery file and recent files (default ~/.local/state/cutaway-studio)");
   cli.add_option("--size", size, "window size WxH (default 1280x800)");
+  int resolution = 256;
+  cli.add_option("--resolution", resolution, "voxels on a side of a new sketch's volume (default 256)")->check(CLI::Range(16, 512));
   cli.set_version_flag("--version", std::string("cutaway-studio ") + CUTAWAY_VERSION);
   try {
     cli.parse(argc, argv);
@@ -193,6 +195,7 @@ int main(int argc, char** argv) {
     options.home = home;
     options.viewWidth = fw;
     options.viewHeight = fh;
+    options.sketchResolution = resolution;
     StudioApp app(options);
     gApp = &app;
     for (const auto& f : files) {

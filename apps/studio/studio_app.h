@@ -25,6 +25,8 @@ struct StudioOptions {
   /// $XDG_STATE_HOME/cutaway-studio, else ~/.local/state/cutaway-studio.
   std::filesystem::path home;
   int viewWidth = 1280, viewHeight = 800;
+  /// Voxels on a side of the volume the first Create makes (the sketch tool's default), 16..512.
+  int sketchResolution = 256;
 };
 
 enum class MouseButton { Left, Right, Middle };
@@ -39,6 +41,8 @@ class StudioApp {
  public:
   explicit StudioApp(StudioOptions options = {});
   ~StudioApp();
+
+  const StudioOptions& options() const { return mOptions; }
 
   // ------------------------------------------------------------------ document
   const model::Model& model() const { return mHistory->model(); }

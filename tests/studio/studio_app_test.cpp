@@ -5,7 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include "cutaway/geometry/mesh_topology.h"
+#include "cutaway/model/document.h"
 #include "fixtures/mesh_fixtures.h"
 #include "studio/studio_test_util.h"
 
@@ -18,7 +21,7 @@ using fixtures::linePoints;
 
 struct StudioTest : ::testing::Test {
   fixtures::TempDir home;
-  StudioApp app{StudioOptions{home.path(), 640, 400}};
+  StudioApp app{StudioOptions{home.path(), 640, 400, 96}};
   void SetUp() override {
     // The sketch tool at low resolution keeps the tests quick.
     app.setTool(0);
@@ -41,14 +44,151 @@ TEST_F(StudioTest, ACircleAndCreateMakeASphere) {
   EXPECT_TRUE(app.dirty());
 }
 
+
+TEST_F(StudioTest, SaveAndOpenRoundTripThroughTheDocument) {
+  drawStroke(app, circlePoints(320, 200, 90));
+  app.command("create");
+  const std::uint64_t digest = app.model().digest();
+  EXPECT_FALSE(app.save()) << "no name yet";
+  EXPECT_TRUE(app.saveAsRequested);
+  app.saveAsRequested = false;
+  const auto path = home / "round.json";
+  ASSERT_TRUE(app.saveAs(path)) << app.errorMessage();
+  EXPECT_FALSE(app.dirty());
+  EXPECT_FALSE(std::filesystem::exists(app.recoveryPath())) << "a save removes the recovery file";
+  EXPECT_TRUE(model::Document::load(path).view.has_value()) << "the view is saved with the document";
+
+  StudioApp other{StudioOptions{home.path(), 640, 400}};
+  ASSERT_EQ(other.recentFiles().size(), 1u);
+  EXPECT_EQ(other.recentFiles()[0], std::filesystem::absolute(path).lexically_normal());
+  ASSERT_TRUE(other.open(path));
+  other.waitForJob();
+  EXPECT_TRUE(other.errorMessage().empty()) << other.errorMessage();
+  EXPECT_EQ(other.model().digest(), digest);
+  EXPECT_EQ(other.documentPath(), path);
+  EXPECT_FALSE(other.dirty());
+}
+
+TEST_F(StudioTest, ABrokenFileIsReportedByNameAndNothingChanges) {
+  drawStroke(app, circlePoints(320, 200, 90));
+  app.command("create");
+  const std::uint64_t digest = app.model().digest();
+  const auto bad = home / "broken.json";
+  std::ofstream(bad) << "{ \"format\": \"cutaway-document\", \"version\": 1, \"operations\": [ {\"op\": 3} ] }";
+  EXPECT_FALSE(app.open(bad));
+  EXPECT_NE(app.errorMessage().find("broken.json"), std::string::npos) << app.errorMessage();
+  EXPECT_EQ(app.model().digest(), digest);
+  app.clearError();
+  EXPECT_FALSE(app.importMesh(home / "missing.obj"));
+  EXPECT_NE(app.errorMessage().find("missing.obj"), std::string::npos);
+  EXPECT_EQ(app.model().digest(), digest);
+}
+
+TEST_F(StudioTest, EveryChangeIsAutosavedAndOfferedAfterACrash) {
+  drawStroke(app, circlePoints(320, 200, 90));
+  app.command("create");
+  ASSERT_TRUE(std::filesystem::exists(app.recoveryPath()));
+  const std::uint64_t digest = app.model().digest();
+  // A second session on the same home finds it (the first never shut down: a crash).
+  StudioApp next{StudioOptions{home.path(), 640, 400}};
+  ASSERT_TRUE(next.recoveryOffered());
+  next.recover();
+  next.waitForJob();
+  EXPECT_EQ(next.model().digest(), digest);
+  EXPECT_TRUE(next.dirty()) << "recovered work is not saved anywhere yet";
+  EXPECT_TRUE(std::filesystem::exists(next.recoveryPath())) << "still unsaved: kept until saved or quit";
+  next.shutdown();  // a clean exit (the user answered the unsaved-changes prompt)
+  EXPECT_FALSE(std::filesystem::exists(next.recoveryPath()));
+  // Declining the offer removes it too.
+  drawStroke(app, circlePoints(420, 200, 40));  // the first session goes on working
+  app.command("create");
+  ASSERT_TRUE(app.dirty());
+  ASSERT_TRUE(std::filesystem::exists(app.recoveryPath())) << app.statusLine();
+  StudioApp third{StudioOptions{home.path(), 640, 400}};
+  ASSERT_TRUE(third.recoveryOffered());
+  third.discardRecovery();
+  EXPECT_FALSE(std::filesystem::exists(third.recoveryPath()));
+  EXPECT_TRUE(third.model().empty());
+  // Undo back to the saved (empty) state needs no recovery.
+  app.undo();
+  app.undo();
+  EXPECT_FALSE(std::filesystem::exists(app.recoveryPath()));
+}
+
+TEST_F(StudioTest, LosingUnsavedChangesAsksFirst) {
+  app.requestNew();
+  EXPECT_FALSE(app.pendingAction()) << "nothing to lose";
+  drawStroke(app, circlePoints(320, 200, 90));
+  app.command("create");
+  app.requestNew();
+  ASSERT_TRUE(app.pendingAction());
+  app.resolvePending(StudioApp::Answer::Cancel);
+  EXPECT_FALSE(app.model().empty());
+  app.requestQuit();
+  ASSERT_TRUE(app.pendingAction());
+  app.resolvePending(StudioApp::Answer::Save);  // no name yet: Save As first, then quit
+  EXPECT_TRUE(app.saveAsRequested);
+  EXPECT_TRUE(app.pendingAction());
+  EXPECT_FALSE(app.quitRequested());
+  app.saveAsRequested = false;
+  ASSERT_TRUE(app.saveAs(home / "q.json"));
+  app.resolvePending(StudioApp::Answer::Discard);  // what the Save As dialog does next
+  EXPECT_TRUE(app.quitRequested());
+  StudioApp other{StudioOptions{home.path(), 640, 400}};
+  drawStroke(other, circlePoints(320, 200, 90));
+  other.command("create");
+  other.requestNew();
+  other.resolvePending(StudioApp::Answer::Discard);
+  EXPECT_TRUE(other.model().empty());
+}
+
+TEST_F(StudioTest, OpeningALongDocumentCanBeCancelled) {
+  drawStroke(app, circlePoints(320, 200, 90));
+  app.command("create");
+  for (const Vec2 c : {Vec2(420, 200), Vec2(220, 200), Vec2(320, 100)}) {  // bumps out of the sphere
+    drawStroke(app, circlePoints(c.x(), c.y(), 40));
+    app.command("create");
+    ASSERT_TRUE(app.errorMessage().empty()) << app.errorMessage();
+  }
+  ASSERT_TRUE(app.saveAs(home / "long.json"));
+  StudioApp other{StudioOptions{home.path(), 640, 400}};
+  ASSERT_TRUE(other.open(home / "long.json"));
+  ASSERT_NE(other.job(), nullptr);
+  other.cancelJob();
+  other.waitForJob();
+  EXPECT_TRUE(other.model().empty()) << "a cancelled open leaves the current document";
+  EXPECT_NE(other.statusLine().find("cancelled"), std::string::npos) << other.statusLine();
+}
+
+TEST_F(StudioTest, ExportWritesWhatIsShown) {
+  drawStroke(app, circlePoints(320, 200, 90));
+  app.command("create");
+  for (const char* ext : {".glb", ".obj", ".ply", ".stl"}) {
+    const auto p = home / (std::string("model") + ext);
+    ASSERT_TRUE(app.exportModel(p)) << app.errorMessage();
+    EXPECT_GT(std::filesystem::file_size(p), 1000u);
+  }
+  EXPECT_FALSE(app.exportModel(home / "model.xyz"));
+  EXPECT_FALSE(app.errorMessage().empty());
+}
+
+TEST_F(StudioTest, RightDragOrbitsMiddlePansWheelZooms) {
+  const geometry::Camera c0 = app.camera();
+  app.mouseDown(MouseButton::Right, 100, 100);
+  app.mouseMove(150, 100);
+  app.mouseUp(MouseButton::Right, 150, 100);
+  EXPECT_FALSE(app.camera().eye.isApprox(c0.eye));
+  EXPECT_NEAR((app.camera().eye - app.camera().target).norm(), (c0.eye - c0.target).norm(), 1e-9);
+  const Vec3 t0 = app.camera().target;
+  app.mouseDown(MouseButton::Middle, 100, 100);
+  app.mouseMove(130, 100);
+  app.mouseUp(MouseButton::Middle, 130, 100);
+  EXPECT_FALSE(app.camera().target.isApprox(t0));
+  const double d0 = (app.camera().eye - app.camera().target).norm();
+  app.scroll(2);
+  EXPECT_LT((app.camera().eye - app.camera().target).norm(), d0);
+  EXPECT_TRUE(app.document().operations.empty()) << "navigation records nothing";
+}
+
 }  // namespace
 }  // namespace cutaway::studio
-namespace cutaway::studio {
-TEST(StudioRepro, Big) {
-  fixtures::TempDir home;
-  StudioApp app{StudioOptions{home.path(), 1280, 800}};
-  fixtures::drawStroke(app, fixtures::circlePoints(640, 400, 150));
-  app.command("create");
-  EXPECT_TRUE(app.errorMessage().empty()) << app.errorMessage();
-}
-}

@@ -4,6 +4,8 @@
 
 #include <imgui.h>
 
+#include <algorithm>
+
 #include <nlohmann/json.hpp>
 
 #include "../studio_app.h"
@@ -123,6 +125,10 @@ class SketchTool final : public Tool {
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("Inflation scale: 1 turns a circle into a sphere");
   }
 
+  void activated(StudioApp& app) override {
+    if (!mResolutionSet) mResolution = std::clamp(app.options().sketchResolution, 16, 512);
+    mResolutionSet = true;
+  }
   void documentChanged(StudioApp&) override { reset(); }
   void deactivated(StudioApp&) override { reset(); }
 
@@ -191,6 +197,7 @@ class SketchTool final : public Tool {
   bool mAwaiting = false;
   std::vector<sketch::SurfaceContour> mProjected;
   int mResolution = 256;
+  bool mResolutionSet = false;
   float mThickness = 1.0f;
 };
 
