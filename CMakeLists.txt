@@ -206,6 +206,10 @@ if(CUTAWAY_BUILD_BENCH)
   add_executable(cutaway-bench bench/geometry_bench.cpp bench/volume_bench.cpp bench/model_bench.cpp bench/cut_bench.cpp bench/sketch_bench.cpp)
   target_include_directories(cutaway-bench PRIVATE tests)
   target_link_libraries(cutaway-bench PRIVATE cutaway::core benchmark::benchmark)
+  if(CUTAWAY_BUILD_RENDER)
+    target_sources(cutaway-bench PRIVATE bench/render_bench.cpp)
+    target_link_libraries(cutaway-bench PRIVATE cutaway::render PkgConfig::EPOXY)
+  endif()
   # Optional reference for the plane-cut benchmark (apt-get install libvtk9-dev); never needed
   # to build or test Cutaway.
   find_package(VTK 9 QUIET COMPONENTS CommonCore CommonDataModel FiltersGeneral)
