@@ -196,7 +196,12 @@ if(CUTAWAY_BUILD_TESTS)
     find_program(XVFB_RUN xvfb-run REQUIRED)
     add_test(NAME studio_end_to_end
              COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24" $<TARGET_FILE:cutaway-studio-e2e-tests>)
-    set_tests_properties(studio_end_to_end PROPERTIES TIMEOUT 600 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0" RUN_SERIAL TRUE)
+    set(CUTAWAY_E2E_ENV "ASAN_OPTIONS=detect_leaks=0")
+    if(CUTAWAY_SANITIZE)
+      list(APPEND CUTAWAY_E2E_ENV "CUTAWAY_E2E_RESOLUTION=96")
+    endif()
+    # Serial: timing-driven input must not compete with other tests for the 2 cores.
+    set_tests_properties(studio_end_to_end PROPERTIES TIMEOUT 900 ENVIRONMENT "${CUTAWAY_E2E_ENV}" RUN_SERIAL TRUE)
   endif()
 endif()
 

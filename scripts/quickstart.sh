@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Cutaway quick start for a fresh Debian 12 machine.
-#   scripts/quickstart.sh run   install what is missing, build the release preset, run the demo
+#   scripts/quickstart.sh run   install what is missing, build the release preset, run the demo:
+#                               replay examples/ into ./out/, then open Cutaway Studio on a demo
+#                               document when a display is present
 #   scripts/quickstart.sh test  install what is missing, build the release preset, run every test
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -14,6 +16,8 @@ packages=(
   nlohmann-json3-dev libcli11-dev libstb-dev libtinyobjloader-dev libtinygltf-dev
   libepoxy-dev libegl-dev libegl1 libegl-mesa0 libgl1-mesa-dri libgl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libglfw3-dev libimgui-dev
+  xvfb xauth xdotool x11-apps
 )
 
 missing=()
@@ -41,6 +45,12 @@ if [ "$mode" = run ]; then
   echo "== replaying the documents in examples/ into ./out/"
   build/release/bin/cutaway run examples/*.json --out out --export glb,obj,ply,stl,png
   echo "Renders and exports are in $(pwd)/out/ (open the .png files, or the .glb in any glTF viewer)."
+  if [ -n "${DISPLAY:-}${WAYLAND_DISPLAY:-}" ]; then
+    echo "== opening Cutaway Studio on examples/owada2003-fig4-loop-extrusion.json (F1 lists the shortcuts)"
+    exec build/release/bin/cutaway-studio examples/owada2003-fig4-loop-extrusion.json
+  else
+    echo "No display: Cutaway Studio not opened (run build/release/bin/cutaway-studio on a desktop)."
+  fi
 else
   echo "== running every test (release)"
   ctest --preset release -j "$(nproc)"

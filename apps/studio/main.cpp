@@ -169,6 +169,17 @@ int main(int argc, char** argv) {
       }
   }
 
+  std::vector<std::string> documents, meshes;
+  for (const auto& f : files) {
+    std::string ext = fs::path(f).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    (ext == ".json" ? documents : meshes).push_back(f);
+  }
+  if (documents.size() > 1 || (!documents.empty() && !meshes.empty())) {
+    std::cerr << "cutaway-studio: give one Document (.json) or any number of meshes, not both\n";
+    return 2;
+  }
+
   glfwSetErrorCallback([](int code, const char* text) { std::cerr << "cutaway-studio: GLFW error " << code << ": " << text << "\n"; });
   if (!glfwInit()) {
     std::cerr << "cutaway-studio: cannot open a window (no display? set DISPLAY, or run it under xvfb-run)\n";
@@ -198,11 +209,10 @@ int main(int argc, char** argv) {
     options.sketchResolution = resolution;
     StudioApp app(options);
     gApp = &app;
-    for (const auto& f : files) {
-      app.openAny(f);
-      app.waitForJob();
-    }
-    if (!files.empty()) app.frame();
+    // A Document opens in the background (the window shows its progress); meshes import at once.
+    if (!documents.empty()) app.open(documents[0]);
+    for (const auto& f : meshes) app.importMesh(f);
+    if (!meshes.empty()) app.frame();
     if (!capImages.empty())
       for (auto& t : app.tools()) setCutImages(*t, images);
     if (cutTool) app.setTool(1);

@@ -58,7 +58,7 @@ TEST_F(StudioTest, SaveAndOpenRoundTripThroughTheDocument) {
   EXPECT_FALSE(std::filesystem::exists(app.recoveryPath())) << "a save removes the recovery file";
   EXPECT_TRUE(model::Document::load(path).view.has_value()) << "the view is saved with the document";
 
-  StudioApp other{StudioOptions{home.path(), 640, 400}};
+  StudioApp other{StudioOptions{home.path(), 640, 400, 96}};
   ASSERT_EQ(other.recentFiles().size(), 1u);
   EXPECT_EQ(other.recentFiles()[0], std::filesystem::absolute(path).lexically_normal());
   ASSERT_TRUE(other.open(path));
@@ -90,7 +90,7 @@ TEST_F(StudioTest, EveryChangeIsAutosavedAndOfferedAfterACrash) {
   ASSERT_TRUE(std::filesystem::exists(app.recoveryPath()));
   const std::uint64_t digest = app.model().digest();
   // A second session on the same home finds it (the first never shut down: a crash).
-  StudioApp next{StudioOptions{home.path(), 640, 400}};
+  StudioApp next{StudioOptions{home.path(), 640, 400, 96}};
   ASSERT_TRUE(next.recoveryOffered());
   next.recover();
   next.waitForJob();
@@ -104,7 +104,7 @@ TEST_F(StudioTest, EveryChangeIsAutosavedAndOfferedAfterACrash) {
   app.command("create");
   ASSERT_TRUE(app.dirty());
   ASSERT_TRUE(std::filesystem::exists(app.recoveryPath())) << app.statusLine();
-  StudioApp third{StudioOptions{home.path(), 640, 400}};
+  StudioApp third{StudioOptions{home.path(), 640, 400, 96}};
   ASSERT_TRUE(third.recoveryOffered());
   third.discardRecovery();
   EXPECT_FALSE(std::filesystem::exists(third.recoveryPath()));
@@ -134,7 +134,7 @@ TEST_F(StudioTest, LosingUnsavedChangesAsksFirst) {
   ASSERT_TRUE(app.saveAs(home / "q.json"));
   app.resolvePending(StudioApp::Answer::Discard);  // what the Save As dialog does next
   EXPECT_TRUE(app.quitRequested());
-  StudioApp other{StudioOptions{home.path(), 640, 400}};
+  StudioApp other{StudioOptions{home.path(), 640, 400, 96}};
   drawStroke(other, circlePoints(320, 200, 90));
   other.command("create");
   other.requestNew();
@@ -151,7 +151,7 @@ TEST_F(StudioTest, OpeningALongDocumentCanBeCancelled) {
     ASSERT_TRUE(app.errorMessage().empty()) << app.errorMessage();
   }
   ASSERT_TRUE(app.saveAs(home / "long.json"));
-  StudioApp other{StudioOptions{home.path(), 640, 400}};
+  StudioApp other{StudioOptions{home.path(), 640, 400, 96}};
   ASSERT_TRUE(other.open(home / "long.json"));
   ASSERT_NE(other.job(), nullptr);
   other.cancelJob();

@@ -128,6 +128,8 @@ class Studio {
  public:
   Studio(const fs::path& home, const std::vector<std::string>& args) : mHome(home) {
     std::vector<std::string> argv{CUTAWAY_STUDIO_PATH, "--home", home.string(), "--size", "1280x800"};
+    // Sanitizer builds run unoptimized: a coarser sketch volume keeps them within the timeouts.
+    if (const char* r = std::getenv("CUTAWAY_E2E_RESOLUTION")) argv.insert(argv.end(), {"--resolution", r});
     argv.insert(argv.end(), args.begin(), args.end());
     std::vector<char*> cargv;
     for (auto& a : argv) cargv.push_back(a.data());
@@ -187,6 +189,16 @@ class Studio {
       } catch (const std::exception&) {
       }
       sleepMs(200);
+    }
+    return false;
+  }
+  /// Waits until the window title is `title` (Studio sets it after the frame that changed it).
+  bool waitForTitle(const std::string& title, int timeoutMs = 60000) {
+    for (int t = 0; t < timeoutMs; t += 100) {
+      std::string name = run("xdotool search --name 'Cutaway Studio' getwindowname");
+      while (!name.empty() && (name.back() == '\n' || name.back() == '\r')) name.pop_back();
+      if (name == title) return true;
+      sleepMs(100);
     }
     return false;
   }
@@ -263,12 +275,7 @@ TEST(StudioEndToEnd, SketchCutDeactivateSaveAndReplay) {
   for (int i = 0; i < 50 && !fs::exists(saved); ++i) sleepMs(100);
   ASSERT_TRUE(fs::exists(saved)) << "Save As did not write " << saved;
   // The title names the saved file without the unsaved mark once the dialog has closed.
-  std::string title;
-  for (int i = 0; i < 50 && title != "Cutaway Studio - saved.json"; ++i, sleepMs(100)) {
-    title = run("xdotool getactivewindow getwindowname 2>/dev/null || xdotool search --name 'Cutaway Studio' getwindowname");
-    while (!title.empty() && (title.back() == '\n' || title.back() == '\r')) title.pop_back();
-  }
-  EXPECT_EQ(title, "Cutaway Studio - saved.json");
+  EXPECT_TRUE(studio.waitForTitle("Cutaway Studio - saved.json"));
   studio.key("ctrl+q");
   const int exitCode = studio.waitForExit();
   if (exitCode != 0) studio.screenshot("studio-quit-failed");
@@ -330,6 +337,101 @@ TEST(StudioEndToEnd, CutExplorerDragsThePlaneAndShowsTexturedCaps) {
   studio.key("ctrl+q");
   studio.key("d");
   EXPECT_EQ(studio.waitForExit(), 0);
+}
+
+
+// The README's walkthrough, as a new user follows it: a torus, a new document, a hollow sphere
+// by loop extrusion, cut open in the cut explorer, saved, quit, reopened and exported as glb.
+TEST(StudioEndToEnd, ReadmeWalkthrough) {
+  if (!haveDisplay()) GTEST_SKIP() << "needs a 1280x800 X display (ctest runs this under xvfb-run)";
+  fixtures::TempDir home;
+  const fs::path saved = home / "hollow.json", glb = home / "hollow.glb";
+  auto info = [](const fs::path& file) {
+    int code = 0;
+    const std::string out = run(std::string(CUTAWAY_CLI_PATH) + " info --json '" + file.string() + "'", &code);
+    EXPECT_EQ(code, 0) << out;
+    return code == 0 ? nlohmann::json::parse(out) : nlohmann::json::object();
+  };
+  {
+    Studio studio(home.path(), {});
+    ASSERT_TRUE(studio.started());
+    // 1. A torus: a circle with a smaller one inside, then Create.
+    studio.stroke(circle(640, 400, 160));
+    studio.stroke(circle(640, 400, 60));
+    studio.xdo("mousemove 104 121");
+    sleepMs(400);
+    studio.xdo("click 1");
+    ASSERT_TRUE(studio.waitForOperations(1));
+    studio.screenshot("studio-torus");
+    EXPECT_EQ(info(home / "recovery.json").at("regions")[0].at("surface").at("genus"), 1);
+    // 2. New; the unsaved torus is discarded (D).
+    studio.key("ctrl+n");
+    studio.key("d");
+    for (int i = 0; i < 30 && fs::exists(home / "recovery.json"); ++i) sleepMs(100);
+    EXPECT_FALSE(fs::exists(home / "recovery.json")) << "New did not start over";
+    // 3. A sphere; a stroke down its middle ending in a hook to the right deactivates the right
+    //    half and turns the exposed face to the viewer.
+    studio.stroke(circle(640, 400, 150));
+    studio.key("c");
+    ASSERT_TRUE(studio.waitForOperations(1));
+    studio.stroke(polyline({{640, 150}, {640, 650}, {690, 650}}));
+    ASSERT_TRUE(studio.waitForOperations(2)) << "the deactivation did not happen";
+    // 4. A contour on the face, Extrusion/Sweep, a loop around it; Reactivate: a hollow sphere.
+    studio.stroke(circle(640, 400, 60));
+    studio.key("e");
+    sleepMs(1200);
+    studio.stroke(circle(640, 400, 100));
+    ASSERT_TRUE(studio.waitForOperations(3)) << "the loop extrusion did not happen";
+    studio.key("r");
+    ASSERT_TRUE(studio.waitForOperations(4));
+    const auto hollow = info(home / "recovery.json").at("regions")[0].at("surface");
+    EXPECT_EQ(hollow.at("components"), 2) << "not hollow: " << hollow.dump();
+    EXPECT_TRUE(hollow.at("watertight").get<bool>());
+    // 5. Cut it open and look inside: the cut explorer (2), then Apply cut (Enter).
+    studio.key("2");
+    sleepMs(1500);
+    const io::Image open = studio.screenshot("studio-hollow-cut");
+    EXPECT_GT(modelPixels(open), 20000);
+    studio.key("Return");
+    ASSERT_TRUE(studio.waitForOperations(5)) << "Apply cut did not record the cut";
+    // 6. Save with a name, quit.
+    studio.key("ctrl+s");
+    sleepMs(500);
+    studio.key("ctrl+a");
+    studio.xdo("type --delay 20 '" + saved.string() + "'");
+    studio.key("Return");
+    for (int i = 0; i < 50 && !fs::exists(saved); ++i) sleepMs(100);
+    ASSERT_TRUE(fs::exists(saved));
+    EXPECT_TRUE(studio.waitForTitle("Cutaway Studio - hollow.json"));
+    studio.key("ctrl+q");
+    EXPECT_EQ(studio.waitForExit(), 0);
+  }
+  const auto doc = nlohmann::json::parse(std::ifstream(saved));
+  std::vector<std::string> ops;
+  for (const auto& op : doc.at("operations")) ops.push_back(op.at("op"));
+  EXPECT_EQ(ops, (std::vector<std::string>{"create", "deactivate", "loop_extrude", "reactivate", "plane_cut"}));
+  const auto cutInfo = info(saved).at("regions")[0].at("surface");
+  EXPECT_TRUE(cutInfo.at("watertight").get<bool>()) << cutInfo.dump();
+  {
+    // 7. Reopen it, export a glb, quit.
+    Studio studio(home.path(), {saved.string()});
+    ASSERT_TRUE(studio.started());
+    ASSERT_TRUE(studio.waitForTitle("Cutaway Studio - hollow.json")) << "the document did not open";
+    sleepMs(1000);
+    EXPECT_GT(modelPixels(studio.screenshot("studio-reopened")), 5000);
+    studio.key("ctrl+e");
+    sleepMs(500);
+    studio.key("ctrl+a");
+    studio.xdo("type --delay 20 '" + glb.string() + "'");
+    studio.key("Return");
+    for (int i = 0; i < 50 && !fs::exists(glb); ++i) sleepMs(100);
+    ASSERT_TRUE(fs::exists(glb)) << "Export did not write " << glb;
+    sleepMs(1000);
+    studio.key("ctrl+q");
+    EXPECT_EQ(studio.waitForExit(), 0);
+  }
+  const auto exported = info(glb);
+  EXPECT_GT(exported.value("triangles", 0), 1000) << exported.dump().substr(0, 400);
 }
 
 }  // namespace
