@@ -5,6 +5,7 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 #include <imgui.h>
+#include <imgui_internal.h>
 #include <imgui_impl_glfw.h>
 #include <imgui_impl_opengl3.h>
 
@@ -253,7 +254,12 @@ int main(int argc, char** argv) {
       ImGui_ImplOpenGL3_NewFrame();
       ImGui_ImplGlfw_NewFrame();
       ImGui::NewFrame();
-      drawUi(app, ui);
+      try {
+        drawUi(app, ui);
+      } catch (const std::exception& e) {
+        app.error(std::string("Internal error (please report it): ") + e.what());
+        ImGui::ErrorCheckEndFrameRecover(nullptr);  // close the windows the exception left open
+      }
       ImGui::Render();
 
       const model::Model& shown = app.displayModel();

@@ -155,7 +155,7 @@ void StudioApp::recover() {
       afterChange(true);
       note("Recovered the unsaved work of the last session");
     };
-  }, {});
+  });
 }
 
 void StudioApp::discardRecovery() {
@@ -206,7 +206,7 @@ bool StudioApp::open(const fs::path& path) {
       afterChange(true);
       note("Opened " + path.string());
     };
-  }, {});
+  });
   return true;
 }
 
@@ -328,7 +328,7 @@ void StudioApp::saveRecent() {
   }
 }
 
-void StudioApp::startJob(std::string label, std::function<void(Job&)> work, std::function<void()>) {
+void StudioApp::startJob(std::string label, std::function<void(Job&)> work) {
   waitForJob();
   mJob = std::make_unique<Job>();
   mJob->label = std::move(label);

@@ -177,7 +177,8 @@ class StudioApp {
   void addRecent(const std::filesystem::path& path);
   void loadRecent();
   void saveRecent();
-  void startJob(std::string label, std::function<void(Job&)> work, std::function<void()> finish);
+  /// Runs `work` on a worker thread; it sets job.finish to what the UI thread does on success.
+  void startJob(std::string label, std::function<void(Job&)> work);
 
   StudioOptions mOptions;
   std::filesystem::path mHome;

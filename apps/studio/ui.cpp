@@ -129,12 +129,17 @@ void regionsPanel(StudioApp& app) {
   for (std::size_t i = 0; i < regions.size(); ++i) {
     const model::Region& r = regions[i];
     ImGui::PushID(int(i));
-    float col[3] = {r.material.color.r, r.material.color.g, r.material.color.b};
-    if (ImGui::ColorEdit3("##color", col, ImGuiColorEditFlags_NoInputs)) {
+    // The color picker edits a local copy; one set_material operation when the edit ends.
+    static std::string editing;
+    static float edit[3];
+    if (editing != r.name) edit[0] = r.material.color.r, edit[1] = r.material.color.g, edit[2] = r.material.color.b;
+    if (ImGui::ColorEdit3("##color", edit, ImGuiColorEditFlags_NoInputs)) editing = r.name;
+    if (ImGui::IsItemDeactivatedAfterEdit() && editing == r.name) {
+      editing.clear();
       model::Operation op;
       op.type = "set_material";
       op.params["region"] = r.name;
-      op.params["color"] = hex(Color{col[0], col[1], col[2], 1});
+      op.params["color"] = hex(Color{edit[0], edit[1], edit[2], 1});
       app.apply(std::move(op));
     }
     ImGui::SameLine();
@@ -354,8 +359,10 @@ bool handleKey(StudioApp& app, UiState& ui, int key, int mods) {
     return true;
   }
   // Text fields and the other dialogs keep their keys.
-  if (ImGui::GetIO().WantTextInput || ImGui::IsPopupOpen(nullptr, ImGuiPopupFlags_AnyPopupId)) {
-    if (std::getenv("CUTAWAY_STUDIO_TRACE")) std::fprintf(stderr, "key %d ignored: text %d popup %d\n", key, ImGui::GetIO().WantTextInput, ImGui::IsPopupOpen(nullptr, ImGuiPopupFlags_AnyPopupId));
+  // (io.WantTextInput alone lags a frame behind a dialog that just closed.)
+  const bool typing = fileDialogOpen() || (ImGui::GetIO().WantTextInput && ImGui::IsAnyItemActive());
+  if (typing || ImGui::IsPopupOpen(nullptr, ImGuiPopupFlags_AnyPopupId)) {
+    if (std::getenv("CUTAWAY_STUDIO_TRACE")) std::fprintf(stderr, "key %d left to the dialog or text field\n", key);
     return false;
   }
   if (ctrl) {

@@ -276,6 +276,7 @@ TEST(StudioEndToEnd, SketchCutDeactivateSaveAndReplay) {
   ASSERT_TRUE(fs::exists(saved)) << "Save As did not write " << saved;
   // The title names the saved file without the unsaved mark once the dialog has closed.
   EXPECT_TRUE(studio.waitForTitle("Cutaway Studio - saved.json"));
+  sleepMs(500);
   studio.key("ctrl+q");
   const int exitCode = studio.waitForExit();
   if (exitCode != 0) studio.screenshot("studio-quit-failed");
@@ -403,6 +404,7 @@ TEST(StudioEndToEnd, ReadmeWalkthrough) {
     for (int i = 0; i < 50 && !fs::exists(saved); ++i) sleepMs(100);
     ASSERT_TRUE(fs::exists(saved));
     EXPECT_TRUE(studio.waitForTitle("Cutaway Studio - hollow.json"));
+    sleepMs(500);
     studio.key("ctrl+q");
     EXPECT_EQ(studio.waitForExit(), 0);
   }
