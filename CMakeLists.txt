@@ -74,6 +74,7 @@ add_library(cutaway_core
   src/cut/plane_cut.cpp
   src/cut/cap_texture.cpp
   src/cut/cut_scene.cpp
+  src/cut/model_cut.cpp
   src/cut/cut_operations.cpp
 )
 add_library(cutaway::core ALIAS cutaway_core)
@@ -164,6 +165,7 @@ if(CUTAWAY_BUILD_TESTS)
     tests/cut/plane_cut_test.cpp
     tests/cut/cap_texture_test.cpp
     tests/cut/cut_scene_test.cpp
+    tests/cut/model_cut_test.cpp
     tests/cut/cut_operations_test.cpp
   )
   add_executable(cutaway-tests ${CUTAWAY_TEST_SOURCES})
@@ -191,24 +193,28 @@ if(CUTAWAY_BUILD_TESTS)
     target_include_directories(cutaway-studio-e2e-tests PRIVATE tests)
     target_link_libraries(cutaway-studio-e2e-tests PRIVATE cutaway::core GTest::gtest GTest::gtest_main)
     target_compile_definitions(cutaway-studio-e2e-tests PRIVATE CUTAWAY_STUDIO_PATH="$<TARGET_FILE:cutaway-studio>"
-                               CUTAWAY_CLI_PATH="$<TARGET_FILE:cutaway>" CUTAWAY_E2E_GENUS=1)
+                               CUTAWAY_CLI_PATH="$<TARGET_FILE:cutaway>")
     add_dependencies(cutaway-studio-e2e-tests cutaway-studio cutaway)
-    find_program(XVFB_RUN xvfb-run REQUIRED)
-    add_test(NAME studio_end_to_end
-             COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24" $<TARGET_FILE:cutaway-studio-e2e-tests>)
-    set(CUTAWAY_E2E_ENV "ASAN_OPTIONS=detect_leaks=0")
-    if(CUTAWAY_SANITIZE)
-      list(APPEND CUTAWAY_E2E_ENV "CUTAWAY_E2E_RESOLUTION=96")
+    find_program(XVFB_RUN xvfb-run)
+    if(XVFB_RUN)
+      add_test(NAME studio_end_to_end
+               COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24" $<TARGET_FILE:cutaway-studio-e2e-tests>)
+      set(CUTAWAY_E2E_ENV "ASAN_OPTIONS=detect_leaks=0")
+      if(CUTAWAY_SANITIZE)
+        list(APPEND CUTAWAY_E2E_ENV "CUTAWAY_E2E_RESOLUTION=96")
+      endif()
+      # Serial: timing-driven input must not compete with other tests for the 2 cores.
+      set_tests_properties(studio_end_to_end PROPERTIES TIMEOUT 900 ENVIRONMENT "${CUTAWAY_E2E_ENV}" RUN_SERIAL TRUE)
+    else()
+      message(WARNING "xvfb-run not found (apt-get install xvfb xauth xdotool x11-apps): the Studio end-to-end test is not registered")
     endif()
-    # Serial: timing-driven input must not compete with other tests for the 2 cores.
-    set_tests_properties(studio_end_to_end PROPERTIES TIMEOUT 900 ENVIRONMENT "${CUTAWAY_E2E_ENV}" RUN_SERIAL TRUE)
   endif()
 endif()
 
 # ---------------------------------------------------------------- benchmarks
 if(CUTAWAY_BUILD_BENCH)
   find_package(benchmark REQUIRED)
-  add_executable(cutaway-bench bench/geometry_bench.cpp bench/volume_bench.cpp bench/model_bench.cpp bench/cut_bench.cpp bench/sketch_bench.cpp)
+  add_executable(cutaway-bench bench/geometry_bench.cpp bench/volume_bench.cpp bench/model_bench.cpp bench/cut_bench.cpp bench/model_cut_bench.cpp bench/sketch_bench.cpp)
   target_include_directories(cutaway-bench PRIVATE tests)
   target_link_libraries(cutaway-bench PRIVATE cutaway::core benchmark::benchmark)
   if(CUTAWAY_BUILD_RENDER)

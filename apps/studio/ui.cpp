@@ -302,7 +302,7 @@ void help(StudioApp& app) {
   const ImVec2 size = ImGui::GetIO().DisplaySize;
   ImGui::SetNextWindowPos(ImVec2(size.x * 0.5f, size.y * 0.5f), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
   ImGui::Begin("Shortcuts (F1)", &app.showHelp, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoCollapse);
-  if (ImGui::BeginTable("keys", 2)) {
+  if (ImGui::BeginTable("keys", 2, ImGuiTableFlags_SizingFixedFit)) {
     for (const auto& [k, what] : shortcutList()) {
       ImGui::TableNextColumn();
       ImGui::TextUnformatted(k);

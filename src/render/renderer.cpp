@@ -91,11 +91,9 @@ uniform vec4 uBgBottom;
 uniform vec2 uOutSize;
 out vec4 outColor;
 
-vec4 nd(ivec2 p) {
-  ivec2 size = textureSize(uNormalDepthTex, 0);
-  p = clamp(p, ivec2(0), size - 1);
-  return texelFetch(uNormalDepthTex, p, 0);
-}
+ivec2 gSize;  // the buffers' size, set once per pixel in main()
+
+vec4 nd(ivec2 p) { return texelFetch(uNormalDepthTex, clamp(p, ivec2(0), gSize - 1), 0); }
 
 // Silhouettes of the hidden (deactivated) solid: where its coverage or depth jumps.
 float ghostEdge(ivec2 p) {
@@ -117,6 +115,7 @@ float edgeAt(ivec2 p) {
   int r = int(max(1.0, uRadius));
   float e = 0.0;
   ivec2 dirs[4] = ivec2[4](ivec2(1, 0), ivec2(0, 1), ivec2(1, 1), ivec2(1, -1));
+  vec3 cc = texelFetch(uColorTex, p, 0).rgb;
   for (int k = 0; k < 4; ++k) {
     vec4 a = nd(p + dirs[k] * r);
     vec4 b = nd(p - dirs[k] * r);
@@ -127,13 +126,13 @@ float edgeAt(ivec2 p) {
     if (lap > 0.015 * c.w) { e = 1.0; break; }
     if (dot(a.xyz, c.xyz) < uCreaseCos || dot(b.xyz, c.xyz) < uCreaseCos) e = max(e, 0.85);
     // Outlines between differently colored regions (a vessel section inside a cap).
-    vec3 cc = texelFetch(uColorTex, p, 0).rgb;
-    if (length(texelFetch(uColorTex, clamp(p + dirs[k] * r, ivec2(0), textureSize(uColorTex, 0) - 1), 0).rgb - cc) > 0.3) e = max(e, 0.7);
+    if (length(texelFetch(uColorTex, clamp(p + dirs[k] * r, ivec2(0), gSize - 1), 0).rgb - cc) > 0.3) e = max(e, 0.7);
   }
   return e;
 }
 
 void main() {
+  gSize = textureSize(uNormalDepthTex, 0);
   ivec2 base = ivec2(floor(gl_FragCoord.xy)) * uSuper;
   vec3 acc = vec3(0.0);
   for (int j = 0; j < uSuper; ++j)

@@ -294,7 +294,7 @@ TEST(StudioEndToEnd, SketchCutDeactivateSaveAndReplay) {
   const auto& body = info["regions"][0];
   EXPECT_EQ(body.at("name"), "body");
   EXPECT_TRUE(body.at("surface").at("watertight").get<bool>());
-  EXPECT_EQ(body.at("surface").at("genus"), CUTAWAY_E2E_GENUS);
+  EXPECT_EQ(body.at("surface").at("genus"), 1) << "a sphere with a tube through it";
   const auto doc = nlohmann::json::parse(std::ifstream(saved));
   std::vector<std::string> ops;
   for (const auto& op : doc.at("operations")) ops.push_back(op.at("op"));

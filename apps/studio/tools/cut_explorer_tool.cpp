@@ -13,7 +13,9 @@
 #include "../file_dialog.h"
 #include "../studio_app.h"
 #include "../tool.h"
+#include "cutaway/cut/model_cut.h"
 #include "cutaway/cut/plane_cut.h"
+#include "cutaway/io/image.h"
 #include "cutaway/error.h"
 #include "cutaway/model/operation.h"
 
@@ -200,7 +202,7 @@ class CutExplorerTool final : public Tool {
     changed |= ImGui::RadioButton("All filled", &mode, 2);
     if (changed) {
       mInner = InnerMode(mode);
-      invalidate();
+      invalidateCutter();
     }
     ImGui::Separator();
     ImGui::TextUnformatted("Cap texture (x, y, z images)");
@@ -212,15 +214,15 @@ class CutExplorerTool final : public Tool {
         requestFile(FileRequest{std::string("Cap image on the ") + axes[k] + " = 0 plane", {".png", ".jpg", ".jpeg", ".bmp", ".tga"}, false, "",
                                 [this, k](const std::filesystem::path& p) {
                                   mImages[k] = p;
-                                  invalidate();
+                                  invalidateCutter();
                                 }});
       ImGui::PopID();
     }
     if (ImGui::Button("Use region colors")) {
       for (auto& p : mImages) p.clear();
-      invalidate();
+      invalidateCutter();
     }
-    if (ImGui::SliderInt("Cap grid", &mGrid, 32, 1024)) invalidate();
+    if (ImGui::SliderInt("Cap grid", &mGrid, 32, 1024)) invalidateCutter();
   }
 
   const model::Model* preview(const StudioApp& app) const override {
@@ -231,7 +233,7 @@ class CutExplorerTool final : public Tool {
   /// For tests and the command line.
   void setImages(const std::array<std::filesystem::path, 3>& images) {
     mImages = images;
-    invalidate();
+    invalidateCutter();
   }
 
  private:
@@ -241,11 +243,18 @@ class CutExplorerTool final : public Tool {
   };
 
   void invalidate() { mStale = true; }
+  // Settings that change what the cutter prepares.
+  void invalidateCutter() {
+    mCutter.reset();
+    mStale = true;
+  }
 
-  // The preview is recomputed when the planes, the settings or the Document's model change.
+  // The cutter (the regions' prepared connectivity, the slow part) is rebuilt when the
+  // Document's model or the settings change; a plane moved only re-cuts (a few ms).
   bool ensurePreview(const StudioApp& app) {
     const std::uint64_t key = app.documentVersion();
     if (!mStale && key == mKey) return mPreview.has_value();
+    if (key != mKey) mCutter.reset();
     mStale = false;
     mKey = key;
     mProblem.clear();
@@ -255,14 +264,30 @@ class CutExplorerTool final : public Tool {
       return false;
     }
     try {
+      if (!mCutter) mCutter.emplace(app.model(), cutterOptions());
       model::Model m = app.model();
-      model::applyOperation(m, cutOperation(), model::OperationContext{app.document().baseDir});
+      mCutter->cut(mPlanes, m);
       mPreview = std::move(m);
     } catch (const std::exception& e) {
       mProblem = e.what();
       // Keep showing the last good cut while the plane is dragged through a bad position.
     }
     return mPreview.has_value();
+  }
+
+  // The same options the recorded plane_cut operation gives (cutOperation()).
+  cut::ModelCutOptions cutterOptions() const {
+    cut::ModelCutOptions o;
+    if (mInner != InnerMode::PerRegion) o.fillInner = mInner == InnerMode::Filled;
+    if (!mImages[0].empty() && !mImages[1].empty() && !mImages[2].empty()) {
+      auto images = std::make_shared<cut::OrthoImages>();
+      images->x = io::loadImage(mImages[0]);
+      images->y = io::loadImage(mImages[1]);
+      images->z = io::loadImage(mImages[2]);
+      o.images = std::move(images);
+      o.capGrid = mGrid;
+    }
+    return o;
   }
 
   model::Operation cutOperation() const {
@@ -365,6 +390,7 @@ class CutExplorerTool final : public Tool {
   bool mStale = true;
   std::uint64_t mKey = 0;
   std::optional<model::Model> mPreview;
+  std::optional<cut::ModelCutter> mCutter;
   std::string mProblem;
 };
 

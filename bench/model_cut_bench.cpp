@@ -1,0 +1,42 @@
+// The cut explorer's update while a plane is dragged: a whole-Model cut with prepared cutters,
+// on a sketched blob (Created at 256^3, 117k triangles), against preparing them each time.
+
+#include <benchmark/benchmark.h>
+
+#include "cutaway/cut/model_cut.h"
+#include "cutaway/model/operation.h"
+#include "fixtures/sketch_fixtures.h"
+
+using namespace cutaway;
+
+namespace {
+const model::Model& sketched() {
+  static const model::Model m = [] {
+    model::Model out;
+    model::applyOperation(out, model::Operation{"create", {fixtures::circleStroke(200, 300, 300, false, 160, 0.1, 3)}, fixtures::frontCamera(600),
+                                                {{"resolution", 256}}});
+    return out;
+  }();
+  return m;
+}
+}  // namespace
+
+static void BM_ModelCut_Prepare(benchmark::State& state) {
+  for (auto _ : state) benchmark::DoNotOptimize(cut::ModelCutter(sketched()));
+  state.counters["triangles"] = double(sketched().triangleCount());
+}
+BENCHMARK(BM_ModelCut_Prepare)->Unit(benchmark::kMillisecond)->Iterations(5);
+
+// One drag step: a copy of the model (shared surfaces) re-cut by a moved plane.
+static void BM_ModelCut_DragStep(benchmark::State& state) {
+  const cut::ModelCutter cutter(sketched());
+  double d = -0.2;
+  for (auto _ : state) {
+    model::Model m = sketched();
+    cutter.cut({cut::Plane{Vec3(0.6, 0.1, 0.8), d}}, m);
+    d = d > 0.2 ? -0.2 : d + 0.01;
+    benchmark::DoNotOptimize(m);
+  }
+  state.counters["triangles"] = double(sketched().triangleCount());
+}
+BENCHMARK(BM_ModelCut_DragStep)->Unit(benchmark::kMillisecond)->Iterations(20)->Repetitions(3)->ReportAggregatesOnly(true);

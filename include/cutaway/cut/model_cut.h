@@ -1,0 +1,54 @@
+#pragma once
+/// Cutting a whole Model by planes (the `plane_cut` operation): regions nest (each one's parent
+/// is the smallest region containing it); every filled region becomes its own closed solid with
+/// holes where its children are; a hollow region is only the cavity wall of its parent. The
+/// cutters are prepared once, so a plane dragged in Studio only pays for the cut itself.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cutaway/cut/cap_texture.h"
+#include "cutaway/cut/plane_cut.h"
+#include "cutaway/model/model.h"
+
+namespace cutaway::cut {
+
+struct ModelCutOptions {
+  /// The outer region; empty: the first visible region with a surface.
+  std::string outer;
+  /// The inner regions; unset: every other visible region with a surface.
+  std::optional<std::vector<std::string>> inner;
+  /// Fill (true) or hollow (false) every inner region; unset: each region's hollowWhenCut.
+  std::optional<bool> fillInner;
+  /// The outer region's cap and inner-wall colors; unset: its color darkened (0.85, 0.55).
+  std::optional<Color> capColor, wallColor;
+  /// Cap texture from three orthogonal images (cuts-in-organs 3.2); null: region colors. Their
+  /// bounds are set to the outer surface's box.
+  std::shared_ptr<const OrthoImages> images;
+  int capGrid = 256;  ///< texels on each side of a cap texture, 1..4096
+};
+
+class ModelCutter {
+ public:
+  /// Prepares the cut of `model`'s regions. Throws Error(InvalidArgument) naming a missing
+  /// region, one without a surface, one not inside the outer region, or one that is not a closed
+  /// manifold.
+  ModelCutter(const model::Model& model, ModelCutOptions options = {});
+  ~ModelCutter();
+  ModelCutter(ModelCutter&&) noexcept;
+  ModelCutter& operator=(ModelCutter&&) noexcept;
+
+  /// Replaces, in `model` (the prepared model or a copy of it), the cut regions' surfaces by
+  /// their cut solids with colored or textured caps; regions cut away entirely and hollow ones
+  /// become invisible. 1 to 3 planes; throws Error(InvalidArgument) when the planes remove all
+  /// of the outer region. On a throw `model` is unchanged.
+  void cut(const std::vector<Plane>& planes, model::Model& model) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> mImpl;
+};
+
+}  // namespace cutaway::cut

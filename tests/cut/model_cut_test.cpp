@@ -1,0 +1,78 @@
+// The prepared whole-Model cut: one ModelCutter gives, plane after plane, exactly what the
+// plane_cut operation gives, and a failed cut leaves the model unchanged.
+
+#include "cutaway/cut/model_cut.h"
+
+#include <gtest/gtest.h>
+
+#include "cutaway/error.h"
+#include "cutaway/geometry/mesh_topology.h"
+#include "cutaway/model/history.h"
+
+using namespace cutaway;
+using namespace cutaway::model;
+
+namespace {
+
+Operation op(const std::string& type, nlohmann::json params) { return Operation{type, {}, std::nullopt, std::move(params)}; }
+
+Model fruit() {
+  Model m;
+  applyOperation(m, op("add_primitive", {{"shape", "sphere"}, {"name", "rind"}, {"radius", 1.0}}));
+  applyOperation(m, op("add_primitive", {{"shape", "sphere"}, {"name", "flesh"}, {"radius", 0.8}}));
+  applyOperation(m, op("add_primitive", {{"shape", "sphere"}, {"name", "seed"}, {"radius", 0.3}, {"hollow_when_cut", true}}));
+  return m;
+}
+
+TEST(ModelCutter, EachCutOfOnePreparedCutterEqualsThePlaneCutOperation) {
+  const Model source = fruit();
+  const cut::ModelCutter cutter(source);
+  for (double d : {-0.5, -0.1, 0.0, 0.25, 0.6}) {
+    const std::vector<cut::Plane> planes{{Vec3(0.3, 1.0, -0.2), d}};
+    Model viaCutter = source;
+    cutter.cut(planes, viaCutter);
+    Model viaOp = source;
+    applyOperation(viaOp, op("plane_cut", {{"planes", {{0.3, 1.0, -0.2, d}}}}));
+    EXPECT_EQ(viaCutter.digest(), viaOp.digest()) << "d = " << d;
+    EXPECT_TRUE(geometry::analyzeTopology(*viaCutter.region("rind").surface).watertight());
+    EXPECT_FALSE(viaCutter.region("seed").visible) << "a hollow region is only its parent's cavity wall";
+  }
+}
+
+TEST(ModelCutter, OverridesFillAndColors) {
+  const Model source = fruit();
+  cut::ModelCutOptions options;
+  options.fillInner = true;
+  options.capColor = Color{0, 1, 0, 1};
+  const cut::ModelCutter cutter(source, options);
+  Model m = source;
+  cutter.cut({cut::Plane{Vec3(0, 0, 1), 0}}, m);
+  EXPECT_TRUE(m.region("seed").visible);
+  EXPECT_NEAR(geometry::signedVolume(*m.region("seed").surface), 0.5 * 4.0 / 3.0 * M_PI * 0.027, 0.005);
+  ASSERT_GE(m.region("rind").groupColors.size(), 3u);
+  EXPECT_EQ(m.region("rind").groupColors[cut::kGroupCap], (Color{0, 1, 0, 1}));
+}
+
+TEST(ModelCutter, APlaneSetRemovingEverythingThrowsAndChangesNothing) {
+  const Model source = fruit();
+  const cut::ModelCutter cutter(source);
+  Model m = source;
+  EXPECT_THROW(cutter.cut({cut::Plane{Vec3(0, 0, 1), 5.0}}, m), Error);
+  EXPECT_EQ(m.digest(), source.digest());
+}
+
+TEST(ModelCutter, RefusesRegionsThatDoNotNest) {
+  Model m = fruit();
+  applyOperation(m, op("add_primitive", {{"shape", "sphere"}, {"name", "outside"}, {"radius", 0.2}, {"center", {3, 0, 0}}}));
+  try {
+    cut::ModelCutter cutter(m);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("outside"), std::string::npos) << e.what();
+  }
+  cut::ModelCutOptions options;
+  options.inner = std::vector<std::string>{"nope"};
+  EXPECT_THROW(cut::ModelCutter(fruit(), options), Error);
+}
+
+}  // namespace
