@@ -160,6 +160,25 @@ TEST_F(StudioTest, OpeningALongDocumentCanBeCancelled) {
   EXPECT_NE(other.statusLine().find("cancelled"), std::string::npos) << other.statusLine();
 }
 
+TEST_F(StudioTest, DroppedMeshesImportAtOnceAndADroppedDocumentAsksFirst) {
+  drawStroke(app, circlePoints(320, 200, 90));
+  app.command("create");
+  ASSERT_TRUE(app.exportModel(home / "blob.ply"));
+  app.requestOpen(home / "blob.ply");  // what a drop on the window does
+  EXPECT_FALSE(app.pendingAction()) << "importing adds to the document; nothing is lost";
+  ASSERT_EQ(app.model().size(), 2u);
+  EXPECT_EQ(app.document().operations.back().type, "import_mesh");
+  ASSERT_TRUE(app.saveAs(home / "two.json"));
+  app.requestOpen(home / "blob.ply");  // a third region: unsaved again
+  ASSERT_TRUE(app.dirty());
+  app.requestOpen(home / "two.json");
+  ASSERT_TRUE(app.pendingAction()) << "opening a document would lose the unsaved changes";
+  app.resolvePending(StudioApp::Answer::Discard);
+  app.waitForJob();
+  EXPECT_EQ(app.document().operations.size(), 2u);
+  EXPECT_FALSE(app.dirty());
+}
+
 TEST_F(StudioTest, ExportWritesWhatIsShown) {
   drawStroke(app, circlePoints(320, 200, 90));
   app.command("create");
