@@ -137,25 +137,7 @@ void StudioApp::recover() {
   }
   fs::path original = doc.metadata.value("recovery_of", std::string());
   doc.metadata.erase("recovery_of");
-  startJob("Recovering", [doc, original, this](Job& job) mutable {
-    auto h = std::make_shared<model::History>(std::move(doc), [&job](double f, std::string_view) {
-      job.fraction = f;
-      return !job.cancel;
-    });
-    job.finish = [this, h, original]() mutable {
-      mHistory = std::make_unique<model::History>(std::move(*h));
-      mHistory->markUnsaved();
-      mPath = original;
-      if (mHistory->document().view) {
-        const int w = mCamera.width, hgt = mCamera.height;
-        mCamera = *mHistory->document().view;
-        mCamera.width = w;
-        mCamera.height = hgt;
-      }
-      afterChange(true);
-      note("Recovered the unsaved work of the last session");
-    };
-  });
+  replayInBackground("Recovering", std::move(doc), original, true);
 }
 
 void StudioApp::discardRecovery() {
@@ -185,15 +167,21 @@ bool StudioApp::open(const fs::path& path) {
     error(e.what());
     return false;
   }
-  startJob("Opening " + path.filename().string(), [doc, path, this](Job& job) mutable {
+  replayInBackground("Opening " + path.filename().string(), std::move(doc), path, false);
+  return true;
+}
+
+void StudioApp::replayInBackground(std::string label, model::Document doc, fs::path path, bool recovered) {
+  startJob(std::move(label), [doc = std::move(doc), path, recovered, this](Job& job) mutable {
     auto h = std::make_shared<model::History>(std::move(doc), [&job](double f, std::string_view) {
       job.fraction = f;
       return !job.cancel;
     });
-    job.finish = [this, h, path]() mutable {
+    job.finish = [this, h, path, recovered]() mutable {
       mHistory = std::make_unique<model::History>(std::move(*h));
+      if (recovered) mHistory->markUnsaved();  // not saved anywhere yet
       mPath = path;
-      addRecent(path);
+      if (!recovered) addRecent(path);
       if (mHistory->document().view) {
         const int w = mCamera.width, hgt = mCamera.height;
         mCamera = *mHistory->document().view;
@@ -204,10 +192,9 @@ bool StudioApp::open(const fs::path& path) {
         frame();
       }
       afterChange(true);
-      note("Opened " + path.string());
+      note(recovered ? std::string("Recovered the unsaved work of the last session") : "Opened " + path.string());
     };
   });
-  return true;
 }
 
 bool StudioApp::openAny(const fs::path& path) { return isMeshFile(path) ? importMesh(path) : open(path); }
@@ -353,18 +340,9 @@ void StudioApp::setViewSize(int width, int height) {
 
 void StudioApp::frame() {
   mAnimation.stop();
-  const model::Model& m = displayModel();
-  bool any = false;
-  Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
-  for (const auto& r : m.regions()) {
-    if (!r.visible || !r.surface || r.surface->empty()) continue;
-    const auto b = r.surface->bounds();
-    lo = lo.cwiseMin(b.lo);
-    hi = hi.cwiseMax(b.hi);
-    any = true;
-  }
-  if (!any) return note("Nothing to frame");
-  frameBox(mCamera, lo, hi);
+  const geometry::Box3 box = displayModel().bounds();
+  if (box.empty()) return note("Nothing to frame");
+  frameBox(mCamera, box.lo, box.hi);
   ++mViewVersion;
 }
 

@@ -177,6 +177,8 @@ class StudioApp {
   void addRecent(const std::filesystem::path& path);
   void loadRecent();
   void saveRecent();
+  /// Replays `doc` on a worker thread; on success it becomes the document (at `path`).
+  void replayInBackground(std::string label, model::Document doc, std::filesystem::path path, bool recovered);
   /// Runs `work` on a worker thread; it sets job.finish to what the UI thread does on success.
   void startJob(std::string label, std::function<void(Job&)> work);
 

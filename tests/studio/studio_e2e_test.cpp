@@ -21,6 +21,7 @@
 #include "cutaway/io/image.h"
 #include "cutaway/io/mesh_io.h"
 #include "fixtures/mesh_fixtures.h"
+#include "fixtures/sketch_fixtures.h"
 
 extern char** environ;
 
@@ -50,20 +51,8 @@ std::string strokeArgs(const std::vector<Vec2>& points) {
   s << " mouseup 1";
   return s.str();
 }
-std::vector<Vec2> circle(double cx, double cy, double r) {
-  std::vector<Vec2> p;
-  for (int i = 0; i <= 48; ++i) p.emplace_back(cx + r * std::cos(2 * M_PI * i / 48), cy - r * std::sin(2 * M_PI * i / 48));
-  return p;
-}
-std::vector<Vec2> polyline(const std::vector<Vec2>& corners) {
-  std::vector<Vec2> p;
-  for (std::size_t k = 0; k + 1 < corners.size(); ++k) {
-    const int n = std::max(2, int((corners[k + 1] - corners[k]).norm() / 8));
-    for (int i = 0; i < n; ++i) p.push_back(corners[k] + (corners[k + 1] - corners[k]) * (double(i) / n));
-  }
-  p.push_back(corners.back());
-  return p;
-}
+std::vector<Vec2> circle(double cx, double cy, double r) { return fixtures::circlePoints(cx, cy, r, 48); }
+std::vector<Vec2> polyline(const std::vector<Vec2>& corners) { return fixtures::polylinePoints(corners); }
 
 // Reads an X window dump (xwd -root), 24/32-bit TrueColor, into RGBA.
 io::Image readXwd(const fs::path& path) {

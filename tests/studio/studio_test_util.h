@@ -4,6 +4,7 @@
 #include <cmath>
 #include <vector>
 
+#include "fixtures/sketch_fixtures.h"
 #include "studio_app.h"
 
 namespace cutaway::fixtures {
@@ -14,13 +15,7 @@ inline void drawStroke(studio::StudioApp& app, const std::vector<Vec2>& points) 
   app.mouseUp(studio::MouseButton::Left, points.back().x(), points.back().y());
 }
 
-/// A circle of `n` points starting and ending at angle 0, as a hand (or xdotool) draws it.
-inline std::vector<Vec2> circlePoints(double cx, double cy, double r, int n = 40) {
-  std::vector<Vec2> p;
-  for (int i = 0; i <= n; ++i) p.emplace_back(cx + r * std::cos(2 * M_PI * i / n), cy - r * std::sin(2 * M_PI * i / n));
-  return p;
-}
-
+/// n + 1 evenly spaced points from a to b.
 inline std::vector<Vec2> linePoints(Vec2 a, Vec2 b, int n = 30) {
   std::vector<Vec2> p;
   for (int i = 0; i <= n; ++i) p.push_back(a + (b - a) * (double(i) / n));

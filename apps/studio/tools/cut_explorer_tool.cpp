@@ -26,23 +26,12 @@ namespace {
 enum class Drag { None, Move, Turn };
 enum class InnerMode { PerRegion = 0, Hollow = 1, Filled = 2 };
 
-geometry::Box3 modelBounds(const model::Model& m) {
-  geometry::Box3 box;
-  for (const auto& r : m.regions())
-    if (r.visible && r.surface && !r.surface->empty()) {
-      const auto b = r.surface->bounds();
-      box.extend(b.lo);
-      box.extend(b.hi);
-    }
-  return box;
-}
-
 class CutExplorerTool final : public Tool {
  public:
   std::string name() const override { return "Cut explorer"; }
 
   std::string hint(const StudioApp& app) const override {
-    if (modelBounds(app.model()).empty()) return "Open or import a model (an outer mesh and its inner meshes), or sketch one, to explore it by cuts";
+    if (app.model().bounds().empty()) return "Open or import a model (an outer mesh and its inner meshes), or sketch one, to explore it by cuts";
     std::string h = "Drag the round handle to move the plane, the arrow tip to turn it, or draw a stroke across the model to place it; Apply cut records it";
     if (!mProblem.empty()) h = mProblem + "  |  " + h;
     return h;
@@ -153,7 +142,7 @@ class CutExplorerTool final : public Tool {
   }
 
   std::vector<ToolButton> buttons(const StudioApp& app) const override {
-    const bool model = !modelBounds(app.model()).empty();
+    const bool model = !app.model().bounds().empty();
     return {
         {"Add plane", "add_plane", "P", model && mPlanes.size() < 3, "Add a cutting plane (up to three: wedges and octants)"},
         {"Remove plane", "remove_plane", "", mPlanes.size() > 1, "Remove the selected plane"},
@@ -164,7 +153,7 @@ class CutExplorerTool final : public Tool {
   }
 
   void overlay(const StudioApp& app, Overlay& out) const override {
-    if (modelBounds(app.model()).empty()) return;
+    if (app.model().bounds().empty()) return;
     for (std::size_t i = 0; i < mPlanes.size(); ++i) {
       const Gizmo g = gizmo(app, i);
       const bool sel = i == mSelected;
@@ -259,7 +248,7 @@ class CutExplorerTool final : public Tool {
     mKey = key;
     mProblem.clear();
     if (mCenterless && mPlanes.empty()) resetPlanes(app);  // the first model arrived
-    if (mPlanes.empty() || modelBounds(app.model()).empty()) {
+    if (mPlanes.empty() || app.model().bounds().empty()) {
       mPreview.reset();
       return false;
     }
@@ -309,11 +298,11 @@ class CutExplorerTool final : public Tool {
   }
 
   Vec3 center(const StudioApp& app) const {
-    const auto b = modelBounds(app.model());
+    const auto b = app.model().bounds();
     return b.empty() ? Vec3::Zero() : Vec3(0.5 * (b.lo + b.hi));
   }
   double size(const StudioApp& app) const {
-    const auto b = modelBounds(app.model());
+    const auto b = app.model().bounds();
     return b.empty() ? 1.0 : std::max((b.hi - b.lo).norm(), 1e-6);
   }
   // The model's center projected onto the plane: where the gizmo sits.
@@ -342,7 +331,7 @@ class CutExplorerTool final : public Tool {
   void resetPlanes(const StudioApp& app) {
     mPlanes.clear();
     mSelected = 0;
-    mCenterless = modelBounds(app.model()).empty();
+    mCenterless = app.model().bounds().empty();
     if (!mCenterless) mPlanes.push_back(defaultPlane(app));
   }
 
