@@ -72,12 +72,15 @@ const model::Model& StudioApp::displayModel() const {
 }
 
 bool StudioApp::apply(model::Operation op) {
+  // Only the trace needs the operation after a failed apply; keep a copy just then.
+  std::optional<model::Operation> traced;
+  if (std::getenv("CUTAWAY_STUDIO_TRACE")) traced = op;
   try {
-    mHistory->apply(op);
+    mHistory->apply(std::move(op));
   } catch (const std::exception& e) {
-    if (std::getenv("CUTAWAY_STUDIO_TRACE")) {
+    if (traced) {
       model::Document d;
-      d.operations.push_back(op);
+      d.operations.push_back(std::move(*traced));
       std::fprintf(stderr, "failed: %s\n%s\n", e.what(), d.toJson().dump().c_str());
     }
     error(std::string(e.what()) + "\n\nNothing was changed.");

@@ -181,6 +181,17 @@ class Studio {
     }
     return false;
   }
+  /// Answers the file dialog that `shortcut` opens with `path` (typed over the suggested name)
+  /// and waits up to 5 s for the file to appear; returns whether it did.
+  bool chooseFile(const std::string& shortcut, const fs::path& path) {
+    key(shortcut);
+    sleepMs(500);
+    key("ctrl+a");
+    xdo("type --delay 20 '" + path.string() + "'");
+    key("Return");
+    for (int i = 0; i < 50 && !fs::exists(path); ++i) sleepMs(100);
+    return fs::exists(path);
+  }
   /// Waits until the window title is `title` (Studio sets it after the frame that changed it).
   bool waitForTitle(const std::string& title, int timeoutMs = 60000) {
     for (int t = 0; t < timeoutMs; t += 100) {
@@ -256,13 +267,7 @@ TEST(StudioEndToEnd, SketchCutDeactivateSaveAndReplay) {
 
   // Save (Ctrl+S asks for a name the first time), then quit: no prompt, recovery file gone.
   const fs::path saved = home / "saved.json";
-  studio.key("ctrl+s");
-  sleepMs(500);
-  studio.key("ctrl+a");
-  studio.xdo("type --delay 20 '" + saved.string() + "'");
-  studio.key("Return");
-  for (int i = 0; i < 50 && !fs::exists(saved); ++i) sleepMs(100);
-  ASSERT_TRUE(fs::exists(saved)) << "Save As did not write " << saved;
+  ASSERT_TRUE(studio.chooseFile("ctrl+s", saved)) << "Save As did not write " << saved;
   // The title names the saved file without the unsaved mark once the dialog has closed.
   EXPECT_TRUE(studio.waitForTitle("Cutaway Studio - saved.json"));
   sleepMs(500);
@@ -385,13 +390,7 @@ TEST(StudioEndToEnd, ReadmeWalkthrough) {
     studio.key("Return");
     ASSERT_TRUE(studio.waitForOperations(5)) << "Apply cut did not record the cut";
     // 6. Save with a name, quit.
-    studio.key("ctrl+s");
-    sleepMs(500);
-    studio.key("ctrl+a");
-    studio.xdo("type --delay 20 '" + saved.string() + "'");
-    studio.key("Return");
-    for (int i = 0; i < 50 && !fs::exists(saved); ++i) sleepMs(100);
-    ASSERT_TRUE(fs::exists(saved));
+    ASSERT_TRUE(studio.chooseFile("ctrl+s", saved)) << "Save As did not write " << saved;
     EXPECT_TRUE(studio.waitForTitle("Cutaway Studio - hollow.json"));
     sleepMs(500);
     studio.key("ctrl+q");
@@ -410,13 +409,7 @@ TEST(StudioEndToEnd, ReadmeWalkthrough) {
     ASSERT_TRUE(studio.waitForTitle("Cutaway Studio - hollow.json")) << "the document did not open";
     sleepMs(1000);
     EXPECT_GT(modelPixels(studio.screenshot("studio-reopened")), 5000);
-    studio.key("ctrl+e");
-    sleepMs(500);
-    studio.key("ctrl+a");
-    studio.xdo("type --delay 20 '" + glb.string() + "'");
-    studio.key("Return");
-    for (int i = 0; i < 50 && !fs::exists(glb); ++i) sleepMs(100);
-    ASSERT_TRUE(fs::exists(glb)) << "Export did not write " << glb;
+    ASSERT_TRUE(studio.chooseFile("ctrl+e", glb)) << "Export did not write " << glb;
     sleepMs(1000);
     studio.key("ctrl+q");
     EXPECT_EQ(studio.waitForExit(), 0);
