@@ -170,7 +170,10 @@ if(CUTAWAY_BUILD_TESTS)
   )
   add_executable(cutaway-tests ${CUTAWAY_TEST_SOURCES})
   target_include_directories(cutaway-tests PRIVATE tests)
-  target_link_libraries(cutaway-tests PRIVATE cutaway::core GTest::gtest GTest::gtest_main)
+  target_link_libraries(cutaway-tests PRIVATE cutaway::core GTest::gtest GTest::gtest_main ${MPFR_LIBRARY} ${GMP_LIBRARY})
+  # The triangulation tests compare against CGAL's own constrained Delaunay triangulation.
+  target_include_directories(cutaway-tests SYSTEM PRIVATE ${CGAL_INCLUDE_DIR})
+  target_compile_options(cutaway-tests PRIVATE -fno-fast-math -frounding-math)
   gtest_discover_tests(cutaway-tests DISCOVERY_TIMEOUT 60)
   if(CUTAWAY_BUILD_RENDER)
     # Renderer and CLI tests load Mesa's drivers, which keep allocations until exit; leak
