@@ -45,6 +45,7 @@ configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/cutaway/version.
 
 add_library(cutaway_core
   src/error.cpp
+  src/parallel.cpp
   src/geometry/stroke.cpp
   src/geometry/camera.cpp
   src/geometry/mesh.cpp
@@ -145,6 +146,7 @@ if(CUTAWAY_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   set(CUTAWAY_TEST_SOURCES
+    tests/parallel_test.cpp
     tests/geometry/stroke_test.cpp
     tests/geometry/camera_test.cpp
     tests/geometry/mesh_test.cpp
@@ -175,6 +177,13 @@ if(CUTAWAY_BUILD_TESTS)
   target_include_directories(cutaway-tests SYSTEM PRIVATE ${CGAL_INCLUDE_DIR})
   target_compile_options(cutaway-tests PRIVATE -fno-fast-math -frounding-math)
   gtest_discover_tests(cutaway-tests DISCOVERY_TIMEOUT 60)
+  # Allocation counting replaces operator new, which the sanitizers own: not in that build.
+  if(NOT CUTAWAY_SANITIZE)
+    add_executable(cutaway-alloc-tests tests/cut/cut_allocation_test.cpp)
+    target_include_directories(cutaway-alloc-tests PRIVATE tests)
+    target_link_libraries(cutaway-alloc-tests PRIVATE cutaway::core GTest::gtest GTest::gtest_main)
+    gtest_discover_tests(cutaway-alloc-tests DISCOVERY_TIMEOUT 60)
+  endif()
   if(CUTAWAY_BUILD_RENDER)
     # Renderer and CLI tests load Mesa's drivers, which keep allocations until exit; leak
     # checking stays on for the core tests above.

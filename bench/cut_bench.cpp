@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <new>
+#include <span>
 
 #include "cutaway/cut/cap_texture.h"
 #include "cutaway/cut/plane_cut.h"
@@ -76,9 +77,16 @@ static void BM_Cut_Geometry(benchmark::State& state) {
   auto& f = organ();
   int i = 0;
   cut::CutResult r;
+  const cut::CutOptions options;
+  // Warm-up: the cutter's and the result's buffers grow to the model's size once.
+  for (int k = 0; k < 10; ++k) {
+    const cut::Plane plane = planeAt(k);
+    f.cutter.cut(std::span(&plane, 1), options, r);
+  }
   const std::size_t before = gAllocations;
   for (auto _ : state) {
-    r = f.cutter.cut({planeAt(i++)});
+    const cut::Plane plane = planeAt(i++);
+    f.cutter.cut(std::span(&plane, 1), options, r);
     benchmark::DoNotOptimize(r.solid.triangles.data());
   }
   state.counters["allocs_per_cut"] = double(gAllocations - before) / double(state.iterations());
@@ -102,11 +110,18 @@ static void BM_Cut_Total(benchmark::State& state) {
   auto& f = organ();
   const TissueTexturing t(int(state.range(0)));
   cut::CapTexturer texturer;
+  cut::CutResult r;
+  const cut::CutOptions options;
+  auto once = [&](int k) {
+    const cut::Plane plane = planeAt(k);
+    f.cutter.cut(std::span(&plane, 1), options, r);
+    return texturer.texture(r.solid, cut::kGroupCap, r.frames[0], t.material, t.options).coveredTexels;
+  };
+  for (int k = 0; k < 10; ++k) once(k);
   int i = 0;
-  for (auto _ : state) {
-    cut::CutResult r = f.cutter.cut({planeAt(i++)});
-    benchmark::DoNotOptimize(texturer.texture(r.solid, cut::kGroupCap, r.frames[0], t.material, t.options).coveredTexels);
-  }
+  const std::size_t before = gAllocations;
+  for (auto _ : state) benchmark::DoNotOptimize(once(i++));
+  state.counters["allocs_per_cut"] = double(gAllocations - before) / double(state.iterations());
 }
 BENCHMARK(BM_Cut_Total)->Arg(256)->Arg(1024)->Unit(benchmark::kMillisecond);
 

@@ -1,6 +1,7 @@
 #pragma once
-/// A minimal parallel-for over an index range on std::thread; the volume kernels use it for
-/// brick-level work where each index touches disjoint memory.
+/// A minimal parallel-for over an index range on a shared pool of std::threads started once,
+/// so that a call allocates nothing (the cap texture of a dragged plane runs on it every frame).
+/// Used for work where each index touches disjoint memory.
 
 #include <algorithm>
 #include <atomic>
@@ -8,45 +9,53 @@
 #include <exception>
 #include <mutex>
 #include <thread>
-#include <vector>
 
 namespace cutaway {
 
-/// Number of worker threads parallelFor uses (hardware concurrency, at least 1).
+/// Number of threads parallelFor uses, the caller's included (hardware concurrency, at least 1).
 inline unsigned workerCount() { return std::max(1u, std::thread::hardware_concurrency()); }
 
-/// Calls fn(i) for every i in [0, n), spread over workerCount() threads in dynamic chunks.
-/// The first exception thrown by fn is rethrown on the calling thread after all workers stop.
+namespace detail {
+using ChunkBody = void (*)(void* context, std::size_t begin, std::size_t end);
+/// Runs body over [0, n) in chunks on the pool and the calling thread; returns when all chunks
+/// are done. Returns false without running anything when the pool is busy with another
+/// caller's job or the caller is itself a pool thread (nested parallelFor): run serially then.
+bool runOnPool(std::size_t n, std::size_t chunk, ChunkBody body, void* context);
+}  // namespace detail
+
+/// Calls fn(i) for every i in [0, n), spread over workerCount() threads in dynamic chunks of
+/// `chunk` indices. The first exception thrown by fn is rethrown on the calling thread after
+/// all threads stop. Nested or concurrent calls run serially on their caller.
 template <class F>
 void parallelFor(std::size_t n, F&& fn, std::size_t chunk = 1) {
-  const unsigned threads = static_cast<unsigned>(std::min<std::size_t>(workerCount(), (n + chunk - 1) / std::max<std::size_t>(chunk, 1)));
-  if (threads <= 1) {
+  chunk = std::max<std::size_t>(chunk, 1);
+  if (workerCount() <= 1 || n <= chunk) {
     for (std::size_t i = 0; i < n; ++i) fn(i);
     return;
   }
-  std::atomic<std::size_t> next{0};
-  std::exception_ptr error;
-  std::mutex errorMutex;
-  auto work = [&] {
-    for (;;) {
-      std::size_t begin = next.fetch_add(chunk);
-      if (begin >= n) return;
-      std::size_t end = std::min(n, begin + chunk);
-      try {
-        for (std::size_t i = begin; i < end; ++i) fn(i);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(errorMutex);
-        if (!error) error = std::current_exception();
-        next = n;
-        return;
-      }
+  struct Context {
+    explicit Context(F* f) : fn(f) {}
+    F* fn;
+    std::atomic<bool> failed{false};
+    std::exception_ptr error;
+    std::mutex errorMutex;
+  } context(&fn);
+  auto body = [](void* c, std::size_t begin, std::size_t end) {
+    auto& ctx = *static_cast<Context*>(c);
+    if (ctx.failed.load(std::memory_order_relaxed)) return;
+    try {
+      for (std::size_t i = begin; i < end; ++i) (*ctx.fn)(i);
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(ctx.errorMutex);
+      if (!ctx.error) ctx.error = std::current_exception();
+      ctx.failed = true;
     }
   };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
+  if (!detail::runOnPool(n, chunk, body, &context)) {
+    for (std::size_t i = 0; i < n; ++i) fn(i);
+    return;
+  }
+  if (context.error) std::rethrow_exception(context.error);
 }
 
 }  // namespace cutaway

@@ -26,7 +26,7 @@ struct OrthoSampler {
     return 1.0 - std::abs(1.0 - 2.0 * t);
   }
   // floor(t * size) clamped; t is clamped first so a truncating cast is the floor (and no libm call).
-  static int index(double t, int size) { return std::min(int(std::clamp(t, 0.0, 1.0) * size), size - 1); }
+  static int index(double t, int size) { return std::min(int(std::clamp(t, 0.0, 1.0) * double(size)), size - 1); }
   // t_q = (max_q - p_q) / (max_q - min_q): 0.5 on the image plane through the center.
   Vec3 t(const Vec3& p) const { return Vec3((hi.x() - p.x()) * inv.x(), (hi.y() - p.y()) * inv.y(), (hi.z() - p.z()) * inv.z()); }
   std::array<double, 3> weights(const Vec3& tq) const {
@@ -43,14 +43,50 @@ struct OrthoSampler {
     if (sum < 1e-12) return {1.0 / 3, 1.0 / 3, 1.0 / 3};  // a box corner
     return {fz / sum, fy / sum, fx / sum};
   }
-  void operator()(const Vec3& p, float rgb[3]) const {
-    const Vec3 tq = t(p);
+  void operator()(const Vec3& p, float rgb[3]) const { sample(t(p), rgb); }
+  // rgb (0..1) of the point with these t values.
+  void sample(const Vec3& tq, float rgb[3]) const {
     const std::uint8_t* c1 = im.z.pixel(index(tq.x(), im.z.width), index(tq.y(), im.z.height));
     const std::uint8_t* c2 = im.y.pixel(index(tq.z(), im.y.width), index(tq.x(), im.y.height));
     const std::uint8_t* c3 = im.x.pixel(index(tq.z(), im.x.width), index(tq.y(), im.x.height));
     const auto w = weights(tq);
     const float w0 = float(w[0]) * (1.0f / 255.0f), w1 = float(w[1]) * (1.0f / 255.0f), w2 = float(w[2]) * (1.0f / 255.0f);
     for (int c = 0; c < 3; ++c) rgb[c] = w0 * float(c1[c]) + w1 * float(c2[c]) + w2 * float(c3[c]);
+  }
+  // One texture row: p = start + i * step for the covered texels i, written as RGBA8. t is
+  // linear in p, so it is stepped instead of recomputed; the weights become 16-bit fixed point
+  // summing to exactly 65536, so the blend is integer and needs no clamping.
+  void row(const Vec3& start, const Vec3& step, const std::uint8_t* covered, int n, std::uint8_t* out) const {
+    const Vec3 t0 = t(start), dt = -step.cwiseProduct(inv);
+    for (int i = 0; i < n; ++i, out += 4) {
+      if (!covered[i]) {
+        out[0] = out[1] = out[2] = out[3] = 0;
+        continue;
+      }
+      const Vec3 tq = t0 + double(i) * dt;
+      const std::uint8_t* c1 = im.z.pixel(index(tq.x(), im.z.width), index(tq.y(), im.z.height));
+      const std::uint8_t* c2 = im.y.pixel(index(tq.z(), im.y.width), index(tq.x(), im.y.height));
+      const std::uint8_t* c3 = im.x.pixel(index(tq.z(), im.x.width), index(tq.y(), im.x.height));
+      std::uint32_t w0, w1;
+      const double fx = tent(tq.x()), fy = tent(tq.y()), fz = tent(tq.z());
+      const double dz = (1 - fz) * (1 - fz), dy = (1 - fy) * (1 - fy), dx = (1 - fx) * (1 - fx);
+      const double sum = dy * dx + dz * dx + dz * dy;
+      if (im.blend == ImageBlend::InverseDistance && sum > 1e-12) {
+        // weights() inline with one division: this loop is most of a cut's time at grid 1024.
+        const double scale = 65536.0 / sum;
+        w0 = std::uint32_t(dy * dx * scale + 0.5);
+        w1 = std::uint32_t(dz * dx * scale + 0.5);
+      } else {
+        const auto w = weights(tq);
+        w0 = std::uint32_t(w[0] * 65536.0 + 0.5);
+        w1 = std::uint32_t(w[1] * 65536.0 + 0.5);
+      }
+      w1 = std::min(w1, 65536u - std::min(w0, 65536u));
+      w0 = std::min(w0, 65536u);
+      const std::uint32_t w2 = 65536u - w0 - w1;
+      for (int c = 0; c < 3; ++c) out[c] = std::uint8_t((w0 * c1[c] + w1 * c2[c] + w2 * c3[c] + 32768u) >> 16);
+      out[3] = 255;
+    }
   }
 };
 
@@ -108,34 +144,45 @@ const CapTexture& CapTexturer::texture(const geometry::Mesh& mesh, std::uint32_t
   }
   const Vec2 size = (tex.hi - tex.lo).cwiseMax(Vec2::Constant(1e-12));
   const double du = size.x() / n, dv = size.y() / m;
-  mCovered.assign(texels, 0);
-  std::vector<std::uint8_t>& covered = mCovered;
-  // Scanline rasterization: a texel is covered when its center is inside a cap triangle.
+  // The cap triangles in texel-center units.
+  mTexelTriangles.clear();
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
     if (mesh.groups[t] != group) continue;
     const auto& tri = mesh.triangles[t];
-    Vec2 q[3];
+    std::array<Vec2, 3> q;
     for (int k = 0; k < 3; ++k) {
       const Vec2 w = frame.to2d(mesh.positions[tri[std::size_t(k)]]);
-      q[k] = Vec2((w.x() - tex.lo.x()) / du - 0.5, (w.y() - tex.lo.y()) / dv - 0.5);  // texel-center units
+      q[std::size_t(k)] = Vec2((w.x() - tex.lo.x()) / du - 0.5, (w.y() - tex.lo.y()) / dv - 0.5);
     }
-    const double ylo = std::min({q[0].y(), q[1].y(), q[2].y()}), yhi = std::max({q[0].y(), q[1].y(), q[2].y()});
-    const int j0 = std::max(0, int(std::ceil(ylo))), j1 = std::min(m - 1, int(std::floor(yhi)));
-    for (int j = j0; j <= j1; ++j) {
-      double xl = 1e300, xr = -1e300;
-      for (int k = 0; k < 3; ++k) {
-        const Vec2 &a = q[k], &b = q[(k + 1) % 3];
-        if ((a.y() <= j && b.y() >= j) || (b.y() <= j && a.y() >= j)) {
-          const double x = a.y() == b.y() ? std::min(a.x(), b.x()) : a.x() + (j - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
-          const double x2 = a.y() == b.y() ? std::max(a.x(), b.x()) : x;
-          xl = std::min(xl, x);
-          xr = std::max(xr, x2);
-        }
-      }
-      const int i0 = std::max(0, int(std::ceil(xl))), i1 = std::min(n - 1, int(std::floor(xr)));
-      if (i0 <= i1) std::fill(covered.begin() + std::ptrdiff_t(j) * n + i0, covered.begin() + std::ptrdiff_t(j) * n + i1 + 1, 1);
-    }
+    mTexelTriangles.push_back(q);
   }
+  mCovered.resize(texels);
+  std::vector<std::uint8_t>& covered = mCovered;
+  // Scanline rasterization: a texel is covered when its center is inside a cap triangle. Bands
+  // of rows run in parallel, each over the triangles that reach it.
+  constexpr int kBand = 32;
+  parallelFor(std::size_t((m + kBand - 1) / kBand), [&](std::size_t band) {
+    const int b0 = int(band) * kBand, b1 = std::min(m, b0 + kBand) - 1;
+    std::fill(covered.begin() + std::ptrdiff_t(b0) * n, covered.begin() + std::ptrdiff_t(b1 + 1) * n, std::uint8_t(0));
+    for (const auto& q : mTexelTriangles) {
+      const double ylo = std::min({q[0].y(), q[1].y(), q[2].y()}), yhi = std::max({q[0].y(), q[1].y(), q[2].y()});
+      const int j0 = std::max(b0, int(std::ceil(ylo))), j1 = std::min(b1, int(std::floor(yhi)));
+      for (int j = j0; j <= j1; ++j) {
+        double xl = 1e300, xr = -1e300;
+        for (int k = 0; k < 3; ++k) {
+          const Vec2 &a = q[std::size_t(k)], &b = q[std::size_t((k + 1) % 3)];
+          if ((a.y() <= j && b.y() >= j) || (b.y() <= j && a.y() >= j)) {
+            const double x = a.y() == b.y() ? std::min(a.x(), b.x()) : a.x() + (j - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
+            const double x2 = a.y() == b.y() ? std::max(a.x(), b.x()) : x;
+            xl = std::min(xl, x);
+            xr = std::max(xr, x2);
+          }
+        }
+        const int i0 = std::max(0, int(std::ceil(xl))), i1 = std::min(n - 1, int(std::floor(xr)));
+        if (i0 <= i1) std::fill(covered.begin() + std::ptrdiff_t(j) * n + i0, covered.begin() + std::ptrdiff_t(j) * n + i1 + 1, 1);
+      }
+    }
+  });
   auto texel = [&](int i, int j) { return tex.image.pixel(i, m - 1 - j); };  // image rows run from +v down
   auto store = [&](int i, int j, float r, float g, float b) {
     auto* p = texel(i, j);
@@ -154,6 +201,12 @@ const CapTexture& CapTexturer::texture(const geometry::Mesh& mesh, std::uint32_t
     const Vec3 rowStart = frame.to3d(Vec2(tex.lo.x() + 0.5 * du, tex.lo.y() + (j + 0.5) * dv));
     const Vec3 step = du * frame.u;
     std::size_t count = 0;
+    if (sampler) {
+      for (int i = 0; i < n; ++i) count += row[i];
+      sampler->row(rowStart, step, row, n, texel(0, j));
+      mRowCount[jj] = count;
+      return;
+    }
     for (int i = 0; i < n; ++i) {
       if (!row[i]) {
         std::fill_n(texel(i, j), 4, std::uint8_t(0));
@@ -161,11 +214,7 @@ const CapTexture& CapTexturer::texture(const geometry::Mesh& mesh, std::uint32_t
       }
       ++count;
       const Vec3 p = rowStart + double(i) * step;
-      if (sampler) {
-        float rgb[3];
-        (*sampler)(p, rgb);
-        store(i, j, rgb[0], rgb[1], rgb[2]);
-      } else if (material.grid) {
+      if (material.grid) {
         const Vec3 v = material.grid->transform().toVoxel(p);
         const std::uint32_t rgba = material.grid->get(int(std::lround(v.x())), int(std::lround(v.y())), int(std::lround(v.z())));
         store(i, j, float(rgba & 255) / 255.f, float((rgba >> 8) & 255) / 255.f, float((rgba >> 16) & 255) / 255.f);
@@ -183,7 +232,10 @@ const CapTexture& CapTexturer::texture(const geometry::Mesh& mesh, std::uint32_t
   if (reach > 0) {
     // Only texels within `reach` of a covered one can change: bound each row's search by the
     // covered spans of the rows around it.
-    std::vector<int> spanLo(std::size_t(m), n), spanHi(std::size_t(m), -1);
+    std::vector<int>& spanLo = mSpanLo;
+    std::vector<int>& spanHi = mSpanHi;
+    spanLo.assign(std::size_t(m), n);
+    spanHi.assign(std::size_t(m), -1);
     for (int j = 0; j < m; ++j) {
       const std::uint8_t* row = covered.data() + std::size_t(j) * std::size_t(n);
       if (mRowCount[std::size_t(j)] == 0) continue;

@@ -17,6 +17,10 @@ struct ModelCutter::Impl {
   std::vector<std::string> names;  // names[0] is the outer region
   std::vector<std::optional<PlaneCutter>> cutters;  // one per filled region
   std::shared_ptr<OrthoImages> images;
+  // Scratch kept between cuts (a dragged plane): the cuts' and the textures' working buffers.
+  // What goes into the Model is copied out of them, as the Model shares immutable meshes.
+  mutable std::vector<CutResult> results;
+  mutable CapTexturer texturer;
 };
 
 ModelCutter::ModelCutter(const model::Model& model, ModelCutOptions options) : mImpl(std::make_unique<Impl>()) {
@@ -91,13 +95,15 @@ void ModelCutter::cut(const std::vector<Plane>& planes, model::Model& model) con
   const Impl& m = *mImpl;
   const std::size_t n = m.names.size();
   std::vector<std::shared_ptr<const geometry::Mesh>> solids(n);
+  m.results.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     if (!m.cutters[i]) continue;
-    CutResult result = m.cutters[i]->cut(planes);
+    CutResult& result = m.results[i];
+    m.cutters[i]->cut(planes, CutOptions{}, result);
     if (i == 0 && result.solid.empty()) throw Error(ErrorCode::InvalidArgument, "the planes remove all of region '" + m.names[0] + "'");
     if (result.solid.empty()) continue;
     result.solid.computeNormals();
-    solids[i] = std::make_shared<const geometry::Mesh>(std::move(result.solid));
+    solids[i] = std::make_shared<const geometry::Mesh>(result.solid);
   }
   // Textures before any region changes, so a throw leaves the model as it was.
   std::vector<model::GroupTexture> textures;
@@ -106,7 +112,7 @@ void ModelCutter::cut(const std::vector<Plane>& planes, model::Model& model) con
     material.images = m.images.get();
     CapTextureOptions texOptions;
     texOptions.columns = texOptions.rows = m.options.capGrid;
-    CapTexturer texturer;
+    CapTexturer& texturer = m.texturer;
     for (std::size_t k = 0; k < planes.size(); ++k) {
       const auto group = std::uint32_t(kGroupCap + k);
       const PlaneFrame frame = planeFrame(planes[k]);

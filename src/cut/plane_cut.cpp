@@ -26,26 +26,33 @@ struct EdgeTable {
   std::size_t edgeCount = 0;
 };
 
-EdgeTable buildEdgeTable(const Mesh& m) {
-  struct Use {
-    std::uint64_t key;
-    std::uint32_t corner;
-  };
-  std::vector<Use> uses;
-  uses.reserve(m.triangles.size() * 3);
+struct EdgeUse {
+  std::uint64_t key;
+  std::uint32_t corner;
+};
+
+// Fills `et` (its buffers reused), with `uses` as scratch.
+void buildEdgeTable(const Mesh& m, EdgeTable& et, std::vector<EdgeUse>& uses) {
+  uses.clear();
   for (std::uint32_t t = 0; t < m.triangles.size(); ++t)
     for (int k = 0; k < 3; ++k) {
       std::uint32_t a = m.triangles[t][k], b = m.triangles[t][(k + 1) % 3];
       uses.push_back({(std::uint64_t(std::min(a, b)) << 32) | std::max(a, b), 3 * t + std::uint32_t(k)});
     }
-  std::sort(uses.begin(), uses.end(), [](const Use& x, const Use& y) { return x.key < y.key; });
-  EdgeTable et;
+  std::sort(uses.begin(), uses.end(), [](const EdgeUse& x, const EdgeUse& y) { return x.key < y.key; });
+  et.edgeCount = 0;
   et.cornerEdge.resize(uses.size());
   for (std::size_t i = 0; i < uses.size(); ++i) {
     if (i > 0 && uses[i].key != uses[i - 1].key) ++et.edgeCount;
     et.cornerEdge[uses[i].corner] = std::uint32_t(et.edgeCount);
   }
   if (!uses.empty()) ++et.edgeCount;
+}
+
+EdgeTable buildEdgeTable(const Mesh& m) {
+  EdgeTable et;
+  std::vector<EdgeUse> uses;
+  buildEdgeTable(m, et, uses);
   return et;
 }
 
@@ -53,25 +60,50 @@ EdgeTable buildEdgeTable(const Mesh& m) {
 // order[start[v] .. start[v + 1]).
 template <class Key>
 void bucketByVertex(std::size_t count, std::size_t vertices, Key&& key, std::vector<std::uint32_t>& start,
-                    std::vector<std::uint32_t>& order) {
+                    std::vector<std::uint32_t>& order, std::vector<std::uint32_t>& cursor) {
   start.assign(vertices + 1, 0);
   for (std::size_t e = 0; e < count; ++e) ++start[key(e) + 1];
   for (std::size_t v = 0; v < vertices; ++v) start[v + 1] += start[v];
   order.resize(count);
-  std::vector<std::uint32_t>& fill = order;  // placed below with a moving cursor per vertex
-  std::vector<std::uint32_t> cursor(start.begin(), start.end() - 1);
-  for (std::size_t e = 0; e < count; ++e) fill[cursor[key(e)]++] = std::uint32_t(e);
+  cursor.assign(start.begin(), start.end() - 1);  // a moving slot per vertex
+  for (std::size_t e = 0; e < count; ++e) order[cursor[key(e)]++] = std::uint32_t(e);
 }
 
-// Scratch buffers reused from cut to cut.
+struct LineEntry {
+  double t;
+  std::uint32_t id;
+};
+
+// Everything a cut needs besides its input and output, kept from cut to cut so that a plane
+// dragged over the same model allocates nothing once these have grown to its size.
 struct Workspace {
-  std::vector<std::uint32_t> start, order;
+  std::vector<std::uint32_t> start, order, cursor;
   std::vector<double> s;
   std::vector<std::uint32_t> vertexOut, edgeOut;
   std::vector<std::array<std::uint32_t, 2>> planeEdges;
-  std::vector<std::array<std::uint32_t, 2>> capEdges;
+  std::array<std::vector<std::array<std::uint32_t, 2>>, 3> capEdges;
   std::vector<char> used;
+  Mesh cur, next;
+  std::vector<std::uint8_t> onPlane, nextOn, side, nextSide;
+  EdgeTable built;
+  std::vector<EdgeUse> uses;
+  std::vector<LineEntry> line;
+  std::vector<std::uint32_t> loopIds, loopSizes;
+  std::vector<Vec2> loopPoints;
+  std::vector<Tri> capTriangles;
+  geometry::LoopTriangulator triangulator;
 };
+
+// Empties a mesh for reuse as an output, keeping its buffers.
+void clearKeepingCapacity(Mesh& m) {
+  m.positions.clear();
+  m.triangles.clear();
+  m.normals.clear();
+  m.colors.clear();
+  m.uvs.clear();
+  m.groups.clear();
+  m.groupNames.clear();
+}
 
 }  // namespace
 
@@ -103,33 +135,39 @@ struct PlaneData {
 // of its section that borders R. Points are created once per edge and plane, caps reuse the
 // surface's boundary vertices and the points where two planes' lines pierce the surface, so
 // the result is watertight by construction.
-Mesh cutByPlanes(const Mesh& in, const EdgeTable& firstEdges, const std::vector<Plane>& planes, CapStats& stats, Workspace& ws) {
+// The result is left in ws.cur (valid until the next call).
+const Mesh& cutByPlanes(const Mesh& in, const EdgeTable& firstEdges, std::span<const Plane> planes, CapStats& stats, Workspace& ws) {
   const std::size_t np = planes.size();
-  std::vector<PlaneData> pd;
-  for (const auto& p : planes) {
-    const double len = p.normal.norm();
-    pd.push_back({p.normal / len, p.offset / len, planeFrame(p)});
+  std::array<PlaneData, 3> pd;
+  for (std::size_t p = 0; p < np; ++p) {
+    const double len = planes[p].normal.norm();
+    pd[p] = {planes[p].normal / len, planes[p].offset / len, planeFrame(planes[p])};
   }
   const geometry::Box3 box = in.bounds();
   // Values this close to zero are on the plane; snapping per vertex keeps the topology consistent.
   const double eps = 1e-12 * std::max(1.0, (box.hi - box.lo).norm());
   const std::uint8_t allSides = std::uint8_t((1u << np) - 1);
 
-  Mesh cur;
-  cur.positions = in.positions;
-  cur.triangles = in.triangles;
-  cur.groups = in.groups.size() == in.triangles.size() ? in.groups : std::vector<std::uint32_t>(in.triangles.size(), kGroupOuter);
-  std::vector<std::uint8_t> onPlane(cur.positions.size(), 0);  // bit i: exactly on plane i
-  std::vector<std::uint8_t> side(cur.triangles.size(), 0);     // bit i: on the removed side of plane i
-  EdgeTable built;
+  Mesh& cur = ws.cur;
+  clearKeepingCapacity(cur);
+  cur.positions.assign(in.positions.begin(), in.positions.end());
+  cur.triangles.assign(in.triangles.begin(), in.triangles.end());
+  if (in.groups.size() == in.triangles.size())
+    cur.groups.assign(in.groups.begin(), in.groups.end());
+  else
+    cur.groups.assign(in.triangles.size(), kGroupOuter);
+  std::vector<std::uint8_t>& onPlane = ws.onPlane;  // bit i: exactly on plane i
+  std::vector<std::uint8_t>& side = ws.side;        // bit i: on the removed side of plane i
+  onPlane.assign(cur.positions.size(), 0);
+  side.assign(cur.triangles.size(), 0);
   const EdgeTable* et = &firstEdges;
 
   for (std::size_t p = 0; p < np; ++p) {
     const auto bit = std::uint8_t(1u << p);
     const bool last = p + 1 == np;
     if (p > 0) {
-      built = buildEdgeTable(cur);
-      et = &built;
+      buildEdgeTable(cur, ws.built, ws.uses);
+      et = &ws.built;
     }
     const std::size_t nv = cur.positions.size();
     ws.s.resize(nv);
@@ -139,22 +177,20 @@ Mesh cutByPlanes(const Mesh& in, const EdgeTable& firstEdges, const std::vector<
       ws.s[v] = (onPlane[v] & bit) ? 0.0 : s;
     }
     ws.edgeOut.assign(et->edgeCount, kNone);
-    Mesh next;
+    Mesh& next = ws.next;
+    clearKeepingCapacity(next);
     // Earlier passes keep every vertex (later passes still split them); the last pass keeps
     // only the vertices its triangles use, which also compacts the result.
-    std::vector<std::uint8_t> nextOn;
+    std::vector<std::uint8_t>& nextOn = ws.nextOn;
+    std::vector<std::uint8_t>& nextSide = ws.nextSide;
+    nextOn.clear();
+    nextSide.clear();
     if (!last) {
-      next.positions = cur.positions;
-      nextOn = onPlane;
+      next.positions.assign(cur.positions.begin(), cur.positions.end());
+      nextOn.assign(onPlane.begin(), onPlane.end());
     } else {
-      next.positions.reserve(nv / 2 + 64);
-      nextOn.reserve(nv / 2 + 64);
       ws.vertexOut.assign(nv, kNone);
     }
-    next.triangles.reserve(cur.triangles.size() + cur.triangles.size() / 4);
-    next.groups.reserve(next.triangles.capacity());
-    std::vector<std::uint8_t> nextSide;
-    nextSide.reserve(next.triangles.capacity());
     auto vertex = [&](std::uint32_t v) {
       if (!last) return v;
       if (ws.vertexOut[v] == kNone) {
@@ -223,14 +259,15 @@ Mesh cutByPlanes(const Mesh& in, const EdgeTable& firstEdges, const std::vector<
       if (nb >= 3) emit(below, nb, group, mask);
       if (na >= 3) emit(above, na, group, std::uint8_t(mask | bit));
     }
-    cur = std::move(next);
-    side = std::move(nextSide);
-    onPlane = std::move(nextOn);
+    std::swap(cur, next);
+    std::swap(side, nextSide);
+    std::swap(onPlane, nextOn);
   }
 
   // Cap edges per plane. (1) Where the kept surface ends on plane i: kept edges with both ends
   // on plane i that no kept twin cancels, reversed so the cap runs opposite to the surface.
-  std::vector<std::vector<std::array<std::uint32_t, 2>>> capEdges(np);
+  auto& capEdges = ws.capEdges;
+  for (auto& c : capEdges) c.clear();
   for (std::size_t i = 0; i < np; ++i) {
     const auto bit = std::uint8_t(1u << i);
     ws.planeEdges.clear();
@@ -242,7 +279,8 @@ Mesh cutByPlanes(const Mesh& in, const EdgeTable& firstEdges, const std::vector<
     // Twins share their lower vertex: bucket by it (a counting sort, linear), then net the
     // directions of equal edges inside each small bucket.
     const auto& pe = ws.planeEdges;
-    bucketByVertex(pe.size(), cur.positions.size(), [&](std::size_t e) { return std::min(pe[e][0], pe[e][1]); }, ws.start, ws.order);
+    bucketByVertex(pe.size(), cur.positions.size(), [&](std::size_t e) { return std::min(pe[e][0], pe[e][1]); }, ws.start, ws.order,
+                   ws.cursor);
     for (std::size_t v = 0; v + 1 < ws.start.size(); ++v) {
       const std::uint32_t b = ws.start[v], e = ws.start[v + 1];
       for (std::uint32_t x = b; x < e; ++x) {
@@ -285,11 +323,7 @@ Mesh cutByPlanes(const Mesh& in, const EdgeTable& firstEdges, const std::vector<
         }
       }
     }
-    struct Entry {
-      double t;
-      std::uint32_t id;
-    };
-    std::vector<Entry> line;
+    auto& line = ws.line;
     for (std::size_t i = 0; i < np; ++i)
       for (std::size_t j = 0; j < np; ++j) {
         if (i == j) continue;
@@ -299,7 +333,7 @@ Mesh cutByPlanes(const Mesh& in, const EdgeTable& firstEdges, const std::vector<
         line.clear();
         for (std::size_t v = 0; v < cur.positions.size(); ++v)
           if ((onPlane[v] & both) == both) line.push_back({cur.positions[v].dot(d), std::uint32_t(v)});
-        std::sort(line.begin(), line.end(), [](const Entry& x, const Entry& y) { return x.t < y.t; });
+        std::sort(line.begin(), line.end(), [](const LineEntry& x, const LineEntry& y) { return x.t < y.t; });
         int parity = 0;
         for (std::size_t e = 0; e + 1 < line.size(); ++e) {
           if (line[e].id != corner) parity ^= 1;
@@ -319,57 +353,66 @@ Mesh cutByPlanes(const Mesh& in, const EdgeTable& firstEdges, const std::vector<
     if (edges.empty()) continue;
     // Chain by start vertex: bucket the edges by it (linear), and take an unused edge from the
     // bucket of each loop's current end (pinch vertices have several).
-    bucketByVertex(edges.size(), cur.positions.size(), [&](std::size_t e) { return edges[e][0]; }, ws.start, ws.order);
+    bucketByVertex(edges.size(), cur.positions.size(), [&](std::size_t e) { return edges[e][0]; }, ws.start, ws.order, ws.cursor);
     ws.used.assign(edges.size(), 0);
     auto findFrom = [&](std::uint32_t v) -> std::size_t {
       for (std::uint32_t k = ws.start[v]; k < ws.start[v + 1]; ++k)
         if (!ws.used[ws.order[k]]) return ws.order[k];
       return SIZE_MAX;
     };
-    std::vector<std::vector<Vec2>> loops2d;
-    std::vector<std::uint32_t> flat;
+    ws.loopIds.clear();
+    ws.loopSizes.clear();
+    ws.loopPoints.clear();
     for (std::size_t start = 0; start < edges.size(); ++start) {
       if (ws.used[start]) continue;
-      std::vector<std::uint32_t> ids;
+      const std::size_t begin = ws.loopIds.size();
       std::size_t e = start;
       const std::uint32_t first = edges[start][0];
       while (true) {
         ws.used[e] = 1;
-        ids.push_back(edges[e][0]);
+        ws.loopIds.push_back(edges[e][0]);
         const std::uint32_t to = edges[e][1];
         if (to == first) break;
         e = findFrom(to);
         if (e == SIZE_MAX)
           throw Error(ErrorCode::InvalidArgument, "cut: the section outline on plane " + std::to_string(i + 1) + " does not close (is the mesh closed?)");
       }
-      if (ids.size() < 3) continue;  // a sliver with no area
-      std::vector<Vec2> pts;
-      pts.reserve(ids.size());
-      for (auto id : ids) pts.push_back(pd[i].frame.to2d(cur.positions[id]));
+      const std::size_t count = ws.loopIds.size() - begin;
+      if (count < 3) {  // a sliver with no area
+        ws.loopIds.resize(begin);
+        continue;
+      }
       double area = 0;
-      for (std::size_t a = 0; a < pts.size(); ++a) {
-        const Vec2 &u = pts[a], &w = pts[(a + 1) % pts.size()];
+      for (std::size_t a = begin; a < ws.loopIds.size(); ++a) ws.loopPoints.push_back(pd[i].frame.to2d(cur.positions[ws.loopIds[a]]));
+      for (std::size_t a = begin; a < ws.loopIds.size(); ++a) {
+        const Vec2 &u = ws.loopPoints[a], &w = ws.loopPoints[a + 1 < ws.loopIds.size() ? a + 1 : begin];
         area += u.x() * w.y() - w.x() * u.y();
       }
       stats.holes += area < 0;
       ++stats.loops;
-      loops2d.push_back(std::move(pts));
-      flat.insert(flat.end(), ids.begin(), ids.end());
+      ws.loopSizes.push_back(std::uint32_t(count));
     }
-    if (loops2d.empty()) continue;
-    geometry::Triangulation2 tri;
+    if (ws.loopSizes.empty()) continue;
     try {
-      tri = geometry::triangulateLoops(loops2d);
+      ws.triangulator.triangulate(ws.loopPoints, ws.loopSizes, ws.capTriangles);
     } catch (const Error& e) {
       throw Error(ErrorCode::InvalidArgument, "cut: cannot triangulate the cap on plane " + std::to_string(i + 1) + ": " + e.what());
     }
-    for (const auto& t : tri.triangles) {
-      cur.triangles.push_back({flat[t[0]], flat[t[1]], flat[t[2]]});
+    for (const auto& t : ws.capTriangles) {
+      cur.triangles.push_back({ws.loopIds[t[0]], ws.loopIds[t[1]], ws.loopIds[t[2]]});
       cur.groups.push_back(kGroupCap + std::uint32_t(i));
     }
-    stats.capTriangles += tri.triangles.size();
+    stats.capTriangles += ws.capTriangles.size();
   }
   return cur;
+}
+
+// Copies a mesh into `out`, reusing out's buffers.
+void copyInto(const Mesh& m, Mesh& out) {
+  clearKeepingCapacity(out);
+  out.positions.assign(m.positions.begin(), m.positions.end());
+  out.triangles.assign(m.triangles.begin(), m.triangles.end());
+  out.groups.assign(m.groups.begin(), m.groups.end());
 }
 
 }  // namespace
@@ -380,7 +423,8 @@ struct PlaneCutter::Impl {
   std::vector<Mesh> inners;  // outward oriented, for fillInner
   std::vector<EdgeTable> innerEdges;
   std::vector<std::uint32_t> innerOfTriangle;
-  mutable Workspace ws;
+  Workspace ws;
+  std::vector<Mesh> innerBuffers;  // each inner solid's buffers between cuts
 };
 
 PlaneCutter::PlaneCutter(Mesh outer, std::vector<Mesh> inners) : mImpl(std::make_unique<Impl>()) {
@@ -437,32 +481,44 @@ PlaneCutter& PlaneCutter::operator=(PlaneCutter&&) noexcept = default;
 
 std::size_t PlaneCutter::innerCount() const { return mImpl->inners.size(); }
 
-namespace {
-
-}  // namespace
-
 CutResult PlaneCutter::cut(const std::vector<Plane>& planes, const CutOptions& options) const {
+  CutResult r;
+  cut(planes, options, r);
+  return r;
+}
+
+void PlaneCutter::cut(std::span<const Plane> planes, const CutOptions& options, CutResult& r) const {
   if (planes.empty() || planes.size() > 3)
     throw Error(ErrorCode::InvalidArgument, "a cut takes 1 to 3 planes, got " + std::to_string(planes.size()));
-  CutResult r;
+  std::array<PlaneFrame, 3> frames;
   for (std::size_t p = 0; p < planes.size(); ++p) {
     try {
-      r.frames.push_back(planeFrame(planes[p]));
+      frames[p] = planeFrame(planes[p]);
     } catch (const Error& e) {
       throw Error(ErrorCode::InvalidArgument, "plane " + std::to_string(p + 1) + ": " + e.what());
     }
   }
-  r.solid = cutByPlanes(mImpl->combined, mImpl->combinedEdges, planes, r.stats, mImpl->ws);
-  if (options.fillInner) {
-    for (std::size_t i = 0; i < mImpl->inners.size(); ++i) {
-      CapStats ignored;
-      Mesh m = cutByPlanes(mImpl->inners[i], mImpl->innerEdges[i], planes, ignored, mImpl->ws);
-      if (m.empty()) continue;
-      r.inner.push_back(std::move(m));
-      r.innerIndex.push_back(i);
-    }
+  Impl& m = *mImpl;
+  r.frames.assign(frames.begin(), frames.begin() + std::ptrdiff_t(planes.size()));
+  r.stats = CapStats{};
+  cutByPlanes(m.combined, m.combinedEdges, planes, r.stats, m.ws);
+  // The solid and the workspace trade buffers (both hold the largest mesh of the cut).
+  std::swap(r.solid, m.ws.cur);
+  // Each inner solid has buffers of its own, lent to the result and taken back on the next cut.
+  for (std::size_t k = 0; k < r.inner.size(); ++k)
+    if (r.innerIndex[k] < m.innerBuffers.size()) m.innerBuffers[r.innerIndex[k]] = std::move(r.inner[k]);
+  r.inner.clear();
+  r.innerIndex.clear();
+  if (!options.fillInner) return;
+  m.innerBuffers.resize(m.inners.size());
+  for (std::size_t i = 0; i < m.inners.size(); ++i) {
+    CapStats ignored;
+    const Mesh& solid = cutByPlanes(m.inners[i], m.innerEdges[i], planes, ignored, m.ws);
+    if (solid.empty()) continue;
+    copyInto(solid, m.innerBuffers[i]);
+    r.inner.push_back(std::move(m.innerBuffers[i]));
+    r.innerIndex.push_back(i);
   }
-  return r;
 }
 
 CutResult cutMeshes(const Mesh& outer, const std::vector<Mesh>& inners, const std::vector<Plane>& planes, const CutOptions& options) {
@@ -478,8 +534,8 @@ Mesh cutAndCap(const Mesh& closedMesh, const Plane& plane, CapStats* stats) {
   m.uvs.clear();
   m.groupNames.clear();
   if (m.groups.size() != m.triangles.size()) m.groups.assign(m.triangles.size(), kGroupOuter);
-  Mesh out = cutByPlanes(m, buildEdgeTable(m), {plane}, stats ? *stats : local, ws);
-  return out;
+  cutByPlanes(m, buildEdgeTable(m), std::span<const Plane>(&plane, 1), stats ? *stats : local, ws);
+  return std::move(ws.cur);
 }
 
 }  // namespace cutaway::cut

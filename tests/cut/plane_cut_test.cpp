@@ -211,6 +211,35 @@ TEST(PlaneCut, SeveralRandomPlanesStayWatertight) {
   }
 }
 
+TEST(PlaneCut, ReusedResultEqualsAFreshCut) {
+  // One CutResult and one cutter reused over cuts of 1 to 3 planes, with and without filled
+  // inner solids (so the number of inner solids changes): every cut equals a fresh cutter's.
+  Mesh outer = fixtures::lumpyBlob(4, 40);
+  std::vector<Mesh> vessels = fixtures::vesselTree(5);
+  const PlaneCutter reused(outer, vessels);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  CutResult r;
+  for (int i = 0; i < 60; ++i) {
+    std::vector<Plane> planes;
+    for (int k = 0; k <= i % 3; ++k) planes.push_back(Plane{Vec3(u(rng), u(rng), u(rng) + 2 * (k == 0)), 0.3 * u(rng)});
+    CutOptions options;
+    options.fillInner = i % 2 == 1;
+    const CutResult fresh = PlaneCutter(outer, vessels).cut(planes, options);
+    reused.cut(planes, options, r);
+    ASSERT_EQ(r.solid.positions, fresh.solid.positions) << "cut " << i;
+    ASSERT_EQ(r.solid.triangles, fresh.solid.triangles) << "cut " << i;
+    ASSERT_EQ(r.solid.groups, fresh.solid.groups) << "cut " << i;
+    EXPECT_TRUE(r.solid.normals.empty() && r.solid.colors.empty());
+    ASSERT_EQ(r.innerIndex, fresh.innerIndex) << "cut " << i;
+    for (std::size_t k = 0; k < r.inner.size(); ++k) ASSERT_EQ(r.inner[k].triangles, fresh.inner[k].triangles) << "cut " << i;
+    EXPECT_EQ(r.stats.loops, fresh.stats.loops);
+    EXPECT_EQ(r.stats.capTriangles, fresh.stats.capTriangles);
+    EXPECT_EQ(r.frames.size(), planes.size());
+    r.solid.computeNormals();  // what a caller does; the next cut must not keep them
+  }
+}
+
 TEST(PlaneCut, RandomPlanesThroughOrganModelsStayWatertightAndConserveVolume) {
   for (unsigned model = 0; model < 3; ++model) {
     Mesh outer = fixtures::lumpyBlob(model + 1, 48);

@@ -78,6 +78,8 @@ class CapTexturer {
   CapTexture mTexture;
   std::vector<std::uint8_t> mCovered;
   std::vector<std::size_t> mRowCount;
+  std::vector<int> mSpanLo, mSpanHi;
+  std::vector<std::array<Vec2, 3>> mTexelTriangles;
 };
 
 /// One-shot CapTexturer::texture().

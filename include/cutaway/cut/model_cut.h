@@ -43,7 +43,8 @@ class ModelCutter {
   /// Replaces, in `model` (the prepared model or a copy of it), the cut regions' surfaces by
   /// their cut solids with colored or textured caps; regions cut away entirely and hollow ones
   /// become invisible. 1 to 3 planes; throws Error(InvalidArgument) when the planes remove all
-  /// of the outer region. On a throw `model` is unchanged.
+  /// of the outer region. On a throw `model` is unchanged. Keeps the cuts' working buffers from
+  /// call to call (only the meshes handed to `model` are allocated), so one thread at a time.
   void cut(const std::vector<Plane>& planes, model::Model& model) const;
 
  private:

@@ -7,6 +7,7 @@
 /// mesh is an island of material again.
 
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "cutaway/geometry/mesh.h"
@@ -79,6 +80,11 @@ class PlaneCutter {
   /// Cuts by the intersection of up to three kept half-spaces. Throws Error(InvalidArgument)
   /// for 0 or more than 3 planes, a degenerate plane, or a plane set that leaves no material.
   CutResult cut(const std::vector<Plane>& planes, const CutOptions& options = {}) const;
+
+  /// The same cut written into `result`, reusing its buffers and the cutter's own: repeated
+  /// cuts of about the same size (a dragged plane) allocate nothing once warmed up. On a throw
+  /// `result` is unspecified. Uses mutable scratch state: one thread at a time per cutter.
+  void cut(std::span<const Plane> planes, const CutOptions& options, CutResult& result) const;
 
   std::size_t innerCount() const;
 
