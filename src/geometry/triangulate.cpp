@@ -393,6 +393,8 @@ struct LoopTriangulator::Impl {
     double radius = 0.5 * (hi - lo).maxCoeff();
     if (!(radius > 0)) radius = 1;
     radius *= 32;
+    if (!std::isfinite(radius) || !std::isfinite(c.x() + 2 * radius) || !std::isfinite(c.y() + 2 * radius))
+      throw Error(ErrorCode::InvalidArgument, "triangulate: coordinates too large (beyond 1e300)");
     pts.clear();
     pts.emplace_back(c.x(), c.y() + 2 * radius);
     pts.emplace_back(c.x() - std::sqrt(3.0) * radius, c.y() - radius);

@@ -99,7 +99,8 @@ std::set<std::array<std::uint32_t, 3>> cgalTriangles(const std::vector<std::vect
       vs.push_back(cdt.insert(K::Point_2(p.x(), p.y())));
       vs.back()->info() = index++;
     }
-    for (std::size_t i = 0; i < vs.size(); ++i) cdt.insert_constraint(vs[i], vs[(i + 1) % vs.size()]);
+    for (std::size_t i = 0; i < vs.size(); ++i)
+      if (vs[i] != vs[(i + 1) % vs.size()]) cdt.insert_constraint(vs[i], vs[(i + 1) % vs.size()]);
   }
   for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) f->info() = -1;
   std::vector<std::pair<Cdt::Face_handle, int>> todo{{cdt.infinite_face(), 0}};
@@ -239,4 +240,53 @@ TEST(LoopTriangulator, KeepsNoStateAfterAnError) {
   const std::vector<Vec2> sq = square(0, 0, 1);
   tri.triangulate(sq, four, out);
   EXPECT_EQ(out.size(), 2u);
+}
+
+TEST(LoopTriangulator, HugeCoordinatesAreRejectedAndTinyOnesWork) {
+  EXPECT_EQ(triangulateLoops({{{0, 0}, {1e306, 0}, {0, 1e306}}}).triangles.size(), 1u);  // exact even there
+  EXPECT_THROW(triangulateLoops({{{0, 0}, {1.5e308, 0}, {0, 1.5e308}}}), Error);
+  // Exact predicates do not care about scale: a loop a billionth of a unit across.
+  const Triangulation2 t = triangulateLoops({circle(1e-9, 0, 1e-9, 50), circle(1e-9, 0, 1e-10, 20)});
+  EXPECT_EQ(t.triangles.size(), 70u);
+  EXPECT_GT(t.area(), 0);
+}
+
+TEST(LoopTriangulator, DegenerateIntegerLoopsAgreeWithCgal) {
+  // Star loops snapped to an integer grid: repeated points, collinear runs, spikes, holes
+  // touching the outer loop. Whatever we accept must be a proper triangulation of the same
+  // region CGAL's triangulation covers; nothing may crash or hang.
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int> count(3, 40);
+  int accepted = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    auto snap = [](std::vector<Vec2> l) {
+      for (auto& p : l) p = Vec2(std::round(p.x()), std::round(p.y()));
+      return l;
+    };
+    std::vector<std::vector<Vec2>> loops{snap(randomStar(rng, 0, 0, 12, count(rng), true, 0.5))};
+    if (trial % 2) loops.push_back(snap(randomStar(rng, double(trial % 5) - 2, 0, 4, count(rng), false, 0.5)));
+    Triangulation2 ours;
+    try {
+      ours = triangulateLoops(loops);
+    } catch (const Error&) {
+      continue;  // crossing or overlapping edges: fine to refuse
+    }
+    ++accepted;
+    for (const auto& tr : ours.triangles) {
+      const Vec2 &a = ours.vertices[tr[0]], &b = ours.vertices[tr[1]], &c = ours.vertices[tr[2]];
+      ASSERT_GT((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x(), 0) << "trial " << trial;
+    }
+    double reference = 0;
+    try {
+      for (const auto& t : cgalTriangles(loops)) {
+        const Vec2 &a = ours.vertices[t[0]], &b = ours.vertices[t[1]], &c = ours.vertices[t[2]];
+        reference += 0.5 * ((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x());
+      }
+    } catch (const std::exception&) {
+      ADD_FAILURE() << "trial " << trial << ": we triangulated loops CGAL rejects";
+      continue;
+    }
+    EXPECT_NEAR(ours.area(), reference, 1e-9) << "trial " << trial;
+  }
+  EXPECT_GT(accepted, 100);
 }
