@@ -58,21 +58,26 @@ struct OrthoSampler {
   // summing to exactly 65536, so the blend is integer and needs no clamping.
   void row(const Vec3& start, const Vec3& step, const std::uint8_t* covered, int n, std::uint8_t* out) const {
     const Vec3 t0 = t(start), dt = -step.cwiseProduct(inv);
+    const double wz = im.z.width, hz = im.z.height, wy = im.y.width, hy = im.y.height, wx = im.x.width, hx = im.x.height;
+    const bool inverse = im.blend == ImageBlend::InverseDistance;
     for (int i = 0; i < n; ++i, out += 4) {
       if (!covered[i]) {
         out[0] = out[1] = out[2] = out[3] = 0;
         continue;
       }
       const Vec3 tq = t0 + double(i) * dt;
-      const std::uint8_t* c1 = im.z.pixel(index(tq.x(), im.z.width), index(tq.y(), im.z.height));
-      const std::uint8_t* c2 = im.y.pixel(index(tq.z(), im.y.width), index(tq.x(), im.y.height));
-      const std::uint8_t* c3 = im.x.pixel(index(tq.z(), im.x.width), index(tq.y(), im.x.height));
-      std::uint32_t w0, w1;
-      const double fx = tent(tq.x()), fy = tent(tq.y()), fz = tent(tq.z());
-      const double dz = (1 - fz) * (1 - fz), dy = (1 - fy) * (1 - fy), dx = (1 - fx) * (1 - fx);
+      // Clamped once, used for the pixel lookups and the weights alike.
+      const double cx = std::clamp(tq.x(), 0.0, 1.0), cy = std::clamp(tq.y(), 0.0, 1.0), cz = std::clamp(tq.z(), 0.0, 1.0);
+      const std::uint8_t* c1 = im.z.pixel(std::min(int(cx * wz), im.z.width - 1), std::min(int(cy * hz), im.z.height - 1));
+      const std::uint8_t* c2 = im.y.pixel(std::min(int(cz * wy), im.y.width - 1), std::min(int(cx * hy), im.y.height - 1));
+      const std::uint8_t* c3 = im.x.pixel(std::min(int(cz * wx), im.x.width - 1), std::min(int(cy * hx), im.x.height - 1));
+      // weights() inline: 1 - tent(c) = |1 - 2c|, so the squared distances need no abs, and
+      // one division normalizes. This loop is most of a cut's time at grid 1024.
+      const double ex = 1 - 2 * cx, ey = 1 - 2 * cy, ez = 1 - 2 * cz;
+      const double dx = ex * ex, dy = ey * ey, dz = ez * ez;
       const double sum = dy * dx + dz * dx + dz * dy;
-      if (im.blend == ImageBlend::InverseDistance && sum > 1e-12) {
-        // weights() inline with one division: this loop is most of a cut's time at grid 1024.
+      std::uint32_t w0, w1;
+      if (inverse && sum > 1e-12) {
         const double scale = 65536.0 / sum;
         w0 = std::uint32_t(dy * dx * scale + 0.5);
         w1 = std::uint32_t(dz * dx * scale + 0.5);
@@ -81,8 +86,8 @@ struct OrthoSampler {
         w0 = std::uint32_t(w[0] * 65536.0 + 0.5);
         w1 = std::uint32_t(w[1] * 65536.0 + 0.5);
       }
-      w1 = std::min(w1, 65536u - std::min(w0, 65536u));
       w0 = std::min(w0, 65536u);
+      w1 = std::min(w1, 65536u - w0);
       const std::uint32_t w2 = 65536u - w0 - w1;
       for (int c = 0; c < 3; ++c) out[c] = std::uint8_t((w0 * c1[c] + w1 * c2[c] + w2 * c3[c] + 32768u) >> 16);
       out[3] = 255;
