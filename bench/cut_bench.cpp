@@ -128,6 +128,13 @@ BENCHMARK(BM_Cut_Total)->Arg(256)->Arg(1024)->Unit(benchmark::kMillisecond);
 static void BM_Cut_Octant(benchmark::State& state) {
   auto& f = organ();
   const std::vector<cut::Plane> planes{cut::Plane{Vec3(1, 0, 0), 0}, cut::Plane{Vec3(0, 1, 0), 0}, cut::Plane{Vec3(0, 0, 1), 0}};
-  for (auto _ : state) benchmark::DoNotOptimize(f.cutter.cut(planes));
+  cut::CutResult r;
+  for (int k = 0; k < 3; ++k) f.cutter.cut(planes, {}, r);
+  const std::size_t before = gAllocations;
+  for (auto _ : state) {
+    f.cutter.cut(planes, {}, r);
+    benchmark::DoNotOptimize(r.solid.triangles.data());
+  }
+  state.counters["allocs_per_cut"] = double(gAllocations - before) / double(state.iterations());
 }
 BENCHMARK(BM_Cut_Octant)->Unit(benchmark::kMillisecond);

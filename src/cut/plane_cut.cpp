@@ -26,36 +26,6 @@ struct EdgeTable {
   std::size_t edgeCount = 0;
 };
 
-struct EdgeUse {
-  std::uint64_t key;
-  std::uint32_t corner;
-};
-
-// Fills `et` (its buffers reused), with `uses` as scratch.
-void buildEdgeTable(const Mesh& m, EdgeTable& et, std::vector<EdgeUse>& uses) {
-  uses.clear();
-  for (std::uint32_t t = 0; t < m.triangles.size(); ++t)
-    for (int k = 0; k < 3; ++k) {
-      std::uint32_t a = m.triangles[t][k], b = m.triangles[t][(k + 1) % 3];
-      uses.push_back({(std::uint64_t(std::min(a, b)) << 32) | std::max(a, b), 3 * t + std::uint32_t(k)});
-    }
-  std::sort(uses.begin(), uses.end(), [](const EdgeUse& x, const EdgeUse& y) { return x.key < y.key; });
-  et.edgeCount = 0;
-  et.cornerEdge.resize(uses.size());
-  for (std::size_t i = 0; i < uses.size(); ++i) {
-    if (i > 0 && uses[i].key != uses[i - 1].key) ++et.edgeCount;
-    et.cornerEdge[uses[i].corner] = std::uint32_t(et.edgeCount);
-  }
-  if (!uses.empty()) ++et.edgeCount;
-}
-
-EdgeTable buildEdgeTable(const Mesh& m) {
-  EdgeTable et;
-  std::vector<EdgeUse> uses;
-  buildEdgeTable(m, et, uses);
-  return et;
-}
-
 // Counting sort of `count` items by a vertex id below `vertices`: items of vertex v are
 // order[start[v] .. start[v + 1]).
 template <class Key>
@@ -67,6 +37,38 @@ void bucketByVertex(std::size_t count, std::size_t vertices, Key&& key, std::vec
   order.resize(count);
   cursor.assign(start.begin(), start.end() - 1);  // a moving slot per vertex
   for (std::size_t e = 0; e < count; ++e) order[cursor[key(e)]++] = std::uint32_t(e);
+}
+
+struct EdgeScratch {
+  std::vector<std::uint32_t> start, order, cursor;
+};
+
+// Fills `et` (its buffers reused) in linear time: corners bucketed by their edge's lower
+// vertex, equal edges matched by the upper one inside each small bucket.
+void buildEdgeTable(const Mesh& m, EdgeTable& et, EdgeScratch& scratch) {
+  const auto& tris = m.triangles;
+  auto lo = [&](std::size_t c) { return std::min(tris[c / 3][c % 3], tris[c / 3][(c + 1) % 3]); };
+  auto hi = [&](std::size_t c) { return std::max(tris[c / 3][c % 3], tris[c / 3][(c + 1) % 3]); };
+  bucketByVertex(3 * tris.size(), m.positions.size(), lo, scratch.start, scratch.order, scratch.cursor);
+  et.edgeCount = 0;
+  et.cornerEdge.resize(3 * tris.size());
+  const auto& order = scratch.order;
+  for (std::size_t v = 0; v + 1 < scratch.start.size(); ++v) {
+    const std::uint32_t b = scratch.start[v], e = scratch.start[v + 1];
+    for (std::uint32_t x = b; x < e; ++x) {
+      const std::uint32_t h = hi(order[x]);
+      std::uint32_t y = b;
+      while (y < x && hi(order[y]) != h) ++y;
+      et.cornerEdge[order[x]] = y < x ? et.cornerEdge[order[y]] : std::uint32_t(et.edgeCount++);
+    }
+  }
+}
+
+EdgeTable buildEdgeTable(const Mesh& m) {
+  EdgeTable et;
+  EdgeScratch scratch;
+  buildEdgeTable(m, et, scratch);
+  return et;
 }
 
 struct LineEntry {
@@ -86,7 +88,7 @@ struct Workspace {
   Mesh cur, next;
   std::vector<std::uint8_t> onPlane, nextOn, side, nextSide;
   EdgeTable built;
-  std::vector<EdgeUse> uses;
+  EdgeScratch edgeScratch;
   std::vector<LineEntry> line;
   std::vector<std::uint32_t> loopIds, loopSizes;
   std::vector<Vec2> loopPoints;
@@ -166,7 +168,7 @@ const Mesh& cutByPlanes(const Mesh& in, const EdgeTable& firstEdges, std::span<c
     const auto bit = std::uint8_t(1u << p);
     const bool last = p + 1 == np;
     if (p > 0) {
-      buildEdgeTable(cur, ws.built, ws.uses);
+      buildEdgeTable(cur, ws.built, ws.edgeScratch);
       et = &ws.built;
     }
     const std::size_t nv = cur.positions.size();
