@@ -26,47 +26,55 @@ struct EdgeTable {
   std::size_t edgeCount = 0;
 };
 
-// Counting sort of `count` items by a vertex id below `vertices`: items of vertex v are
-// order[start[v] .. start[v + 1]).
-template <class Key>
-void bucketByVertex(std::size_t count, std::size_t vertices, Key&& key, std::vector<std::uint32_t>& start,
-                    std::vector<std::uint32_t>& order, std::vector<std::uint32_t>& cursor) {
-  start.assign(vertices + 1, 0);
-  for (std::size_t e = 0; e < count; ++e) ++start[key(e) + 1];
-  for (std::size_t v = 0; v < vertices; ++v) start[v + 1] += start[v];
-  order.resize(count);
-  cursor.assign(start.begin(), start.end() - 1);  // a moving slot per vertex
-  for (std::size_t e = 0; e < count; ++e) order[cursor[key(e)]++] = std::uint32_t(e);
-}
-
-struct EdgeScratch {
+// Items sorted by a vertex: those of vertex v are order[start[v] .. start[v + 1]).
+struct VertexBuckets {
   std::vector<std::uint32_t> start, order, cursor;
 };
 
-// Fills `et` (its buffers reused) in linear time: corners bucketed by their edge's lower
-// vertex, equal edges matched by the upper one inside each small bucket.
-void buildEdgeTable(const Mesh& m, EdgeTable& et, EdgeScratch& scratch) {
-  const auto& tris = m.triangles;
-  auto lo = [&](std::size_t c) { return std::min(tris[c / 3][c % 3], tris[c / 3][(c + 1) % 3]); };
-  auto hi = [&](std::size_t c) { return std::max(tris[c / 3][c % 3], tris[c / 3][(c + 1) % 3]); };
-  bucketByVertex(3 * tris.size(), m.positions.size(), lo, scratch.start, scratch.order, scratch.cursor);
-  et.edgeCount = 0;
-  et.cornerEdge.resize(3 * tris.size());
-  const auto& order = scratch.order;
-  for (std::size_t v = 0; v + 1 < scratch.start.size(); ++v) {
-    const std::uint32_t b = scratch.start[v], e = scratch.start[v + 1];
+// Counting sort of `count` items by key(item), a vertex id below `vertices`.
+template <class Key>
+void bucketByVertex(std::size_t count, std::size_t vertices, Key&& key, VertexBuckets& g) {
+  g.start.assign(vertices + 1, 0);
+  for (std::size_t e = 0; e < count; ++e) ++g.start[key(e) + 1];
+  for (std::size_t v = 0; v < vertices; ++v) g.start[v + 1] += g.start[v];
+  g.order.resize(count);
+  g.cursor.assign(g.start.begin(), g.start.end() - 1);  // a moving slot per vertex
+  for (std::size_t e = 0; e < count; ++e) g.order[g.cursor[key(e)]++] = std::uint32_t(e);
+}
+
+// Numbers the distinct undirected edges among `count` items (item e joins vertices lo(e) <
+// hi(e)) in linear time: a counting sort by the lower vertex, then equal upper vertices matched
+// inside each small bucket. group[e] gets its edge's number, numbered in order of the lower
+// vertex, then of first appearance. Returns the number of distinct edges.
+template <class Lo, class Hi>
+std::size_t groupEdges(std::size_t count, std::size_t vertices, Lo&& lo, Hi&& hi, VertexBuckets& g, std::vector<std::uint32_t>& group) {
+  bucketByVertex(count, vertices, lo, g);
+  group.resize(count);
+  std::size_t groups = 0;
+  for (std::size_t v = 0; v < vertices; ++v) {
+    const std::uint32_t b = g.start[v], e = g.start[v + 1];
     for (std::uint32_t x = b; x < e; ++x) {
-      const std::uint32_t h = hi(order[x]);
+      const auto h = hi(g.order[x]);
       std::uint32_t y = b;
-      while (y < x && hi(order[y]) != h) ++y;
-      et.cornerEdge[order[x]] = y < x ? et.cornerEdge[order[y]] : std::uint32_t(et.edgeCount++);
+      while (y < x && hi(g.order[y]) != h) ++y;
+      group[g.order[x]] = y < x ? group[g.order[y]] : std::uint32_t(groups++);
     }
   }
+  return groups;
+}
+
+// Fills `et`, its buffers reused.
+void buildEdgeTable(const Mesh& m, EdgeTable& et, VertexBuckets& scratch) {
+  const auto& tris = m.triangles;
+  auto end = [&](std::size_t c, int k) { return tris[c / 3][(c + std::size_t(k)) % 3]; };
+  et.edgeCount = groupEdges(
+      3 * tris.size(), m.positions.size(), [&](std::size_t c) { return std::min(end(c, 0), end(c, 1)); },
+      [&](std::size_t c) { return std::max(end(c, 0), end(c, 1)); }, scratch, et.cornerEdge);
 }
 
 EdgeTable buildEdgeTable(const Mesh& m) {
   EdgeTable et;
-  EdgeScratch scratch;
+  VertexBuckets scratch;
   buildEdgeTable(m, et, scratch);
   return et;
 }
@@ -79,7 +87,9 @@ struct LineEntry {
 // Everything a cut needs besides its input and output, kept from cut to cut so that a plane
 // dragged over the same model allocates nothing once these have grown to its size.
 struct Workspace {
-  std::vector<std::uint32_t> start, order, cursor;
+  VertexBuckets buckets;
+  std::vector<std::uint32_t> group, first;
+  std::vector<int> net;
   std::vector<double> s;
   std::vector<std::uint32_t> vertexOut, edgeOut;
   std::vector<std::array<std::uint32_t, 2>> planeEdges;
@@ -88,7 +98,6 @@ struct Workspace {
   Mesh cur, next;
   std::vector<std::uint8_t> onPlane, nextOn, side, nextSide;
   EdgeTable built;
-  EdgeScratch edgeScratch;
   std::vector<LineEntry> line;
   std::vector<std::uint32_t> loopIds, loopSizes;
   std::vector<Vec2> loopPoints;
@@ -168,7 +177,7 @@ const Mesh& cutByPlanes(const Mesh& in, const EdgeTable& firstEdges, std::span<c
     const auto bit = std::uint8_t(1u << p);
     const bool last = p + 1 == np;
     if (p > 0) {
-      buildEdgeTable(cur, ws.built, ws.edgeScratch);
+      buildEdgeTable(cur, ws.built, ws.buckets);
       et = &ws.built;
     }
     const std::size_t nv = cur.positions.size();
@@ -278,29 +287,23 @@ const Mesh& cutByPlanes(const Mesh& in, const EdgeTable& firstEdges, std::span<c
         const std::uint32_t a = tri[k], b = tri[(k + 1) % 3];
         if ((onPlane[a] & bit) && (onPlane[b] & bit)) ws.planeEdges.push_back({a, b});
       }
-    // Twins share their lower vertex: bucket by it (a counting sort, linear), then net the
-    // directions of equal edges inside each small bucket.
+    // Net the directions of equal edges: an edge and its twin cancel.
     const auto& pe = ws.planeEdges;
-    bucketByVertex(pe.size(), cur.positions.size(), [&](std::size_t e) { return std::min(pe[e][0], pe[e][1]); }, ws.start, ws.order,
-                   ws.cursor);
-    for (std::size_t v = 0; v + 1 < ws.start.size(); ++v) {
-      const std::uint32_t b = ws.start[v], e = ws.start[v + 1];
-      for (std::uint32_t x = b; x < e; ++x) {
-        const auto& ex = pe[ws.order[x]];
-        const std::uint32_t hi = std::max(ex[0], ex[1]);
-        bool first = true;
-        int net = 0;
-        for (std::uint32_t y = b; y < e && first; ++y) {
-          const auto& ey = pe[ws.order[y]];
-          if (std::max(ey[0], ey[1]) != hi) continue;
-          if (y < x) first = false;  // this edge was netted with an earlier one
-          net += ey[0] < ey[1] ? 1 : -1;
-        }
-        if (!first) continue;
-        if (net > 1 || net < -1) throw Error(ErrorCode::InvalidArgument, "cut: the mesh is not manifold along plane " + std::to_string(i + 1));
-        const auto lo = std::uint32_t(v);
-        if (net != 0) capEdges[i].push_back(net > 0 ? std::array<std::uint32_t, 2>{hi, lo} : std::array<std::uint32_t, 2>{lo, hi});
-      }
+    const std::size_t distinct = groupEdges(
+        pe.size(), cur.positions.size(), [&](std::size_t e) { return std::min(pe[e][0], pe[e][1]); },
+        [&](std::size_t e) { return std::max(pe[e][0], pe[e][1]); }, ws.buckets, ws.group);
+    ws.net.assign(distinct, 0);
+    ws.first.assign(distinct, kNone);  // an edge of each group
+    for (std::size_t e = 0; e < pe.size(); ++e) {
+      ws.net[ws.group[e]] += pe[e][0] < pe[e][1] ? 1 : -1;
+      if (ws.first[ws.group[e]] == kNone) ws.first[ws.group[e]] = std::uint32_t(e);
+    }
+    for (std::size_t g = 0; g < distinct; ++g) {
+      const int net = ws.net[g];
+      if (net > 1 || net < -1) throw Error(ErrorCode::InvalidArgument, "cut: the mesh is not manifold along plane " + std::to_string(i + 1));
+      const auto& edge = pe[ws.first[g]];
+      const std::uint32_t lo = std::min(edge[0], edge[1]), hi = std::max(edge[0], edge[1]);
+      if (net != 0) capEdges[i].push_back(net > 0 ? std::array<std::uint32_t, 2>{hi, lo} : std::array<std::uint32_t, 2>{lo, hi});
     }
   }
   // (2) Where two caps meet: along the line of planes i and j, between the points where that
@@ -355,11 +358,13 @@ const Mesh& cutByPlanes(const Mesh& in, const EdgeTable& firstEdges, std::span<c
     if (edges.empty()) continue;
     // Chain by start vertex: bucket the edges by it (linear), and take an unused edge from the
     // bucket of each loop's current end (pinch vertices have several).
-    bucketByVertex(edges.size(), cur.positions.size(), [&](std::size_t e) { return edges[e][0]; }, ws.start, ws.order, ws.cursor);
+    bucketByVertex(edges.size(), cur.positions.size(), [&](std::size_t e) { return edges[e][0]; }, ws.buckets);
+    const auto& start = ws.buckets.start;
+    const auto& order = ws.buckets.order;
     ws.used.assign(edges.size(), 0);
     auto findFrom = [&](std::uint32_t v) -> std::size_t {
-      for (std::uint32_t k = ws.start[v]; k < ws.start[v + 1]; ++k)
-        if (!ws.used[ws.order[k]]) return ws.order[k];
+      for (std::uint32_t k = start[v]; k < start[v + 1]; ++k)
+        if (!ws.used[order[k]]) return order[k];
       return SIZE_MAX;
     };
     ws.loopIds.clear();
