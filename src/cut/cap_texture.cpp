@@ -25,8 +25,14 @@ struct OrthoSampler {
     t = std::clamp(t, 0.0, 1.0);
     return 1.0 - std::abs(1.0 - 2.0 * t);
   }
-  // floor(t * size) clamped; t is clamped first so a truncating cast is the floor (and no libm call).
-  static int index(double t, int size) { return std::min(int(std::clamp(t, 0.0, 1.0) * double(size)), size - 1); }
+  // floor(c * size) for c in [0, 1] (a truncating cast is the floor there, and no libm call).
+  static int cell(double c, int size) { return std::min(int(c * double(size)), size - 1); }
+  // The paper's lookup: the three images' pixels at t values already clamped to [0, 1].
+  void pixels(double cx, double cy, double cz, const std::uint8_t* c[3]) const {
+    c[0] = im.z.pixel(cell(cx, im.z.width), cell(cy, im.z.height));
+    c[1] = im.y.pixel(cell(cz, im.y.width), cell(cx, im.y.height));
+    c[2] = im.x.pixel(cell(cz, im.x.width), cell(cy, im.x.height));
+  }
   // t_q = (max_q - p_q) / (max_q - min_q): 0.5 on the image plane through the center.
   Vec3 t(const Vec3& p) const { return Vec3((hi.x() - p.x()) * inv.x(), (hi.y() - p.y()) * inv.y(), (hi.z() - p.z()) * inv.z()); }
   std::array<double, 3> weights(const Vec3& tq) const {
@@ -46,31 +52,33 @@ struct OrthoSampler {
   void operator()(const Vec3& p, float rgb[3]) const { sample(t(p), rgb); }
   // rgb (0..1) of the point with these t values.
   void sample(const Vec3& tq, float rgb[3]) const {
-    const std::uint8_t* c1 = im.z.pixel(index(tq.x(), im.z.width), index(tq.y(), im.z.height));
-    const std::uint8_t* c2 = im.y.pixel(index(tq.z(), im.y.width), index(tq.x(), im.y.height));
-    const std::uint8_t* c3 = im.x.pixel(index(tq.z(), im.x.width), index(tq.y(), im.x.height));
+    const std::uint8_t* c[3];
+    pixels(std::clamp(tq.x(), 0.0, 1.0), std::clamp(tq.y(), 0.0, 1.0), std::clamp(tq.z(), 0.0, 1.0), c);
+    const std::uint8_t *c1 = c[0], *c2 = c[1], *c3 = c[2];
     const auto w = weights(tq);
     const float w0 = float(w[0]) * (1.0f / 255.0f), w1 = float(w[1]) * (1.0f / 255.0f), w2 = float(w[2]) * (1.0f / 255.0f);
     for (int c = 0; c < 3; ++c) rgb[c] = w0 * float(c1[c]) + w1 * float(c2[c]) + w2 * float(c3[c]);
   }
-  // One texture row: p = start + i * step for the covered texels i, written as RGBA8. t is
-  // linear in p, so it is stepped instead of recomputed; the weights become 16-bit fixed point
-  // summing to exactly 65536, so the blend is integer and needs no clamping.
-  void row(const Vec3& start, const Vec3& step, const std::uint8_t* covered, int n, std::uint8_t* out) const {
+  // One texture row: p = start + i * step for the covered texels i, written as RGBA8; returns
+  // how many were covered. t is linear in p, so it is stepped instead of recomputed; the
+  // weights become 16-bit fixed point summing to exactly 65536, so the blend is integer and
+  // needs no clamping.
+  std::size_t row(const Vec3& start, const Vec3& step, const std::uint8_t* covered, int n, std::uint8_t* out) const {
     const Vec3 t0 = t(start), dt = -step.cwiseProduct(inv);
-    const double wz = im.z.width, hz = im.z.height, wy = im.y.width, hy = im.y.height, wx = im.x.width, hx = im.x.height;
     const bool inverse = im.blend == ImageBlend::InverseDistance;
+    std::size_t count = 0;
     for (int i = 0; i < n; ++i, out += 4) {
       if (!covered[i]) {
         out[0] = out[1] = out[2] = out[3] = 0;
         continue;
       }
+      ++count;
       const Vec3 tq = t0 + double(i) * dt;
       // Clamped once, used for the pixel lookups and the weights alike.
       const double cx = std::clamp(tq.x(), 0.0, 1.0), cy = std::clamp(tq.y(), 0.0, 1.0), cz = std::clamp(tq.z(), 0.0, 1.0);
-      const std::uint8_t* c1 = im.z.pixel(std::min(int(cx * wz), im.z.width - 1), std::min(int(cy * hz), im.z.height - 1));
-      const std::uint8_t* c2 = im.y.pixel(std::min(int(cz * wy), im.y.width - 1), std::min(int(cx * hy), im.y.height - 1));
-      const std::uint8_t* c3 = im.x.pixel(std::min(int(cz * wx), im.x.width - 1), std::min(int(cy * hx), im.x.height - 1));
+      const std::uint8_t* c[3];
+      pixels(cx, cy, cz, c);
+      const std::uint8_t *c1 = c[0], *c2 = c[1], *c3 = c[2];
       // weights() inline: 1 - tent(c) = |1 - 2c|, so the squared distances need no abs, and
       // one division normalizes. This loop is most of a cut's time at grid 1024.
       const double ex = 1 - 2 * cx, ey = 1 - 2 * cy, ez = 1 - 2 * cz;
@@ -92,6 +100,7 @@ struct OrthoSampler {
       for (int c = 0; c < 3; ++c) out[c] = std::uint8_t((w0 * c1[c] + w1 * c2[c] + w2 * c3[c] + 32768u) >> 16);
       out[3] = 255;
     }
+    return count;
   }
 };
 
@@ -207,9 +216,7 @@ const CapTexture& CapTexturer::texture(const geometry::Mesh& mesh, std::uint32_t
     const Vec3 step = du * frame.u;
     std::size_t count = 0;
     if (sampler) {
-      for (int i = 0; i < n; ++i) count += row[i];
-      sampler->row(rowStart, step, row, n, texel(0, j));
-      mRowCount[jj] = count;
+      mRowCount[jj] = sampler->row(rowStart, step, row, n, texel(0, j));
       return;
     }
     for (int i = 0; i < n; ++i) {
