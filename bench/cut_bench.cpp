@@ -4,26 +4,15 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
-#include <cstdlib>
-#include <new>
 #include <span>
 
 #include "cutaway/cut/cap_texture.h"
 #include "cutaway/cut/plane_cut.h"
+#include "fixtures/allocation_counter.h"  // allocations are counted per cut: a drag wants none
 #include "fixtures/organ_model.h"
 
 using namespace cutaway;
-
-// Counts heap allocations on the calling thread, to report them per cut (the Studio drag loop
-// wants none). Thread-local and unsynchronized, so other benchmarks' threads pay nothing extra.
-static thread_local std::size_t gAllocations = 0;
-void* operator new(std::size_t n) {
-  ++gAllocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+using cutaway::fixtures::allocationCount;
 
 namespace {
 
@@ -83,13 +72,13 @@ static void BM_Cut_Geometry(benchmark::State& state) {
     const cut::Plane plane = planeAt(k);
     f.cutter.cut(std::span(&plane, 1), options, r);
   }
-  const std::size_t before = gAllocations;
+  const std::size_t before = allocationCount();
   for (auto _ : state) {
     const cut::Plane plane = planeAt(i++);
     f.cutter.cut(std::span(&plane, 1), options, r);
     benchmark::DoNotOptimize(r.solid.triangles.data());
   }
-  state.counters["allocs_per_cut"] = double(gAllocations - before) / double(state.iterations());
+  state.counters["allocs_per_cut"] = double(allocationCount() - before) / double(state.iterations());
   state.counters["input_triangles"] = double(f.triangles());
   state.counters["loops"] = double(r.stats.loops);
   state.counters["cap_triangles"] = double(r.stats.capTriangles);
@@ -119,9 +108,9 @@ static void BM_Cut_Total(benchmark::State& state) {
   };
   for (int k = 0; k < 10; ++k) once(k);
   int i = 0;
-  const std::size_t before = gAllocations;
+  const std::size_t before = allocationCount();
   for (auto _ : state) benchmark::DoNotOptimize(once(i++));
-  state.counters["allocs_per_cut"] = double(gAllocations - before) / double(state.iterations());
+  state.counters["allocs_per_cut"] = double(allocationCount() - before) / double(state.iterations());
 }
 BENCHMARK(BM_Cut_Total)->Arg(256)->Arg(1024)->Unit(benchmark::kMillisecond);
 
@@ -130,11 +119,11 @@ static void BM_Cut_Octant(benchmark::State& state) {
   const std::vector<cut::Plane> planes{cut::Plane{Vec3(1, 0, 0), 0}, cut::Plane{Vec3(0, 1, 0), 0}, cut::Plane{Vec3(0, 0, 1), 0}};
   cut::CutResult r;
   for (int k = 0; k < 3; ++k) f.cutter.cut(planes, {}, r);
-  const std::size_t before = gAllocations;
+  const std::size_t before = allocationCount();
   for (auto _ : state) {
     f.cutter.cut(planes, {}, r);
     benchmark::DoNotOptimize(r.solid.triangles.data());
   }
-  state.counters["allocs_per_cut"] = double(gAllocations - before) / double(state.iterations());
+  state.counters["allocs_per_cut"] = double(allocationCount() - before) / double(state.iterations());
 }
 BENCHMARK(BM_Cut_Octant)->Unit(benchmark::kMillisecond);

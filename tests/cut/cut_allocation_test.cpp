@@ -4,25 +4,13 @@
 
 #include <gtest/gtest.h>
 
-#include <cstdlib>
-#include <new>
 #include <span>
 
 #include "cutaway/cut/cap_texture.h"
 #include "cutaway/cut/plane_cut.h"
 #include "cutaway/geometry/triangulate.h"
+#include "fixtures/allocation_counter.h"
 #include "fixtures/organ_model.h"
-
-namespace {
-thread_local std::size_t tAllocations = 0;
-}
-void* operator new(std::size_t n) {
-  ++tAllocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 using namespace cutaway;
 
@@ -54,9 +42,9 @@ TEST(CutAllocation, DraggedPlaneAllocatesNothingAfterWarmUp) {
     };
     std::size_t covered = 0;
     for (int i = 0; i < 60; ++i) covered += step(i);  // warm-up: one full sweep
-    const std::size_t before = tAllocations;
+    const std::size_t before = fixtures::allocationCount();
     for (int i = 0; i < 60; ++i) covered += step(i);
-    EXPECT_EQ(tAllocations - before, 0u) << (fill ? "with" : "without") << " filled inner solids";
+    EXPECT_EQ(fixtures::allocationCount() - before, 0u) << (fill ? "with" : "without") << " filled inner solids";
     EXPECT_GT(covered, 0u);
     EXPECT_FALSE(result.solid.empty());
     EXPECT_GT(result.stats.holes, 0u);
@@ -71,8 +59,8 @@ TEST(CutAllocation, TriangulatorReusesItsBuffers) {
   for (int i = 0; i < 50; ++i) points.emplace_back(0.5 * std::cos(-i * 2 * M_PI / 50), 0.5 * std::sin(-i * 2 * M_PI / 50));
   std::vector<Tri> out;
   tri.triangulate(points, sizes, out);
-  const std::size_t before = tAllocations;
+  const std::size_t before = fixtures::allocationCount();
   for (int k = 0; k < 10; ++k) tri.triangulate(points, sizes, out);
-  EXPECT_EQ(tAllocations - before, 0u);
+  EXPECT_EQ(fixtures::allocationCount() - before, 0u);
   EXPECT_EQ(out.size(), 250u);  // n + 2h - 2 with one hole
 }
