@@ -66,7 +66,7 @@ struct LoopTriangulator::Impl {
   std::vector<std::uint32_t> vertexOf;    // input index -> vertex
   std::vector<std::uint32_t> firstInput;  // vertex -> first input index with that point
   std::vector<Face> faces;
-  std::vector<std::uint32_t> work;                          // legalization stack, flood fill
+  std::vector<std::uint32_t> work;                          // legalization stack
   std::vector<std::pair<std::uint64_t, std::uint32_t>> order;  // insertion order (key, input)
   std::vector<Edge2> ring, fresh;                            // edge recovery
   std::vector<int> depth;
@@ -394,7 +394,7 @@ struct LoopTriangulator::Impl {
     if (!(radius > 0)) radius = 1;
     radius *= 32;
     if (!std::isfinite(radius) || !std::isfinite(c.x() + 2 * radius) || !std::isfinite(c.y() + 2 * radius))
-      throw Error(ErrorCode::InvalidArgument, "triangulate: coordinates too large (beyond 1e300)");
+      throw Error(ErrorCode::InvalidArgument, "triangulate: coordinates too large (magnitudes above about 1e306)");
     pts.clear();
     pts.emplace_back(c.x(), c.y() + 2 * radius);
     pts.emplace_back(c.x() - std::sqrt(3.0) * radius, c.y() - radius);
