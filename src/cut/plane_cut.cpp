@@ -97,7 +97,8 @@ struct Workspace {
   std::vector<char> used;
   Mesh cur, next;
   std::vector<std::uint8_t> onPlane, nextOn, side, nextSide;
-  EdgeTable built;
+  EdgeTable built;                      // the edge table of a later pass's mesh
+  std::vector<std::uint32_t> nextEdges;  // the next one, while a pass builds it
   std::vector<LineEntry> line;
   std::vector<std::uint32_t> loopIds, loopSizes;
   std::vector<Vec2> loopPoints;
@@ -176,10 +177,7 @@ const Mesh& cutByPlanes(const Mesh& in, const EdgeTable& firstEdges, std::span<c
   for (std::size_t p = 0; p < np; ++p) {
     const auto bit = std::uint8_t(1u << p);
     const bool last = p + 1 == np;
-    if (p > 0) {
-      buildEdgeTable(cur, ws.built, ws.buckets);
-      et = &ws.built;
-    }
+    if (p > 0) et = &ws.built;  // derived by the previous pass
     const std::size_t nv = cur.positions.size();
     ws.s.resize(nv);
     for (std::size_t v = 0; v < nv; ++v) {
@@ -225,14 +223,41 @@ const Mesh& cutByPlanes(const Mesh& in, const EdgeTable& firstEdges, std::span<c
       }
       return ws.edgeOut[e];
     };
-    auto emit = [&](const std::uint32_t* poly, int n, std::uint32_t group, std::uint8_t mask) {
+    // Before a later pass, the next mesh's edge table is derived here instead of rebuilt: an
+    // edge e that stays whole keeps id 2e, its halves when split are 2e and 2e + 1 (by the
+    // lower and the upper original endpoint), and edges inside one input triangle (the cut
+    // segment, a quad's diagonal) get ids from 2 * edgeCount up.
+    ws.nextEdges.clear();
+    std::uint32_t localEdge = std::uint32_t(2 * et->edgeCount);
+    auto emit = [&](const std::uint32_t* poly, const std::uint32_t* polyEdges, int n, std::uint32_t group, std::uint8_t mask) {
       if (last && mask == allSides) return;  // inside the removed region
       std::uint32_t v[4];
       for (int k = 0; k < n; ++k) v[k] = poly[k] & kPointBit ? poly[k] & ~kPointBit : vertex(poly[k]);
+      const std::uint32_t diagonal = !last && n == 4 ? localEdge++ : kNone;
       for (int k = 1; k + 1 < n; ++k) {
         next.triangles.push_back({v[0], v[k], v[k + 1]});
         next.groups.push_back(group);
         nextSide.push_back(mask);
+        if (!last)
+          ws.nextEdges.insert(ws.nextEdges.end(), {k == 1 ? polyEdges[0] : diagonal, polyEdges[k], k + 2 == n ? polyEdges[n - 1] : diagonal});
+      }
+    };
+    // Polygon corners' sources: input vertex tri[k] (k), or the point on input edge k (k + 4).
+    std::uint8_t belowFrom[4], aboveFrom[4];
+    std::uint32_t belowEdges[4], aboveEdges[4], wholeEdges[3];
+    auto polygonEdges = [&](const std::uint8_t* from, int n, std::uint32_t t, const Tri& tri, std::uint32_t chord, std::uint32_t* out) {
+      for (int c = 0; c < n; ++c) {
+        const int x = from[c], y = from[(c + 1) % n];
+        const std::uint32_t e = et->cornerEdge[3 * t + std::uint32_t(x & 3)];
+        if (x < 4 && y < 4) {
+          out[c] = 2 * e;  // consecutive input vertices: a whole input edge
+        } else if (x < 4 && y == x + 4) {  // from tri[x] to the point on its edge
+          out[c] = 2 * e + (tri[x] < tri[(x + 1) % 3] ? 0 : 1);
+        } else if (x >= 4 && y == (x - 4 + 1) % 3) {  // from the point on edge k to tri[k + 1]
+          out[c] = 2 * e + (tri[y] < tri[x - 4] ? 0 : 1);
+        } else {
+          out[c] = chord;
+        }
       }
     };
     std::uint32_t below[4], above[4];
@@ -241,8 +266,9 @@ const Mesh& cutByPlanes(const Mesh& in, const EdgeTable& firstEdges, std::span<c
       const double s0 = ws.s[tri[0]], s1 = ws.s[tri[1]], s2 = ws.s[tri[2]];
       const std::uint32_t group = cur.groups[t];
       const std::uint8_t mask = side[t];
+      for (int k = 0; k < 3; ++k) wholeEdges[k] = 2 * et->cornerEdge[3 * t + std::uint32_t(k)];
       if (s0 >= 0 && s1 >= 0 && s2 >= 0 && !(s0 == 0 && s1 == 0 && s2 == 0)) {
-        emit(tri.data(), 3, group, std::uint8_t(mask | bit));
+        emit(tri.data(), wholeEdges, 3, group, std::uint8_t(mask | bit));
         continue;
       }
       if (s0 <= 0 && s1 <= 0 && s2 <= 0) {
@@ -252,23 +278,33 @@ const Mesh& cutByPlanes(const Mesh& in, const EdgeTable& firstEdges, std::span<c
           const Vec3 fn = (cur.positions[tri[1]] - cur.positions[tri[0]]).cross(cur.positions[tri[2]] - cur.positions[tri[0]]);
           up = fn.dot(pd[p].n) <= 0;
         }
-        emit(tri.data(), 3, group, up ? std::uint8_t(mask | bit) : mask);
+        emit(tri.data(), wholeEdges, 3, group, up ? std::uint8_t(mask | bit) : mask);
         continue;
       }
       int nb = 0, na = 0;
       for (int k = 0; k < 3; ++k) {
         const std::uint32_t a = tri[k], b = tri[(k + 1) % 3];
         const double sa = ws.s[a], sb = ws.s[b];
-        if (sa <= 0) below[nb++] = a;
-        if (sa >= 0) above[na++] = a;
+        if (sa <= 0) belowFrom[nb] = std::uint8_t(k), below[nb++] = a;
+        if (sa >= 0) aboveFrom[na] = std::uint8_t(k), above[na++] = a;
         if ((sa < 0 && sb > 0) || (sa > 0 && sb < 0)) {
           const std::uint32_t q = edgePoint(et->cornerEdge[3 * t + k], a, b) | kPointBit;
+          belowFrom[nb] = aboveFrom[na] = std::uint8_t(k + 4);
           below[nb++] = q;
           above[na++] = q;
         }
       }
-      if (nb >= 3) emit(below, nb, group, mask);
-      if (na >= 3) emit(above, na, group, std::uint8_t(mask | bit));
+      if (!last) {  // the cut segment is the one edge both polygons share
+        const std::uint32_t chord = localEdge++;
+        polygonEdges(belowFrom, nb, t, tri, chord, belowEdges);
+        polygonEdges(aboveFrom, na, t, tri, chord, aboveEdges);
+      }
+      if (nb >= 3) emit(below, belowEdges, nb, group, mask);
+      if (na >= 3) emit(above, aboveEdges, na, group, std::uint8_t(mask | bit));
+    }
+    if (!last) {
+      std::swap(ws.built.cornerEdge, ws.nextEdges);
+      ws.built.edgeCount = localEdge;
     }
     std::swap(cur, next);
     std::swap(side, nextSide);
