@@ -63,19 +63,15 @@ std::size_t groupEdges(std::size_t count, std::size_t vertices, Lo&& lo, Hi&& hi
   return groups;
 }
 
-// Fills `et`, its buffers reused.
-void buildEdgeTable(const Mesh& m, EdgeTable& et, VertexBuckets& scratch) {
+// Undirected edge ids of every triangle corner of the input; later passes derive theirs.
+EdgeTable buildEdgeTable(const Mesh& m) {
   const auto& tris = m.triangles;
   auto end = [&](std::size_t c, int k) { return tris[c / 3][(c + std::size_t(k)) % 3]; };
+  EdgeTable et;
+  VertexBuckets scratch;
   et.edgeCount = groupEdges(
       3 * tris.size(), m.positions.size(), [&](std::size_t c) { return std::min(end(c, 0), end(c, 1)); },
       [&](std::size_t c) { return std::max(end(c, 0), end(c, 1)); }, scratch, et.cornerEdge);
-}
-
-EdgeTable buildEdgeTable(const Mesh& m) {
-  EdgeTable et;
-  VertexBuckets scratch;
-  buildEdgeTable(m, et, scratch);
   return et;
 }
 
