@@ -258,6 +258,10 @@ if(CUTAWAY_FUZZ)
     target_link_options(fuzz-${name} PRIVATE -fsanitize=fuzzer,address,undefined)
     target_link_libraries(fuzz-${name} PRIVATE cutaway::core)
   endforeach()
+  add_executable(fuzz-triangulate fuzz/fuzz_triangulate.cpp)
+  target_compile_options(fuzz-triangulate PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(fuzz-triangulate PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(fuzz-triangulate PRIVATE cutaway::core)
 endif()
 
 # ---------------------------------------------------------------- example data generator
