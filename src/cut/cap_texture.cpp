@@ -49,9 +49,9 @@ struct OrthoSampler {
     if (sum < 1e-12) return {1.0 / 3, 1.0 / 3, 1.0 / 3};  // a box corner
     return {fz / sum, fy / sum, fx / sum};
   }
-  void operator()(const Vec3& p, float rgb[3]) const { sample(t(p), rgb); }
-  // rgb (0..1) of the point with these t values.
-  void sample(const Vec3& tq, float rgb[3]) const {
+  // rgb (0..1) at p.
+  void operator()(const Vec3& p, float rgb[3]) const {
+    const Vec3 tq = t(p);
     const std::uint8_t* c[3];
     pixels(std::clamp(tq.x(), 0.0, 1.0), std::clamp(tq.y(), 0.0, 1.0), std::clamp(tq.z(), 0.0, 1.0), c);
     const std::uint8_t *c1 = c[0], *c2 = c[1], *c3 = c[2];

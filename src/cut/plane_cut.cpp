@@ -19,8 +19,9 @@ constexpr std::uint32_t kNone = UINT32_MAX;
 // Marks a polygon corner that is already an output index (a split point), not an input vertex.
 constexpr std::uint32_t kPointBit = 0x80000000u;
 
-// Undirected edge id of each triangle corner k (edge tri[k] -> tri[k+1]); built once per mesh so
-// that intersection points are keyed by mesh edge without hashing during a cut.
+// Undirected edge id of each triangle corner k (edge tri[k] -> tri[k+1]), so that intersection
+// points are keyed by mesh edge without hashing during a cut: built once per input mesh, and
+// derived by each plane pass for the next.
 struct EdgeTable {
   std::vector<std::uint32_t> cornerEdge;
   std::size_t edgeCount = 0;
@@ -262,7 +263,8 @@ const Mesh& cutByPlanes(const Mesh& in, const EdgeTable& firstEdges, std::span<c
       const double s0 = ws.s[tri[0]], s1 = ws.s[tri[1]], s2 = ws.s[tri[2]];
       const std::uint32_t group = cur.groups[t];
       const std::uint8_t mask = side[t];
-      for (int k = 0; k < 3; ++k) wholeEdges[k] = 2 * et->cornerEdge[3 * t + std::uint32_t(k)];
+      if (!last)
+        for (int k = 0; k < 3; ++k) wholeEdges[k] = 2 * et->cornerEdge[3 * t + std::uint32_t(k)];
       if (s0 >= 0 && s1 >= 0 && s2 >= 0 && !(s0 == 0 && s1 == 0 && s2 == 0)) {
         emit(tri.data(), wholeEdges, 3, group, std::uint8_t(mask | bit));
         continue;
