@@ -40,57 +40,64 @@ find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)
 find_library(TINYGLTF_LIBRARY tinygltf REQUIRED)
 find_library(STB_LIBRARY stb REQUIRED)
 
-# ---------------------------------------------------------------- core library
+# ---------------------------------------------------------------- core modules
 configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/cutaway/version.h @ONLY)
 
-add_library(cutaway_core
-  src/error.cpp
-  src/parallel.cpp
-  src/geometry/stroke.cpp
-  src/geometry/camera.cpp
-  src/geometry/mesh.cpp
-  src/geometry/mesh_topology.cpp
-  src/geometry/primitives.cpp
-  src/geometry/triangulate.cpp
-  src/io/atomic_file.cpp
-  src/io/mesh_io.cpp
-  src/io/obj.cpp
-  src/io/ply.cpp
-  src/io/stl.cpp
-  src/io/gltf.cpp
-  src/io/image.cpp
-  src/io/volume_file.cpp
-  src/model/model.cpp
-  src/model/params.cpp
-  src/model/document.cpp
-  src/model/history.cpp
-  src/model/operation.cpp
-  src/model/region_operations.cpp
-  src/model/model_export.cpp
-  src/volume/surface_extraction.cpp
-  src/sketch/inflate.cpp
-  src/sketch/sketch_volume.cpp
-  src/sketch/sketch_operations.cpp
-  src/sketch/extrude.cpp
-  src/cut/plane_cut.cpp
-  src/cut/cap_texture.cpp
-  src/cut/cut_scene.cpp
-  src/cut/model_cut.cpp
-  src/cut/cut_operations.cpp
-)
+# Each module is its own static library that links only the modules below it, so a dependency
+# that runs the wrong way fails to link (docs/architecture.md shows the layers).
+set(CUTAWAY_MODULES)
+function(cutaway_module name)
+  cmake_parse_arguments(M "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
+  add_library(cutaway_${name} STATIC ${M_SOURCES})
+  add_library(cutaway::${name} ALIAS cutaway_${name})
+  target_include_directories(cutaway_${name} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
+    $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>)
+  target_link_libraries(cutaway_${name} PUBLIC ${M_PUBLIC} PRIVATE ${M_PRIVATE})
+  target_compile_options(cutaway_${name} PRIVATE -Wall -Wextra -Wno-unused-parameter
+    $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)  # GCC 12 reports false -Wrestrict positives inside std::string
+  # CGAL's exact predicates rely on strict IEEE rounding; never let fast-math near them.
+  target_compile_options(cutaway_${name} PRIVATE -fno-fast-math -frounding-math)
+  set(CUTAWAY_MODULES ${CUTAWAY_MODULES} cutaway_${name} PARENT_SCOPE)
+endfunction()
+
+# Errors, progress, the thread pool and the digest: what every module uses.
+cutaway_module(base SOURCES src/error.cpp src/parallel.cpp src/memory.cpp
+  PUBLIC Eigen3::Eigen Threads::Threads)
+cutaway_module(geometry
+  SOURCES src/geometry/stroke.cpp src/geometry/camera.cpp src/geometry/mesh.cpp src/geometry/mesh_topology.cpp
+          src/geometry/primitives.cpp src/geometry/triangulate.cpp
+  PUBLIC cutaway::base
+  PRIVATE ${MPFR_LIBRARY} ${GMP_LIBRARY})
+target_include_directories(cutaway_geometry SYSTEM PRIVATE ${CGAL_INCLUDE_DIR})
+cutaway_module(volume SOURCES src/volume/surface_extraction.cpp
+  PUBLIC cutaway::geometry)
+cutaway_module(io
+  SOURCES src/io/atomic_file.cpp src/io/mesh_io.cpp src/io/obj.cpp src/io/ply.cpp src/io/stl.cpp src/io/gltf.cpp
+          src/io/image.cpp src/io/volume_file.cpp
+  PUBLIC cutaway::volume cutaway::geometry nlohmann_json::nlohmann_json
+  PRIVATE ${TINYOBJ_LIBRARY} ${TINYGLTF_LIBRARY} ${STB_LIBRARY})
+target_include_directories(cutaway_io SYSTEM PRIVATE ${STB_INCLUDE_DIR} ${TINYOBJ_INCLUDE_DIR} ${TINYGLTF_INCLUDE_DIR})
+cutaway_module(model
+  SOURCES src/model/model.cpp src/model/derived.cpp src/model/params.cpp src/model/document.cpp src/model/history.cpp
+          src/model/operation.cpp src/model/region_operations.cpp src/model/model_export.cpp
+  PUBLIC cutaway::io cutaway::volume cutaway::geometry nlohmann_json::nlohmann_json)
+cutaway_module(sketch
+  SOURCES src/sketch/inflate.cpp src/sketch/sketch_volume.cpp src/sketch/sketch_operations.cpp src/sketch/extrude.cpp
+  PUBLIC cutaway::model)
+cutaway_module(cut
+  SOURCES src/cut/plane_cut.cpp src/cut/cap_texture.cpp src/cut/cut_scene.cpp src/cut/model_cut.cpp
+          src/cut/cut_settings.cpp src/cut/cut_operations.cpp
+  PUBLIC cutaway::model)
+# The one file above all modules: composes their Document operations.
+cutaway_module(operations SOURCES src/operations.cpp
+  PUBLIC cutaway::sketch cutaway::cut cutaway::model)
+
+# The umbrella: every module of the core (no OpenGL).
+add_library(cutaway_core INTERFACE)
 add_library(cutaway::core ALIAS cutaway_core)
-target_include_directories(cutaway_core PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
-  $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>)
-target_include_directories(cutaway_core SYSTEM PRIVATE
-  ${CGAL_INCLUDE_DIR} ${STB_INCLUDE_DIR} ${TINYOBJ_INCLUDE_DIR} ${TINYGLTF_INCLUDE_DIR})
-target_link_libraries(cutaway_core
-  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE ${TINYOBJ_LIBRARY} ${TINYGLTF_LIBRARY} ${STB_LIBRARY} ${MPFR_LIBRARY} ${GMP_LIBRARY})
-target_compile_options(cutaway_core PRIVATE -Wall -Wextra -Wno-unused-parameter
-  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)  # GCC 12 reports false -Wrestrict positives inside std::string
-# CGAL's exact predicates rely on strict IEEE rounding; never let fast-math near them.
-target_compile_options(cutaway_core PRIVATE -fno-fast-math -frounding-math)
+target_link_libraries(cutaway_core INTERFACE cutaway::operations cutaway::sketch cutaway::cut cutaway::model
+  cutaway::io cutaway::volume cutaway::geometry cutaway::base)
 
 # ---------------------------------------------------------------- renderer (OpenGL, EGL)
 if(CUTAWAY_BUILD_RENDER)
@@ -101,7 +108,7 @@ if(CUTAWAY_BUILD_RENDER)
     src/render/headless_context.cpp
   )
   add_library(cutaway::render ALIAS cutaway_render)
-  target_link_libraries(cutaway_render PUBLIC cutaway::core PRIVATE PkgConfig::EPOXY)
+  target_link_libraries(cutaway_render PUBLIC cutaway::model PRIVATE PkgConfig::EPOXY)
   target_compile_options(cutaway_render PRIVATE -Wall -Wextra -Wno-unused-parameter)
 endif()
 
@@ -155,9 +162,6 @@ if(CUTAWAY_BUILD_TESTS)
     tests/geometry/triangulate_test.cpp
     tests/volume/grid_test.cpp
     tests/volume/surface_extraction_test.cpp
-    tests/model/document_test.cpp
-    tests/model/history_test.cpp
-    tests/model/region_operations_test.cpp
     tests/io/mesh_io_test.cpp
     tests/io/image_test.cpp
     tests/io/volume_file_test.cpp
@@ -169,19 +173,34 @@ if(CUTAWAY_BUILD_TESTS)
     tests/cut/cut_scene_test.cpp
     tests/cut/model_cut_test.cpp
     tests/cut/cut_operations_test.cpp
+    tests/cut/cut_settings_test.cpp
+    tests/cut/plane_steps_test.cpp
+    tests/examples_replay_test.cpp
   )
+  # One GoogleTest environment registers the built-in operations for every suite that replays.
+  add_library(cutaway_test_environment OBJECT tests/fixtures/builtin_operations_environment.cpp)
+  target_link_libraries(cutaway_test_environment PUBLIC cutaway::core GTest::gtest)
   add_executable(cutaway-tests ${CUTAWAY_TEST_SOURCES})
+  target_compile_definitions(cutaway-tests PRIVATE CUTAWAY_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_include_directories(cutaway-tests PRIVATE tests)
-  target_link_libraries(cutaway-tests PRIVATE cutaway::core GTest::gtest GTest::gtest_main ${MPFR_LIBRARY} ${GMP_LIBRARY})
+  target_link_libraries(cutaway-tests PRIVATE cutaway_test_environment cutaway::core GTest::gtest GTest::gtest_main ${MPFR_LIBRARY} ${GMP_LIBRARY})
   # The triangulation tests compare against CGAL's own constrained Delaunay triangulation.
   target_include_directories(cutaway-tests SYSTEM PRIVATE ${CGAL_INCLUDE_DIR})
   target_compile_options(cutaway-tests PRIVATE -fno-fast-math -frounding-math)
   gtest_discover_tests(cutaway-tests DISCOVERY_TIMEOUT 60)
+  # The model layer alone: links cutaway::model and below, no sketch or cut object, and replays
+  # documents of region operations (proof that model knows none of the modules above it).
+  add_executable(cutaway-model-tests tests/model/document_test.cpp tests/model/history_test.cpp
+                                     tests/model/region_operations_test.cpp tests/model/model_layer_test.cpp
+                                     tests/model/derived_test.cpp tests/model/region_operations_environment.cpp)
+  target_include_directories(cutaway-model-tests PRIVATE tests)
+  target_link_libraries(cutaway-model-tests PRIVATE cutaway::model GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(cutaway-model-tests DISCOVERY_TIMEOUT 60)
   # Allocation counting replaces operator new, which the sanitizers own: not in that build.
   if(NOT CUTAWAY_SANITIZE)
     add_executable(cutaway-alloc-tests tests/cut/cut_allocation_test.cpp)
     target_include_directories(cutaway-alloc-tests PRIVATE tests)
-    target_link_libraries(cutaway-alloc-tests PRIVATE cutaway::core GTest::gtest GTest::gtest_main)
+    target_link_libraries(cutaway-alloc-tests PRIVATE cutaway_test_environment cutaway::core GTest::gtest GTest::gtest_main)
     gtest_discover_tests(cutaway-alloc-tests DISCOVERY_TIMEOUT 60)
   endif()
   if(CUTAWAY_BUILD_RENDER)
@@ -189,7 +208,7 @@ if(CUTAWAY_BUILD_TESTS)
     # checking stays on for the core tests above.
     add_executable(cutaway-render-tests tests/render/renderer_test.cpp tests/cli/cli_test.cpp)
     target_include_directories(cutaway-render-tests PRIVATE tests)
-    target_link_libraries(cutaway-render-tests PRIVATE cutaway::core cutaway::render GTest::gtest GTest::gtest_main)
+    target_link_libraries(cutaway-render-tests PRIVATE cutaway_test_environment cutaway::core cutaway::render GTest::gtest GTest::gtest_main)
     target_compile_definitions(cutaway-render-tests PRIVATE CUTAWAY_CLI_PATH="$<TARGET_FILE:cutaway>")
     add_dependencies(cutaway-render-tests cutaway)
     gtest_discover_tests(cutaway-render-tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
@@ -198,12 +217,12 @@ if(CUTAWAY_BUILD_TESTS)
     add_executable(cutaway-studio-tests tests/studio/studio_app_test.cpp tests/studio/view_navigation_test.cpp
                                         tests/studio/sketch_tool_test.cpp tests/studio/cut_explorer_tool_test.cpp)
     target_include_directories(cutaway-studio-tests PRIVATE tests)
-    target_link_libraries(cutaway-studio-tests PRIVATE cutaway_studio_lib GTest::gtest GTest::gtest_main)
+    target_link_libraries(cutaway-studio-tests PRIVATE cutaway_test_environment cutaway_studio_lib GTest::gtest GTest::gtest_main)
     gtest_discover_tests(cutaway-studio-tests DISCOVERY_TIMEOUT 60)
     # End to end in a real window: Xvfb + Mesa's software renderer, driven by xdotool.
     add_executable(cutaway-studio-e2e-tests tests/studio/studio_e2e_test.cpp)
     target_include_directories(cutaway-studio-e2e-tests PRIVATE tests)
-    target_link_libraries(cutaway-studio-e2e-tests PRIVATE cutaway::core GTest::gtest GTest::gtest_main)
+    target_link_libraries(cutaway-studio-e2e-tests PRIVATE cutaway_test_environment cutaway::core GTest::gtest GTest::gtest_main)
     target_compile_definitions(cutaway-studio-e2e-tests PRIVATE CUTAWAY_STUDIO_PATH="$<TARGET_FILE:cutaway-studio>"
                                CUTAWAY_CLI_PATH="$<TARGET_FILE:cutaway>")
     add_dependencies(cutaway-studio-e2e-tests cutaway-studio cutaway)
@@ -226,7 +245,7 @@ endif()
 # ---------------------------------------------------------------- benchmarks
 if(CUTAWAY_BUILD_BENCH)
   find_package(benchmark REQUIRED)
-  add_executable(cutaway-bench bench/geometry_bench.cpp bench/volume_bench.cpp bench/model_bench.cpp bench/cut_bench.cpp bench/model_cut_bench.cpp bench/sketch_bench.cpp)
+  add_executable(cutaway-bench bench/geometry_bench.cpp bench/volume_bench.cpp bench/model_bench.cpp bench/cut_bench.cpp bench/model_cut_bench.cpp bench/sketch_bench.cpp bench/bench_main.cpp)
   target_include_directories(cutaway-bench PRIVATE tests)
   target_link_libraries(cutaway-bench PRIVATE cutaway::core benchmark::benchmark)
   if(CUTAWAY_BUILD_RENDER)
@@ -248,7 +267,9 @@ if(CUTAWAY_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "CUTAWAY_FUZZ needs clang (use the 'fuzz' preset)")
   endif()
-  target_compile_options(cutaway_core PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
+  foreach(module ${CUTAWAY_MODULES})
+    target_compile_options(${module} PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
+  endforeach()
   set(CUTAWAY_FUZZ_NAMES obj ply stl gltf document)
   foreach(index RANGE 4)
     list(GET CUTAWAY_FUZZ_NAMES ${index} name)

@@ -26,4 +26,3 @@ static void BM_UndoRedo(benchmark::State& state) {
 }
 BENCHMARK(BM_UndoRedo)->Unit(benchmark::kMicrosecond);
 
-BENCHMARK_MAIN();

@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "cutaway/model/history.h"
+#include "cutaway/operations.h"
 #include "cutaway/sketch/extrude.h"
 #include "cutaway/sketch/sketch_volume.h"
 
@@ -77,6 +78,7 @@ geometry::Camera view(const Vec3& eye) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  registerBuiltinOperations();
   const std::filesystem::path dir = argc > 1 ? argv[1] : "examples";
   const nlohmann::json res = {{"resolution", 160}};
   {  // Figure 3: extrusion outward (a protuberance) and inward through the body (a hole).

@@ -7,10 +7,12 @@
 
 #include "commands.h"
 #include "cutaway/error.h"
+#include "cutaway/operations.h"
 #include "cutaway/version.h"
 
 int main(int argc, char** argv) {
   using namespace cutaway;
+  registerBuiltinOperations();
   CLI::App app{"Cutaway: model, cut open and explore 3D solids with insides.", "cutaway"};
   app.set_version_flag("--version", std::string("cutaway ") + CUTAWAY_VERSION);
   app.require_subcommand(1);

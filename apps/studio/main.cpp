@@ -18,6 +18,7 @@
 #include "cutaway/error.h"
 #include "cutaway/io/atomic_file.h"
 #include "cutaway/io/image.h"
+#include "cutaway/operations.h"
 #include "cutaway/render/renderer.h"
 #include "cutaway/version.h"
 #include "studio_app.h"
@@ -128,6 +129,7 @@ void writeScreenshot(const fs::path& path, int w, int h, StudioApp& app) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  cutaway::registerBuiltinOperations();
   CLI::App cli{"Cutaway Studio: sketch solids with insides, cut them open, explore them"};
   std::vector<std::string> files;
   bool cutTool = false;

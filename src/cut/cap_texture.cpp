@@ -6,6 +6,8 @@
 #include <string>
 
 #include "cutaway/error.h"
+#include "cutaway/memory.h"
+#include "cutaway/model/model.h"
 #include "cutaway/parallel.h"
 
 namespace cutaway::cut {
@@ -117,10 +119,7 @@ Color sampleOrtho(const OrthoImages& im, const Vec3& p) {
   return Color{rgb[0], rgb[1], rgb[2], 1.0f};
 }
 
-Eigen::Vector2f CapTexture::uv(const Vec2& q) const {
-  const Vec2 size = (hi - lo).cwiseMax(Vec2::Constant(1e-300));
-  return Eigen::Vector2f(float((q.x() - lo.x()) / size.x()), float(1.0 - (q.y() - lo.y()) / size.y()));
-}
+Eigen::Vector2f CapTexture::uv(const Vec2& q) const { return model::planeTextureUv(q, lo, hi); }
 
 const CapTexture& CapTexturer::texture(const geometry::Mesh& mesh, std::uint32_t group, const PlaneFrame& frame,
                                        const CapMaterial& material, const CapTextureOptions& options) {
@@ -137,7 +136,7 @@ const CapTexture& CapTexturer::texture(const geometry::Mesh& mesh, std::uint32_t
   // Every texel is written below, so the buffers are only resized, never cleared.
   tex.image.width = n;
   tex.image.height = m;
-  tex.image.rgba.resize(texels * 4);
+  resizePrefaulted(tex.image.rgba, texels * 4);
   tex.coveredTexels = 0;
   bool any = false;
   tex.lo = Vec2(1e300, 1e300);
@@ -170,7 +169,7 @@ const CapTexture& CapTexturer::texture(const geometry::Mesh& mesh, std::uint32_t
     }
     mTexelTriangles.push_back(q);
   }
-  mCovered.resize(texels);
+  resizePrefaulted(mCovered, texels);
   std::vector<std::uint8_t>& covered = mCovered;
   // Scanline rasterization: a texel is covered when its center is inside a cap triangle. Bands
   // of rows run in parallel, each over the triangles that reach it.
@@ -285,6 +284,21 @@ const CapTexture& CapTexturer::texture(const geometry::Mesh& mesh, std::uint32_t
     }, 8);
   }
   return tex;
+}
+
+void CapTexturer::reserve(int columns, int rows) {
+  const std::size_t texels = std::size_t(std::clamp(columns, 1, 4096)) * std::size_t(std::clamp(rows, 1, 4096));
+  if (mTexture.image.rgba.capacity() < texels * 4) {
+    mTexture.image.rgba.clear();
+    resizePrefaulted(mTexture.image.rgba, texels * 4);
+  }
+  resizePrefaulted(mCovered, std::max(mCovered.size(), texels));
+}
+
+io::Image CapTexturer::takeImage() {
+  io::Image image = std::move(mTexture.image);
+  mTexture.image = io::Image();
+  return image;
 }
 
 CapTexture textureCap(const geometry::Mesh& mesh, std::uint32_t group, const PlaneFrame& frame, const CapMaterial& material,

@@ -1,6 +1,7 @@
 #include "cutaway/cut/model_cut.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include "cutaway/error.h"
@@ -21,6 +22,12 @@ struct ModelCutter::Impl {
   // What goes into the Model is copied out of them, as the Model shares immutable meshes.
   mutable std::vector<CutResult> results;
   mutable CapTexturer texturer;
+
+  std::vector<std::shared_ptr<const geometry::Mesh>> cutSolids(const std::vector<Plane>& planes) const;
+  std::vector<model::GroupTexture> textureCaps(const geometry::Mesh& outerSolid, const std::vector<Plane>& planes,
+                                               std::size_t& coveredTexels) const;
+  void applyToRegions(const std::vector<std::shared_ptr<const geometry::Mesh>>& solids, std::size_t planeCount,
+                      const std::vector<model::GroupTexture>& textures, model::Model& model) const;
 };
 
 ModelCutter::ModelCutter(const model::Model& model, ModelCutOptions options) : mImpl(std::make_unique<Impl>()) {
@@ -79,61 +86,102 @@ ModelCutter::ModelCutter(const model::Model& model, ModelCutOptions options) : m
       if (parent[c] == i) children.push_back(*meshes[c]);
     m.cutters[i].emplace(*meshes[i], std::move(children));
   }
+  if (m.options.capGrid < 1 || m.options.capGrid > 4096)
+    throw Error(ErrorCode::InvalidArgument, "cap grid must be in [1, 4096], got " + std::to_string(m.options.capGrid));
   if (m.options.images) {
     m.images = std::make_shared<OrthoImages>(*m.options.images);
     m.images->bounds = meshes[0]->bounds();
+    m.texturer.reserve(m.options.capGrid, m.options.capGrid);  // the texture buffers, mapped now
   }
-  if (m.options.capGrid < 1 || m.options.capGrid > 4096)
-    throw Error(ErrorCode::InvalidArgument, "cap grid must be in [1, 4096], got " + std::to_string(m.options.capGrid));
 }
 
 ModelCutter::~ModelCutter() = default;
 ModelCutter::ModelCutter(ModelCutter&&) noexcept = default;
 ModelCutter& ModelCutter::operator=(ModelCutter&&) noexcept = default;
 
-void ModelCutter::cut(const std::vector<Plane>& planes, model::Model& model) const {
-  const Impl& m = *mImpl;
-  const std::size_t n = m.names.size();
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+}  // namespace
+
+// Step 1: each filled region's cut solid (null where nothing is left or the region is hollow).
+std::vector<std::shared_ptr<const geometry::Mesh>> ModelCutter::Impl::cutSolids(const std::vector<Plane>& planes) const {
+  const std::size_t n = names.size();
   std::vector<std::shared_ptr<const geometry::Mesh>> solids(n);
-  m.results.resize(n);
+  results.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    if (!m.cutters[i]) continue;
-    CutResult& result = m.results[i];
-    m.cutters[i]->cut(planes, CutOptions{}, result);
-    if (i == 0 && result.solid.empty()) throw Error(ErrorCode::InvalidArgument, "the planes remove all of region '" + m.names[0] + "'");
+    if (!cutters[i]) continue;
+    CutResult& result = results[i];
+    cutters[i]->cut(planes, CutOptions{}, result);
+    if (i == 0 && result.solid.empty()) throw Error(ErrorCode::InvalidArgument, "the planes remove all of region '" + names[0] + "'");
     if (result.solid.empty()) continue;
     result.solid.computeNormals();
     solids[i] = std::make_shared<const geometry::Mesh>(result.solid);
   }
-  // Textures before any region changes, so a throw leaves the model as it was.
+  return solids;
+}
+
+// Step 2: the outer solid's cap textures from the three images, one per plane that has a cap.
+std::vector<model::GroupTexture> ModelCutter::Impl::textureCaps(const geometry::Mesh& outerSolid, const std::vector<Plane>& planes,
+                                                                std::size_t& coveredTexels) const {
   std::vector<model::GroupTexture> textures;
-  if (m.images && solids[0]) {
-    CapMaterial material;
-    material.images = m.images.get();
-    CapTextureOptions texOptions;
-    texOptions.columns = texOptions.rows = m.options.capGrid;
-    CapTexturer& texturer = m.texturer;
-    for (std::size_t k = 0; k < planes.size(); ++k) {
-      const auto group = std::uint32_t(kGroupCap + k);
-      const PlaneFrame frame = planeFrame(planes[k]);
-      const CapTexture& tex = texturer.texture(*solids[0], group, frame, material, texOptions);
-      if (tex.coveredTexels == 0) continue;
-      textures.push_back(model::GroupTexture{group, std::make_shared<const io::Image>(tex.image), frame.origin, frame.u, frame.v, tex.lo, tex.hi});
-    }
+  coveredTexels = 0;
+  if (!images) return textures;
+  CapMaterial material;
+  material.images = images.get();
+  CapTextureOptions texOptions;
+  texOptions.columns = texOptions.rows = options.capGrid;
+  for (std::size_t k = 0; k < planes.size(); ++k) {
+    const auto group = std::uint32_t(kGroupCap + k);
+    const PlaneFrame frame = planeFrame(planes[k]);
+    const CapTexture& tex = texturer.texture(outerSolid, group, frame, material, texOptions);
+    if (k == 0) coveredTexels = tex.coveredTexels;
+    if (tex.coveredTexels == 0) continue;
+    const Vec2 lo = tex.lo, hi = tex.hi;
+    textures.push_back(model::GroupTexture{group, std::make_shared<const io::Image>(texturer.takeImage()), frame.origin, frame.u, frame.v, lo, hi});
   }
-  for (std::size_t i = 0; i < n; ++i) {
-    model::Region& r = model.region(m.names[i]);
+  return textures;
+}
+
+// Step 3: the regions take their solids, cap colors and textures (nothing here throws).
+void ModelCutter::Impl::applyToRegions(const std::vector<std::shared_ptr<const geometry::Mesh>>& solids, std::size_t planeCount,
+                                       const std::vector<model::GroupTexture>& textures, model::Model& model) const {
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    model::Region& r = model.region(names[i]);
     if (!solids[i]) {
       r.visible = false;  // hollow (its wall is in the parent's solid) or cut away entirely
       continue;
     }
-    const Color capColor = i == 0 && m.options.capColor ? *m.options.capColor : darker(r.material.color, 0.85f);
-    const Color wallColor = i == 0 && m.options.wallColor ? *m.options.wallColor : darker(r.material.color, 0.55f);
+    const Color capColor = i == 0 && options.capColor ? *options.capColor : darker(r.material.color, 0.85f);
+    const Color wallColor = i == 0 && options.wallColor ? *options.wallColor : darker(r.material.color, 0.55f);
     r.surface = solids[i];
     r.groupColors = {r.material.color, wallColor};
-    for (std::size_t k = 0; k < planes.size(); ++k) r.groupColors.push_back(capColor);
+    for (std::size_t k = 0; k < planeCount; ++k) r.groupColors.push_back(capColor);
     r.groupTextures.clear();
     if (i == 0) r.groupTextures = textures;
+  }
+}
+
+void ModelCutter::cut(const std::vector<Plane>& planes, model::Model& model, ModelCutReport* report) const {
+  const Impl& m = *mImpl;
+  const auto t0 = Clock::now();
+  const auto solids = m.cutSolids(planes);
+  const double geometryMs = msSince(t0);
+  // Textures before any region changes, so a throw leaves the model as it was.
+  const auto t1 = Clock::now();
+  std::size_t coveredTexels = 0;
+  const auto textures = solids[0] ? m.textureCaps(*solids[0], planes, coveredTexels) : std::vector<model::GroupTexture>{};
+  const double textureMs = msSince(t1);
+  m.applyToRegions(solids, planes.size(), textures, model);
+  if (report) {
+    report->stats = m.results[0].stats;
+    report->filledInner = 0;
+    for (std::size_t i = 1; i < solids.size(); ++i) report->filledInner += solids[i] != nullptr;
+    report->coveredTexels = coveredTexels;
+    report->geometryMs = geometryMs;
+    report->textureMs = textureMs;
   }
 }
 

@@ -113,4 +113,22 @@ Mesh Mesh::extractGroup(std::uint32_t group) const {
 
 void Mesh::setColor(const Color& c) { colors.assign(positions.size(), c); }
 
+void Mesh::clearAttributes() {
+  normals.clear();
+  colors.clear();
+  uvs.clear();
+  groupNames.clear();
+}
+
+void Mesh::digest(Digest& d) const {
+  d.array(positions);
+  d.array(triangles);
+  d.array(normals);
+  d.array(colors);
+  d.array(uvs);
+  d.array(groups);
+  d.value(groupNames.size());
+  for (const auto& g : groupNames) d.string(g);
+}
+
 }  // namespace cutaway::geometry

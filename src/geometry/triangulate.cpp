@@ -362,8 +362,26 @@ struct LoopTriangulator::Impl {
     }
   }
 
+  struct Bounds {
+    Vec2 lo, hi;
+  };
+
+  // The triangulation of the loops, as a list of steps.
   void run(std::span<const Vec2> points, std::span<const std::uint32_t> loopSizes, std::vector<Tri>& out) {
     out.clear();
+    const std::size_t total = checkLoops(points, loopSizes);
+    if (total == 0) return;
+    const Bounds box = checkedBounds(points, loopSizes);
+    startEnclosingTriangle(box, total);
+    insertionOrder(points, box);
+    insertPoints(points);
+    constrainLoops(loopSizes);
+    nestingDepths();
+    emitInside(out);
+  }
+
+  // Every loop has 3 points or more and the sizes add up to the points; returns their number.
+  static std::size_t checkLoops(std::span<const Vec2> points, std::span<const std::uint32_t> loopSizes) {
     std::size_t total = 0;
     for (std::size_t l = 0; l < loopSizes.size(); ++l) {
       if (loopSizes[l] < 3)
@@ -374,23 +392,29 @@ struct LoopTriangulator::Impl {
     if (total != points.size())
       throw Error(ErrorCode::InvalidArgument, "triangulate: the loop sizes add up to " + std::to_string(total) + " points, but " +
                                                   std::to_string(points.size()) + " were given");
-    if (total == 0) return;
-    Vec2 lo = points[0], hi = points[0];
-    {
-      std::size_t l = 0, inLoop = 0;
-      for (std::size_t i = 0; i < total; ++i, ++inLoop) {
-        while (inLoop == loopSizes[l]) ++l, inLoop = 0;
-        if (!points[i].allFinite())
-          throw Error(ErrorCode::InvalidArgument, "triangulate: loop " + std::to_string(l) + " point " + std::to_string(inLoop) +
-                                                      " is not finite");
-        lo = lo.cwiseMin(points[i]);
-        hi = hi.cwiseMax(points[i]);
-      }
+    return total;
+  }
+
+  // The points' bounds; throws naming the first point that is not finite.
+  static Bounds checkedBounds(std::span<const Vec2> points, std::span<const std::uint32_t> loopSizes) {
+    Bounds box{points[0], points[0]};
+    std::size_t l = 0, inLoop = 0;
+    for (std::size_t i = 0; i < points.size(); ++i, ++inLoop) {
+      while (inLoop == loopSizes[l]) ++l, inLoop = 0;
+      if (!points[i].allFinite())
+        throw Error(ErrorCode::InvalidArgument, "triangulate: loop " + std::to_string(l) + " point " + std::to_string(inLoop) +
+                                                    " is not finite");
+      box.lo = box.lo.cwiseMin(points[i]);
+      box.hi = box.hi.cwiseMax(points[i]);
     }
-    // An enclosing triangle far outside the points; its corners never reach the output, and
-    // the loops' constraints hide them from every triangle inside.
-    const Vec2 c = 0.5 * (lo + hi);
-    double radius = 0.5 * (hi - lo).maxCoeff();
+    return box;
+  }
+
+  // An enclosing triangle far outside the points; its corners never reach the output, and the
+  // loops' constraints hide them from every triangle inside.
+  void startEnclosingTriangle(const Bounds& box, std::size_t total) {
+    const Vec2 c = 0.5 * (box.lo + box.hi);
+    double radius = 0.5 * (box.hi - box.lo).maxCoeff();
     if (!(radius > 0)) radius = 1;
     radius *= 32;
     if (!std::isfinite(radius) || !std::isfinite(c.x() + 2 * radius) || !std::isfinite(c.y() + 2 * radius))
@@ -404,15 +428,20 @@ struct LoopTriangulator::Impl {
     vface.assign(kSuper, 0);
     vertexOf.assign(total, kNone);
     firstInput.assign(kSuper, kNone);
+    faces.reserve(2 * total + 1);
+    pts.reserve(total + kSuper);
+  }
 
-    // Biased randomized insertion order (Amenta, Choi, Rote): random rounds of doubling size,
-    // each sorted along a Hilbert curve, so walks stay short and nearly cocircular loops (a
-    // polygonal circle) do not make every insertion flip half the triangulation.
+  // Biased randomized insertion order (Amenta, Choi, Rote): random rounds of doubling size,
+  // each sorted along a Hilbert curve, so walks stay short and nearly cocircular loops (a
+  // polygonal circle) do not make every insertion flip half the triangulation.
+  void insertionOrder(std::span<const Vec2> points, const Bounds& box) {
+    const std::size_t total = points.size();
     rng = 0x9E3779B9u;
     order.resize(total);
-    const Vec2 span = (hi - lo).cwiseMax(Vec2::Constant(1e-300));
+    const Vec2 span = (box.hi - box.lo).cwiseMax(Vec2::Constant(1e-300));
     for (std::size_t i = 0; i < total; ++i) {
-      const Vec2 t = (points[i] - lo).cwiseQuotient(span);
+      const Vec2 t = (points[i] - box.lo).cwiseQuotient(span);
       const auto x = std::uint32_t(std::clamp(t.x(), 0.0, 1.0) * 65535.0), y = std::uint32_t(std::clamp(t.y(), 0.0, 1.0) * 65535.0);
       order[i] = {hilbertKey(x, y), std::uint32_t(i)};
     }
@@ -422,15 +451,17 @@ struct LoopTriangulator::Impl {
       std::sort(order.begin() + std::ptrdiff_t(begin), order.begin() + std::ptrdiff_t(end));
       end = begin;
     }
-    faces.reserve(2 * total + 1);
-    pts.reserve(total + kSuper);
+  }
+
+  // Delaunay insertion in that order; an exactly repeated point keeps the earlier vertex.
+  void insertPoints(std::span<const Vec2> points) {
     std::uint32_t hint = 0;
     for (const auto& [key, input] : order) {
       const auto v = std::uint32_t(pts.size());
       pts.emplace_back(points[input].x(), points[input].y());
       vface.push_back(0);
       const std::uint32_t landed = insert(v, hint);
-      if (landed != v) {  // a repeated point: keep the earlier vertex
+      if (landed != v) {
         pts.pop_back();
         vface.pop_back();
         vertexOf[input] = landed;
@@ -441,7 +472,10 @@ struct LoopTriangulator::Impl {
       firstInput.push_back(input);
       hint = vface[v];
     }
+  }
 
+  // Every loop edge becomes an edge of the triangulation.
+  void constrainLoops(std::span<const std::uint32_t> loopSizes) {
     std::size_t base = 0;
     for (const std::uint32_t n : loopSizes) {
       for (std::size_t i = 0; i < n; ++i) {
@@ -450,9 +484,11 @@ struct LoopTriangulator::Impl {
       }
       base += n;
     }
+  }
 
-    // Nesting depth by flood fill from the enclosing triangle's corner: crossing a constraint
-    // adds one; one depth level is filled completely before the next.
+  // Nesting depth by flood fill from the enclosing triangle's corner: crossing a constraint
+  // adds one; one depth level is filled completely before the next.
+  void nestingDepths() {
     depth.assign(faces.size(), -1);
     level.clear();
     level.push_back(vface[0]);
@@ -480,6 +516,10 @@ struct LoopTriangulator::Impl {
           level.push_back(n);
         }
     }
+  }
+
+  // The faces at odd depth (the even-odd rule), in input point indices.
+  void emitInside(std::vector<Tri>& out) const {
     for (std::size_t f = 0; f < faces.size(); ++f) {
       const Face& F = faces[f];
       if (depth[f] % 2 != 1 || F.v[0] < kSuper || F.v[1] < kSuper || F.v[2] < kSuper) continue;

@@ -4,6 +4,11 @@
 
 namespace cutaway::model {
 
+Eigen::Vector2f planeTextureUv(const Vec2& q, const Vec2& lo, const Vec2& hi) {
+  const Vec2 size = (hi - lo).cwiseMax(Vec2::Constant(1e-300));
+  return Eigen::Vector2f(float((q.x() - lo.x()) / size.x()), float(1.0 - (q.y() - lo.y()) / size.y()));
+}
+
 void Region::digest(Digest& d) const {
   d.string(name);
   d.value(material.color);
@@ -33,16 +38,7 @@ void Region::digest(Digest& d) const {
     d.value(m.camera.height);
   }
   d.value(surface != nullptr);
-  if (surface) {
-    d.array(surface->positions);
-    d.array(surface->triangles);
-    d.array(surface->normals);
-    d.array(surface->colors);
-    d.array(surface->uvs);
-    d.array(surface->groups);
-    d.value(surface->groupNames.size());
-    for (const auto& g : surface->groupNames) d.string(g);
-  }
+  if (surface) surface->digest(d);
   d.value(volume.has_value());
   if (volume) volume->digest(d);
 }
@@ -105,6 +101,13 @@ std::uint64_t Model::digest() const {
   Digest d;
   d.value(mRegions.size());
   for (const auto& r : mRegions) r.digest(d);
+  return d.result();
+}
+
+std::uint64_t Model::derivedDigest() const {
+  Digest d;
+  d.value(mRegions.size());
+  for (const auto& r : mRegions) r.derived.digest(d);
   return d.result();
 }
 

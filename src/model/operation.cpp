@@ -7,28 +7,17 @@
 
 namespace cutaway::model {
 
-using HandlerMap = std::map<std::string, OperationHandler>;
-void addRegionOperations(HandlerMap& handlers);  // region_operations.cpp
-void addCutOperations(HandlerMap& handlers);     // cut/cut_operations.cpp
-void addSketchOperations(HandlerMap& handlers);  // sketch/sketch_operations.cpp
-
 namespace {
 
+// Empty until the modules register their operations (cutaway::registerBuiltinOperations() in
+// cutaway/operations.h, or one module's registerXOperations()): the model knows none of them.
 struct Registry {
   std::mutex mutex;
-  HandlerMap handlers;
+  std::map<std::string, OperationHandler> handlers;
 };
 
-// Built on first use, with the built-in operations added explicitly (static self-registration
-// would be dropped by the linker from a static library).
 Registry& registry() {
-  static Registry* r = [] {
-    auto* reg = new Registry;
-    addRegionOperations(reg->handlers);
-    addCutOperations(reg->handlers);
-    addSketchOperations(reg->handlers);
-    return reg;
-  }();
+  static Registry* r = new Registry;  // never destroyed: handlers may run during static teardown
   return *r;
 }
 
@@ -57,6 +46,7 @@ void applyOperation(Model& model, const Operation& op, const OperationContext& c
     if (it == reg.handlers.end()) {
       std::string known;
       for (const auto& [name, h] : reg.handlers) known += (known.empty() ? "" : ", ") + name;
+      if (known.empty()) known = "none: call cutaway::registerBuiltinOperations() first";
       throw Error(ErrorCode::InvalidArgument, "unknown operation '" + op.type + "' (known: " + known + ")");
     }
     handler = it->second;

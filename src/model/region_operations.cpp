@@ -12,10 +12,9 @@
 #include "cutaway/io/mesh_io.h"
 #include "cutaway/model/operation.h"
 #include "cutaway/model/params.h"
+#include "cutaway/model/region_operations.h"
 
 namespace cutaway::model {
-
-using HandlerMap = std::map<std::string, OperationHandler>;
 
 namespace {
 
@@ -142,14 +141,14 @@ void transformRegion(Model& model, const Operation& op, const OperationContext&)
 
 }  // namespace
 
-void addRegionOperations(HandlerMap& h) {
-  h["add_primitive"] = addPrimitive;
-  h["import_mesh"] = importMesh;
-  h["set_material"] = setMaterial;
-  h["set_flags"] = setFlags;
-  h["rename_region"] = renameRegion;
-  h["remove_region"] = removeRegion;
-  h["transform_region"] = transformRegion;
+void registerRegionOperations() {
+  registerOperation("add_primitive", addPrimitive);
+  registerOperation("import_mesh", importMesh);
+  registerOperation("set_material", setMaterial);
+  registerOperation("set_flags", setFlags);
+  registerOperation("rename_region", renameRegion);
+  registerOperation("remove_region", removeRegion);
+  registerOperation("transform_region", transformRegion);
 }
 
 }  // namespace cutaway::model

@@ -272,10 +272,7 @@ struct Renderer::Impl {
         const Color c{vc.r * base.r, vc.g * base.g, vc.b * base.b, vc.a * base.a};
         Eigen::Vector2f uv(0, 0);
         if (tex >= 0) {
-          const auto& gt = r.groupTextures[std::size_t(tex)];
-          const Vec2 q((p - gt.origin).dot(gt.u), (p - gt.origin).dot(gt.v));
-          const Vec2 size = (gt.hi - gt.lo).cwiseMax(Vec2::Constant(1e-300));
-          uv = Eigen::Vector2f(float((q.x() - gt.lo.x()) / size.x()), float(1.0 - (q.y() - gt.lo.y()) / size.y()));
+          uv = r.groupTextures[std::size_t(tex)].uv(p);
         }
         const float vtx[12] = {float(p.x()), float(p.y()), float(p.z()), float(n.x()), float(n.y()), float(n.z()), c.r, c.g, c.b, c.a, uv.x(), uv.y()};
         data.insert(data.end(), vtx, vtx + 12);
@@ -413,8 +410,9 @@ void Renderer::setModel(const model::Model& model) {
   // Ghosts change only with deactivation; re-upload them when they do.
   std::vector<Impl::GpuMesh> ghosts;
   for (const auto& r : model.regions()) {
-    if (!r.visible || r.deactivated || !r.ghostSurface || r.ghostSurface->empty()) continue;
-    auto it = std::find_if(mImpl->ghosts.begin(), mImpl->ghosts.end(), [&](const Impl::GpuMesh& g) { return g.source == r.ghostSurface.get(); });
+    const auto ghostSurface = r.derived.get<model::GhostSurface>();
+    if (!r.visible || r.deactivated || !ghostSurface || ghostSurface->mesh.empty()) continue;
+    auto it = std::find_if(mImpl->ghosts.begin(), mImpl->ghosts.end(), [&](const Impl::GpuMesh& g) { return g.source == &ghostSurface->mesh; });
     if (it != mImpl->ghosts.end()) {
       ghosts.push_back(*it);
       it->source = nullptr;
@@ -422,7 +420,7 @@ void Renderer::setModel(const model::Model& model) {
       it->textures.clear();
     } else {
       model::Region ghost = r;
-      ghost.surface = r.ghostSurface;
+      ghost.surface = std::shared_ptr<const geometry::Mesh>(ghostSurface, &ghostSurface->mesh);
       ghost.groupColors.clear();
       ghost.groupTextures.clear();
       ghosts.push_back(mImpl->upload(ghost));

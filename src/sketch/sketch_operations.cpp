@@ -1,7 +1,8 @@
 // Document operations of sketch modeling (owada2003): create, cut, deactivate, reactivate.
 
+#include "cutaway/sketch/sketch_operations.h"
+
 #include <algorithm>
-#include <map>
 
 #include "cutaway/error.h"
 #include "cutaway/model/operation.h"
@@ -9,11 +10,15 @@
 #include "cutaway/sketch/extrude.h"
 #include "cutaway/sketch/sketch_volume.h"
 
-namespace cutaway::model {
-
-using HandlerMap = std::map<std::string, OperationHandler>;
+namespace cutaway::sketch {
 
 namespace {
+
+using model::Model;
+using model::Operation;
+using model::OperationContext;
+using model::Params;
+using model::Region;
 
 const geometry::Camera& requireCamera(const Operation& op) {
   if (!op.camera) throw Error(ErrorCode::InvalidArgument, "a '" + op.type + "' operation needs the camera its strokes were drawn in");
@@ -21,59 +26,60 @@ const geometry::Camera& requireCamera(const Operation& op) {
 }
 
 // Re-extracts the region's surface from its active volume; `active` passes one an operation
-// has already computed (it must equal sketch::activeVolume(r)).
+// has already computed (it must equal activeVolume(r)).
 void rebuild(Region& r, const Params& p, const volume::ScalarGrid* active = nullptr) {
   const int smooth = p.integer("smooth_iterations", 10, 0, 100);
   // A private copy of the cache: undo snapshots keep theirs (copies share the block results).
-  auto cache = r.surfaceCache ? std::make_shared<volume::SurfaceCache>(*r.surfaceCache) : std::make_shared<volume::SurfaceCache>();
-  r.surface = std::make_shared<const geometry::Mesh>(
-      sketch::sketchSurface(active ? *active : sketch::activeVolume(r), smooth, cache.get()));
-  r.surfaceCache = std::move(cache);
+  const auto previous = r.derived.get<volume::SurfaceCache>();
+  auto cache = previous ? std::make_shared<volume::SurfaceCache>(*previous) : std::make_shared<volume::SurfaceCache>();
+  r.surface = std::make_shared<const geometry::Mesh>(sketchSurface(active ? *active : activeVolume(r), smooth, cache.get()));
+  r.derived.set<volume::SurfaceCache>(std::move(cache));
   // While parts are hidden, keep the whole solid's surface for the broken silhouette lines.
-  r.ghostSurface = r.deactivatedParts.empty() ? nullptr : std::make_shared<const geometry::Mesh>(sketch::sketchSurface(*r.volume, smooth));
+  r.derived.set<model::GhostSurface>(
+      r.deactivatedParts.empty() ? nullptr : std::make_shared<const model::GhostSurface>(model::GhostSurface{sketchSurface(*r.volume, smooth)}));
 }
 
 void create(Model& model, const Operation& op, const OperationContext&) {
   Params p(op.params);
   const geometry::Camera& camera = requireCamera(op);
   if (op.strokes.empty()) throw Error(ErrorCode::InvalidStroke, "create needs at least one closed contour stroke");
-  sketch::InflateOptions io;
+  InflateOptions io;
   io.thickness = p.number("thickness", 1.0, 1e-3, 10.0);
-  const sketch::HeightField field = sketch::inflate(op.strokes, io);
-  const std::string name = p.string("region", "body");
+  const HeightField field = inflate(op.strokes, io);
+  const std::string name = p.string("region", kDefaultRegion);
   const Vec3 anchor = p.vec3("anchor", camera.target);
   if (!model.find(name)) {
     Region r;
     r.name = name;
     r.material.color = p.color("color", Color{0.93f, 0.62f, 0.45f, 1});
-    r.volume = sketch::makeSketchGrid(field, camera, anchor, p.integer("resolution", 256, 16, volume::kMaxGridResolution),
+    r.volume = makeSketchGrid(field, camera, anchor, p.integer("resolution", 256, 16, volume::kMaxGridResolution),
                                       p.number("domain", 0.0, 0.0, 1e9));
     model.add(std::move(r));
   }
   Region& r = model.region(name);
   if (!r.volume) throw Error(ErrorCode::InvalidArgument, "region '" + name + "' has no volume to add to");
-  if (sketch::addInflated(*r.volume, field, camera, anchor) == 0)
+  if (addInflated(*r.volume, field, camera, anchor) == 0)
     throw Error(ErrorCode::InvalidStroke, "the contours lie outside region '" + name + "'s volume; nothing was added");
   rebuild(r, p);
 }
 
-void cut(Model& model, const Operation& op, const OperationContext&) {
+void cutOp(Model& model, const Operation& op, const OperationContext&) {
   Params p(op.params);
   const geometry::Camera& camera = requireCamera(op);
   if (op.strokes.size() != 1) throw Error(ErrorCode::InvalidStroke, "cut takes exactly one stroke, got " + std::to_string(op.strokes.size()));
   op.strokes[0].validate(2);
   if (op.strokes[0].selfIntersects()) throw Error(ErrorCode::InvalidStroke, "the cut stroke crosses itself");
-  Region& r = model.region(p.string("region", "body"));
+  Region& r = model.region(p.string("region", kDefaultRegion));
   if (!r.volume) throw Error(ErrorCode::InvalidArgument, "region '" + r.name + "' has no volume to cut");
   const int side = p.string("side", "left") == "right" ? -1 : 1;
   // Cut what the user sees: the active volume, so deactivated parts are not cut unseen.
-  volume::ScalarGrid visible = sketch::activeVolume(r);
-  if (sketch::cutScreenRegion(visible, op.strokes[0], camera, side) == 0)
+  volume::ScalarGrid visible = activeVolume(r);
+  if (cutScreenRegion(visible, op.strokes[0], camera, side) == 0)
     throw Error(ErrorCode::InvalidStroke, "the cut stroke misses region '" + r.name + "': nothing lies on its " + (side > 0 ? "left" : "right"));
   // Apply the same cut to the stored volume (hidden parts stay as they are where not cut).
   // Cuts and masks are both max with a clamped distance, so their order does not matter and
   // `visible` is already the new active volume.
-  sketch::cutScreenRegion(*r.volume, op.strokes[0], camera, side);
+  cutScreenRegion(*r.volume, op.strokes[0], camera, side);
   rebuild(r, p, &visible);
 }
 
@@ -81,7 +87,7 @@ void deactivate(Model& model, const Operation& op, const OperationContext&) {
   Params p(op.params);
   const geometry::Camera& camera = requireCamera(op);
   if (op.strokes.size() != 1) throw Error(ErrorCode::InvalidStroke, "deactivate takes exactly one stroke, got " + std::to_string(op.strokes.size()));
-  Region& r = model.region(p.string("region", "body"));
+  Region& r = model.region(p.string("region", kDefaultRegion));
   if (!r.volume) throw Error(ErrorCode::InvalidArgument, "region '" + r.name + "' has no volume");
   int side = 0;
   geometry::Stroke line = op.strokes[0];
@@ -91,28 +97,28 @@ void deactivate(Model& model, const Operation& op, const OperationContext&) {
     side = p.string("side") == "right" ? -1 : 1;
   } else {
     // The corner at the end of the stroke picks the side: the tail points into it.
-    const sketch::CutStrokeMeaning meaning = sketch::classifyCutStroke(op.strokes[0]);
+    const CutStrokeMeaning meaning = classifyCutStroke(op.strokes[0]);
     if (!meaning.deactivate) throw Error(ErrorCode::InvalidStroke, "a deactivate stroke needs a corner at its end (or the parameter 'side')");
     side = meaning.side;
     line = meaning.line;
   }
-  volume::ScalarGrid probe = sketch::activeVolume(r);
-  if (sketch::cutScreenRegion(probe, line, camera, side) == 0)
+  volume::ScalarGrid probe = activeVolume(r);
+  if (cutScreenRegion(probe, line, camera, side) == 0)
     throw Error(ErrorCode::InvalidStroke, "the deactivate stroke misses region '" + r.name + "'");
-  r.deactivatedParts.push_back(ScreenMask{line, camera, side});
+  r.deactivatedParts.push_back(model::ScreenMask{line, camera, side});
   rebuild(r, p, &probe);  // the probe is the active volume with the new mask
 }
 
 void reactivate(Model& model, const Operation& op, const OperationContext&) {
   Params p(op.params);
-  Region& r = model.region(p.string("region", "body"));
+  Region& r = model.region(p.string("region", kDefaultRegion));
   if (r.deactivatedParts.empty()) throw Error(ErrorCode::InvalidArgument, "region '" + r.name + "' has nothing deactivated");
   r.deactivatedParts.clear();
   rebuild(r, p);
 }
 
 // The camera of the second stage: recorded in params.second_camera, or the automatic rotation.
-geometry::Camera secondCamera(const Operation& op, const sketch::SurfaceContour& contour) {
+geometry::Camera secondCamera(const Operation& op, const SurfaceContour& contour) {
   if (op.params.contains("second_camera")) {
     try {
       return op.params.at("second_camera").get<geometry::Camera>();
@@ -120,7 +126,7 @@ geometry::Camera secondCamera(const Operation& op, const sketch::SurfaceContour&
       throw Error(ErrorCode::InvalidArgument, std::string("parameter 'second_camera': ") + e.what());
     }
   }
-  return sketch::cameraForExtrusion(*op.camera, contour);
+  return cameraForExtrusion(*op.camera, contour);
 }
 
 void extrudeOp(Model& model, const Operation& op, const OperationContext&) {
@@ -128,17 +134,17 @@ void extrudeOp(Model& model, const Operation& op, const OperationContext&) {
   const geometry::Camera& camera = requireCamera(op);
   if (op.strokes.size() != 2)
     throw Error(ErrorCode::InvalidStroke, "extrude takes two strokes (the contour on the surface, then the silhouette), got " + std::to_string(op.strokes.size()));
-  Region& r = model.region(p.string("region", "body"));
+  Region& r = model.region(p.string("region", kDefaultRegion));
   if (!r.volume) throw Error(ErrorCode::InvalidArgument, "region '" + r.name + "' has no volume");
-  const volume::ScalarGrid active = sketch::activeVolume(r);
-  const sketch::SurfaceContour contour = sketch::projectOntoSurface(active, op.strokes[0], camera);
+  const volume::ScalarGrid active = activeVolume(r);
+  const SurfaceContour contour = projectOntoSurface(active, op.strokes[0], camera);
   const geometry::Camera second = secondCamera(op, contour);
   // The Extrusion/Sweep button of the paper: a second stroke whose ends are not near the ends
   // of the edge-on contour is a sweep path instead.
-  if (sketch::isExtrusionStroke(second, contour, op.strokes[1], p.number("end_tolerance_px", 40.0, 0.0, 1e4)))
-    sketch::extrude(*r.volume, contour, second, op.strokes[1]);
+  if (isExtrusionStroke(second, contour, op.strokes[1], p.number("end_tolerance_px", 40.0, 0.0, 1e4)))
+    extrude(*r.volume, contour, second, op.strokes[1]);
   else
-    sketch::sweep(*r.volume, {contour}, second, op.strokes[1]);
+    sweep(*r.volume, {contour}, second, op.strokes[1]);
   rebuild(r, p);
 }
 
@@ -148,10 +154,10 @@ void loopExtrudeOp(Model& model, const Operation& op, const OperationContext&) {
   if (op.strokes.size() != 2)
     throw Error(ErrorCode::InvalidStroke, "loop_extrude takes two strokes (the contour on the exposed face, then the surrounding loop), got " +
                                               std::to_string(op.strokes.size()));
-  Region& r = model.region(p.string("region", "body"));
+  Region& r = model.region(p.string("region", kDefaultRegion));
   if (!r.volume) throw Error(ErrorCode::InvalidArgument, "region '" + r.name + "' has no volume");
-  const sketch::SurfaceContour contour = sketch::projectOntoSurface(sketch::activeVolume(r), op.strokes[0], camera);
-  sketch::loopExtrude(*r.volume, contour, secondCamera(op, contour), op.strokes[1]);
+  const SurfaceContour contour = projectOntoSurface(activeVolume(r), op.strokes[0], camera);
+  loopExtrude(*r.volume, contour, secondCamera(op, contour), op.strokes[1]);
   rebuild(r, p);
 }
 
@@ -160,25 +166,25 @@ void sweepOp(Model& model, const Operation& op, const OperationContext&) {
   const geometry::Camera& camera = requireCamera(op);
   if (op.strokes.size() < 2)
     throw Error(ErrorCode::InvalidStroke, "sweep takes one or more contours and then the path stroke, got " + std::to_string(op.strokes.size()) + " stroke(s)");
-  Region& r = model.region(p.string("region", "body"));
+  Region& r = model.region(p.string("region", kDefaultRegion));
   if (!r.volume) throw Error(ErrorCode::InvalidArgument, "region '" + r.name + "' has no volume");
-  const volume::ScalarGrid active = sketch::activeVolume(r);
-  std::vector<sketch::SurfaceContour> contours;
-  for (std::size_t i = 0; i + 1 < op.strokes.size(); ++i) contours.push_back(sketch::projectOntoSurface(active, op.strokes[i], camera));
-  sketch::sweep(*r.volume, contours, secondCamera(op, sketch::outermostContour(contours)), op.strokes.back());
+  const volume::ScalarGrid active = activeVolume(r);
+  std::vector<SurfaceContour> contours;
+  for (std::size_t i = 0; i + 1 < op.strokes.size(); ++i) contours.push_back(projectOntoSurface(active, op.strokes[i], camera));
+  sweep(*r.volume, contours, secondCamera(op, outermostContour(contours)), op.strokes.back());
   rebuild(r, p);
 }
 
 }  // namespace
 
-void addSketchOperations(HandlerMap& h) {
-  h["extrude"] = extrudeOp;
-  h["loop_extrude"] = loopExtrudeOp;
-  h["sweep"] = sweepOp;
-  h["create"] = create;
-  h["cut"] = cut;
-  h["deactivate"] = deactivate;
-  h["reactivate"] = reactivate;
+void registerSketchOperations() {
+  model::registerOperation("extrude", extrudeOp);
+  model::registerOperation("loop_extrude", loopExtrudeOp);
+  model::registerOperation("sweep", sweepOp);
+  model::registerOperation("create", create);
+  model::registerOperation("cut", cutOp);
+  model::registerOperation("deactivate", deactivate);
+  model::registerOperation("reactivate", reactivate);
 }
 
-}  // namespace cutaway::model
+}  // namespace cutaway::sketch

@@ -59,7 +59,7 @@ TEST(Renderer, DeactivatedPartsShowBrokenSilhouettes) {
   model::Model withGhost;
   model::Region r = m.regions()[0];
   r.surface = std::make_shared<const geometry::Mesh>(geometry::makeUvSphere(0.5, 48, 24));
-  r.ghostSurface = std::make_shared<const geometry::Mesh>(geometry::makeUvSphere(1.0, 64, 32));
+  r.derived.set(std::make_shared<const model::GhostSurface>(model::GhostSurface{geometry::makeUvSphere(1.0, 64, 32)}));
   withGhost.add(r);
   geometry::Camera cam = geometry::Camera::framing(Vec3(-1, -1, -1), Vec3(1, 1, 1), 0, 0, 240, 240);
   auto darkOnRing = [&](const io::Image& img) {
@@ -76,7 +76,7 @@ TEST(Renderer, DeactivatedPartsShowBrokenSilhouettes) {
   };
   const int dashed = darkOnRing(render::renderHeadless(withGhost, cam));
   model::Model noGhost;
-  r.ghostSurface.reset();
+  r.derived.reset<model::GhostSurface>();
   noGhost.add(r);
   const int plain = darkOnRing(render::renderHeadless(noGhost, cam));
   EXPECT_GT(dashed, 40) << "broken lines along the hidden outline";

@@ -108,7 +108,7 @@ TEST_F(SketchToolTest, ACorneredStrokeDeactivatesAndDrawsTheHiddenPartDashed) {
   }());
   ASSERT_EQ(lastOp(), "deactivate") << app.errorMessage();
   EXPECT_EQ(body().deactivatedParts.size(), 1u);
-  EXPECT_TRUE(body().ghostSurface) << "no whole-solid surface for the broken silhouettes";
+  EXPECT_TRUE(body().derived.get<model::GhostSurface>()) << "no whole-solid surface for the broken silhouettes";
   settle();
   EXPECT_NO_THROW(app.camera().validate());
   app.command("reactivate");

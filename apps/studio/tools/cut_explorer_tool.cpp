@@ -14,6 +14,7 @@
 #include "../studio_app.h"
 #include "../tool.h"
 #include "cutaway/cut/model_cut.h"
+#include "cutaway/cut/cut_settings.h"
 #include "cutaway/cut/plane_cut.h"
 #include "cutaway/io/image.h"
 #include "cutaway/error.h"
@@ -264,36 +265,29 @@ class CutExplorerTool final : public Tool {
     return mPreview.has_value();
   }
 
-  // The same options the recorded plane_cut operation gives (cutOperation()).
-  cut::ModelCutOptions cutterOptions() const {
-    cut::ModelCutOptions o;
-    if (mInner != InnerMode::PerRegion) o.fillInner = mInner == InnerMode::Filled;
-    if (!mImages[0].empty() && !mImages[1].empty() && !mImages[2].empty()) {
-      auto images = std::make_shared<cut::OrthoImages>();
-      images->x = io::loadImage(mImages[0]);
-      images->y = io::loadImage(mImages[1]);
-      images->z = io::loadImage(mImages[2]);
-      o.images = std::move(images);
-      o.capGrid = mGrid;
+  // What the user set, as the cut module reads it: the planes as dragged (normalized for the
+  // Document), the inner mode, the three images with their absolute paths.
+  cut::CutSettings settings(bool normalizedPlanes) const {
+    cut::CutSettings s;
+    for (const auto& p : mPlanes) {
+      const double len = normalizedPlanes ? p.normal.norm() : 1.0;
+      s.planes.push_back(cut::Plane{p.normal / len, p.offset / len});
     }
-    return o;
+    if (mInner != InnerMode::PerRegion) s.fillInner = mInner == InnerMode::Filled;
+    if (!mImages[0].empty() && !mImages[1].empty() && !mImages[2].empty()) {
+      s.capImages = {std::filesystem::absolute(mImages[0]), std::filesystem::absolute(mImages[1]), std::filesystem::absolute(mImages[2])};
+      s.capGrid = mGrid;
+    }
+    return s;
   }
+
+  // The same options the recorded plane_cut operation gives (cutOperation()).
+  cut::ModelCutOptions cutterOptions() const { return cut::modelCutOptions(settings(false)); }
 
   model::Operation cutOperation() const {
     model::Operation op;
     op.type = "plane_cut";
-    nlohmann::json planes = nlohmann::json::array();
-    for (const auto& p : mPlanes) {
-      const double len = p.normal.norm();
-      planes.push_back({p.normal.x() / len, p.normal.y() / len, p.normal.z() / len, p.offset / len});
-    }
-    op.params["planes"] = planes;
-    if (mInner != InnerMode::PerRegion) op.params["fill_inner"] = mInner == InnerMode::Filled;
-    if (!mImages[0].empty() && !mImages[1].empty() && !mImages[2].empty()) {
-      op.params["cap_images"] = {std::filesystem::absolute(mImages[0]).string(), std::filesystem::absolute(mImages[1]).string(),
-                                 std::filesystem::absolute(mImages[2]).string()};
-      op.params["cap_grid"] = mGrid;
-    }
+    op.params = cut::cutParams(settings(true));
     return op;
   }
 

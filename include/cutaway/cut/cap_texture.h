@@ -73,6 +73,12 @@ class CapTexturer {
   /// sizes out of range or an empty image.
   const CapTexture& texture(const geometry::Mesh& mesh, std::uint32_t group, const PlaneFrame& frame, const CapMaterial& material,
                             const CapTextureOptions& options = {});
+  /// Sizes the buffers for a columns x rows grid now (mapping their pages in one call), so the
+  /// first texture() of that size does not pay for fresh memory: a prepared cutter calls it.
+  void reserve(int columns, int rows);
+  /// Moves the last texture's image out (to hand it to a Model without a copy); the next
+  /// texture() allocates a new one.
+  io::Image takeImage();
 
  private:
   CapTexture mTexture;

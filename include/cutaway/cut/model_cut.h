@@ -30,6 +30,15 @@ struct ModelCutOptions {
   int capGrid = 256;  ///< texels on each side of a cap texture, 1..4096
 };
 
+/// Figures of one ModelCutter::cut(), for `cutaway cut --json` and the plane_cut report.
+struct ModelCutReport {
+  CapStats stats;                  ///< of the outer region's cut
+  std::size_t filledInner = 0;     ///< inner regions left as filled, capped solids
+  std::size_t coveredTexels = 0;   ///< texels the first plane's cap texture covers (0: none)
+  double geometryMs = 0;           ///< the plane cuts of every region
+  double textureMs = 0;            ///< the cap textures
+};
+
 class ModelCutter {
  public:
   /// Prepares the cut of `model`'s regions. Throws Error(InvalidArgument) naming a missing
@@ -45,7 +54,8 @@ class ModelCutter {
   /// become invisible. 1 to 3 planes; throws Error(InvalidArgument) when the planes remove all
   /// of the outer region. On a throw `model` is unchanged. Keeps the cuts' working buffers from
   /// call to call (only the meshes handed to `model` are allocated), so one thread at a time.
-  void cut(const std::vector<Plane>& planes, model::Model& model) const;
+  /// `report`, when given, receives the cut's figures.
+  void cut(const std::vector<Plane>& planes, model::Model& model, ModelCutReport* report = nullptr) const;
 
  private:
   struct Impl;

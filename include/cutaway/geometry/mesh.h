@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "cutaway/geometry/types.h"
+#include "cutaway/hash.h"
 
 namespace cutaway::geometry {
 
@@ -58,6 +59,12 @@ struct Mesh {
   Mesh extractGroup(std::uint32_t group) const;
   /// Sets every vertex color.
   void setColor(const Color& c);
+  /// Drops the normals, colors, UVs and group names (keeping their capacity), leaving the
+  /// positions, triangles and groups: the geometry that cutting and extraction read.
+  void clearAttributes();
+  /// Adds every array (positions, triangles, attributes, group names) to `d`: equal digests
+  /// mean bit-identical meshes.
+  void digest(Digest& d) const;
 
   bool operator==(const Mesh&) const = default;
 };

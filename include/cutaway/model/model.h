@@ -12,8 +12,8 @@
 #include "cutaway/geometry/stroke.h"
 #include "cutaway/hash.h"
 #include "cutaway/io/image.h"
+#include "cutaway/model/derived.h"
 #include "cutaway/volume/grid.h"
-#include "cutaway/volume/surface_extraction.h"
 
 namespace cutaway::model {
 
@@ -32,6 +32,10 @@ struct ScreenMask {
   int side = 1;
 };
 
+/// Texture coordinate of the plane point q in a texture spanning [lo, hi] of the plane (glTF
+/// convention: v runs down from the top row, so v is flipped). A zero extent counts as tiny.
+Eigen::Vector2f planeTextureUv(const Vec2& q, const Vec2& lo, const Vec2& hi);
+
 /// A texture on the triangles of one surface group, mapped by a plane frame: the texture
 /// coordinate of point p is ((p - origin) . (u, v) - lo) / (hi - lo), v flipped (a cut cap).
 struct GroupTexture {
@@ -39,8 +43,16 @@ struct GroupTexture {
   std::shared_ptr<const io::Image> image;
   Vec3 origin = Vec3::Zero(), u = Vec3::UnitX(), v = Vec3::UnitY();
   Vec2 lo = Vec2::Zero(), hi = Vec2::Ones();
+
+  /// Coordinates of p in the plane frame (origin, u, v).
+  Vec2 planePoint(const Vec3& p) const { return Vec2((p - origin).dot(u), (p - origin).dot(v)); }
+  /// Texture coordinate of a point on the textured triangles.
+  Eigen::Vector2f uv(const Vec3& p) const { return planeTextureUv(planePoint(p), lo, hi); }
 };
 
+/// What a region is: its name, material, shape (a closed surface and/or a volume), flags, and
+/// the colors and textures an operation gave its surface groups. Everything here is content
+/// (Model::digest() covers it); what is recomputable from it lives in `derived`.
 struct Region {
   std::string name;  ///< unique within a Model, non-empty
   Material material;
@@ -54,19 +66,16 @@ struct Region {
   /// it is; the surface shows the volume minus these screen regions.
   std::vector<ScreenMask> deactivatedParts;
   bool hollowWhenCut = false;  ///< shown as a hole rather than a filled section when cut
-  /// Derived, not content: the whole stored volume's surface while parts are deactivated;
-  /// renderers draw its silhouette as broken lines (owada2003 section 3.3).
-  std::shared_ptr<const geometry::Mesh> ghostSurface;
-  /// Derived, not content: the block results of the last surface extraction of `volume`, so the
-  /// next operation re-extracts only the bricks it touched. Not part of the digest.
-  std::shared_ptr<const volume::SurfaceCache> surfaceCache;
   /// Optional colors by surface triangle group (e.g. outer, inner walls, caps after a cut);
   /// groups past the end use the material color.
   std::vector<Color> groupColors;
   /// Optional textures by surface triangle group (cut caps); drawn instead of the color.
   std::vector<GroupTexture> groupTextures;
 
-  /// Digest of all content (name, material, flags, surface, volume).
+  /// Recomputable data kept for later operations and renderers; not content, not digested.
+  DerivedData derived;
+
+  /// Digest of all content (everything above but `derived`).
   void digest(Digest& d) const;
 };
 
@@ -92,8 +101,10 @@ class Model {
   geometry::Box3 bounds() const;
   /// Total triangles over region surfaces.
   std::size_t triangleCount() const;
-  /// 64-bit digest of everything in the model; equal digests mean bit-identical models.
+  /// 64-bit digest of the content of the model; equal digests mean bit-identical models.
   std::uint64_t digest() const;
+  /// Digest of the regions' derived data (DerivedData::digest), for tests of caches.
+  std::uint64_t derivedDigest() const;
 
  private:
   std::vector<Region> mRegions;

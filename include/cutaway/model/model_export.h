@@ -1,7 +1,10 @@
 #pragma once
-/// Export of a whole Model to mesh files: one part per visible region, in its color.
+/// Export of a whole Model to mesh files, with what operations gave its surface groups (a cut
+/// region's wall and cap colors, its textured caps).
 
 #include <filesystem>
+#include <memory>
+#include <string>
 #include <vector>
 
 #include "cutaway/io/mesh_io.h"
@@ -9,10 +12,26 @@
 
 namespace cutaway::model {
 
-/// The visible, active regions with a surface, as export parts (pointers into `model`).
-std::vector<io::MeshPart> exportParts(const Model& model);
-/// Writes the model by file extension (.obj, .ply, .stl, .glb), atomically.
-/// Throws Error(InvalidArgument) when no region has a visible surface.
+/// The visible, active regions as parts to export. A region without group colors or textures
+/// is one part in its material color, sharing its surface. A region with them (a cut region)
+/// is one part per triangle group, in the group's color: "<region>" for group 0, then
+/// "<region>-<group name>" (or "-<group index>" where the surface names no groups); a textured
+/// group (a cut cap) gets UVs from its GroupTexture's plane frame and the texture.
+struct ExportScene {
+  struct Part {
+    std::string name;
+    std::shared_ptr<const geometry::Mesh> mesh;
+    Color color;
+    std::shared_ptr<const io::Image> texture;  ///< null: plain color
+  };
+  std::vector<Part> parts;
+  /// Views of the parts for io::saveMesh and friends (valid while the scene lives).
+  std::vector<io::MeshPart> meshParts() const;
+};
+ExportScene exportScene(const Model& model);
+
+/// Writes the model's export scene by file extension (.obj, .ply, .stl, .glb; textures in glb
+/// only), atomically. Throws Error(InvalidArgument) when no region has a visible surface.
 void exportModel(const Model& model, const std::filesystem::path& path);
 
 }  // namespace cutaway::model

@@ -1,6 +1,8 @@
 #pragma once
 /// The registry of Document operations. Each operation type is one handler that reads its
-/// parameters and strokes and edits the Model; later modules register theirs here.
+/// parameters and strokes and edits the Model. The registry starts empty: each module registers
+/// its own (model::registerRegionOperations(), sketch::registerSketchOperations(), ...), and
+/// cutaway::registerBuiltinOperations() (cutaway/operations.h) registers them all.
 
 #include <filesystem>
 #include <functional>
@@ -14,6 +16,9 @@ namespace cutaway::model {
 /// What a handler may read besides the operation itself.
 struct OperationContext {
   std::filesystem::path baseDir;  ///< where relative paths resolve from
+  /// Where a handler may write figures about what it did (counts, "ms" timings), for the CLI's
+  /// --json output and Studio's status line; null: nobody asks.
+  nlohmann::json* report = nullptr;
 };
 
 /// Edits `model` as `op` says. Handlers validate first and throw cutaway::Error naming the

@@ -11,6 +11,7 @@
 #include "cutaway/model/model.h"
 #include "cutaway/sketch/inflate.h"
 #include "cutaway/volume/grid.h"
+#include "cutaway/volume/surface_extraction.h"
 
 namespace cutaway::sketch {
 

@@ -1,0 +1,20 @@
+#include "cutaway/operations.h"
+
+#include <mutex>
+
+#include "cutaway/cut/cut_operations.h"
+#include "cutaway/model/region_operations.h"
+#include "cutaway/sketch/sketch_operations.h"
+
+namespace cutaway {
+
+void registerBuiltinOperations() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    model::registerRegionOperations();
+    sketch::registerSketchOperations();
+    cut::registerCutOperations();
+  });
+}
+
+}  // namespace cutaway
