@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 
 #include "cutaway/error.h"
@@ -150,7 +151,10 @@ int main(int argc, char** argv) {
     std::cerr << "cutaway-studio: --size must be WxH with W in [320, 8192] and H in [240, 8192], got '" << size << "'\n";
     return 2;
   }
-  std::array<fs::path, 3> images;
+  StudioSettings settings;
+  // Only the window layer reads the environment; the logic gets it as settings.
+  settings.trace = std::getenv("CUTAWAY_STUDIO_TRACE") != nullptr;
+  std::array<fs::path, 3>& images = settings.capImages;
   if (!capImages.empty()) {
     std::stringstream ss(capImages);
     std::string item;
@@ -208,14 +212,12 @@ int main(int argc, char** argv) {
     options.viewWidth = fw;
     options.viewHeight = fh;
     options.sketchResolution = resolution;
-    StudioApp app(options);
+    StudioApp app(options, settings);
     gApp = &app;
     // A Document opens in the background (the window shows its progress); meshes import at once.
     if (!documents.empty()) app.open(documents[0]);
     for (const auto& f : meshes) app.importMesh(f);
     if (!meshes.empty()) app.frame();
-    if (!capImages.empty())
-      for (auto& t : app.tools()) setCutImages(*t, images);
     if (cutTool) app.setTool(1);
 
     glfwSetMouseButtonCallback(window, onMouseButton);

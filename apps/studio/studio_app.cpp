@@ -45,7 +45,7 @@ void absolutizePaths(model::Document& doc) {
 
 }  // namespace
 
-StudioApp::StudioApp(StudioOptions options) : mOptions(std::move(options)) {
+StudioApp::StudioApp(StudioOptions options, StudioSettings settings) : mOptions(std::move(options)), mSettings(std::move(settings)) {
   mHome = mOptions.home.empty() ? defaultHome() : mOptions.home;
   std::error_code ec;
   fs::create_directories(mHome, ec);
@@ -54,9 +54,15 @@ StudioApp::StudioApp(StudioOptions options) : mOptions(std::move(options)) {
   mCamera.height = std::max(1, mOptions.viewHeight);
   mCamera.eye = Vec3(0, 0, 6);
   mTools = makeTools();
+  for (auto& t : mTools) t->settingsChanged(*this);
   loadRecent();
   mRecoveryOffered = fs::exists(recoveryPath(), ec);
   tool().activated(*this);
+}
+
+void StudioApp::setSettings(StudioSettings settings) {
+  mSettings = std::move(settings);
+  for (auto& t : mTools) t->settingsChanged(*this);
 }
 
 StudioApp::~StudioApp() {
@@ -74,7 +80,7 @@ const model::Model& StudioApp::displayModel() const {
 bool StudioApp::apply(model::Operation op) {
   // Only the trace needs the operation after a failed apply; keep a copy just then.
   std::optional<model::Operation> traced;
-  if (std::getenv("CUTAWAY_STUDIO_TRACE")) traced = op;
+  if (mSettings.trace) traced = op;
   try {
     mHistory->apply(std::move(op));
   } catch (const std::exception& e) {
@@ -444,7 +450,7 @@ void StudioApp::mouseUp(MouseButton button, double x, double y) {
   mLive.clear();
   if (points.empty()) return;  // cancelled with Esc
   if ((points.back() - Vec2(x, y)).norm() >= 1.5) points.emplace_back(x, y);
-  if (std::getenv("CUTAWAY_STUDIO_TRACE")) {
+  if (mSettings.trace) {
     std::fprintf(stderr, "stroke %zu points:", points.size());
     for (const auto& q : points) std::fprintf(stderr, " %.0f,%.0f", q.x(), q.y());
     std::fprintf(stderr, "\n");

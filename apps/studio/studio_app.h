@@ -15,6 +15,7 @@
 
 #include "cutaway/geometry/camera.h"
 #include "cutaway/model/history.h"
+#include "studio_settings.h"
 #include "tool.h"
 #include "view_navigation.h"
 
@@ -39,10 +40,13 @@ struct PendingAction {
 
 class StudioApp {
  public:
-  explicit StudioApp(StudioOptions options = {});
+  explicit StudioApp(StudioOptions options = {}, StudioSettings settings = {});
   ~StudioApp();
 
   const StudioOptions& options() const { return mOptions; }
+  const StudioSettings& settings() const { return mSettings; }
+  /// Replaces the settings and tells every tool (Tool::settingsChanged()).
+  void setSettings(StudioSettings settings);
 
   // ------------------------------------------------------------------ document
   const model::Model& model() const { return mHistory->model(); }
@@ -183,6 +187,7 @@ class StudioApp {
   void startJob(std::string label, std::function<void(Job&)> work);
 
   StudioOptions mOptions;
+  StudioSettings mSettings;
   std::filesystem::path mHome;
   std::unique_ptr<model::History> mHistory;
   std::filesystem::path mPath;

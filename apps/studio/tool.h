@@ -4,8 +4,6 @@
 /// list of screen-space shapes that the UI draws, so their logic is tested without a window.
 /// Adding a tool: write tools/<name>_tool.cpp with a make function, list it in makeTools().
 
-#include <array>
-#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -76,15 +74,14 @@ class Tool {
   virtual void deactivated(StudioApp& app) {}
   /// The Document changed under the tool (undo, redo, open, new): drop stale pending input.
   virtual void documentChanged(StudioApp& app) {}
+  /// app.settings() was set (at start and on StudioApp::setSettings()).
+  virtual void settingsChanged(StudioApp& app) {}
   /// A model to show instead of the Document's (a live preview), or nullptr.
   virtual const model::Model* preview(const StudioApp& app) const { return nullptr; }
 };
 
 std::unique_ptr<Tool> makeSketchTool();
 std::unique_ptr<Tool> makeCutExplorerTool();
-
-/// Sets the cut explorer's three cap images (x, y, z); other tools ignore it.
-void setCutImages(Tool& tool, const std::array<std::filesystem::path, 3>& images);
 
 /// Every tool, in toolbar order.
 std::vector<std::unique_ptr<Tool>> makeTools();

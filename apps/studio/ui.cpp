@@ -5,7 +5,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <nlohmann/json.hpp>
 
 #include "file_dialog.h"
@@ -362,7 +361,7 @@ bool handleKey(StudioApp& app, UiState& ui, int key, int mods) {
   // (io.WantTextInput alone lags a frame behind a dialog that just closed.)
   const bool typing = fileDialogOpen() || (ImGui::GetIO().WantTextInput && ImGui::IsAnyItemActive());
   if (typing || ImGui::IsPopupOpen(nullptr, ImGuiPopupFlags_AnyPopupId)) {
-    if (std::getenv("CUTAWAY_STUDIO_TRACE")) std::fprintf(stderr, "key %d left to the dialog or text field\n", key);
+    if (app.settings().trace) std::fprintf(stderr, "key %d left to the dialog or text field\n", key);
     return false;
   }
   if (ctrl) {

@@ -214,15 +214,16 @@ class CutExplorerTool final : public Tool {
     if (ImGui::SliderInt("Cap grid", &mGrid, 32, 1024)) invalidateCutter();
   }
 
+  void settingsChanged(StudioApp& app) override {
+    if (app.settings().capImages == mSettingsImages) return;  // keep the images chosen in the panel
+    mSettingsImages = app.settings().capImages;
+    mImages = mSettingsImages;
+    invalidateCutter();
+  }
+
   const model::Model* preview(const StudioApp& app) const override {
     auto* self = const_cast<CutExplorerTool*>(this);
     return self->ensurePreview(app) ? &*mPreview : nullptr;
-  }
-
-  /// For tests and the command line.
-  void setImages(const std::array<std::filesystem::path, 3>& images) {
-    mImages = images;
-    invalidateCutter();
   }
 
  private:
@@ -375,6 +376,7 @@ class CutExplorerTool final : public Tool {
   cut::Plane mStartPlane;
   InnerMode mInner = InnerMode::PerRegion;
   std::array<std::filesystem::path, 3> mImages;
+  std::array<std::filesystem::path, 3> mSettingsImages;  // app.settings().capImages last seen
   int mGrid = 256;
   bool mStale = true;
   std::uint64_t mKey = 0;
@@ -386,9 +388,5 @@ class CutExplorerTool final : public Tool {
 }  // namespace
 
 std::unique_ptr<Tool> makeCutExplorerTool() { return std::make_unique<CutExplorerTool>(); }
-
-void setCutImages(Tool& tool, const std::array<std::filesystem::path, 3>& images) {
-  if (auto* t = dynamic_cast<CutExplorerTool*>(&tool)) t->setImages(images);
-}
 
 }  // namespace cutaway::studio
