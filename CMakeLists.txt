@@ -126,6 +126,7 @@ if(CUTAWAY_BUILD_STUDIO AND CUTAWAY_BUILD_RENDER)
   add_library(cutaway_studio_lib STATIC
     apps/studio/studio_app.cpp
     apps/studio/view_navigation.cpp
+    apps/studio/command.cpp
     apps/studio/tool.cpp
     apps/studio/tools/sketch_tool.cpp
     apps/studio/tools/cut_explorer_tool.cpp

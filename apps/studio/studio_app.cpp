@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <stdexcept>
 #include <nlohmann/json.hpp>
 
 #include "cutaway/error.h"
@@ -496,22 +497,32 @@ void StudioApp::setTool(std::size_t index) {
   touchDisplay();
 }
 
+CommandTable StudioApp::appCommands() {
+  return {
+      {"new", "New", "Ctrl+N", "Start over with an empty document", true, [this] { requestNew(); }},
+      {"undo", "Undo", "Ctrl+Z", "Undo the last operation", canUndo(), [this] { undo(); }},
+      {"redo", "Redo", "Ctrl+Shift+Z", "Redo", canRedo(), [this] { redo(); }},
+      {"frame", "Frame the model", "F", "Fit the model in the view", true, [this] { frame(); }},
+      {"save", "Save", "Ctrl+S", "Save the document", true, [this] { save(); }},
+      {"help", "Shortcuts", "F1", "Show or hide the shortcuts", true, [this] { showHelp = !showHelp; }},
+      {"toon", "Toon shading", "T", "Toon shading on or off", true, [this] { toon = !toon; }},
+      {"lines", "Silhouettes", "L", "Silhouettes on or off", true, [this] { silhouettes = !silhouettes; }},
+      {"quit", "Quit", "Ctrl+Q", "Quit (asks first when there are unsaved changes)", true, [this] { requestQuit(); }},
+  };
+}
+
+Command StudioApp::appCommand(const std::string& name) {
+  for (Command& c : appCommands())
+    if (c.name == name) return std::move(c);
+  throw std::invalid_argument("no Studio command '" + name + "'");
+}
+
 bool StudioApp::command(const std::string& name) {
-  if (name == "new") requestNew();
-  else if (name == "undo") undo();
-  else if (name == "redo") redo();
-  else if (name == "frame") frame();
-  else if (name == "save") save();
-  else if (name == "help") showHelp = !showHelp;
-  else if (name == "toon") toon = !toon;
-  else if (name == "lines") silhouettes = !silhouettes;
-  else if (name == "quit") requestQuit();
-  else {
-    try {
-      return tool().command(*this, name);
-    } catch (const std::exception& e) {
-      error(e.what());
-    }
+  if (runCommand(appCommands(), name)) return true;
+  try {
+    return runCommand(tool().commands(*this), name);
+  } catch (const std::exception& e) {
+    error(e.what());
   }
   return true;
 }

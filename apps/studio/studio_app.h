@@ -156,8 +156,13 @@ class StudioApp {
   const Tool& tool() const { return *mTools[mToolIndex]; }
   std::size_t toolIndex() const { return mToolIndex; }
   void setTool(std::size_t index);
-  /// Global commands ("new", "undo", "redo", "frame", "save", "reactivate"...) and then the
-  /// tool's; returns false for an unknown command.
+  /// Studio's own commands: "new", "undo", "redo", "frame", "save", "help", "toon", "lines",
+  /// "quit".
+  CommandTable appCommands();
+  /// One of appCommands() by name, for a tool to show in its toolbar; throws for an unknown one.
+  Command appCommand(const std::string& name);
+  /// Runs the command `name` of appCommands(), else of the tool's commands() (an exception it
+  /// throws becomes the error message); returns false for an unknown command.
   bool command(const std::string& name);
   /// The status line: the last message, else the tool's hint.
   std::string statusLine() const;

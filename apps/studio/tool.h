@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "command.h"
 #include "cutaway/geometry/stroke.h"
 #include "cutaway/model/model.h"
 
@@ -40,15 +41,6 @@ struct Overlay {
   std::vector<Label> labels;
 };
 
-/// A button a tool shows in the toolbar; pressing it (or its key) sends `command`.
-struct ToolButton {
-  std::string label;
-  std::string command;
-  std::string shortcut;  ///< shown next to the label, e.g. "C"
-  bool enabled = true;
-  std::string tooltip;
-};
-
 class Tool {
  public:
   virtual ~Tool() = default;
@@ -64,9 +56,9 @@ class Tool {
   virtual void pointerUp(StudioApp& app, const Vec2& p) {}
   /// Esc with no stroke in progress: forget pending input. Returns whether there was any.
   virtual bool cancel(StudioApp& app) { return false; }
-  /// A toolbar command; returns false when the tool does not know it.
-  virtual bool command(StudioApp& app, const std::string& command) { return false; }
-  virtual std::vector<ToolButton> buttons(const StudioApp& app) const { return {}; }
+  /// The tool's commands in toolbar order; StudioApp::command(name) and single-key shortcuts
+  /// run them. Studio's own commands may be listed too (app.appCommand("undo")) to show them.
+  virtual CommandTable commands(StudioApp& app) { return {}; }
   virtual void overlay(const StudioApp& app, Overlay& out) const {}
   /// The tool's settings as Dear ImGui widgets (called inside the tool panel window).
   virtual void panel(StudioApp& app) {}

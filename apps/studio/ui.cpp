@@ -24,6 +24,20 @@ std::string hex(const Color& c) {
   return buf;
 }
 
+// The name a Command's shortcut gives a key without Ctrl ("C", "Enter"), or "" for the keys
+// tools cannot take.
+std::string keyName(int key) {
+  if (key >= GLFW_KEY_A && key <= GLFW_KEY_Z) return std::string(1, char('A' + (key - GLFW_KEY_A)));
+  switch (key) {
+    case GLFW_KEY_ENTER:
+    case GLFW_KEY_KP_ENTER: return "Enter";
+    case GLFW_KEY_SPACE: return "Space";
+    case GLFW_KEY_DELETE: return "Delete";
+    case GLFW_KEY_BACKSPACE: return "Backspace";
+    default: return "";
+  }
+}
+
 void openDialog(StudioApp& app) {
   requestFile({"Open a document, or import a mesh", {".json", ".obj", ".ply", ".stl", ".glb", ".gltf"}, false, "",
                [&app](const fs::path& p) { app.requestOpen(p); }});
@@ -107,9 +121,10 @@ void toolbar(StudioApp& app) {
     if (sel) ImGui::PopStyleColor();
   }
   ImGui::Separator();
-  for (const ToolButton& b : app.tool().buttons(app)) {
+  for (const Command& b : app.tool().commands(app)) {
+    if (b.label.empty()) continue;
     if (!b.enabled) ImGui::BeginDisabled();
-    if (ImGui::Button(b.label.c_str(), ImVec2(-1, 30))) app.command(b.command);
+    if (ImGui::Button(b.label.c_str(), ImVec2(-1, 30))) app.command(b.name);
     if (!b.enabled) ImGui::EndDisabled();
     if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
       ImGui::SetTooltip("%s%s%s%s", b.tooltip.c_str(), b.shortcut.empty() ? "" : "  (", b.shortcut.c_str(), b.shortcut.empty() ? "" : ")");
@@ -384,13 +399,15 @@ bool handleKey(StudioApp& app, UiState& ui, int key, int mods) {
     case GLFW_KEY_F12: screenshotDialog(ui); return true;
     case GLFW_KEY_T: app.toon = !app.toon; return true;
     case GLFW_KEY_L: app.silhouettes = !app.silhouettes; return true;
-    case GLFW_KEY_C: app.command("create"); return true;
-    case GLFW_KEY_E: app.command("extrude_sweep"); return true;
-    case GLFW_KEY_R: app.command("reactivate"); return true;
-    case GLFW_KEY_P: app.command("add_plane"); return true;
-    case GLFW_KEY_ENTER:
-    case GLFW_KEY_KP_ENTER: app.command("apply_cut"); return true;
     default: break;
+  }
+  // The tool's commands with this key as their shortcut.
+  if (const std::string name = keyName(key); !name.empty()) {
+    const CommandTable commands = app.tool().commands(app);
+    if (const Command* c = findShortcut(commands, name)) {
+      app.command(c->name);
+      return true;
+    }
   }
   if (key >= GLFW_KEY_1 && key <= GLFW_KEY_9 && std::size_t(key - GLFW_KEY_1) < app.tools().size()) {
     app.setTool(std::size_t(key - GLFW_KEY_1));

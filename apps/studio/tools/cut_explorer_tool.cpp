@@ -104,51 +104,15 @@ class CutExplorerTool final : public Tool {
     invalidate();
   }
 
-  bool command(StudioApp& app, const std::string& c) override {
-    if (c == "add_plane") {
-      if (mPlanes.size() >= 3) return app.error("At most three cutting planes"), true;
-      cut::Plane p = defaultPlane(app);
-      // A new plane turned a quarter around the view axis from the last one: a wedge.
-      if (!mPlanes.empty()) {
-        const Vec3 f = app.camera().forward();
-        const Vec3 n = Eigen::AngleAxisd(M_PI / 2, f) * mPlanes.back().normal.normalized();
-        const Vec3 ctr = centerOn(app, mPlanes.back());
-        p = cut::Plane{n, -n.dot(ctr)};
-      }
-      mPlanes.push_back(p);
-      mSelected = mPlanes.size() - 1;
-      invalidate();
-      return true;
-    }
-    if (c == "remove_plane") {
-      if (mPlanes.size() <= 1) return app.error("The explorer keeps at least one plane; switch tools to stop cutting"), true;
-      mPlanes.erase(mPlanes.begin() + long(mSelected));
-      mSelected = std::min(mSelected, mPlanes.size() - 1);
-      invalidate();
-      return true;
-    }
-    if (c == "reset_planes") return resetPlanes(app), invalidate(), true;
-    if (c == "apply_cut") {
-      if (!ensurePreview(app)) return app.error("This cut cannot be applied: " + mProblem), true;
-      if (app.apply(cutOperation())) {
-        mPlanes.clear();
-        mCenterless = true;
-        app.setTool(0);
-        app.note("Cut applied; Undo brings the whole model back");
-      }
-      return true;
-    }
-    return false;
-  }
-
-  std::vector<ToolButton> buttons(const StudioApp& app) const override {
+  CommandTable commands(StudioApp& app) override {
     const bool model = !app.model().bounds().empty();
     return {
-        {"Add plane", "add_plane", "P", model && mPlanes.size() < 3, "Add a cutting plane (up to three: wedges and octants)"},
-        {"Remove plane", "remove_plane", "", mPlanes.size() > 1, "Remove the selected plane"},
-        {"Reset plane", "reset_planes", "", model, "One plane through the middle of the model"},
-        {"Apply cut", "apply_cut", "Enter", model && mPreview.has_value(), "Record this cut in the document (undo restores the model)"},
-        {"Undo", "undo", "Ctrl+Z", app.canUndo(), "Undo the last operation"},
+        {"add_plane", "Add plane", "P", "Add a cutting plane (up to three: wedges and octants)", model && mPlanes.size() < 3, [this, &app] { addPlane(app); }},
+        {"remove_plane", "Remove plane", "", "Remove the selected plane", mPlanes.size() > 1, [this, &app] { removePlane(app); }},
+        {"reset_planes", "Reset plane", "", "One plane through the middle of the model", model, [this, &app] { resetPlanes(app), invalidate(); }},
+        {"apply_cut", "Apply cut", "Enter", "Record this cut in the document (undo restores the model)", model && mPreview.has_value(),
+         [this, &app] { applyCut(app); }},
+        app.appCommand("undo"),
     };
   }
 
@@ -237,6 +201,38 @@ class CutExplorerTool final : public Tool {
   void invalidateCutter() {
     mCutter.reset();
     mStale = true;
+  }
+
+  void addPlane(StudioApp& app) {
+    if (mPlanes.size() >= 3) return app.error("At most three cutting planes");
+    cut::Plane p = defaultPlane(app);
+    // A new plane turned a quarter around the view axis from the last one: a wedge.
+    if (!mPlanes.empty()) {
+      const Vec3 f = app.camera().forward();
+      const Vec3 n = Eigen::AngleAxisd(M_PI / 2, f) * mPlanes.back().normal.normalized();
+      const Vec3 ctr = centerOn(app, mPlanes.back());
+      p = cut::Plane{n, -n.dot(ctr)};
+    }
+    mPlanes.push_back(p);
+    mSelected = mPlanes.size() - 1;
+    invalidate();
+  }
+
+  void removePlane(StudioApp& app) {
+    if (mPlanes.size() <= 1) return app.error("The explorer keeps at least one plane; switch tools to stop cutting");
+    mPlanes.erase(mPlanes.begin() + long(mSelected));
+    mSelected = std::min(mSelected, mPlanes.size() - 1);
+    invalidate();
+  }
+
+  void applyCut(StudioApp& app) {
+    if (!ensurePreview(app)) return app.error("This cut cannot be applied: " + mProblem);
+    if (app.apply(cutOperation())) {
+      mPlanes.clear();
+      mCenterless = true;
+      app.setTool(0);
+      app.note("Cut applied; Undo brings the whole model back");
+    }
   }
 
   // The cutter (the regions' prepared connectivity, the slow part) is rebuilt when the

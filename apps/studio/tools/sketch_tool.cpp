@@ -68,30 +68,17 @@ class SketchTool final : public Tool {
     return any;
   }
 
-  bool command(StudioApp& app, const std::string& c) override {
-    if (c == "create") return create(app), true;
-    if (c == "extrude_sweep") return extrudeSweep(app), true;
-    if (c == "reactivate") {
-      model::Operation op;
-      op.type = "reactivate";
-      op.params["region"] = kRegion;
-      app.apply(std::move(op));
-      return true;
-    }
-    return false;
-  }
-
-  std::vector<ToolButton> buttons(const StudioApp& app) const override {
+  CommandTable commands(StudioApp& app) override {
     const bool contours = contoursCurrent(app) && !mContours.empty() && !mAwaiting;
     const auto* body = app.model().find(kRegion) ? &app.model().region(kRegion) : nullptr;
     return {
-        {"New", "new", "Ctrl+N", true, "Start over with an empty document"},
-        {"Create", "create", "C", contours, "Inflate the closed contours into a solid (nested contours leave holes)"},
-        {"Extrusion/Sweep", "extrude_sweep", "E", contours && hasBody(app),
-         "Rotate the contours edge-on, then draw a silhouette (extrude), a path (sweep) or a loop (hollow)"},
-        {"Undo", "undo", "Ctrl+Z", app.canUndo(), "Undo the last operation"},
-        {"Redo", "redo", "Ctrl+Shift+Z", app.canRedo(), "Redo"},
-        {"Reactivate", "reactivate", "R", body && !body->deactivatedParts.empty(), "Show the deactivated parts again"},
+        app.appCommand("new"),
+        {"create", "Create", "C", "Inflate the closed contours into a solid (nested contours leave holes)", contours, [this, &app] { create(app); }},
+        {"extrude_sweep", "Extrusion/Sweep", "E", "Rotate the contours edge-on, then draw a silhouette (extrude), a path (sweep) or a loop (hollow)",
+         contours && hasBody(app), [this, &app] { extrudeSweep(app); }},
+        app.appCommand("undo"),
+        app.appCommand("redo"),
+        {"reactivate", "Reactivate", "R", "Show the deactivated parts again", body && !body->deactivatedParts.empty(), [&app] { reactivate(app); }},
     };
   }
 
@@ -143,6 +130,13 @@ class SketchTool final : public Tool {
     mContours.clear();
     mProjected.clear();
     mAwaiting = false;
+  }
+
+  static void reactivate(StudioApp& app) {
+    model::Operation op;
+    op.type = "reactivate";
+    op.params["region"] = kRegion;
+    app.apply(std::move(op));
   }
 
   void create(StudioApp& app) {
