@@ -131,6 +131,7 @@ if(CUTAWAY_BUILD_STUDIO AND CUTAWAY_BUILD_RENDER)
     apps/studio/tools/sketch_tool.cpp
     apps/studio/tools/cut_explorer_tool.cpp
     apps/studio/file_dialog.cpp
+    apps/studio/control_panel.cpp
     apps/studio/ui.cpp
   )
   target_include_directories(cutaway_studio_lib PUBLIC apps/studio)

@@ -1,7 +1,8 @@
 #pragma once
 /// A Studio tool: one file that turns strokes (and drags of its own handles) into Document
-/// operations and draws its overlay. Tools never touch OpenGL or the window; their overlay is a
-/// list of screen-space shapes that the UI draws, so their logic is tested without a window.
+/// operations, and describes its overlay (screen-space shapes), its commands (a table) and its
+/// settings panel (a list of controls) as data that the window layer draws. Tools never touch
+/// OpenGL, Dear ImGui or the window, so their logic is tested without one.
 /// Adding a tool: write tools/<name>_tool.cpp with a make function, list it in makeTools().
 
 #include <memory>
@@ -11,6 +12,7 @@
 #include "command.h"
 #include "cutaway/geometry/stroke.h"
 #include "cutaway/model/model.h"
+#include "tool_control.h"
 
 namespace cutaway::studio {
 
@@ -59,9 +61,9 @@ class Tool {
   /// The tool's commands in toolbar order; StudioApp::command(name) and single-key shortcuts
   /// run them. Studio's own commands may be listed too (app.appCommand("undo")) to show them.
   virtual CommandTable commands(StudioApp& app) { return {}; }
+  /// The tool's settings panel, top to bottom.
+  virtual ToolControls controls(StudioApp& app) { return {}; }
   virtual void overlay(const StudioApp& app, Overlay& out) const {}
-  /// The tool's settings as Dear ImGui widgets (called inside the tool panel window).
-  virtual void panel(StudioApp& app) {}
   virtual void activated(StudioApp& app) {}
   virtual void deactivated(StudioApp& app) {}
   /// The Document changed under the tool (undo, redo, open, new): drop stale pending input.

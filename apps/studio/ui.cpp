@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include "control_panel.h"
 #include "file_dialog.h"
 
 namespace cutaway::studio {
@@ -129,7 +130,7 @@ void toolbar(StudioApp& app) {
     if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
       ImGui::SetTooltip("%s%s%s%s", b.tooltip.c_str(), b.shortcut.empty() ? "" : "  (", b.shortcut.c_str(), b.shortcut.empty() ? "" : ")");
   }
-  if (ImGui::CollapsingHeader("Settings")) app.tool().panel(app);
+  if (ImGui::CollapsingHeader("Settings")) drawControls(app.tool().controls(app));
   ImGui::End();
 }
 

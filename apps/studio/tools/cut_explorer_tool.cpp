@@ -3,14 +3,11 @@
 // three orthogonal images or in the region colors) and the inner structures (hollow or filled)
 // update while dragging. "Apply cut" records the cut in the Document as a plane_cut operation.
 
-#include <imgui.h>
-
 #include <algorithm>
 #include <array>
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
-#include "../file_dialog.h"
 #include "../studio_app.h"
 #include "../tool.h"
 #include "cutaway/cut/model_cut.h"
@@ -25,6 +22,8 @@ namespace {
 
 enum class Drag { None, Move, Turn };
 enum class InnerMode { PerRegion = 0, Hollow = 1, Filled = 2 };
+constexpr std::pair<InnerMode, const char*> kInnerModes[] = {
+    {InnerMode::PerRegion, "As set per region"}, {InnerMode::Hollow, "All hollow"}, {InnerMode::Filled, "All filled"}};
 
 class CutExplorerTool final : public Tool {
  public:
@@ -130,52 +129,26 @@ class CutExplorerTool final : public Tool {
     }
   }
 
-  void panel(StudioApp& app) override {
+  ToolControls controls(StudioApp& app) override {
+    ToolControls out;
     for (std::size_t i = 0; i < mPlanes.size(); ++i) {
-      ImGui::PushID(int(i));
-      if (ImGui::RadioButton(("Plane " + std::to_string(i + 1)).c_str(), mSelected == i)) mSelected = i;
-      float v[4] = {float(mPlanes[i].normal.x()), float(mPlanes[i].normal.y()), float(mPlanes[i].normal.z()), float(mPlanes[i].offset)};
-      ImGui::SetNextItemWidth(-1);
-      if (ImGui::InputFloat4("##abcd", v, "%.3f", ImGuiInputTextFlags_EnterReturnsTrue)) {
-        const Vec3 n(v[0], v[1], v[2]);
-        if (n.allFinite() && n.norm() > 1e-9 && std::isfinite(v[3])) {
-          mPlanes[i] = cut::Plane{n, double(v[3])};
-          invalidate();
-        } else {
-          app.error("A plane needs a non-zero normal (a, b, c) and a finite d");
-        }
-      }
-      ImGui::PopID();
+      out.push_back({"Plane " + std::to_string(i + 1), ToolControl::Radio{[this, i] { return mSelected == i; }, [this, i] { mSelected = i; }}});
+      out.push_back({"", ToolControl::Numbers{4, "%.3f", [this, i] { return planeNumbers(i); }, [this, i, &app](auto& v) { setPlane(app, i, v); }}});
     }
-    ImGui::Separator();
-    ImGui::TextUnformatted("Inner structures");
-    int mode = int(mInner);
-    bool changed = ImGui::RadioButton("As set per region", &mode, 0);
-    changed |= ImGui::RadioButton("All hollow", &mode, 1);
-    changed |= ImGui::RadioButton("All filled", &mode, 2);
-    if (changed) {
-      mInner = InnerMode(mode);
-      invalidateCutter();
+    out.push_back({"", ToolControl::Separator{}});
+    out.push_back({"Inner structures", ToolControl::Text{}});
+    for (const auto& [mode, label] : kInnerModes)
+      out.push_back({label, ToolControl::Radio{[this, m = mode] { return mInner == m; }, [this, m = mode] { changeCutter(mInner, m); }}});
+    out.push_back({"", ToolControl::Separator{}});
+    out.push_back({"Cap texture (x, y, z images)", ToolControl::Text{}});
+    for (std::size_t k = 0; k < 3; ++k) {
+      const std::string axis(1, char('x' + k));
+      out.push_back({axis, ToolControl::FilePath{"Cap image on the " + axis + " = 0 plane", {".png", ".jpg", ".jpeg", ".bmp", ".tga"},
+                                                 [this, k] { return mImages[k]; }, [this, k](auto& p) { changeCutter(mImages[k], p); }}});
     }
-    ImGui::Separator();
-    ImGui::TextUnformatted("Cap texture (x, y, z images)");
-    const char* axes[3] = {"x", "y", "z"};
-    for (int k = 0; k < 3; ++k) {
-      ImGui::PushID(k);
-      const std::string label = mImages[k].empty() ? std::string("(none)") : mImages[k].filename().string();
-      if (ImGui::Button((std::string(axes[k]) + ": " + label).c_str(), ImVec2(-1, 0)))
-        requestFile(FileRequest{std::string("Cap image on the ") + axes[k] + " = 0 plane", {".png", ".jpg", ".jpeg", ".bmp", ".tga"}, false, "",
-                                [this, k](const std::filesystem::path& p) {
-                                  mImages[k] = p;
-                                  invalidateCutter();
-                                }});
-      ImGui::PopID();
-    }
-    if (ImGui::Button("Use region colors")) {
-      for (auto& p : mImages) p.clear();
-      invalidateCutter();
-    }
-    if (ImGui::SliderInt("Cap grid", &mGrid, 32, 1024)) invalidateCutter();
+    out.push_back({"Use region colors", ToolControl::Button{[this] { changeCutter(mImages, {}); }}});
+    out.push_back({"Cap grid", ToolControl::IntSlider{32, 1024, "%d", [this] { return mGrid; }, [this](int v) { changeCutter(mGrid, v); }}});
+    return out;
   }
 
   void settingsChanged(StudioApp& app) override {
@@ -201,6 +174,13 @@ class CutExplorerTool final : public Tool {
   void invalidateCutter() {
     mCutter.reset();
     mStale = true;
+  }
+
+  // Sets one of the settings the cutter prepares for.
+  template <class T>
+  void changeCutter(T& setting, const T& value) {
+    setting = value;
+    invalidateCutter();
   }
 
   void addPlane(StudioApp& app) {
@@ -232,6 +212,24 @@ class CutExplorerTool final : public Tool {
       mCenterless = true;
       app.setTool(0);
       app.note("Cut applied; Undo brings the whole model back");
+    }
+  }
+
+  // Plane i as the panel shows it: a, b, c, d of ax + by + cz + d = 0.
+  std::vector<float> planeNumbers(std::size_t i) const {
+    if (i >= mPlanes.size()) return {0, 0, 0, 0};
+    const cut::Plane& p = mPlanes[i];
+    return {float(p.normal.x()), float(p.normal.y()), float(p.normal.z()), float(p.offset)};
+  }
+
+  void setPlane(StudioApp& app, std::size_t i, const std::vector<float>& v) {
+    if (i >= mPlanes.size() || v.size() != 4) return;
+    const Vec3 n(v[0], v[1], v[2]);
+    if (n.allFinite() && n.norm() > 1e-9 && std::isfinite(v[3])) {
+      mPlanes[i] = cut::Plane{n, double(v[3])};
+      invalidate();
+    } else {
+      app.error("A plane needs a non-zero normal (a, b, c) and a finite d");
     }
   }
 

@@ -2,8 +2,6 @@
 // buttons, then the second stroke in the automatically rotated view; open strokes across the
 // model cut it, or deactivate the side their end corner turns to.
 
-#include <imgui.h>
-
 #include <algorithm>
 
 #include <nlohmann/json.hpp>
@@ -104,12 +102,14 @@ class SketchTool final : public Tool {
     for (const auto& s : mContours) out.lines.push_back({s.points(), ink, 2.5f, true, false});
   }
 
-  void panel(StudioApp& app) override {
-    ImGui::TextUnformatted("New solid");
-    ImGui::SliderInt("Resolution", &mResolution, 64, 512, "%d voxels");
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("Voxels on a side of the volume the first Create makes");
-    ImGui::SliderFloat("Thickness", &mThickness, 0.2f, 3.0f, "%.2f");
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("Inflation scale: 1 turns a circle into a sphere");
+  ToolControls controls(StudioApp&) override {
+    return {
+        {"New solid", ToolControl::Text{}},
+        {"Resolution", ToolControl::IntSlider{64, 512, "%d voxels", [this] { return mResolution; }, [this](int v) { mResolution = v; }},
+         "Voxels on a side of the volume the first Create makes"},
+        {"Thickness", ToolControl::FloatSlider{0.2f, 3.0f, "%.2f", [this] { return mThickness; }, [this](float v) { mThickness = v; }},
+         "Inflation scale: 1 turns a circle into a sphere"},
+    };
   }
 
   void activated(StudioApp& app) override {

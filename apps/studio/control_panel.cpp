@@ -1,0 +1,79 @@
+#include "control_panel.h"
+
+#include <imgui.h>
+
+#include <algorithm>
+#include <variant>
+
+#include "file_dialog.h"
+
+namespace cutaway::studio {
+
+namespace {
+
+// One overload per ToolControl kind; `label` is the ImGui label (unique inside the pushed ID).
+struct Draw {
+  const ToolControl& c;
+  const char* label = c.label.c_str();
+
+  void operator()(const ToolControl::Text&) const { ImGui::TextUnformatted(label); }
+  void operator()(const ToolControl::Separator&) const { ImGui::Separator(); }
+  void operator()(const ToolControl::IntSlider& s) const {
+    int v = s.get();
+    if (ImGui::SliderInt(label, &v, s.min, s.max, s.format.c_str())) s.set(v);
+  }
+  void operator()(const ToolControl::FloatSlider& s) const {
+    float v = s.get();
+    if (ImGui::SliderFloat(label, &v, s.min, s.max, s.format.c_str())) s.set(v);
+  }
+  void operator()(const ToolControl::Checkbox& b) const {
+    bool v = b.get();
+    if (ImGui::Checkbox(label, &v)) b.set(v);
+  }
+  void operator()(const ToolControl::Radio& r) const {
+    if (ImGui::RadioButton(label, r.selected())) r.select();
+  }
+  void operator()(const ToolControl::Choice& ch) const {
+    int v = ch.get();
+    const auto item = [](void* data, int i, const char** out) {
+      *out = (*static_cast<const std::vector<std::string>*>(data))[std::size_t(i)].c_str();
+      return true;
+    };
+    if (ImGui::Combo(label, &v, item, const_cast<std::vector<std::string>*>(&ch.options), int(ch.options.size()))) ch.set(v);
+  }
+  void operator()(const ToolControl::ColorEdit& e) const {
+    const Color c0 = e.get();
+    float rgb[3] = {c0.r, c0.g, c0.b};
+    if (ImGui::ColorEdit3(label, rgb, ImGuiColorEditFlags_NoInputs)) e.set(Color{rgb[0], rgb[1], rgb[2], c0.a});
+  }
+  void operator()(const ToolControl::Numbers& n) const {
+    std::vector<float> v = n.get();
+    v.resize(std::size_t(std::clamp(n.count, 1, 4)));
+    if (c.label.empty()) ImGui::SetNextItemWidth(-1);
+    if (ImGui::InputScalarN(c.label.empty() ? "##numbers" : label, ImGuiDataType_Float, v.data(), int(v.size()), nullptr, nullptr, n.format.c_str(),
+                            ImGuiInputTextFlags_EnterReturnsTrue))
+      n.set(v);
+  }
+  void operator()(const ToolControl::FilePath& f) const {
+    const std::filesystem::path p = f.get();
+    const std::string text = c.label + ": " + (p.empty() ? std::string("(none)") : p.filename().string());
+    if (ImGui::Button(text.c_str(), ImVec2(-1, 0))) requestFile(FileRequest{f.dialogTitle, f.extensions, false, "", f.set});
+  }
+  void operator()(const ToolControl::Button& b) const {
+    if (ImGui::Button(label)) b.press();
+  }
+};
+
+}  // namespace
+
+void drawControls(const ToolControls& controls) {
+  for (std::size_t i = 0; i < controls.size(); ++i) {
+    const ToolControl& c = controls[i];
+    ImGui::PushID(int(i));
+    std::visit(Draw{c}, c.kind);
+    if (!c.tooltip.empty() && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", c.tooltip.c_str());
+    ImGui::PopID();
+  }
+}
+
+}  // namespace cutaway::studio
