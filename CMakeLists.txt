@@ -123,13 +123,14 @@ if(CUTAWAY_BUILD_STUDIO AND CUTAWAY_BUILD_RENDER)
   target_include_directories(imgui_system SYSTEM INTERFACE ${IMGUI_INCLUDE_DIR} ${IMGUI_BACKENDS_DIR})
   target_link_libraries(imgui_system INTERFACE ${IMGUI_LIBRARY} ${STB_LIBRARY} ${CMAKE_DL_LIBS})
   # The application logic (no window): tools, files, history, view; tested without a display.
+  # Every tools/*.cpp is a tool (see tool.h): a new file is picked up at the next build.
+  file(GLOB CUTAWAY_STUDIO_TOOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/studio/tools/*.cpp)
   add_library(cutaway_studio_lib STATIC
     apps/studio/studio_app.cpp
     apps/studio/view_navigation.cpp
     apps/studio/command.cpp
     apps/studio/tool.cpp
-    apps/studio/tools/sketch_tool.cpp
-    apps/studio/tools/cut_explorer_tool.cpp
+    ${CUTAWAY_STUDIO_TOOL_SOURCES}
     apps/studio/file_dialog.cpp
     apps/studio/control_panel.cpp
     apps/studio/ui.cpp

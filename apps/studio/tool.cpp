@@ -4,8 +4,9 @@ namespace cutaway::studio {
 
 std::vector<std::unique_ptr<Tool>> makeTools() {
   std::vector<std::unique_ptr<Tool>> tools;
-  tools.push_back(makeSketchTool());
-  tools.push_back(makeCutExplorerTool());
+  // One line per tool, in toolbar order: each declares the make function its file defines.
+  { extern std::unique_ptr<Tool> makeSketchTool(); tools.push_back(makeSketchTool()); }
+  { extern std::unique_ptr<Tool> makeCutExplorerTool(); tools.push_back(makeCutExplorerTool()); }
   return tools;
 }
 

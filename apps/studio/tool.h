@@ -3,7 +3,13 @@
 /// operations, and describes its overlay (screen-space shapes), its commands (a table) and its
 /// settings panel (a list of controls) as data that the window layer draws. Tools never touch
 /// OpenGL, Dear ImGui or the window, so their logic is tested without one.
-/// Adding a tool: write tools/<name>_tool.cpp with a make function, list it in makeTools().
+///
+/// Adding a tool:
+///   1. write tools/<name>_tool.cpp: a Tool subclass in an anonymous namespace and
+///      `std::unique_ptr<Tool> make<Name>Tool()` in cutaway::studio (CMake globs tools/*.cpp);
+///   2. add its line to makeTools() in tool.cpp (toolbar order; key 1, 2, ... selects it).
+/// It implements name(), hint() and stroke(); commands() for its buttons and keys, controls()
+/// for its settings, overlay() for what it draws, and the pointer and state hooks as needed.
 
 #include <memory>
 #include <string>
@@ -73,9 +79,6 @@ class Tool {
   /// A model to show instead of the Document's (a live preview), or nullptr.
   virtual const model::Model* preview(const StudioApp& app) const { return nullptr; }
 };
-
-std::unique_ptr<Tool> makeSketchTool();
-std::unique_ptr<Tool> makeCutExplorerTool();
 
 /// Every tool, in toolbar order.
 std::vector<std::unique_ptr<Tool>> makeTools();
