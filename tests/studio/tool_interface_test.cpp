@@ -1,0 +1,155 @@
+// The tools' interface as data, without a window: their command tables, their settings panels
+// (controls set through their set functions change what the tools record) and the settings
+// StudioApp passes in.
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "cutaway/geometry/primitives.h"
+#include "cutaway/io/image.h"
+#include "cutaway/io/mesh_io.h"
+#include "fixtures/mesh_fixtures.h"
+#include "studio/studio_test_util.h"
+#include "studio_app.h"
+
+namespace cutaway::studio {
+namespace {
+
+using fixtures::circlePoints;
+using fixtures::drawStroke;
+
+std::vector<std::string> names(const CommandTable& table) {
+  std::vector<std::string> n;
+  for (const auto& c : table) n.push_back(c.name);
+  return n;
+}
+
+std::vector<std::string> labels(const ToolControls& controls) {
+  std::vector<std::string> l;
+  for (const auto& c : controls)
+    if (!c.label.empty()) l.push_back(c.label);
+  return l;
+}
+
+struct ToolInterfaceTest : ::testing::Test {
+  fixtures::TempDir home;
+  StudioApp app{StudioOptions{home.path(), 640, 400, 96}};
+  // A ball with a ball inside, in the cut explorer.
+  void explore() {
+    const geometry::Mesh outer = geometry::makeUvSphere(1.0, 32, 16), inner = geometry::makeUvSphere(0.35, 16, 8);
+    io::saveMesh(home / "outer.ply", {io::MeshPart{"outer", &outer}});
+    io::saveMesh(home / "inner.ply", {io::MeshPart{"inner", &inner}});
+    ASSERT_TRUE(app.importMesh(home / "outer.ply"));
+    ASSERT_TRUE(app.importMesh(home / "inner.ply"));
+    app.setTool(1);
+  }
+  std::array<std::filesystem::path, 3> capImages() {
+    io::Image green(8, 8);
+    for (std::size_t i = 0; i < green.rgba.size(); i += 4) green.rgba[i] = 40, green.rgba[i + 1] = 200, green.rgba[i + 2] = 60, green.rgba[i + 3] = 255;
+    std::array<std::filesystem::path, 3> images{home / "x.png", home / "y.png", home / "z.png"};
+    for (const auto& p : images) std::ofstream(p, std::ios::binary) << io::encodePng(green);
+    return images;
+  }
+  nlohmann::json appliedCut() {
+    EXPECT_TRUE(app.command("apply_cut"));
+    EXPECT_TRUE(app.errorMessage().empty()) << app.errorMessage();
+    return app.document().operations.back().params;
+  }
+};
+
+TEST_F(ToolInterfaceTest, CommandTablesListTheToolbarInOrderAndDispatchByName) {
+  EXPECT_EQ(names(app.tool().commands(app)), (std::vector<std::string>{"new", "create", "extrude_sweep", "undo", "redo", "reactivate"}));
+  const CommandTable sketch = app.tool().commands(app);
+  ASSERT_NE(findShortcut(sketch, "C"), nullptr);
+  EXPECT_EQ(findShortcut(sketch, "C")->name, "create");
+  EXPECT_EQ(findShortcut(sketch, "Enter"), nullptr);
+  EXPECT_FALSE(sketch[1].enabled) << "Create waits for contours";
+  drawStroke(app, circlePoints(320, 200, 90));
+  EXPECT_TRUE(app.tool().commands(app)[1].enabled);
+  EXPECT_FALSE(app.command("no_such_command"));
+  EXPECT_TRUE(app.command("toon"));
+  EXPECT_FALSE(app.toon);
+  EXPECT_THROW(app.appCommand("no_such_command"), std::exception);
+  app.setTool(1);
+  EXPECT_EQ(names(app.tool().commands(app)), (std::vector<std::string>{"add_plane", "remove_plane", "reset_planes", "apply_cut", "undo"}));
+  EXPECT_EQ(findShortcut(app.tool().commands(app), "Enter")->name, "apply_cut");
+  EXPECT_FALSE(app.command("create")) << "another tool's command";
+}
+
+TEST_F(ToolInterfaceTest, TheSketchPanelSetsWhatCreateRecords) {
+  ToolControls controls = app.tool().controls(app);
+  EXPECT_EQ(labels(controls), (std::vector<std::string>{"New solid", "Resolution", "Thickness"}));
+  auto* resolution = findControl<ToolControl::IntSlider>(controls, "Resolution");
+  auto* thickness = findControl<ToolControl::FloatSlider>(controls, "Thickness");
+  ASSERT_TRUE(resolution && thickness);
+  EXPECT_EQ(resolution->get(), 96) << "the tool starts at StudioOptions::sketchResolution";
+  EXPECT_EQ(std::pair(resolution->min, resolution->max), std::pair(64, 512));
+  resolution->set(64);
+  thickness->set(1.5f);
+  drawStroke(app, circlePoints(320, 200, 90));
+  ASSERT_TRUE(app.command("create"));
+  const auto& params = app.document().operations.back().params;
+  EXPECT_EQ(params.at("resolution"), 64);
+  EXPECT_DOUBLE_EQ(params.at("thickness").get<double>(), 1.5);
+}
+
+TEST_F(ToolInterfaceTest, TheCutExplorerPanelSetsThePlaneTheInnerModeAndTheCapGrid) {
+  explore();
+  ToolControls controls = app.tool().controls(app);
+  EXPECT_EQ(labels(controls), (std::vector<std::string>{"Plane 1", "Inner structures", "As set per region", "All hollow", "All filled",
+                                                        "Cap texture (x, y, z images)", "x", "y", "z", "Use region colors", "Cap grid"}));
+  auto* plane = std::get_if<ToolControl::Numbers>(&controls[1].kind);
+  ASSERT_NE(plane, nullptr);
+  plane->set({0, 0, 0, 1});
+  EXPECT_FALSE(app.errorMessage().empty()) << "a zero normal is refused";
+  app.clearError();
+  plane->set({2, 0, 0, 0.4f});
+  EXPECT_FLOAT_EQ(plane->get()[0], 2);
+  findControl<ToolControl::Radio>(controls, "All hollow")->select();
+  EXPECT_TRUE(findControl<ToolControl::Radio>(controls, "All hollow")->selected());
+  EXPECT_FALSE(findControl<ToolControl::Radio>(controls, "As set per region")->selected());
+  const auto params = appliedCut();
+  EXPECT_NEAR(params.at("planes")[0][0].get<double>(), 1.0, 1e-6);
+  EXPECT_NEAR(params.at("planes")[0][3].get<double>(), 0.2, 1e-6);
+  EXPECT_EQ(params.at("fill_inner"), false);
+  EXPECT_FALSE(params.contains("cap_images"));
+}
+
+TEST_F(ToolInterfaceTest, CapImagesComeFromTheSettingsAndThePanelClearsThem) {
+  StudioApp other{StudioOptions{home.path(), 640, 400, 96}, StudioSettings{capImages(), false}};
+  other.setTool(1);
+  ToolControls given = other.tool().controls(other);
+  EXPECT_EQ(findControl<ToolControl::FilePath>(given, "x")->get(), home / "x.png") << "settings given at construction";
+  explore();
+  app.setSettings(other.settings());
+  ToolControls controls = app.tool().controls(app);
+  EXPECT_EQ(findControl<ToolControl::FilePath>(controls, "y")->get(), home / "y.png");
+  findControl<ToolControl::IntSlider>(controls, "Cap grid")->set(32);
+  auto params = appliedCut();
+  ASSERT_TRUE(params.contains("cap_images"));
+  EXPECT_EQ(params.at("cap_images")[2], std::filesystem::absolute(home / "z.png").string());
+  EXPECT_EQ(params.at("cap_grid"), 32);
+  app.undo();
+  app.setTool(1);
+  controls = app.tool().controls(app);
+  findControl<ToolControl::Button>(controls, "Use region colors")->press();
+  EXPECT_TRUE(findControl<ToolControl::FilePath>(controls, "x")->get().empty());
+  app.setSettings(app.settings());  // unchanged settings keep what the panel chose
+  EXPECT_TRUE(findControl<ToolControl::FilePath>(controls, "x")->get().empty());
+  params = appliedCut();
+  EXPECT_FALSE(params.contains("cap_images"));
+}
+
+TEST_F(ToolInterfaceTest, TheTraceSettingPrintsStrokes) {
+  EXPECT_FALSE(app.settings().trace);
+  app.setSettings(StudioSettings{{}, true});
+  testing::internal::CaptureStderr();
+  drawStroke(app, circlePoints(320, 200, 40));
+  const std::string traced = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(traced.rfind("stroke ", 0), 0u) << traced;
+}
+
+}  // namespace
+}  // namespace cutaway::studio
