@@ -130,13 +130,16 @@ if(CUTAWAY_BUILD_STUDIO AND CUTAWAY_BUILD_RENDER)
   target_include_directories(imgui_system SYSTEM INTERFACE ${IMGUI_INCLUDE_DIR} ${IMGUI_BACKENDS_DIR})
   target_link_libraries(imgui_system INTERFACE ${IMGUI_LIBRARY} ${STB_LIBRARY} ${CMAKE_DL_LIBS})
   # The application logic (no window): tools, files, history, view; tested without a display.
+  # Every tools/*.cpp is a tool (see tool.h): a new file is picked up at the next build.
+  file(GLOB CUTAWAY_STUDIO_TOOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/studio/tools/*.cpp)
   add_library(cutaway_studio_lib STATIC
     apps/studio/studio_app.cpp
     apps/studio/view_navigation.cpp
+    apps/studio/command.cpp
     apps/studio/tool.cpp
-    apps/studio/tools/sketch_tool.cpp
-    apps/studio/tools/cut_explorer_tool.cpp
+    ${CUTAWAY_STUDIO_TOOL_SOURCES}
     apps/studio/file_dialog.cpp
+    apps/studio/control_panel.cpp
     apps/studio/ui.cpp
   )
   target_include_directories(cutaway_studio_lib PUBLIC apps/studio)
@@ -215,7 +218,8 @@ if(CUTAWAY_BUILD_TESTS)
   endif()
   if(TARGET cutaway_studio_lib)
     add_executable(cutaway-studio-tests tests/studio/studio_app_test.cpp tests/studio/view_navigation_test.cpp
-                                        tests/studio/sketch_tool_test.cpp tests/studio/cut_explorer_tool_test.cpp)
+                                        tests/studio/sketch_tool_test.cpp tests/studio/cut_explorer_tool_test.cpp
+                                        tests/studio/tool_interface_test.cpp)
     target_include_directories(cutaway-studio-tests PRIVATE tests)
     target_link_libraries(cutaway-studio-tests PRIVATE cutaway_test_environment cutaway_studio_lib GTest::gtest GTest::gtest_main)
     gtest_discover_tests(cutaway-studio-tests DISCOVERY_TIMEOUT 60)

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <stdexcept>
 #include <nlohmann/json.hpp>
 
 #include "cutaway/error.h"
@@ -45,7 +46,7 @@ void absolutizePaths(model::Document& doc) {
 
 }  // namespace
 
-StudioApp::StudioApp(StudioOptions options) : mOptions(std::move(options)) {
+StudioApp::StudioApp(StudioOptions options, StudioSettings settings) : mOptions(std::move(options)), mSettings(std::move(settings)) {
   mHome = mOptions.home.empty() ? defaultHome() : mOptions.home;
   std::error_code ec;
   fs::create_directories(mHome, ec);
@@ -54,9 +55,15 @@ StudioApp::StudioApp(StudioOptions options) : mOptions(std::move(options)) {
   mCamera.height = std::max(1, mOptions.viewHeight);
   mCamera.eye = Vec3(0, 0, 6);
   mTools = makeTools();
+  for (auto& t : mTools) t->settingsChanged(*this);
   loadRecent();
   mRecoveryOffered = fs::exists(recoveryPath(), ec);
   tool().activated(*this);
+}
+
+void StudioApp::setSettings(StudioSettings settings) {
+  mSettings = std::move(settings);
+  for (auto& t : mTools) t->settingsChanged(*this);
 }
 
 StudioApp::~StudioApp() {
@@ -74,7 +81,7 @@ const model::Model& StudioApp::displayModel() const {
 bool StudioApp::apply(model::Operation op) {
   // Only the trace needs the operation after a failed apply; keep a copy just then.
   std::optional<model::Operation> traced;
-  if (std::getenv("CUTAWAY_STUDIO_TRACE")) traced = op;
+  if (mSettings.trace) traced = op;
   try {
     mHistory->apply(std::move(op));
   } catch (const std::exception& e) {
@@ -444,7 +451,7 @@ void StudioApp::mouseUp(MouseButton button, double x, double y) {
   mLive.clear();
   if (points.empty()) return;  // cancelled with Esc
   if ((points.back() - Vec2(x, y)).norm() >= 1.5) points.emplace_back(x, y);
-  if (std::getenv("CUTAWAY_STUDIO_TRACE")) {
+  if (mSettings.trace) {
     std::fprintf(stderr, "stroke %zu points:", points.size());
     for (const auto& q : points) std::fprintf(stderr, " %.0f,%.0f", q.x(), q.y());
     std::fprintf(stderr, "\n");
@@ -490,22 +497,32 @@ void StudioApp::setTool(std::size_t index) {
   touchDisplay();
 }
 
+CommandTable StudioApp::appCommands() {
+  return {
+      {"new", "New", "Ctrl+N", "Start over with an empty document", true, [this] { requestNew(); }},
+      {"undo", "Undo", "Ctrl+Z", "Undo the last operation", canUndo(), [this] { undo(); }},
+      {"redo", "Redo", "Ctrl+Shift+Z", "Redo", canRedo(), [this] { redo(); }},
+      {"frame", "Frame the model", "F", "Fit the model in the view", true, [this] { frame(); }},
+      {"save", "Save", "Ctrl+S", "Save the document", true, [this] { save(); }},
+      {"help", "Shortcuts", "F1", "Show or hide the shortcuts", true, [this] { showHelp = !showHelp; }},
+      {"toon", "Toon shading", "T", "Toon shading on or off", true, [this] { toon = !toon; }},
+      {"lines", "Silhouettes", "L", "Silhouettes on or off", true, [this] { silhouettes = !silhouettes; }},
+      {"quit", "Quit", "Ctrl+Q", "Quit (asks first when there are unsaved changes)", true, [this] { requestQuit(); }},
+  };
+}
+
+Command StudioApp::appCommand(const std::string& name) {
+  for (Command& c : appCommands())
+    if (c.name == name) return std::move(c);
+  throw std::invalid_argument("no Studio command '" + name + "'");
+}
+
 bool StudioApp::command(const std::string& name) {
-  if (name == "new") requestNew();
-  else if (name == "undo") undo();
-  else if (name == "redo") redo();
-  else if (name == "frame") frame();
-  else if (name == "save") save();
-  else if (name == "help") showHelp = !showHelp;
-  else if (name == "toon") toon = !toon;
-  else if (name == "lines") silhouettes = !silhouettes;
-  else if (name == "quit") requestQuit();
-  else {
-    try {
-      return tool().command(*this, name);
-    } catch (const std::exception& e) {
-      error(e.what());
-    }
+  if (runCommand(appCommands(), name)) return true;
+  try {
+    return runCommand(tool().commands(*this), name);
+  } catch (const std::exception& e) {
+    error(e.what());
   }
   return true;
 }

@@ -15,6 +15,7 @@
 
 #include "cutaway/geometry/camera.h"
 #include "cutaway/model/history.h"
+#include "studio_settings.h"
 #include "tool.h"
 #include "view_navigation.h"
 
@@ -39,10 +40,13 @@ struct PendingAction {
 
 class StudioApp {
  public:
-  explicit StudioApp(StudioOptions options = {});
+  explicit StudioApp(StudioOptions options = {}, StudioSettings settings = {});
   ~StudioApp();
 
   const StudioOptions& options() const { return mOptions; }
+  const StudioSettings& settings() const { return mSettings; }
+  /// Replaces the settings and tells every tool (Tool::settingsChanged()).
+  void setSettings(StudioSettings settings);
 
   // ------------------------------------------------------------------ document
   const model::Model& model() const { return mHistory->model(); }
@@ -152,8 +156,13 @@ class StudioApp {
   const Tool& tool() const { return *mTools[mToolIndex]; }
   std::size_t toolIndex() const { return mToolIndex; }
   void setTool(std::size_t index);
-  /// Global commands ("new", "undo", "redo", "frame", "save", "reactivate"...) and then the
-  /// tool's; returns false for an unknown command.
+  /// Studio's own commands: "new", "undo", "redo", "frame", "save", "help", "toon", "lines",
+  /// "quit".
+  CommandTable appCommands();
+  /// One of appCommands() by name, for a tool to show in its toolbar; throws for an unknown one.
+  Command appCommand(const std::string& name);
+  /// Runs the command `name` of appCommands(), else of the tool's commands() (an exception it
+  /// throws becomes the error message); returns false for an unknown command.
   bool command(const std::string& name);
   /// The status line: the last message, else the tool's hint.
   std::string statusLine() const;
@@ -183,6 +192,7 @@ class StudioApp {
   void startJob(std::string label, std::function<void(Job&)> work);
 
   StudioOptions mOptions;
+  StudioSettings mSettings;
   std::filesystem::path mHome;
   std::unique_ptr<model::History> mHistory;
   std::filesystem::path mPath;

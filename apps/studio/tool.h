@@ -1,17 +1,24 @@
 #pragma once
 /// A Studio tool: one file that turns strokes (and drags of its own handles) into Document
-/// operations and draws its overlay. Tools never touch OpenGL or the window; their overlay is a
-/// list of screen-space shapes that the UI draws, so their logic is tested without a window.
-/// Adding a tool: write tools/<name>_tool.cpp with a make function, list it in makeTools().
+/// operations, and describes its overlay (screen-space shapes), its commands (a table) and its
+/// settings panel (a list of controls) as data that the window layer draws. Tools never touch
+/// OpenGL, Dear ImGui or the window, so their logic is tested without one.
+///
+/// Adding a tool:
+///   1. write tools/<name>_tool.cpp: a Tool subclass in an anonymous namespace and
+///      `std::unique_ptr<Tool> make<Name>Tool()` in cutaway::studio (CMake globs tools/*.cpp);
+///   2. add its line to makeTools() in tool.cpp (toolbar order; key 1, 2, ... selects it).
+/// It implements name(), hint() and stroke(); commands() for its buttons and keys, controls()
+/// for its settings, overlay() for what it draws, and the pointer and state hooks as needed.
 
-#include <array>
-#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "command.h"
 #include "cutaway/geometry/stroke.h"
 #include "cutaway/model/model.h"
+#include "tool_control.h"
 
 namespace cutaway::studio {
 
@@ -42,15 +49,6 @@ struct Overlay {
   std::vector<Label> labels;
 };
 
-/// A button a tool shows in the toolbar; pressing it (or its key) sends `command`.
-struct ToolButton {
-  std::string label;
-  std::string command;
-  std::string shortcut;  ///< shown next to the label, e.g. "C"
-  bool enabled = true;
-  std::string tooltip;
-};
-
 class Tool {
  public:
   virtual ~Tool() = default;
@@ -66,25 +64,21 @@ class Tool {
   virtual void pointerUp(StudioApp& app, const Vec2& p) {}
   /// Esc with no stroke in progress: forget pending input. Returns whether there was any.
   virtual bool cancel(StudioApp& app) { return false; }
-  /// A toolbar command; returns false when the tool does not know it.
-  virtual bool command(StudioApp& app, const std::string& command) { return false; }
-  virtual std::vector<ToolButton> buttons(const StudioApp& app) const { return {}; }
+  /// The tool's commands in toolbar order; StudioApp::command(name) and single-key shortcuts
+  /// run them. Studio's own commands may be listed too (app.appCommand("undo")) to show them.
+  virtual CommandTable commands(StudioApp& app) { return {}; }
+  /// The tool's settings panel, top to bottom.
+  virtual ToolControls controls(StudioApp& app) { return {}; }
   virtual void overlay(const StudioApp& app, Overlay& out) const {}
-  /// The tool's settings as Dear ImGui widgets (called inside the tool panel window).
-  virtual void panel(StudioApp& app) {}
   virtual void activated(StudioApp& app) {}
   virtual void deactivated(StudioApp& app) {}
   /// The Document changed under the tool (undo, redo, open, new): drop stale pending input.
   virtual void documentChanged(StudioApp& app) {}
+  /// app.settings() was set (at start and on StudioApp::setSettings()).
+  virtual void settingsChanged(StudioApp& app) {}
   /// A model to show instead of the Document's (a live preview), or nullptr.
   virtual const model::Model* preview(const StudioApp& app) const { return nullptr; }
 };
-
-std::unique_ptr<Tool> makeSketchTool();
-std::unique_ptr<Tool> makeCutExplorerTool();
-
-/// Sets the cut explorer's three cap images (x, y, z); other tools ignore it.
-void setCutImages(Tool& tool, const std::array<std::filesystem::path, 3>& images);
 
 /// Every tool, in toolbar order.
 std::vector<std::unique_ptr<Tool>> makeTools();

@@ -5,9 +5,9 @@
 
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <nlohmann/json.hpp>
 
+#include "control_panel.h"
 #include "file_dialog.h"
 
 namespace cutaway::studio {
@@ -23,6 +23,20 @@ std::string hex(const Color& c) {
   auto b = [](float v) { return int(std::lround(std::clamp(v, 0.0f, 1.0f) * 255)); };
   std::snprintf(buf, sizeof(buf), "#%02x%02x%02x", b(c.r), b(c.g), b(c.b));
   return buf;
+}
+
+// The name a Command's shortcut gives a key without Ctrl ("C", "Enter"), or "" for the keys
+// tools cannot take.
+std::string keyName(int key) {
+  if (key >= GLFW_KEY_A && key <= GLFW_KEY_Z) return std::string(1, char('A' + (key - GLFW_KEY_A)));
+  switch (key) {
+    case GLFW_KEY_ENTER:
+    case GLFW_KEY_KP_ENTER: return "Enter";
+    case GLFW_KEY_SPACE: return "Space";
+    case GLFW_KEY_DELETE: return "Delete";
+    case GLFW_KEY_BACKSPACE: return "Backspace";
+    default: return "";
+  }
 }
 
 void openDialog(StudioApp& app) {
@@ -108,14 +122,15 @@ void toolbar(StudioApp& app) {
     if (sel) ImGui::PopStyleColor();
   }
   ImGui::Separator();
-  for (const ToolButton& b : app.tool().buttons(app)) {
+  for (const Command& b : app.tool().commands(app)) {
+    if (b.label.empty()) continue;
     if (!b.enabled) ImGui::BeginDisabled();
-    if (ImGui::Button(b.label.c_str(), ImVec2(-1, 30))) app.command(b.command);
+    if (ImGui::Button(b.label.c_str(), ImVec2(-1, 30))) app.command(b.name);
     if (!b.enabled) ImGui::EndDisabled();
     if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
       ImGui::SetTooltip("%s%s%s%s", b.tooltip.c_str(), b.shortcut.empty() ? "" : "  (", b.shortcut.c_str(), b.shortcut.empty() ? "" : ")");
   }
-  if (ImGui::CollapsingHeader("Settings")) app.tool().panel(app);
+  if (ImGui::CollapsingHeader("Settings")) drawControls(app.tool().controls(app));
   ImGui::End();
 }
 
@@ -362,7 +377,7 @@ bool handleKey(StudioApp& app, UiState& ui, int key, int mods) {
   // (io.WantTextInput alone lags a frame behind a dialog that just closed.)
   const bool typing = fileDialogOpen() || (ImGui::GetIO().WantTextInput && ImGui::IsAnyItemActive());
   if (typing || ImGui::IsPopupOpen(nullptr, ImGuiPopupFlags_AnyPopupId)) {
-    if (std::getenv("CUTAWAY_STUDIO_TRACE")) std::fprintf(stderr, "key %d left to the dialog or text field\n", key);
+    if (app.settings().trace) std::fprintf(stderr, "key %d left to the dialog or text field\n", key);
     return false;
   }
   if (ctrl) {
@@ -385,13 +400,15 @@ bool handleKey(StudioApp& app, UiState& ui, int key, int mods) {
     case GLFW_KEY_F12: screenshotDialog(ui); return true;
     case GLFW_KEY_T: app.toon = !app.toon; return true;
     case GLFW_KEY_L: app.silhouettes = !app.silhouettes; return true;
-    case GLFW_KEY_C: app.command("create"); return true;
-    case GLFW_KEY_E: app.command("extrude_sweep"); return true;
-    case GLFW_KEY_R: app.command("reactivate"); return true;
-    case GLFW_KEY_P: app.command("add_plane"); return true;
-    case GLFW_KEY_ENTER:
-    case GLFW_KEY_KP_ENTER: app.command("apply_cut"); return true;
     default: break;
+  }
+  // The tool's commands with this key as their shortcut.
+  if (const std::string name = keyName(key); !name.empty()) {
+    const CommandTable commands = app.tool().commands(app);
+    if (const Command* c = findShortcut(commands, name)) {
+      app.command(c->name);
+      return true;
+    }
   }
   if (key >= GLFW_KEY_1 && key <= GLFW_KEY_9 && std::size_t(key - GLFW_KEY_1) < app.tools().size()) {
     app.setTool(std::size_t(key - GLFW_KEY_1));

@@ -3,14 +3,11 @@
 // three orthogonal images or in the region colors) and the inner structures (hollow or filled)
 // update while dragging. "Apply cut" records the cut in the Document as a plane_cut operation.
 
-#include <imgui.h>
-
 #include <algorithm>
 #include <array>
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
-#include "../file_dialog.h"
 #include "../studio_app.h"
 #include "../tool.h"
 #include "cutaway/cut/model_cut.h"
@@ -26,6 +23,8 @@ namespace {
 
 enum class Drag { None, Move, Turn };
 enum class InnerMode { PerRegion = 0, Hollow = 1, Filled = 2 };
+constexpr std::pair<InnerMode, const char*> kInnerModes[] = {
+    {InnerMode::PerRegion, "As set per region"}, {InnerMode::Hollow, "All hollow"}, {InnerMode::Filled, "All filled"}};
 
 class CutExplorerTool final : public Tool {
  public:
@@ -105,51 +104,15 @@ class CutExplorerTool final : public Tool {
     invalidate();
   }
 
-  bool command(StudioApp& app, const std::string& c) override {
-    if (c == "add_plane") {
-      if (mPlanes.size() >= 3) return app.error("At most three cutting planes"), true;
-      cut::Plane p = defaultPlane(app);
-      // A new plane turned a quarter around the view axis from the last one: a wedge.
-      if (!mPlanes.empty()) {
-        const Vec3 f = app.camera().forward();
-        const Vec3 n = Eigen::AngleAxisd(M_PI / 2, f) * mPlanes.back().normal.normalized();
-        const Vec3 ctr = centerOn(app, mPlanes.back());
-        p = cut::Plane{n, -n.dot(ctr)};
-      }
-      mPlanes.push_back(p);
-      mSelected = mPlanes.size() - 1;
-      invalidate();
-      return true;
-    }
-    if (c == "remove_plane") {
-      if (mPlanes.size() <= 1) return app.error("The explorer keeps at least one plane; switch tools to stop cutting"), true;
-      mPlanes.erase(mPlanes.begin() + long(mSelected));
-      mSelected = std::min(mSelected, mPlanes.size() - 1);
-      invalidate();
-      return true;
-    }
-    if (c == "reset_planes") return resetPlanes(app), invalidate(), true;
-    if (c == "apply_cut") {
-      if (!ensurePreview(app)) return app.error("This cut cannot be applied: " + mProblem), true;
-      if (app.apply(cutOperation())) {
-        mPlanes.clear();
-        mCenterless = true;
-        app.setTool(0);
-        app.note("Cut applied; Undo brings the whole model back");
-      }
-      return true;
-    }
-    return false;
-  }
-
-  std::vector<ToolButton> buttons(const StudioApp& app) const override {
+  CommandTable commands(StudioApp& app) override {
     const bool model = !app.model().bounds().empty();
     return {
-        {"Add plane", "add_plane", "P", model && mPlanes.size() < 3, "Add a cutting plane (up to three: wedges and octants)"},
-        {"Remove plane", "remove_plane", "", mPlanes.size() > 1, "Remove the selected plane"},
-        {"Reset plane", "reset_planes", "", model, "One plane through the middle of the model"},
-        {"Apply cut", "apply_cut", "Enter", model && mPreview.has_value(), "Record this cut in the document (undo restores the model)"},
-        {"Undo", "undo", "Ctrl+Z", app.canUndo(), "Undo the last operation"},
+        {"add_plane", "Add plane", "P", "Add a cutting plane (up to three: wedges and octants)", model && mPlanes.size() < 3, [this, &app] { addPlane(app); }},
+        {"remove_plane", "Remove plane", "", "Remove the selected plane", mPlanes.size() > 1, [this, &app] { removePlane(app); }},
+        {"reset_planes", "Reset plane", "", "One plane through the middle of the model", model, [this, &app] { resetPlanes(app), invalidate(); }},
+        {"apply_cut", "Apply cut", "Enter", "Record this cut in the document (undo restores the model)", model && mPreview.has_value(),
+         [this, &app] { applyCut(app); }},
+        app.appCommand("undo"),
     };
   }
 
@@ -167,63 +130,38 @@ class CutExplorerTool final : public Tool {
     }
   }
 
-  void panel(StudioApp& app) override {
+  ToolControls controls(StudioApp& app) override {
+    ToolControls out;
     for (std::size_t i = 0; i < mPlanes.size(); ++i) {
-      ImGui::PushID(int(i));
-      if (ImGui::RadioButton(("Plane " + std::to_string(i + 1)).c_str(), mSelected == i)) mSelected = i;
-      float v[4] = {float(mPlanes[i].normal.x()), float(mPlanes[i].normal.y()), float(mPlanes[i].normal.z()), float(mPlanes[i].offset)};
-      ImGui::SetNextItemWidth(-1);
-      if (ImGui::InputFloat4("##abcd", v, "%.3f", ImGuiInputTextFlags_EnterReturnsTrue)) {
-        const Vec3 n(v[0], v[1], v[2]);
-        if (n.allFinite() && n.norm() > 1e-9 && std::isfinite(v[3])) {
-          mPlanes[i] = cut::Plane{n, double(v[3])};
-          invalidate();
-        } else {
-          app.error("A plane needs a non-zero normal (a, b, c) and a finite d");
-        }
-      }
-      ImGui::PopID();
+      out.push_back({"Plane " + std::to_string(i + 1), ToolControl::Radio{[this, i] { return mSelected == i; }, [this, i] { mSelected = i; }}});
+      out.push_back({"", ToolControl::Numbers{4, "%.3f", [this, i] { return planeNumbers(i); }, [this, i, &app](auto& v) { setPlane(app, i, v); }}});
     }
-    ImGui::Separator();
-    ImGui::TextUnformatted("Inner structures");
-    int mode = int(mInner);
-    bool changed = ImGui::RadioButton("As set per region", &mode, 0);
-    changed |= ImGui::RadioButton("All hollow", &mode, 1);
-    changed |= ImGui::RadioButton("All filled", &mode, 2);
-    if (changed) {
-      mInner = InnerMode(mode);
-      invalidateCutter();
+    out.push_back({"", ToolControl::Separator{}});
+    out.push_back({"Inner structures", ToolControl::Text{}});
+    for (const auto& [mode, label] : kInnerModes)
+      out.push_back({label, ToolControl::Radio{[this, m = mode] { return mInner == m; }, [this, m = mode] { changeCutter(mInner, m); }}});
+    out.push_back({"", ToolControl::Separator{}});
+    out.push_back({"Cap texture (x, y, z images)", ToolControl::Text{}});
+    for (std::size_t k = 0; k < 3; ++k) {
+      const std::string axis(1, char('x' + k));
+      out.push_back({axis, ToolControl::FilePath{"Cap image on the " + axis + " = 0 plane", {".png", ".jpg", ".jpeg", ".bmp", ".tga"},
+                                                 [this, k] { return mImages[k]; }, [this, k](auto& p) { changeCutter(mImages[k], p); }}});
     }
-    ImGui::Separator();
-    ImGui::TextUnformatted("Cap texture (x, y, z images)");
-    const char* axes[3] = {"x", "y", "z"};
-    for (int k = 0; k < 3; ++k) {
-      ImGui::PushID(k);
-      const std::string label = mImages[k].empty() ? std::string("(none)") : mImages[k].filename().string();
-      if (ImGui::Button((std::string(axes[k]) + ": " + label).c_str(), ImVec2(-1, 0)))
-        requestFile(FileRequest{std::string("Cap image on the ") + axes[k] + " = 0 plane", {".png", ".jpg", ".jpeg", ".bmp", ".tga"}, false, "",
-                                [this, k](const std::filesystem::path& p) {
-                                  mImages[k] = p;
-                                  invalidateCutter();
-                                }});
-      ImGui::PopID();
-    }
-    if (ImGui::Button("Use region colors")) {
-      for (auto& p : mImages) p.clear();
-      invalidateCutter();
-    }
-    if (ImGui::SliderInt("Cap grid", &mGrid, 32, 1024)) invalidateCutter();
+    out.push_back({"Use region colors", ToolControl::Button{[this] { changeCutter(mImages, {}); }}});
+    out.push_back({"Cap grid", ToolControl::IntSlider{32, 1024, "%d", [this] { return mGrid; }, [this](int v) { changeCutter(mGrid, v); }}});
+    return out;
+  }
+
+  void settingsChanged(StudioApp& app) override {
+    if (app.settings().capImages == mSettingsImages) return;  // keep the images chosen in the panel
+    mSettingsImages = app.settings().capImages;
+    mImages = mSettingsImages;
+    invalidateCutter();
   }
 
   const model::Model* preview(const StudioApp& app) const override {
     auto* self = const_cast<CutExplorerTool*>(this);
     return self->ensurePreview(app) ? &*mPreview : nullptr;
-  }
-
-  /// For tests and the command line.
-  void setImages(const std::array<std::filesystem::path, 3>& images) {
-    mImages = images;
-    invalidateCutter();
   }
 
  private:
@@ -237,6 +175,63 @@ class CutExplorerTool final : public Tool {
   void invalidateCutter() {
     mCutter.reset();
     mStale = true;
+  }
+
+  // Sets one of the settings the cutter prepares for.
+  template <class T>
+  void changeCutter(T& setting, const T& value) {
+    setting = value;
+    invalidateCutter();
+  }
+
+  void addPlane(StudioApp& app) {
+    if (mPlanes.size() >= 3) return app.error("At most three cutting planes");
+    cut::Plane p = defaultPlane(app);
+    // A new plane turned a quarter around the view axis from the last one: a wedge.
+    if (!mPlanes.empty()) {
+      const Vec3 f = app.camera().forward();
+      const Vec3 n = Eigen::AngleAxisd(M_PI / 2, f) * mPlanes.back().normal.normalized();
+      const Vec3 ctr = centerOn(app, mPlanes.back());
+      p = cut::Plane{n, -n.dot(ctr)};
+    }
+    mPlanes.push_back(p);
+    mSelected = mPlanes.size() - 1;
+    invalidate();
+  }
+
+  void removePlane(StudioApp& app) {
+    if (mPlanes.size() <= 1) return app.error("The explorer keeps at least one plane; switch tools to stop cutting");
+    mPlanes.erase(mPlanes.begin() + long(mSelected));
+    mSelected = std::min(mSelected, mPlanes.size() - 1);
+    invalidate();
+  }
+
+  void applyCut(StudioApp& app) {
+    if (!ensurePreview(app)) return app.error("This cut cannot be applied: " + mProblem);
+    if (app.apply(cutOperation())) {
+      mPlanes.clear();
+      mCenterless = true;
+      app.setTool(0);
+      app.note("Cut applied; Undo brings the whole model back");
+    }
+  }
+
+  // Plane i as the panel shows it: a, b, c, d of ax + by + cz + d = 0.
+  std::vector<float> planeNumbers(std::size_t i) const {
+    if (i >= mPlanes.size()) return {0, 0, 0, 0};
+    const cut::Plane& p = mPlanes[i];
+    return {float(p.normal.x()), float(p.normal.y()), float(p.normal.z()), float(p.offset)};
+  }
+
+  void setPlane(StudioApp& app, std::size_t i, const std::vector<float>& v) {
+    if (i >= mPlanes.size() || v.size() != 4) return;
+    const Vec3 n(v[0], v[1], v[2]);
+    if (n.allFinite() && n.norm() > 1e-9 && std::isfinite(v[3])) {
+      mPlanes[i] = cut::Plane{n, double(v[3])};
+      invalidate();
+    } else {
+      app.error("A plane needs a non-zero normal (a, b, c) and a finite d");
+    }
   }
 
   // The cutter (the regions' prepared connectivity, the slow part) is rebuilt when the
@@ -369,6 +364,7 @@ class CutExplorerTool final : public Tool {
   cut::Plane mStartPlane;
   InnerMode mInner = InnerMode::PerRegion;
   std::array<std::filesystem::path, 3> mImages;
+  std::array<std::filesystem::path, 3> mSettingsImages;  // app.settings().capImages last seen
   int mGrid = 256;
   bool mStale = true;
   std::uint64_t mKey = 0;
@@ -380,9 +376,5 @@ class CutExplorerTool final : public Tool {
 }  // namespace
 
 std::unique_ptr<Tool> makeCutExplorerTool() { return std::make_unique<CutExplorerTool>(); }
-
-void setCutImages(Tool& tool, const std::array<std::filesystem::path, 3>& images) {
-  if (auto* t = dynamic_cast<CutExplorerTool*>(&tool)) t->setImages(images);
-}
 
 }  // namespace cutaway::studio

@@ -2,8 +2,6 @@
 // buttons, then the second stroke in the automatically rotated view; open strokes across the
 // model cut it, or deactivate the side their end corner turns to.
 
-#include <imgui.h>
-
 #include <algorithm>
 
 #include <nlohmann/json.hpp>
@@ -68,30 +66,17 @@ class SketchTool final : public Tool {
     return any;
   }
 
-  bool command(StudioApp& app, const std::string& c) override {
-    if (c == "create") return create(app), true;
-    if (c == "extrude_sweep") return extrudeSweep(app), true;
-    if (c == "reactivate") {
-      model::Operation op;
-      op.type = "reactivate";
-      op.params["region"] = kRegion;
-      app.apply(std::move(op));
-      return true;
-    }
-    return false;
-  }
-
-  std::vector<ToolButton> buttons(const StudioApp& app) const override {
+  CommandTable commands(StudioApp& app) override {
     const bool contours = contoursCurrent(app) && !mContours.empty() && !mAwaiting;
     const auto* body = app.model().find(kRegion) ? &app.model().region(kRegion) : nullptr;
     return {
-        {"New", "new", "Ctrl+N", true, "Start over with an empty document"},
-        {"Create", "create", "C", contours, "Inflate the closed contours into a solid (nested contours leave holes)"},
-        {"Extrusion/Sweep", "extrude_sweep", "E", contours && hasBody(app),
-         "Rotate the contours edge-on, then draw a silhouette (extrude), a path (sweep) or a loop (hollow)"},
-        {"Undo", "undo", "Ctrl+Z", app.canUndo(), "Undo the last operation"},
-        {"Redo", "redo", "Ctrl+Shift+Z", app.canRedo(), "Redo"},
-        {"Reactivate", "reactivate", "R", body && !body->deactivatedParts.empty(), "Show the deactivated parts again"},
+        app.appCommand("new"),
+        {"create", "Create", "C", "Inflate the closed contours into a solid (nested contours leave holes)", contours, [this, &app] { create(app); }},
+        {"extrude_sweep", "Extrusion/Sweep", "E", "Rotate the contours edge-on, then draw a silhouette (extrude), a path (sweep) or a loop (hollow)",
+         contours && hasBody(app), [this, &app] { extrudeSweep(app); }},
+        app.appCommand("undo"),
+        app.appCommand("redo"),
+        {"reactivate", "Reactivate", "R", "Show the deactivated parts again", body && !body->deactivatedParts.empty(), [&app] { reactivate(app); }},
     };
   }
 
@@ -117,12 +102,14 @@ class SketchTool final : public Tool {
     for (const auto& s : mContours) out.lines.push_back({s.points(), ink, 2.5f, true, false});
   }
 
-  void panel(StudioApp& app) override {
-    ImGui::TextUnformatted("New solid");
-    ImGui::SliderInt("Resolution", &mResolution, 64, 512, "%d voxels");
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("Voxels on a side of the volume the first Create makes");
-    ImGui::SliderFloat("Thickness", &mThickness, 0.2f, 3.0f, "%.2f");
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("Inflation scale: 1 turns a circle into a sphere");
+  ToolControls controls(StudioApp&) override {
+    return {
+        {"New solid", ToolControl::Text{}},
+        {"Resolution", ToolControl::IntSlider{64, 512, "%d voxels", [this] { return mResolution; }, [this](int v) { mResolution = v; }},
+         "Voxels on a side of the volume the first Create makes"},
+        {"Thickness", ToolControl::FloatSlider{0.2f, 3.0f, "%.2f", [this] { return mThickness; }, [this](float v) { mThickness = v; }},
+         "Inflation scale: 1 turns a circle into a sphere"},
+    };
   }
 
   void activated(StudioApp& app) override {
@@ -143,6 +130,13 @@ class SketchTool final : public Tool {
     mContours.clear();
     mProjected.clear();
     mAwaiting = false;
+  }
+
+  static void reactivate(StudioApp& app) {
+    model::Operation op;
+    op.type = "reactivate";
+    op.params["region"] = kRegion;
+    app.apply(std::move(op));
   }
 
   void create(StudioApp& app) {
