@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "cutaway/error.h"
+#include "cutaway/geometry/planar.h"
 #include "cutaway/sketch/inflate.h"
 #include "cutaway/sketch/sketch_volume.h"
 
@@ -202,21 +203,18 @@ RegionField regionField(const std::vector<std::vector<Vec2>>& loops, double cell
   f.nx = int(std::ceil((hi.x() - lo.x()) / cell)) + 9;
   f.ny = int(std::ceil((hi.y() - lo.y()) / cell)) + 9;
   f.d.assign(std::size_t(f.nx) * std::size_t(f.ny), 0);
-  for (int j = 0; j < f.ny; ++j)
+  std::vector<double> xs;
+  for (int j = 0; j < f.ny; ++j) {
+    xs.clear();
+    for (const auto& l : loops) geometry::appendCrossings(l, f.lo.y() + cell * j, xs);
     for (int i = 0; i < f.nx; ++i) {
       const Vec2 q = f.lo + cell * Vec2(i, j);
       double best = 1e300;
-      bool inside = false;
       for (const auto& l : loops)
-        for (std::size_t k = 0; k < l.size(); ++k) {
-          const Vec2 &a = l[k], &b = l[(k + 1) % l.size()];
-          if ((a.y() <= q.y()) != (b.y() <= q.y()) && q.x() < a.x() + (q.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y())) inside = !inside;
-          const Vec2 ab = b - a;
-          const double t = std::clamp((q - a).dot(ab) / std::max(ab.squaredNorm(), 1e-300), 0.0, 1.0);
-          best = std::min(best, (q - (a + t * ab)).norm());
-        }
-      f.d[std::size_t(j) * std::size_t(f.nx) + std::size_t(i)] = inside ? -best : best;
+        for (std::size_t k = 0; k < l.size(); ++k) best = std::min(best, geometry::nearestOnSegment(q, l[k], l[(k + 1) % l.size()]).distance);
+      f.d[std::size_t(j) * std::size_t(f.nx) + std::size_t(i)] = geometry::insideEvenOdd(xs, q.x()) ? -best : best;
     }
+  }
   return f;
 }
 

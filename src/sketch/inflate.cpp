@@ -8,6 +8,7 @@
 
 #include "cutaway/error.h"
 #include "cutaway/geometry/mesh.h"
+#include "cutaway/geometry/planar.h"
 
 namespace cutaway::sketch {
 
@@ -88,13 +89,7 @@ HeightField inflate(const std::vector<geometry::Stroke>& input, const InflateOpt
   for (int j = 0; j < ny; ++j) {
     const double y = origin.y() + j * cell;
     xs.clear();
-    for (const auto& s : contours) {
-      const auto& p = s.points();
-      for (std::size_t i = 0; i < p.size(); ++i) {
-        const Vec2 &a = p[i], &b = p[(i + 1) % p.size()];
-        if ((a.y() <= y) != (b.y() <= y)) xs.push_back(a.x() + (y - a.y()) * (b.x() - a.x()) / (b.y() - a.y()));
-      }
-    }
+    for (const auto& s : contours) geometry::appendCrossings(s.points(), y, xs);
     std::sort(xs.begin(), xs.end());
     for (std::size_t k = 0; k + 1 < xs.size(); k += 2) {
       const int i0 = std::max(0, int(std::ceil((xs[k] - origin.x()) / cell)));
@@ -146,14 +141,11 @@ HeightField inflate(const std::vector<geometry::Stroke>& input, const InflateOpt
       const Vec2 lo = a.cwiseMin(b) - Vec2::Constant(band), hi = a.cwiseMax(b) + Vec2::Constant(band);
       const int i0 = std::max(0, int(std::floor((lo.x() - origin.x()) / cell))), i1 = std::min(nx - 1, int(std::ceil((hi.x() - origin.x()) / cell)));
       const int j0 = std::max(0, int(std::floor((lo.y() - origin.y()) / cell))), j1 = std::min(ny - 1, int(std::ceil((hi.y() - origin.y()) / cell)));
-      const Vec2 ab = b - a;
-      const double len2 = std::max(ab.squaredNorm(), 1e-300);
       for (int j = j0; j <= j1; ++j)
         for (int i = i0; i <= i1; ++i) {
           const Vec2 q(origin.x() + i * cell, origin.y() + j * cell);
-          const double t = std::clamp((q - a).dot(ab) / len2, 0.0, 1.0);
           double& d = dist[std::size_t(j) * std::size_t(nx) + std::size_t(i)];
-          d = std::min(d, (q - (a + t * ab)).norm());
+          d = std::min(d, geometry::nearestOnSegment(q, a, b).distance);
         }
     }
   }

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "cutaway/error.h"
+#include "cutaway/geometry/planar.h"
 #include "cutaway/volume/surface_extraction.h"
 
 namespace cutaway::sketch {
@@ -145,10 +146,8 @@ double leftDistance(const geometry::Stroke& s, const Vec2& q) {
   double sign = 1;
   for (std::size_t k = 0; k + 1 < p.size(); ++k) {
     const Vec2 a = p[k], b = p[k + 1], ab = b - a;
-    const double len2 = ab.squaredNorm();
-    if (len2 <= 0) continue;
-    const double t = std::clamp((q - a).dot(ab) / len2, 0.0, 1.0);
-    const double d = (q - (a + t * ab)).norm();
+    if (ab.squaredNorm() <= 0) continue;
+    const auto [t, d] = geometry::nearestOnSegment(q, a, b);
     if (d >= best) continue;
     best = d;
     if (t > 0 && t < 1) {

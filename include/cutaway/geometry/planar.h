@@ -1,0 +1,52 @@
+#pragma once
+/// Small 2D helpers shared by the sketch code: the nearest point of a segment, and the even-odd
+/// inside test of closed polygons by horizontal scanlines. Units are whatever the caller's
+/// points use (pixels on the screen, world units in a contour's plane). Nothing here throws or
+/// allocates beyond the vector it is handed.
+
+#include <algorithm>
+#include <vector>
+
+#include "cutaway/geometry/types.h"
+
+namespace cutaway::geometry {
+
+/// The point of a segment nearest to a query point.
+struct SegmentNearest {
+  double t = 0;         ///< its parameter along a -> b, in [0, 1] (0 for a segment of zero length)
+  double distance = 0;  ///< its distance to the query point, >= 0
+};
+
+/// The point of segment a-b nearest to p: t = clamp((p - a).(b - a) / max(|b - a|^2, 1e-300),
+/// 0, 1), so a zero-length segment counts as the point a. NaN coordinates give NaN.
+inline SegmentNearest nearestOnSegment(const Vec2& p, const Vec2& a, const Vec2& b) {
+  const Vec2 ab = b - a;
+  const double t = std::clamp((p - a).dot(ab) / std::max(ab.squaredNorm(), 1e-300), 0.0, 1.0);
+  return {t, (p - (a + t * ab)).norm()};
+}
+
+/// Appends to `xs`, in edge order, the x of every point where the horizontal line at height y
+/// crosses an edge of the closed polygon `loop` (the last point joins the first). An edge a-b
+/// counts when exactly one of its ends has a y <= y, so a vertex on the line counts once for a
+/// passing boundary and horizontal edges never count; the crossing is
+/// a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y). Crossings of several loops appended to one
+/// vector describe their even-odd region (see insideEvenOdd).
+inline void appendCrossings(const std::vector<Vec2>& loop, double y, std::vector<double>& xs) {
+  for (std::size_t i = 0; i < loop.size(); ++i) {
+    const Vec2 &a = loop[i], &b = loop[(i + 1) % loop.size()];
+    if ((a.y() <= y) != (b.y() <= y)) xs.push_back(a.x() + (y - a.y()) * (b.x() - a.x()) / (b.y() - a.y()));
+  }
+}
+
+/// Even-odd inside test on one scanline: whether the point at `x` of the line whose crossings
+/// (from appendCrossings, for every loop, in any order) are `xs` lies inside, that is whether
+/// an odd number of them lie strictly to its right. Points inside an odd number of loops are
+/// inside, so nested loops make holes.
+inline bool insideEvenOdd(const std::vector<double>& xs, double x) {
+  bool inside = false;
+  for (const double c : xs)
+    if (x < c) inside = !inside;
+  return inside;
+}
+
+}  // namespace cutaway::geometry
