@@ -154,6 +154,7 @@ if(CUTAWAY_BUILD_TESTS)
     tests/geometry/primitives_test.cpp
     tests/geometry/triangulate_test.cpp
     tests/geometry/planar_test.cpp
+    tests/geometry/bilinear_test.cpp
     tests/volume/grid_test.cpp
     tests/volume/surface_extraction_test.cpp
     tests/model/document_test.cpp

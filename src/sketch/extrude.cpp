@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "cutaway/error.h"
+#include "cutaway/geometry/bilinear.h"
 #include "cutaway/geometry/planar.h"
 #include "cutaway/sketch/inflate.h"
 #include "cutaway/sketch/sketch_volume.h"
@@ -180,14 +181,7 @@ struct RegionField {
   double cell = 1;
   int nx = 0, ny = 0;
   std::vector<double> d;
-  double at(const Vec2& q) const {
-    const double fx = (q.x() - lo.x()) / cell, fy = (q.y() - lo.y()) / cell;
-    if (!(fx >= 0 && fy >= 0 && fx <= nx - 1 && fy <= ny - 1)) return 1e9;
-    const int i = std::min(int(fx), nx - 2), j = std::min(int(fy), ny - 2);
-    const double tx = fx - i, ty = fy - j;
-    auto g = [&](int a, int b) { return d[std::size_t(b) * std::size_t(nx) + std::size_t(a)]; };
-    return (1 - ty) * ((1 - tx) * g(i, j) + tx * g(i + 1, j)) + ty * ((1 - tx) * g(i, j + 1) + tx * g(i + 1, j + 1));
-  }
+  double at(const Vec2& q) const { return geometry::sampleBilinear(d, nx, ny, lo, cell, q, 1e9); }
 };
 
 RegionField regionField(const std::vector<std::vector<Vec2>>& loops, double cell) {

@@ -7,26 +7,15 @@
 #include <string>
 
 #include "cutaway/error.h"
+#include "cutaway/geometry/bilinear.h"
 #include "cutaway/geometry/mesh.h"
 #include "cutaway/geometry/planar.h"
 
 namespace cutaway::sketch {
 
-namespace {
-double bilinear(const std::vector<double>& f, Vec2 origin, double cell, int nx, int ny, const Vec2& px, double outside) {
-  if (nx < 2 || ny < 2) return outside;
-  const double fx = (px.x() - origin.x()) / cell, fy = (px.y() - origin.y()) / cell;
-  if (!(fx >= 0 && fy >= 0 && fx <= nx - 1 && fy <= ny - 1)) return outside;
-  const int i = std::min(int(fx), nx - 2), j = std::min(int(fy), ny - 2);
-  const double tx = fx - i, ty = fy - j;
-  auto h = [&](int a, int b) { return f[std::size_t(b) * std::size_t(nx) + std::size_t(a)]; };
-  return (1 - ty) * ((1 - tx) * h(i, j) + tx * h(i + 1, j)) + ty * ((1 - tx) * h(i, j + 1) + tx * h(i + 1, j + 1));
-}
-}  // namespace
+double HeightField::at(const Vec2& px) const { return geometry::sampleBilinear(mHeight, mNx, mNy, mOrigin, mCell, px, 0.0); }
 
-double HeightField::at(const Vec2& px) const { return bilinear(mHeight, mOrigin, mCell, mNx, mNy, px, 0.0); }
-
-double HeightField::distance(const Vec2& px) const { return bilinear(mDistance, mOrigin, mCell, mNx, mNy, px, mBand); }
+double HeightField::distance(const Vec2& px) const { return geometry::sampleBilinear(mDistance, mNx, mNy, mOrigin, mCell, px, mBand); }
 
 double HeightField::maxHeight() const { return mHeight.empty() ? 0.0 : *std::max_element(mHeight.begin(), mHeight.end()); }
 
