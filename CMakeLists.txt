@@ -157,6 +157,7 @@ if(CUTAWAY_BUILD_TESTS)
     tests/geometry/bilinear_test.cpp
     tests/volume/grid_test.cpp
     tests/volume/surface_extraction_test.cpp
+    tests/volume/brick_update_test.cpp
     tests/model/document_test.cpp
     tests/model/history_test.cpp
     tests/model/region_operations_test.cpp

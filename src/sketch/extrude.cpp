@@ -9,6 +9,7 @@
 #include "cutaway/geometry/planar.h"
 #include "cutaway/sketch/inflate.h"
 #include "cutaway/sketch/sketch_volume.h"
+#include "cutaway/volume/brick_update.h"
 
 namespace cutaway::sketch {
 
@@ -226,28 +227,22 @@ void sweepRegion(ScalarGrid& grid, const RegionField& region, const std::vector<
     const volume::Index3 base = grid.brickCoord(b) * ScalarGrid::kBrickSize;
     const Vec3 lo = grid.transform().toWorld(base.cast<double>()), hi = lo + Vec3::Constant(vs * (ScalarGrid::kBrickSize - 1));
     if ((hi.array() < box.lo.array()).any() || (lo.array() > box.hi.array()).any()) continue;
-    auto& brick = grid.writableBrick(b);
-    for (int k = 0; k < 8; ++k)
-      for (int j = 0; j < 8; ++j)
-        for (int i = 0; i < 8; ++i) {
-          const Vec3 x = grid.transform().toWorld(Vec3(base.x() + i, base.y() + j, base.z() + k));
-          // Nearest path sample; its frame gives the cross-section coordinates.
-          std::size_t best = 0;
-          double bestD = 1e300;
-          for (std::size_t s = 0; s < path.size(); ++s) {
-            const double d = (x - path[s]).squaredNorm();
-            if (d < bestD) bestD = d, best = s;
-          }
-          const Vec3 local = frames[best].transpose() * (x - path[best]);  // (major, minor, along)
-          double phi = region.at(Vec2(local.x(), local.y()));
-          if (best == 0) phi = std::max(phi, -local.z());                  // flat start cap
-          if (best + 1 == path.size()) phi = std::max(phi, local.z());     // flat end cap
-          phi = std::clamp(phi, -band, band);
-          float& v = brick[std::size_t(ScalarGrid::voxelOffset(i, j, k))];
-          v = subtract ? std::max(v, float(-phi)) : std::min(v, float(phi));
-        }
+    volume::rewriteBrick(grid, b, [&](const Vec3& x, float v) {
+      // Nearest path sample; its frame gives the cross-section coordinates.
+      std::size_t best = 0;
+      double bestD = 1e300;
+      for (std::size_t s = 0; s < path.size(); ++s) {
+        const double d = (x - path[s]).squaredNorm();
+        if (d < bestD) bestD = d, best = s;
+      }
+      const Vec3 local = frames[best].transpose() * (x - path[best]);  // (major, minor, along)
+      double phi = region.at(Vec2(local.x(), local.y()));
+      if (best == 0) phi = std::max(phi, -local.z());                  // flat start cap
+      if (best + 1 == path.size()) phi = std::max(phi, local.z());     // flat end cap
+      phi = std::clamp(phi, -band, band);
+      return subtract ? std::max(v, float(-phi)) : std::min(v, float(phi));
+    });
   }
-  grid.compact();
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include "cutaway/error.h"
 #include "cutaway/geometry/planar.h"
+#include "cutaway/volume/brick_update.h"
 #include "cutaway/volume/surface_extraction.h"
 
 namespace cutaway::sketch {
@@ -39,7 +40,6 @@ std::size_t updateBricks(ScalarGrid& grid, Touches&& touches, F&& f) {
   const double vs = grid.transform().voxelSize;
   const double halfDiag = 0.5 * std::sqrt(3.0) * (ScalarGrid::kBrickSize - 1) * vs;
   std::size_t changed = 0;
-  std::array<float, ScalarGrid::kBrickVoxels> next;
   for (std::size_t b = 0; b < grid.brickCount(); ++b) {
     const volume::Index3 base = grid.brickCoord(b) * ScalarGrid::kBrickSize;
     const Vec3 center = grid.transform().toWorld(base.cast<double>() + Vec3::Constant(0.5 * (ScalarGrid::kBrickSize - 1)));
@@ -52,26 +52,7 @@ std::size_t updateBricks(ScalarGrid& grid, Touches&& touches, F&& f) {
       grid.setBrickUniform(b, band);
       continue;
     }
-    const auto* data = grid.brickData(b);
-    const float uniform = grid.brickValue(b);
-    bool any = false, same = true;
-    for (int k = 0; k < 8; ++k)
-      for (int j = 0; j < 8; ++j)
-        for (int i = 0; i < 8; ++i) {
-          const int o = ScalarGrid::voxelOffset(i, j, k);
-          const float old = data ? (*data)[std::size_t(o)] : uniform;
-          const Vec3 x = grid.transform().toWorld(Vec3(base.x() + i, base.y() + j, base.z() + k));
-          const float v = std::clamp(float(f(x, old)), -band, band);
-          next[std::size_t(o)] = v;
-          if (v != old) {
-            any = true;
-            ++changed;
-          }
-          if (v != next[0]) same = false;
-        }
-    if (!any) continue;
-    if (same) grid.setBrickUniform(b, next[0]);
-    else std::copy(next.begin(), next.end(), grid.writableBrick(b).begin());
+    changed += volume::rewriteBrick(grid, b, [&](const Vec3& x, float old) { return std::clamp(float(f(x, old)), -band, band); });
   }
   return changed;
 }

@@ -1,0 +1,45 @@
+#pragma once
+/// Brick-by-brick loops over bricked grids: rewriting one brick's voxels so that copy-on-write
+/// sharing and uniform bricks survive.
+
+#include <algorithm>
+#include <array>
+
+#include "cutaway/volume/grid.h"
+
+namespace cutaway::volume {
+
+/// Rewrites brick b of `grid` (b < brickCount()): every one of its Grid<T>::kBrickVoxels voxels,
+/// those of a border brick past dims() included, gets value(world, old) -> T, where world is
+/// the voxel's center in world units and old its value now. A brick in which no value changes
+/// is left as it was (shared storage stays shared, a uniform brick stays uniform); one whose
+/// new values are all equal becomes uniform and releases its storage; any other gets its own
+/// storage with the new values. Returns how many voxels changed value (compared with !=, so a
+/// NaN counts as changed). Throws only what `value` throws, leaving the brick unchanged then.
+template <class T, class F>
+std::size_t rewriteBrick(Grid<T>& grid, std::size_t b, F&& value) {
+  constexpr int n = Grid<T>::kBrickSize;
+  const Index3 base = grid.brickCoord(b) * n;
+  const auto* data = grid.brickData(b);
+  const T uniform = grid.brickValue(b);
+  std::array<T, Grid<T>::kBrickVoxels> next;
+  std::size_t changed = 0;
+  bool same = true;
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const int o = Grid<T>::voxelOffset(i, j, k);
+        const T old = data ? (*data)[std::size_t(o)] : uniform;
+        const Vec3 x = grid.transform().toWorld(Vec3(base.x() + i, base.y() + j, base.z() + k));
+        const T v = value(x, old);
+        next[std::size_t(o)] = v;
+        if (v != old) ++changed;
+        if (v != next[0]) same = false;
+      }
+  if (changed == 0) return 0;
+  if (same) grid.setBrickUniform(b, next[0]);
+  else std::copy(next.begin(), next.end(), grid.writableBrick(b).begin());
+  return changed;
+}
+
+}  // namespace cutaway::volume
