@@ -8,6 +8,7 @@
 #include <unordered_map>
 
 #include "cutaway/parallel.h"
+#include "cutaway/volume/brick_update.h"
 
 namespace cutaway::volume {
 
@@ -71,7 +72,7 @@ const CaseTable& caseTable() {
   return table;
 }
 
-constexpr int kBlock = 8;  // cells per block side, matching the grid's bricks
+constexpr int kBlock = ScalarGrid::kBrickSize;  // cells per block side, matching the grid's bricks
 
 }  // namespace
 
@@ -104,19 +105,17 @@ geometry::Mesh extractSurface(const ScalarGrid& grid, const ExtractOptions& opti
   const bool outsideBg = !(grid.background() < iso);
   // A block is empty when every brick its corners read is uniform on one side of iso.
   auto blockEmpty = [&](const Index3& c0) {
-    const Index3 v0 = c0, v1 = (c0 + Index3::Constant(kBlock)).cwiseMin(dims);  // voxel corners c0 .. c0+kBlock
-    int side = -1;
-    for (int bz = std::max(0, v0.z()) >> 3; bz <= std::min(dims.z() - 1, v1.z()) >> 3; ++bz)
-      for (int by = std::max(0, v0.y()) >> 3; by <= std::min(dims.y() - 1, v1.y()) >> 3; ++by)
-        for (int bx = std::max(0, v0.x()) >> 3; bx <= std::min(dims.x() - 1, v1.x()) >> 3; ++bx) {
-          const std::size_t b = grid.brickIndex(bx, by, bz);
-          if (!grid.brickUniform(b)) return false;
-          const int s = grid.brickValue(b) < iso ? 0 : 1;
-          if (side >= 0 && s != side) return false;
-          side = s;
-        }
+    int side = -1;  // of the bricks under the voxel corners c0 .. c0+kBlock
+    const bool oneSide = allBricksIn(grid, c0, c0 + Index3::Constant(kBlock), [&](std::size_t b) {
+      if (!grid.brickUniform(b)) return false;
+      const int s = grid.brickValue(b) < iso ? 0 : 1;
+      if (side >= 0 && s != side) return false;
+      side = s;
+      return true;
+    });
+    if (!oneSide) return false;
     // Corners outside the grid read the background.
-    const bool touchesBorder = (v0.array() < 0).any() || (c0.array() + kBlock >= dims.array()).any();
+    const bool touchesBorder = (c0.array() < 0).any() || (c0.array() + kBlock >= dims.array()).any();
     if (touchesBorder) {
       const int s = outsideBg ? 1 : 0;
       if (side >= 0 && s != side) return false;
@@ -135,13 +134,7 @@ geometry::Mesh extractSurface(const ScalarGrid& grid, const ExtractOptions& opti
     }
   // A block reads the voxels from its first cell corner to kBlock past it: bricks bc-1 .. bc+1.
   auto blockDirty = [&](const Index3& c0) {
-    const Index3 v1 = (c0 + Index3::Constant(kBlock)).cwiseMin(dims - Index3::Ones());
-    const Index3 v0 = c0.cwiseMax(Index3::Zero());
-    for (int bz = v0.z() >> 3; bz <= v1.z() >> 3; ++bz)
-      for (int by = v0.y() >> 3; by <= v1.y() >> 3; ++by)
-        for (int bx = v0.x() >> 3; bx <= v1.x() >> 3; ++bx)
-          if (brickChanged[grid.brickIndex(bx, by, bz)]) return true;
-    return false;
+    return !allBricksIn(grid, c0, c0 + Index3::Constant(kBlock), [&](std::size_t b) { return !brickChanged[b]; });
   };
   std::vector<std::shared_ptr<const BlockOutput>> out(blockCount);
   std::atomic<std::size_t> extracted{0};

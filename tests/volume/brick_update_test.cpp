@@ -59,3 +59,36 @@ TEST(BrickUpdate, RewriteThatThrowsLeavesTheBrick) {
   EXPECT_TRUE(g.brickUniform(0));
   EXPECT_EQ(g.get(0, 0, 0), 0.5f);
 }
+
+TEST(BrickUpdate, AllBricksInVisitsExactlyTheBricksUnderTheBox) {
+  ScalarGrid g(Index3(20, 20, 20), 0.0f);  // 3 x 3 x 3 bricks
+  std::vector<std::size_t> seen;
+  auto record = [&](std::size_t b) {
+    seen.push_back(b);
+    return true;
+  };
+  // Voxels 7..8 along x straddle bricks 0 and 1; 16..30 along y clip to 16..19, brick 2.
+  EXPECT_TRUE(allBricksIn(g, Index3(7, 16, 0), Index3(8, 30, 3), record));
+  EXPECT_EQ(seen, (std::vector<std::size_t>{g.brickIndex(0, 2, 0), g.brickIndex(1, 2, 0)}));
+  // Negative corners clip to 0; x varies fastest.
+  seen.clear();
+  EXPECT_TRUE(allBricksIn(g, Index3(-5, -5, 8), Index3(8, 7, 8), record));
+  EXPECT_EQ(seen, (std::vector<std::size_t>{g.brickIndex(0, 0, 1), g.brickIndex(1, 0, 1)}));
+  // A box beside the grid visits nothing.
+  seen.clear();
+  EXPECT_TRUE(allBricksIn(g, Index3(20, 0, 0), Index3(25, 5, 5), record));
+  EXPECT_TRUE(seen.empty());
+}
+
+TEST(BrickUpdate, AllBricksInStopsAtTheFirstFalse) {
+  ScalarGrid g(Index3(24, 8, 8), 1.0f);  // 3 bricks in a row
+  g.set(12, 0, 0, -1.0f);                // brick 1 allocated
+  std::vector<std::size_t> seen;
+  const bool allUniform = allBricksIn(g, Index3(0, 0, 0), Index3(23, 7, 7), [&](std::size_t b) {
+    seen.push_back(b);
+    return g.brickUniform(b);
+  });
+  EXPECT_FALSE(allUniform);
+  EXPECT_EQ(seen, (std::vector<std::size_t>{0, 1}));
+  EXPECT_TRUE(allBricksIn(g, Index3(16, 0, 0), Index3(23, 7, 7), [&](std::size_t b) { return g.brickUniform(b); }));
+}

@@ -1,6 +1,6 @@
 #pragma once
 /// Brick-by-brick loops over bricked grids: rewriting one brick's voxels so that copy-on-write
-/// sharing and uniform bricks survive.
+/// sharing and uniform bricks survive, and visiting the bricks under a box of voxels.
 
 #include <algorithm>
 #include <array>
@@ -40,6 +40,22 @@ std::size_t rewriteBrick(Grid<T>& grid, std::size_t b, F&& value) {
   if (same) grid.setBrickUniform(b, next[0]);
   else std::copy(next.begin(), next.end(), grid.writableBrick(b).begin());
   return changed;
+}
+
+/// Whether pred(b) holds for every brick b holding a voxel of the box from `lo` to `hi` (voxel
+/// coordinates, both corners included, clipped to the grid; a box that misses the grid visits
+/// nothing and gives true). Visits x fastest, then y, then z, and stops at the first brick for
+/// which pred is false. Throws only what `pred` throws.
+template <class T, class Pred>
+bool allBricksIn(const Grid<T>& grid, const Index3& lo, const Index3& hi, Pred&& pred) {
+  constexpr int s = Grid<T>::kBrickLog2;
+  const Index3 v0 = lo.cwiseMax(Index3::Zero()), v1 = hi.cwiseMin(grid.dims() - Index3::Ones());
+  if ((v0.array() > v1.array()).any()) return true;
+  for (int bz = v0.z() >> s; bz <= v1.z() >> s; ++bz)
+    for (int by = v0.y() >> s; by <= v1.y() >> s; ++by)
+      for (int bx = v0.x() >> s; bx <= v1.x() >> s; ++bx)
+        if (!pred(grid.brickIndex(bx, by, bz))) return false;
+  return true;
 }
 
 }  // namespace cutaway::volume
