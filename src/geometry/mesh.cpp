@@ -113,4 +113,12 @@ Mesh Mesh::extractGroup(std::uint32_t group) const {
 
 void Mesh::setColor(const Color& c) { colors.assign(positions.size(), c); }
 
+void Mesh::clearAttributes(KeepGroups keep) {
+  normals.clear();
+  colors.clear();
+  uvs.clear();
+  groupNames.clear();
+  if (keep == KeepGroups::No) groups.clear();
+}
+
 }  // namespace cutaway::geometry

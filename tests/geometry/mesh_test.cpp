@@ -46,3 +46,33 @@ TEST(Mesh, BoundsAndValidate) {
   c.colors.resize(3);
   EXPECT_THROW(c.validate(), Error);
 }
+
+TEST(Mesh, ClearAttributesLeavesPositionsAndTriangles) {
+  Mesh m = fixtures::unitCube();
+  m.computeNormals();
+  m.setColor(Color{1, 0, 0, 1});
+  m.uvs.assign(m.vertexCount(), Eigen::Vector2f(0.5f, 0.5f));
+  m.groups.assign(m.triangleCount(), 1);
+  m.groupNames = {"a", "b"};
+  const Mesh original = m;
+  const std::size_t normalCapacity = m.normals.capacity();
+
+  Mesh kept = m;
+  kept.clearAttributes(KeepGroups::Yes);
+  EXPECT_EQ(kept.positions, original.positions);
+  EXPECT_EQ(kept.triangles, original.triangles);
+  EXPECT_EQ(kept.groups, original.groups);
+  EXPECT_TRUE(kept.normals.empty() && kept.colors.empty() && kept.uvs.empty() && kept.groupNames.empty());
+  EXPECT_NO_THROW(kept.validate());
+
+  m.clearAttributes();
+  EXPECT_EQ(m.positions, original.positions);
+  EXPECT_EQ(m.triangles, original.triangles);
+  EXPECT_TRUE(m.normals.empty() && m.colors.empty() && m.uvs.empty() && m.groups.empty() && m.groupNames.empty());
+  EXPECT_EQ(m.normals.capacity(), normalCapacity);  // buffers kept for reuse
+  EXPECT_NO_THROW(m.validate());
+  Mesh plain;
+  plain.positions = original.positions;
+  plain.triangles = original.triangles;
+  EXPECT_EQ(m, plain);
+}

@@ -28,6 +28,9 @@ struct Box3 {
   Vec3 size() const { return hi - lo; }
 };
 
+/// Whether Mesh::clearAttributes keeps the per-triangle group indices.
+enum class KeepGroups : bool { No, Yes };
+
 struct Mesh {
   std::vector<Vec3> positions;
   std::vector<Tri> triangles;
@@ -58,6 +61,10 @@ struct Mesh {
   Mesh extractGroup(std::uint32_t group) const;
   /// Sets every vertex color.
   void setColor(const Color& c);
+  /// Strips the mesh to its geometry: drops the normals, colors, UVs and group names, and the
+  /// per-triangle `groups` too unless `keep` is KeepGroups::Yes; positions and triangles stay.
+  /// The cleared arrays keep their capacity. Throws nothing.
+  void clearAttributes(KeepGroups keep = KeepGroups::No);
 
   bool operator==(const Mesh&) const = default;
 };
