@@ -160,3 +160,11 @@ TEST(SketchOperations, CornerAtTheEndMeansDeactivate) {
   EXPECT_LT(cornered.line.size(), pts.size());
   EXPECT_EQ(cornered.line.points().back(), Vec2(200, 60));
 }
+
+TEST(SketchOperations, CreateWithoutARegionNameMakesTheDefaultRegion) {
+  History h;
+  h.apply(sketchOp("create", {circle(60)}));
+  ASSERT_EQ(h.model().regions().size(), 1u);
+  EXPECT_EQ(h.model().regions()[0].name, sketch::kDefaultRegion);
+  EXPECT_EQ(std::string(sketch::kDefaultRegion), "body");  // replayed documents name their region so
+}

@@ -17,6 +17,9 @@ namespace cutaway::sketch {
 /// Half-width of the stored distance band, in voxels.
 inline constexpr double kBandVoxels = 3.0;
 
+/// The region a sketch operation creates and edits when its "region" parameter names none.
+inline constexpr const char* kDefaultRegion = "body";
+
 /// World length of one screen pixel at world point x (the drawing scale there).
 double pixelSize(const geometry::Camera& camera, const Vec3& x);
 
