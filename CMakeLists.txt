@@ -163,8 +163,11 @@ if(CUTAWAY_BUILD_TESTS)
     tests/geometry/mesh_topology_test.cpp
     tests/geometry/primitives_test.cpp
     tests/geometry/triangulate_test.cpp
+    tests/geometry/planar_test.cpp
+    tests/geometry/bilinear_test.cpp
     tests/volume/grid_test.cpp
     tests/volume/surface_extraction_test.cpp
+    tests/volume/brick_update_test.cpp
     tests/io/mesh_io_test.cpp
     tests/io/image_test.cpp
     tests/io/volume_file_test.cpp

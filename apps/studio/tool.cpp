@@ -2,11 +2,16 @@
 
 namespace cutaway::studio {
 
+// The make function of every tool in tools/tool_list.h.
+#define CUTAWAY_STUDIO_TOOL(Name) std::unique_ptr<Tool> make##Name##Tool();
+#include "tools/tool_list.h"
+#undef CUTAWAY_STUDIO_TOOL
+
 std::vector<std::unique_ptr<Tool>> makeTools() {
   std::vector<std::unique_ptr<Tool>> tools;
-  // One line per tool, in toolbar order: each declares the make function its file defines.
-  { extern std::unique_ptr<Tool> makeSketchTool(); tools.push_back(makeSketchTool()); }
-  { extern std::unique_ptr<Tool> makeCutExplorerTool(); tools.push_back(makeCutExplorerTool()); }
+#define CUTAWAY_STUDIO_TOOL(Name) tools.push_back(make##Name##Tool());
+#include "tools/tool_list.h"
+#undef CUTAWAY_STUDIO_TOOL
   return tools;
 }
 

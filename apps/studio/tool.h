@@ -7,7 +7,8 @@
 /// Adding a tool:
 ///   1. write tools/<name>_tool.cpp: a Tool subclass in an anonymous namespace and
 ///      `std::unique_ptr<Tool> make<Name>Tool()` in cutaway::studio (CMake globs tools/*.cpp);
-///   2. add its line to makeTools() in tool.cpp (toolbar order; key 1, 2, ... selects it).
+///   2. add its line `CUTAWAY_STUDIO_TOOL(<Name>)` to tools/tool_list.h (toolbar order; key
+///      1, 2, ... selects it), which declares and calls the make function.
 /// It implements name(), hint() and stroke(); commands() for its buttons and keys, controls()
 /// for its settings, overlay() for what it draws, and the pointer and state hooks as needed.
 

@@ -571,7 +571,7 @@ Mesh cutAndCap(const Mesh& closedMesh, const Plane& plane, CapStats* stats) {
   CapStats local;
   Workspace ws;
   Mesh m = closedMesh;
-  m.clearAttributes();
+  m.clearAttributes(geometry::KeepGroups::Yes);
   if (m.groups.size() != m.triangles.size()) m.groups.assign(m.triangles.size(), kGroupOuter);
   cutByPlanes(m, buildEdgeTable(m), std::span<const Plane>(&plane, 1), stats ? *stats : local, ws);
   return std::move(ws.cur.mesh);

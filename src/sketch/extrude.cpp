@@ -5,8 +5,11 @@
 #include <cmath>
 
 #include "cutaway/error.h"
+#include "cutaway/geometry/bilinear.h"
+#include "cutaway/geometry/planar.h"
 #include "cutaway/sketch/inflate.h"
 #include "cutaway/sketch/sketch_volume.h"
+#include "cutaway/volume/brick_update.h"
 
 namespace cutaway::sketch {
 
@@ -179,14 +182,7 @@ struct RegionField {
   double cell = 1;
   int nx = 0, ny = 0;
   std::vector<double> d;
-  double at(const Vec2& q) const {
-    const double fx = (q.x() - lo.x()) / cell, fy = (q.y() - lo.y()) / cell;
-    if (!(fx >= 0 && fy >= 0 && fx <= nx - 1 && fy <= ny - 1)) return 1e9;
-    const int i = std::min(int(fx), nx - 2), j = std::min(int(fy), ny - 2);
-    const double tx = fx - i, ty = fy - j;
-    auto g = [&](int a, int b) { return d[std::size_t(b) * std::size_t(nx) + std::size_t(a)]; };
-    return (1 - ty) * ((1 - tx) * g(i, j) + tx * g(i + 1, j)) + ty * ((1 - tx) * g(i, j + 1) + tx * g(i + 1, j + 1));
-  }
+  double at(const Vec2& q) const { return geometry::sampleBilinear(d, nx, ny, lo, cell, q, 1e9); }
 };
 
 RegionField regionField(const std::vector<std::vector<Vec2>>& loops, double cell) {
@@ -202,21 +198,18 @@ RegionField regionField(const std::vector<std::vector<Vec2>>& loops, double cell
   f.nx = int(std::ceil((hi.x() - lo.x()) / cell)) + 9;
   f.ny = int(std::ceil((hi.y() - lo.y()) / cell)) + 9;
   f.d.assign(std::size_t(f.nx) * std::size_t(f.ny), 0);
-  for (int j = 0; j < f.ny; ++j)
+  std::vector<double> xs;
+  for (int j = 0; j < f.ny; ++j) {
+    xs.clear();
+    for (const auto& l : loops) geometry::appendCrossings(l, f.lo.y() + cell * j, xs);
     for (int i = 0; i < f.nx; ++i) {
       const Vec2 q = f.lo + cell * Vec2(i, j);
       double best = 1e300;
-      bool inside = false;
       for (const auto& l : loops)
-        for (std::size_t k = 0; k < l.size(); ++k) {
-          const Vec2 &a = l[k], &b = l[(k + 1) % l.size()];
-          if ((a.y() <= q.y()) != (b.y() <= q.y()) && q.x() < a.x() + (q.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y())) inside = !inside;
-          const Vec2 ab = b - a;
-          const double t = std::clamp((q - a).dot(ab) / std::max(ab.squaredNorm(), 1e-300), 0.0, 1.0);
-          best = std::min(best, (q - (a + t * ab)).norm());
-        }
-      f.d[std::size_t(j) * std::size_t(f.nx) + std::size_t(i)] = inside ? -best : best;
+        for (std::size_t k = 0; k < l.size(); ++k) best = std::min(best, geometry::nearestOnSegment(q, l[k], l[(k + 1) % l.size()]).distance);
+      f.d[std::size_t(j) * std::size_t(f.nx) + std::size_t(i)] = geometry::insideEvenOdd(xs, q.x()) ? -best : best;
     }
+  }
   return f;
 }
 
@@ -234,28 +227,22 @@ void sweepRegion(ScalarGrid& grid, const RegionField& region, const std::vector<
     const volume::Index3 base = grid.brickCoord(b) * ScalarGrid::kBrickSize;
     const Vec3 lo = grid.transform().toWorld(base.cast<double>()), hi = lo + Vec3::Constant(vs * (ScalarGrid::kBrickSize - 1));
     if ((hi.array() < box.lo.array()).any() || (lo.array() > box.hi.array()).any()) continue;
-    auto& brick = grid.writableBrick(b);
-    for (int k = 0; k < 8; ++k)
-      for (int j = 0; j < 8; ++j)
-        for (int i = 0; i < 8; ++i) {
-          const Vec3 x = grid.transform().toWorld(Vec3(base.x() + i, base.y() + j, base.z() + k));
-          // Nearest path sample; its frame gives the cross-section coordinates.
-          std::size_t best = 0;
-          double bestD = 1e300;
-          for (std::size_t s = 0; s < path.size(); ++s) {
-            const double d = (x - path[s]).squaredNorm();
-            if (d < bestD) bestD = d, best = s;
-          }
-          const Vec3 local = frames[best].transpose() * (x - path[best]);  // (major, minor, along)
-          double phi = region.at(Vec2(local.x(), local.y()));
-          if (best == 0) phi = std::max(phi, -local.z());                  // flat start cap
-          if (best + 1 == path.size()) phi = std::max(phi, local.z());     // flat end cap
-          phi = std::clamp(phi, -band, band);
-          float& v = brick[std::size_t(ScalarGrid::voxelOffset(i, j, k))];
-          v = subtract ? std::max(v, float(-phi)) : std::min(v, float(phi));
-        }
+    volume::rewriteBrick(grid, b, [&](const Vec3& x, float v) {
+      // Nearest path sample; its frame gives the cross-section coordinates.
+      std::size_t best = 0;
+      double bestD = 1e300;
+      for (std::size_t s = 0; s < path.size(); ++s) {
+        const double d = (x - path[s]).squaredNorm();
+        if (d < bestD) bestD = d, best = s;
+      }
+      const Vec3 local = frames[best].transpose() * (x - path[best]);  // (major, minor, along)
+      double phi = region.at(Vec2(local.x(), local.y()));
+      if (best == 0) phi = std::max(phi, -local.z());                  // flat start cap
+      if (best + 1 == path.size()) phi = std::max(phi, local.z());     // flat end cap
+      phi = std::clamp(phi, -band, band);
+      return subtract ? std::max(v, float(-phi)) : std::min(v, float(phi));
+    });
   }
-  grid.compact();
 }
 
 }  // namespace

@@ -16,7 +16,7 @@ namespace cutaway::studio {
 
 namespace {
 
-constexpr const char* kRegion = "body";
+constexpr const char* kRegion = sketch::kDefaultRegion;  // the region the sketch operations edit
 
 class SketchTool final : public Tool {
  public:

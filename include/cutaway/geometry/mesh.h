@@ -29,6 +29,9 @@ struct Box3 {
   Vec3 size() const { return hi - lo; }
 };
 
+/// Whether Mesh::clearAttributes keeps the per-triangle group indices.
+enum class KeepGroups : bool { No, Yes };
+
 struct Mesh {
   std::vector<Vec3> positions;
   std::vector<Tri> triangles;
@@ -59,9 +62,10 @@ struct Mesh {
   Mesh extractGroup(std::uint32_t group) const;
   /// Sets every vertex color.
   void setColor(const Color& c);
-  /// Drops the normals, colors, UVs and group names (keeping their capacity), leaving the
-  /// positions, triangles and groups: the geometry that cutting and extraction read.
-  void clearAttributes();
+  /// Strips the mesh to its geometry: drops the normals, colors, UVs and group names, and the
+  /// per-triangle `groups` too unless `keep` is KeepGroups::Yes; positions and triangles stay.
+  /// The cleared arrays keep their capacity. Throws nothing.
+  void clearAttributes(KeepGroups keep = KeepGroups::No);
   /// Adds every array (positions, triangles, attributes, group names) to `d`: equal digests
   /// mean bit-identical meshes.
   void digest(Digest& d) const;

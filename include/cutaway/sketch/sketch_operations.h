@@ -4,8 +4,8 @@
 
 namespace cutaway::sketch {
 
-/// The region sketch operations edit when a Document names none (parameter `region`).
-inline constexpr const char* kDefaultRegion = "body";
+/// Sketch operations edit the region their parameter `region` names, by default
+/// kDefaultRegion (sketch/sketch_volume.h).
 
 /// Adds the sketch operations to the operation registry. Safe to call more than once.
 void registerSketchOperations();
