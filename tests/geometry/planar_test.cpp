@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 using namespace cutaway;
@@ -53,6 +54,22 @@ TEST(Planar, CrossingsOfAConcavePolygon) {
   appendCrossings({{0, 0}, {4, 8}, {8, 0}}, 2.0, xs);
   std::sort(xs.begin(), xs.end());
   EXPECT_EQ(xs, (std::vector<double>{1, 7}));
+}
+
+TEST(Planar, CrossingsAtVerticesOnTheLine) {
+  std::vector<double> xs;
+  // A diamond whose left and right corners lie on the line: each counts once.
+  appendCrossings({{0, 0}, {2, -2}, {4, 0}, {2, 2}}, 0.0, xs);
+  std::sort(xs.begin(), xs.end());
+  EXPECT_EQ(xs, (std::vector<double>{0, 4}));
+  // Corners only touching the line: from below not at all, from above twice at one x.
+  xs.clear();
+  appendCrossings({{0, -2}, {4, -2}, {2, 0}}, 0.0, xs);
+  EXPECT_TRUE(xs.empty());
+  appendCrossings({{0, 2}, {2, 0}, {4, 2}}, 0.0, xs);
+  EXPECT_EQ(xs, (std::vector<double>{2, 2}));
+  EXPECT_FALSE(insideEvenOdd(xs, 1));
+  EXPECT_FALSE(insideEvenOdd(xs, 3));
 }
 
 TEST(Planar, InsideEvenOddOnAConcavePolygon) {

@@ -27,8 +27,8 @@ inline SegmentNearest nearestOnSegment(const Vec2& p, const Vec2& a, const Vec2&
 
 /// Appends to `xs`, in edge order, the x of every point where the horizontal line at height y
 /// crosses an edge of the closed polygon `loop` (the last point joins the first). An edge a-b
-/// counts when exactly one of its ends has a y <= y, so a vertex on the line counts once for a
-/// passing boundary and horizontal edges never count; the crossing is
+/// counts when exactly one of a.y, b.y is <= y: a boundary crossing the line at a vertex counts
+/// once, one only touching it there 0 or 2 times, a horizontal edge never. The crossing is at
 /// a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y). Crossings of several loops appended to one
 /// vector describe their even-odd region (see insideEvenOdd).
 inline void appendCrossings(const std::vector<Vec2>& loop, double y, std::vector<double>& xs) {
