@@ -72,7 +72,9 @@ HeightField inflate(const std::vector<geometry::Stroke>& input, const InflateOpt
   const int nx = int(std::ceil(box.size().x() / cell)) + 2 * margin + 1, ny = int(std::ceil(box.size().y() / cell)) + 2 * margin + 1;
   if (std::size_t(nx) * std::size_t(ny) > 4'000'000u) throw Error(ErrorCode::InvalidArgument, "inflate: solve grid too large; raise cellPx");
 
-  // Inside by the even-odd rule, one scanline per grid row.
+  // Inside by the even-odd rule, one scanline per grid row. Each span between a pair of sorted
+  // crossings is filled closed at both ends, rounded to nodes by index: geometry::insideEvenOdd
+  // per node (half-open, compared in x) moves a few boundary nodes, and owada2003-cut's digest.
   std::vector<char> inside(std::size_t(nx) * std::size_t(ny), 0);
   std::vector<double> xs;
   for (int j = 0; j < ny; ++j) {
