@@ -23,7 +23,7 @@
 
 namespace cutaway::studio {
 
-class StudioApp;
+class StudioApp;  // studio_app.h includes this header, so the tool interface names it only
 
 /// Screen-space shapes in view pixels (origin top-left, y down).
 struct Overlay {

@@ -84,80 +84,100 @@ struct BlockMesh {
 };
 }  // namespace detail
 
-namespace {
-using BlockOutput = detail::BlockMesh;
-}  // namespace
+namespace detail {
 
-geometry::Mesh extractSurface(const ScalarGrid& grid, const ExtractOptions& options, SurfaceCache* cache, const ProgressFn& progress) {
-  const auto& table = caseTable();
-  const Index3 dims = grid.dims();
-  const float iso = options.iso;
-  // Cells span voxels (i, i+1); with closeAtBorder they start at -1 so the background closes the surface.
-  const int lo = options.closeAtBorder ? -1 : 0;
-  const Index3 cells = dims + Index3::Constant(options.closeAtBorder ? 1 : -1);
-  if ((cells.array() <= 0).any()) return {};
-  const Index3 blocks = (cells.array() + (kBlock - 1)) / kBlock;
-  const std::size_t blockCount = std::size_t(blocks.prod());
-  const std::int64_t sx = dims.x() + 2, sy = dims.y() + 2;
-  auto edgeKey = [&](int i, int j, int k, int axis) {
-    return std::uint64_t(((std::int64_t(k) + 1) * sy + (j + 1)) * sx + (i + 1)) * 3 + std::uint64_t(axis);
+// The steps of extractSurface(). A struct, so that they may read and write SurfaceCache.
+struct Extraction {
+  // Cells span voxels (i, i+1); with closeAtBorder they start at -1 so the background closes
+  // the surface. Blocks of kBlock^3 cells are extracted independently.
+  struct Layout {
+    Index3 dims, cells, blocks;
+    int lo = 0;
+    std::size_t blockCount = 0;
+    float iso = 0;
+    bool closeAtBorder = true;
+
+    bool empty() const { return (cells.array() <= 0).any(); }
+    // The first cell corner of block b.
+    Index3 blockOrigin(std::size_t b) const {
+      const Index3 bc(int(b % std::size_t(blocks.x())), int((b / std::size_t(blocks.x())) % std::size_t(blocks.y())),
+                      int(b / (std::size_t(blocks.x()) * std::size_t(blocks.y()))));
+      return bc * kBlock + Index3::Constant(lo);
+    }
+    // A global id of the grid edge from corner (i, j, k) along axis, shared by neighbouring blocks.
+    std::uint64_t edgeKey(int i, int j, int k, int axis) const {
+      const std::int64_t sx = dims.x() + 2, sy = dims.y() + 2;
+      return std::uint64_t(((std::int64_t(k) + 1) * sy + (j + 1)) * sx + (i + 1)) * 3 + std::uint64_t(axis);
+    }
   };
-  const bool outsideBg = !(grid.background() < iso);
+
+  static Layout layout(const ScalarGrid& grid, const ExtractOptions& options) {
+    Layout l;
+    l.dims = grid.dims();
+    l.iso = options.iso;
+    l.closeAtBorder = options.closeAtBorder;
+    l.lo = options.closeAtBorder ? -1 : 0;
+    l.cells = l.dims + Index3::Constant(options.closeAtBorder ? 1 : -1);
+    l.blocks = (l.cells.array() + (kBlock - 1)) / kBlock;
+    l.blockCount = l.empty() ? 0 : std::size_t(l.blocks.prod());
+    return l;
+  }
+
+  // The cache describes an extraction of this grid's shape and settings.
+  static bool cacheMatches(const SurfaceCache* cache, const ScalarGrid& grid, const Layout& l) {
+    return cache && cache->mDims == l.dims && cache->mTransform == grid.transform() && cache->mIso == l.iso &&
+           cache->mClose == l.closeAtBorder && cache->mBackground == grid.background() && cache->mBlocks.size() == l.blockCount;
+  }
+
+  // Which bricks differ from the cached extraction's grid (all of them without a cache).
+  static std::vector<char> changedBricks(const ScalarGrid& grid, const SurfaceCache* cache) {
+    std::vector<char> changed(grid.brickCount(), 1);
+    if (cache)
+      for (std::size_t b = 0; b < grid.brickCount(); ++b) {
+        const auto* now = grid.brickData(b);
+        changed[b] = now != cache->mBricks[b].get() || (!now && grid.brickValue(b) != cache->mUniform[b]);
+      }
+    return changed;
+  }
+
+  // A block reads the voxels from its first cell corner to kBlock past it.
+  static bool blockDirty(const ScalarGrid& grid, const std::vector<char>& changed, const Index3& c0) {
+    return !allBricksIn(grid, c0, c0 + Index3::Constant(kBlock), [&](std::size_t b) { return !changed[b]; });
+  }
+
   // A block is empty when every brick its corners read is uniform on one side of iso.
-  auto blockEmpty = [&](const Index3& c0) {
+  static bool blockEmpty(const ScalarGrid& grid, const Layout& l, const Index3& c0) {
     int side = -1;  // of the bricks under the voxel corners c0 .. c0+kBlock
     const bool oneSide = allBricksIn(grid, c0, c0 + Index3::Constant(kBlock), [&](std::size_t b) {
       if (!grid.brickUniform(b)) return false;
-      const int s = grid.brickValue(b) < iso ? 0 : 1;
+      const int s = grid.brickValue(b) < l.iso ? 0 : 1;
       if (side >= 0 && s != side) return false;
       side = s;
       return true;
     });
     if (!oneSide) return false;
     // Corners outside the grid read the background.
-    const bool touchesBorder = (c0.array() < 0).any() || (c0.array() + kBlock >= dims.array()).any();
+    const bool touchesBorder = (c0.array() < 0).any() || (c0.array() + kBlock >= l.dims.array()).any();
     if (touchesBorder) {
-      const int s = outsideBg ? 1 : 0;
+      const int s = !(grid.background() < l.iso) ? 1 : 0;
       if (side >= 0 && s != side) return false;
     }
     return true;
-  };
-  // Which bricks differ from the cached extraction's grid (all of them without a valid cache).
-  const bool reuse = cache && cache->mDims == dims && cache->mTransform == grid.transform() && cache->mIso == iso &&
-                     cache->mClose == options.closeAtBorder && cache->mBackground == grid.background() &&
-                     cache->mBlocks.size() == blockCount;
-  std::vector<char> brickChanged(grid.brickCount(), 1);
-  if (reuse)
-    for (std::size_t b = 0; b < grid.brickCount(); ++b) {
-      const auto* now = grid.brickData(b);
-      brickChanged[b] = now != cache->mBricks[b].get() || (!now && grid.brickValue(b) != cache->mUniform[b]);
-    }
-  // A block reads the voxels from its first cell corner to kBlock past it: bricks bc-1 .. bc+1.
-  auto blockDirty = [&](const Index3& c0) {
-    return !allBricksIn(grid, c0, c0 + Index3::Constant(kBlock), [&](std::size_t b) { return !brickChanged[b]; });
-  };
-  std::vector<std::shared_ptr<const BlockOutput>> out(blockCount);
-  std::atomic<std::size_t> extracted{0};
-  parallelFor(blockCount, [&](std::size_t b) {
-    const Index3 bc(int(b % std::size_t(blocks.x())), int((b / std::size_t(blocks.x())) % std::size_t(blocks.y())),
-                    int(b / (std::size_t(blocks.x()) * std::size_t(blocks.y()))));
-    const Index3 c0 = bc * kBlock + Index3::Constant(lo);
-    if (reuse && !blockDirty(c0)) {
-      out[b] = cache->mBlocks[b];
-      return;
-    }
-    if (blockEmpty(c0)) return;
-    ++extracted;
+  }
+
+  // Marching cubes over one block's cells; null when the block has no triangles.
+  static std::shared_ptr<const BlockMesh> extractBlock(const ScalarGrid& grid, const Layout& l, const Index3& c0) {
+    const auto& table = caseTable();
     // Load the block's (kBlock+1)^3 corner values once.
     constexpr int n = kBlock + 1;
     float v[n][n][n];
     for (int z = 0; z < n; ++z)
       for (int y = 0; y < n; ++y)
         for (int x = 0; x < n; ++x) v[z][y][x] = grid.get(c0.x() + x, c0.y() + y, c0.z() + z);
-    auto result = std::make_shared<BlockOutput>();
-    BlockOutput& o = *result;
+    auto result = std::make_shared<BlockMesh>();
+    BlockMesh& o = *result;
     std::unordered_map<std::uint64_t, std::uint32_t> local;
-    const Index3 end = (c0 + Index3::Constant(kBlock)).cwiseMin(Index3(lo, lo, lo) + cells);
+    const Index3 end = (c0 + Index3::Constant(kBlock)).cwiseMin(Index3(l.lo, l.lo, l.lo) + l.cells);
     for (int z = c0.z(); z < end.z(); ++z)
       for (int y = c0.y(); y < end.y(); ++y)
         for (int x = c0.x(); x < end.x(); ++x) {
@@ -166,7 +186,7 @@ geometry::Mesh extractSurface(const ScalarGrid& grid, const ExtractOptions& opti
           int pattern = 0;
           for (int q = 0; q < 8; ++q) {
             corner[q] = v[lz + ((q >> 2) & 1)][ly + ((q >> 1) & 1)][lx + (q & 1)];
-            if (corner[q] < iso) pattern |= 1 << q;
+            if (corner[q] < l.iso) pattern |= 1 << q;
           }
           if (pattern == 0 || pattern == 255) continue;
           for (const auto& t : table.triangles[std::size_t(pattern)]) {
@@ -175,11 +195,11 @@ geometry::Mesh extractSurface(const ScalarGrid& grid, const ExtractOptions& opti
               const int e = t[std::size_t(k)];
               const int a = kEdgeCorners[e][0], c = kEdgeCorners[e][1];
               const int axis = e / 4;
-              const std::uint64_t key = edgeKey(x + (a & 1), y + ((a >> 1) & 1), z + ((a >> 2) & 1), axis);
+              const std::uint64_t key = l.edgeKey(x + (a & 1), y + ((a >> 1) & 1), z + ((a >> 2) & 1), axis);
               auto [it, inserted] = local.emplace(key, std::uint32_t(o.positions.size()));
               if (inserted) {
                 const float fa = corner[a], fc = corner[c];
-                const double s = std::clamp(double(iso - fa) / double(fc - fa), 0.0, 1.0);
+                const double s = std::clamp(double(l.iso - fa) / double(fc - fa), 0.0, 1.0);
                 const Vec3 pa(x + (a & 1), y + ((a >> 1) & 1), z + ((a >> 2) & 1));
                 const Vec3 pc(x + (c & 1), y + ((c >> 1) & 1), z + ((c >> 2) & 1));
                 o.positions.push_back(grid.transform().toWorld(pa + s * (pc - pa)));
@@ -190,48 +210,87 @@ geometry::Mesh extractSurface(const ScalarGrid& grid, const ExtractOptions& opti
             o.triangles.push_back(tri);
           }
         }
-    if (!o.triangles.empty()) out[b] = std::move(result);
-  }, 4);
-  if (cache) {
-    cache->mDims = dims;
-    cache->mTransform = grid.transform();
-    cache->mIso = iso;
-    cache->mClose = options.closeAtBorder;
-    cache->mBackground = grid.background();
-    cache->mBricks.resize(grid.brickCount());
-    cache->mUniform.resize(grid.brickCount());
+    return o.triangles.empty() ? nullptr : std::shared_ptr<const BlockMesh>(std::move(result));
+  }
+
+  // Every block, in parallel: reused from `reuse` where none of its bricks changed, skipped
+  // where empty, extracted otherwise. Returns how many were extracted.
+  static std::size_t extractBlocks(const ScalarGrid& grid, const Layout& l, const SurfaceCache* reuse, const std::vector<char>& changed,
+                                   std::vector<std::shared_ptr<const BlockMesh>>& out) {
+    std::atomic<std::size_t> extracted{0};
+    parallelFor(l.blockCount, [&](std::size_t b) {
+      const Index3 c0 = l.blockOrigin(b);
+      if (reuse && !blockDirty(grid, changed, c0)) {
+        out[b] = reuse->mBlocks[b];
+        return;
+      }
+      if (blockEmpty(grid, l, c0)) return;
+      ++extracted;
+      out[b] = extractBlock(grid, l, c0);
+    }, 4);
+    return extracted;
+  }
+
+  // Remembers this extraction: the grid's bricks and every block's result.
+  static void store(SurfaceCache& cache, const ScalarGrid& grid, const Layout& l, const std::vector<std::shared_ptr<const BlockMesh>>& out,
+                    std::size_t extracted) {
+    cache.mDims = l.dims;
+    cache.mTransform = grid.transform();
+    cache.mIso = l.iso;
+    cache.mClose = l.closeAtBorder;
+    cache.mBackground = grid.background();
+    cache.mBricks.resize(grid.brickCount());
+    cache.mUniform.resize(grid.brickCount());
     for (std::size_t b = 0; b < grid.brickCount(); ++b) {
-      cache->mBricks[b] = grid.brickStorage(b);
-      cache->mUniform[b] = grid.brickValue(b);
+      cache.mBricks[b] = grid.brickStorage(b);
+      cache.mUniform[b] = grid.brickValue(b);
     }
-    cache->mBlocks = out;
-    cache->mExtracted = extracted;
+    cache.mBlocks = out;
+    cache.mExtracted = extracted;
   }
+
+  // One mesh of the blocks: vertices on block borders are shared through their global edge keys.
+  static geometry::Mesh merge(const std::vector<std::shared_ptr<const BlockMesh>>& out) {
+    geometry::Mesh mesh;
+    std::size_t totalV = 0, totalT = 0;
+    for (const auto& o : out) {
+      if (!o) continue;
+      totalV += o->positions.size();
+      totalT += o->triangles.size();
+    }
+    mesh.positions.reserve(totalV);
+    mesh.triangles.reserve(totalT);
+    std::unordered_map<std::uint64_t, std::uint32_t> global;
+    global.reserve(totalV / 4 + 16);
+    std::vector<std::uint32_t> remap;
+    for (const auto& block : out) {
+      if (!block) continue;
+      const BlockMesh& o = *block;
+      remap.resize(o.positions.size());
+      for (std::size_t i = 0; i < o.positions.size(); ++i) {
+        auto [it, inserted] = global.emplace(o.keys[i], std::uint32_t(mesh.positions.size()));
+        if (inserted) mesh.positions.push_back(o.positions[i]);
+        remap[i] = it->second;
+      }
+      for (const auto& t : o.triangles) mesh.triangles.push_back({remap[t[0]], remap[t[1]], remap[t[2]]});
+    }
+    return mesh;
+  }
+};
+
+}  // namespace detail
+
+geometry::Mesh extractSurface(const ScalarGrid& grid, const ExtractOptions& options, SurfaceCache* cache, const ProgressFn& progress) {
+  using X = detail::Extraction;
+  const X::Layout layout = X::layout(grid, options);
+  if (layout.empty()) return {};
+  const SurfaceCache* reuse = X::cacheMatches(cache, grid, layout) ? cache : nullptr;
+  const std::vector<char> changed = X::changedBricks(grid, reuse);
+  std::vector<std::shared_ptr<const detail::BlockMesh>> out(layout.blockCount);
+  const std::size_t extracted = X::extractBlocks(grid, layout, reuse, changed, out);
+  if (cache) X::store(*cache, grid, layout, out, extracted);
   reportProgress(progress, 0.8, "extract surface");
-  // Merge blocks: vertices on block borders are shared through their global edge keys.
-  geometry::Mesh mesh;
-  std::size_t totalV = 0, totalT = 0;
-  for (const auto& o : out) {
-    if (!o) continue;
-    totalV += o->positions.size();
-    totalT += o->triangles.size();
-  }
-  mesh.positions.reserve(totalV);
-  mesh.triangles.reserve(totalT);
-  std::unordered_map<std::uint64_t, std::uint32_t> global;
-  global.reserve(totalV / 4 + 16);
-  std::vector<std::uint32_t> remap;
-  for (const auto& block : out) {
-    if (!block) continue;
-    const BlockOutput& o = *block;
-    remap.resize(o.positions.size());
-    for (std::size_t i = 0; i < o.positions.size(); ++i) {
-      auto [it, inserted] = global.emplace(o.keys[i], std::uint32_t(mesh.positions.size()));
-      if (inserted) mesh.positions.push_back(o.positions[i]);
-      remap[i] = it->second;
-    }
-    for (const auto& t : o.triangles) mesh.triangles.push_back({remap[t[0]], remap[t[1]], remap[t[2]]});
-  }
+  geometry::Mesh mesh = X::merge(out);
   reportProgress(progress, 1.0, "extract surface");
   return mesh;
 }

@@ -20,6 +20,7 @@ struct ExtractOptions {
 
 namespace detail {
 struct BlockMesh;
+struct Extraction;  // the steps of extractSurface(), in surface_extraction.cpp
 }
 
 /// What the last extraction of a grid produced, block by block, so the next extraction of an
@@ -32,7 +33,7 @@ class SurfaceCache {
   std::size_t blockCount() const { return mBlocks.size(); }
 
  private:
-  friend geometry::Mesh extractSurface(const ScalarGrid&, const struct ExtractOptions&, SurfaceCache*, const ProgressFn&);
+  friend struct detail::Extraction;
   Index3 mDims = Index3::Zero();
   GridTransform mTransform;
   float mIso = 0, mBackground = 0;
