@@ -198,7 +198,8 @@ if(CUTAWAY_BUILD_TESTS)
   # documents of region operations (proof that model knows none of the modules above it).
   add_executable(cutaway-model-tests tests/model/document_test.cpp tests/model/history_test.cpp
                                      tests/model/region_operations_test.cpp tests/model/model_layer_test.cpp
-                                     tests/model/derived_test.cpp tests/model/region_operations_environment.cpp)
+                                     tests/model/derived_test.cpp tests/model/model_export_test.cpp
+                                     tests/model/region_operations_environment.cpp)
   target_include_directories(cutaway-model-tests PRIVATE tests)
   target_link_libraries(cutaway-model-tests PRIVATE cutaway::model GTest::gtest GTest::gtest_main)
   gtest_discover_tests(cutaway-model-tests DISCOVERY_TIMEOUT 60)
