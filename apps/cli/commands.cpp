@@ -2,7 +2,6 @@
 
 #include <unistd.h>
 
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -18,6 +17,7 @@
 #include "cutaway/model/document.h"
 #include "cutaway/model/model_export.h"
 #include "cutaway/render/renderer.h"
+#include "cutaway/timing.h"
 
 namespace cutaway::cli {
 
@@ -25,9 +25,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 
 bool isDocument(const fs::path& p) { return p.extension() == ".json"; }
 

@@ -2,7 +2,6 @@
 // is a Model built from the given meshes plus one plane_cut operation, the same pipeline as a
 // Document's plane_cut and Studio's cut explorer.
 
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -16,15 +15,13 @@
 #include "cutaway/io/mesh_io.h"
 #include "cutaway/model/model_export.h"
 #include "cutaway/model/operation.h"
+#include "cutaway/timing.h"
 
 namespace cutaway::cli {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
 
 namespace {
-
-double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 
 constexpr Color kOuterColor{0.78f, 0.42f, 0.36f, 1};
 constexpr Color kInnerColor{0.30f, 0.42f, 0.78f, 1};

@@ -2,18 +2,14 @@
 
 #include "cutaway/cut/cut_operations.h"
 
-#include <chrono>
-
 #include "cutaway/cut/cut_settings.h"
 #include "cutaway/cut/model_cut.h"
 #include "cutaway/model/operation.h"
+#include "cutaway/timing.h"
 
 namespace cutaway::cut {
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 
 void planeCut(model::Model& model, const model::Operation& op, const model::OperationContext& ctx) {
   const CutSettings settings = readCutSettings(op.params);

@@ -1,11 +1,11 @@
 #include "cutaway/cut/model_cut.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 
 #include "cutaway/error.h"
 #include "cutaway/geometry/mesh_topology.h"
+#include "cutaway/timing.h"
 
 namespace cutaway::cut {
 
@@ -98,13 +98,6 @@ ModelCutter::ModelCutter(const model::Model& model, ModelCutOptions options) : m
 ModelCutter::~ModelCutter() = default;
 ModelCutter::ModelCutter(ModelCutter&&) noexcept = default;
 ModelCutter& ModelCutter::operator=(ModelCutter&&) noexcept = default;
-
-namespace {
-
-using Clock = std::chrono::steady_clock;
-double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
-
-}  // namespace
 
 // Step 1: each filled region's cut solid (null where nothing is left or the region is hollow).
 std::vector<std::shared_ptr<const geometry::Mesh>> ModelCutter::Impl::cutSolids(const std::vector<Plane>& planes) const {

@@ -1,7 +1,5 @@
 #include "cutaway/model/derived.h"
 
-#include <cstring>
-
 namespace cutaway::model {
 
 void DerivedData::digest(Digest& d) const {

@@ -24,11 +24,7 @@ struct CutExplorerTest : ::testing::Test {
   fixtures::TempDir home;
   StudioApp app{StudioOptions{home.path(), 800, 600}};
   void SetUp() override {
-    const geometry::Mesh outer = geometry::makeUvSphere(1.0, 64, 32), inner = geometry::makeUvSphere(0.35, 32, 16);
-    io::saveMesh(home / "outer.ply", {io::MeshPart{"outer", &outer}});
-    io::saveMesh(home / "inner.ply", {io::MeshPart{"inner", &inner}});
-    ASSERT_TRUE(app.importMesh(home / "outer.ply"));
-    ASSERT_TRUE(app.importMesh(home / "inner.ply"));
+    ASSERT_TRUE(fixtures::importBallInBall(app, home.path(), 64));
     app.setTool(1);
     ASSERT_EQ(app.tool().name(), "Cut explorer");
   }

@@ -2,8 +2,11 @@
 // Drives a StudioApp the way the window does: mouse presses, moves and releases in view pixels.
 
 #include <cmath>
+#include <filesystem>
 #include <vector>
 
+#include "cutaway/geometry/primitives.h"
+#include "cutaway/io/mesh_io.h"
 #include "fixtures/sketch_fixtures.h"
 #include "studio_app.h"
 
@@ -20,6 +23,16 @@ inline std::vector<Vec2> linePoints(Vec2 a, Vec2 b, int n = 30) {
   std::vector<Vec2> p;
   for (int i = 0; i <= n; ++i) p.push_back(a + (b - a) * (double(i) / n));
   return p;
+}
+
+/// Saves a unit ball and a ball of radius 0.35 inside it (`segments` around) as outer.ply and
+/// inner.ply in `dir` and imports both. Returns whether both imports succeeded.
+inline bool importBallInBall(studio::StudioApp& app, const std::filesystem::path& dir, int segments) {
+  const geometry::Mesh outer = geometry::makeUvSphere(1.0, segments, segments / 2);
+  const geometry::Mesh inner = geometry::makeUvSphere(0.35, segments / 2, segments / 4);
+  io::saveMesh(dir / "outer.ply", {io::MeshPart{"outer", &outer}});
+  io::saveMesh(dir / "inner.ply", {io::MeshPart{"inner", &inner}});
+  return app.importMesh(dir / "outer.ply") && app.importMesh(dir / "inner.ply");
 }
 
 }  // namespace cutaway::fixtures

@@ -38,11 +38,7 @@ struct ToolInterfaceTest : ::testing::Test {
   StudioApp app{StudioOptions{home.path(), 640, 400, 96}};
   // A ball with a ball inside, in the cut explorer.
   void explore() {
-    const geometry::Mesh outer = geometry::makeUvSphere(1.0, 32, 16), inner = geometry::makeUvSphere(0.35, 16, 8);
-    io::saveMesh(home / "outer.ply", {io::MeshPart{"outer", &outer}});
-    io::saveMesh(home / "inner.ply", {io::MeshPart{"inner", &inner}});
-    ASSERT_TRUE(app.importMesh(home / "outer.ply"));
-    ASSERT_TRUE(app.importMesh(home / "inner.ply"));
+    ASSERT_TRUE(fixtures::importBallInBall(app, home.path(), 32));
     app.setTool(1);
   }
   std::array<std::filesystem::path, 3> capImages() {

@@ -7,7 +7,6 @@
 /// A module keeps its own kinds of derived data in its own types; the model knows none of them.
 
 #include <algorithm>
-#include <concepts>
 #include <memory>
 #include <typeindex>
 #include <vector>
