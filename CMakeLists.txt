@@ -66,11 +66,11 @@ cutaway_module(base SOURCES src/error.cpp src/parallel.cpp src/memory.cpp
   PUBLIC Eigen3::Eigen Threads::Threads)
 cutaway_module(geometry
   SOURCES src/geometry/stroke.cpp src/geometry/camera.cpp src/geometry/mesh.cpp src/geometry/mesh_topology.cpp
-          src/geometry/primitives.cpp src/geometry/triangulate.cpp
+          src/geometry/primitives.cpp src/geometry/triangulate.cpp src/geometry/closest_point.cpp src/geometry/plane.cpp
   PUBLIC cutaway::base
   PRIVATE ${MPFR_LIBRARY} ${GMP_LIBRARY})
 target_include_directories(cutaway_geometry SYSTEM PRIVATE ${CGAL_INCLUDE_DIR})
-cutaway_module(volume SOURCES src/volume/surface_extraction.cpp
+cutaway_module(volume SOURCES src/volume/surface_extraction.cpp src/volume/distance_transform.cpp src/volume/dense_field.cpp src/volume/mesh_to_volume.cpp
   PUBLIC cutaway::geometry)
 cutaway_module(io
   SOURCES src/io/atomic_file.cpp src/io/mesh_io.cpp src/io/obj.cpp src/io/ply.cpp src/io/stl.cpp src/io/gltf.cpp
@@ -89,14 +89,18 @@ cutaway_module(cut
   SOURCES src/cut/plane_cut.cpp src/cut/cap_texture.cpp src/cut/cut_scene.cpp src/cut/model_cut.cpp
           src/cut/cut_settings.cpp src/cut/cut_operations.cpp
   PUBLIC cutaway::model)
+cutaway_module(section
+  SOURCES src/section/section_plane.cpp src/section/plane_raster.cpp src/section/division.cpp src/section/partition.cpp
+          src/section/section_operations.cpp
+  PUBLIC cutaway::sketch cutaway::model)
 # The one file above all modules: composes their Document operations.
 cutaway_module(operations SOURCES src/operations.cpp
-  PUBLIC cutaway::sketch cutaway::cut cutaway::model)
+  PUBLIC cutaway::section cutaway::sketch cutaway::cut cutaway::model)
 
 # The umbrella: every module of the core (no OpenGL).
 add_library(cutaway_core INTERFACE)
 add_library(cutaway::core ALIAS cutaway_core)
-target_link_libraries(cutaway_core INTERFACE cutaway::operations cutaway::sketch cutaway::cut cutaway::model
+target_link_libraries(cutaway_core INTERFACE cutaway::operations cutaway::section cutaway::sketch cutaway::cut cutaway::model
   cutaway::io cutaway::volume cutaway::geometry cutaway::base)
 
 # ---------------------------------------------------------------- renderer (OpenGL, EGL)
@@ -168,6 +172,8 @@ if(CUTAWAY_BUILD_TESTS)
     tests/volume/grid_test.cpp
     tests/volume/surface_extraction_test.cpp
     tests/volume/brick_update_test.cpp
+    tests/volume/distance_transform_test.cpp
+    tests/volume/mesh_to_volume_test.cpp
     tests/io/mesh_io_test.cpp
     tests/io/image_test.cpp
     tests/io/volume_file_test.cpp
@@ -181,6 +187,8 @@ if(CUTAWAY_BUILD_TESTS)
     tests/cut/cut_operations_test.cpp
     tests/cut/cut_settings_test.cpp
     tests/cut/plane_steps_test.cpp
+    tests/section/division_test.cpp
+    tests/section/section_cut_test.cpp
     tests/examples_replay_test.cpp
   )
   # One GoogleTest environment registers the built-in operations for every suite that replays.
@@ -253,7 +261,7 @@ endif()
 # ---------------------------------------------------------------- benchmarks
 if(CUTAWAY_BUILD_BENCH)
   find_package(benchmark REQUIRED)
-  add_executable(cutaway-bench bench/geometry_bench.cpp bench/volume_bench.cpp bench/model_bench.cpp bench/cut_bench.cpp bench/model_cut_bench.cpp bench/sketch_bench.cpp bench/bench_main.cpp)
+  add_executable(cutaway-bench bench/geometry_bench.cpp bench/volume_bench.cpp bench/model_bench.cpp bench/cut_bench.cpp bench/model_cut_bench.cpp bench/sketch_bench.cpp bench/section_bench.cpp bench/bench_main.cpp)
   target_include_directories(cutaway-bench PRIVATE tests)
   target_link_libraries(cutaway-bench PRIVATE cutaway::core benchmark::benchmark)
   if(CUTAWAY_BUILD_RENDER)

@@ -4,6 +4,7 @@
 
 #include "cutaway/cut/cut_operations.h"
 #include "cutaway/model/region_operations.h"
+#include "cutaway/section/section_operations.h"
 #include "cutaway/sketch/sketch_operations.h"
 
 namespace cutaway {
@@ -14,6 +15,7 @@ void registerBuiltinOperations() {
     model::registerRegionOperations();
     sketch::registerSketchOperations();
     cut::registerCutOperations();
+    section::registerSectionOperations();
   });
 }
 

@@ -11,6 +11,19 @@ namespace cutaway::cut {
 
 namespace {
 Color darker(const Color& c, float f) { return Color{c.r * f, c.g * f, c.b * f, c.a}; }
+
+// A point just inside a closed surface: its first proper triangle's centroid moved inward along
+// the normal by a hair of the mesh's size (a vertex itself can lie on a neighbour's surface, as
+// the parts of a divided region share theirs).
+Vec3 insidePoint(const geometry::Mesh& mesh) {
+  const double eps = 1e-5 * (mesh.bounds().hi - mesh.bounds().lo).norm();
+  for (const auto& t : mesh.triangles) {
+    const Vec3 &a = mesh.positions[t[0]], &b = mesh.positions[t[1]], &c = mesh.positions[t[2]];
+    const Vec3 n = (b - a).cross(c - a);
+    if (n.norm() > 1e-3 * eps * eps) return (a + b + c) / 3.0 - eps * n.normalized();
+  }
+  return mesh.positions[mesh.triangles[0][0]];
+}
 }  // namespace
 
 struct ModelCutter::Impl {
@@ -65,18 +78,18 @@ ModelCutter::ModelCutter(const model::Model& model, ModelCutOptions options) : m
     meshes.push_back(surface.get());
     volumes.push_back(std::abs(geometry::signedVolume(*surface)));
   }
-  // Each region's parent: the smallest region that contains it.
+  // Each region's parent: the smallest region that contains it. A region inside none (a part
+  // of a partition beside the others, or one in another's cavity) is cut as a solid of its own.
   std::vector<std::size_t> parent(n, SIZE_MAX);
   for (std::size_t i = 1; i < n; ++i) {
-    const Vec3 probe = meshes[i]->positions[meshes[i]->triangles[0][0]];
+    const Vec3 probe = insidePoint(*meshes[i]);
     for (std::size_t j = 0; j < n; ++j) {
       if (j == i || volumes[j] <= volumes[i]) continue;
       if (geometry::windingNumber(*meshes[j], probe) > 0.5 && (parent[i] == SIZE_MAX || volumes[j] < volumes[parent[i]])) parent[i] = j;
     }
-    if (parent[i] == SIZE_MAX) throw Error(ErrorCode::InvalidArgument, "region '" + m.names[i] + "' is not inside region '" + outerName + "'");
   }
   auto filled = [&](std::size_t i) {
-    return i == 0 || (m.options.fillInner ? *m.options.fillInner : !model.region(m.names[i]).hollowWhenCut);
+    return i == 0 || parent[i] == SIZE_MAX || (m.options.fillInner ? *m.options.fillInner : !model.region(m.names[i]).hollowWhenCut);
   };
   m.cutters.resize(n);
   for (std::size_t i = 0; i < n; ++i) {

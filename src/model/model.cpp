@@ -16,6 +16,7 @@ void Region::digest(Digest& d) const {
   d.value(visible);
   d.value(deactivated);
   d.value(hollowWhenCut);
+  if (!parent.empty()) d.string("parent:" + parent);  // absent before divisions: older digests hold
   d.array(groupColors);
   d.value(groupTextures.size());
   for (const auto& t : groupTextures) {

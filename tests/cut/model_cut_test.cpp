@@ -61,15 +61,16 @@ TEST(ModelCutter, APlaneSetRemovingEverythingThrowsAndChangesNothing) {
   EXPECT_EQ(m.digest(), source.digest());
 }
 
-TEST(ModelCutter, RefusesRegionsThatDoNotNest) {
+TEST(ModelCutter, RegionsInsideNoOtherAreCutOnTheirOwn) {
+  // A region beside the outer one (as the parts of a divided region are) is its own solid.
   Model m = fruit();
-  applyOperation(m, op("add_primitive", {{"shape", "sphere"}, {"name", "outside"}, {"radius", 0.2}, {"center", {3, 0, 0}}}));
-  try {
-    cut::ModelCutter cutter(m);
-    FAIL() << "no error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("outside"), std::string::npos) << e.what();
-  }
+  applyOperation(m, op("add_primitive", {{"shape", "sphere"}, {"name", "outside"}, {"radius", 0.2}, {"center", {3, 0, 0}}, {"hollow_when_cut", true}}));
+  const double whole = geometry::signedVolume(*m.region("outside").surface);
+  cut::ModelCutter(m).cut({cut::Plane{Vec3(0, 1, 0), 0.0}}, m);
+  const Region& outside = m.region("outside");
+  EXPECT_TRUE(outside.visible) << "inside no other region, it is filled whatever its hollow flag";
+  EXPECT_TRUE(geometry::analyzeTopology(*outside.surface).watertight());
+  EXPECT_NEAR(geometry::signedVolume(*outside.surface), 0.5 * whole, 1e-9);
   cut::ModelCutOptions options;
   options.inner = std::vector<std::string>{"nope"};
   EXPECT_THROW(cut::ModelCutter(fruit(), options), Error);

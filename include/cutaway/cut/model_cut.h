@@ -1,7 +1,9 @@
 #pragma once
 /// Cutting a whole Model by planes (the `plane_cut` operation): regions nest (each one's parent
 /// is the smallest region containing it); every filled region becomes its own closed solid with
-/// holes where its children are; a hollow region is only the cavity wall of its parent. The
+/// holes where its children are; a hollow region is only the cavity wall of its parent. Regions
+/// inside no other (the parts of a divided region, sharing their boundary) are each cut as a
+/// solid of their own, so their caps meet along the shared boundary. The
 /// cutters are prepared once, so a plane dragged in Studio only pays for the cut itself.
 
 #include <memory>
@@ -42,7 +44,7 @@ struct ModelCutReport {
 class ModelCutter {
  public:
   /// Prepares the cut of `model`'s regions. Throws Error(InvalidArgument) naming a missing
-  /// region, one without a surface, one not inside the outer region, or one that is not a closed
+  /// region, one without a surface, or one that is not a closed
   /// manifold.
   ModelCutter(const model::Model& model, ModelCutOptions options = {});
   ~ModelCutter();

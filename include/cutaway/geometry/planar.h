@@ -11,6 +11,17 @@
 
 namespace cutaway::geometry {
 
+/// An axis-aligned 2D box; empty until extended.
+struct Box2 {
+  Vec2 lo{1e300, 1e300};
+  Vec2 hi{-1e300, -1e300};
+  bool empty() const { return lo.x() > hi.x(); }
+  void extend(const Vec2& p) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+};
+
 /// The point of a segment nearest to a query point.
 struct SegmentNearest {
   double t = 0;         ///< its parameter along a -> b, in [0, 1] (0 for a segment of zero length)

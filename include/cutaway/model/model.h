@@ -66,6 +66,9 @@ struct Region {
   /// it is; the surface shows the volume minus these screen regions.
   std::vector<ScreenMask> deactivatedParts;
   bool hollowWhenCut = false;  ///< shown as a hole rather than a filled section when cut
+  /// The region this one was divided from (a partition's link to its origin), empty for a
+  /// region made directly; a name, kept when that region itself is gone.
+  std::string parent;
   /// Optional colors by surface triangle group (e.g. outer, inner walls, caps after a cut);
   /// groups past the end use the material color.
   std::vector<Color> groupColors;

@@ -1,0 +1,244 @@
+// Document operations of the section module: voxelize_region (a surface becomes a volume),
+// split (a straight stroke: the section plane, one side deactivated) and divide (a stroke on
+// the section: a region becomes two).
+
+#include "cutaway/section/section_operations.h"
+
+#include <algorithm>
+
+#include "cutaway/error.h"
+#include "cutaway/geometry/mesh_topology.h"
+#include "cutaway/model/operation.h"
+#include "cutaway/model/params.h"
+#include "cutaway/section/division.h"
+#include "cutaway/section/partition.h"
+#include "cutaway/section/section_plane.h"
+#include "cutaway/timing.h"
+#include "cutaway/volume/distance_transform.h"
+#include "cutaway/volume/mesh_to_volume.h"
+
+namespace cutaway::section {
+
+namespace {
+
+using model::Model;
+using model::Operation;
+using model::OperationContext;
+using model::Params;
+using model::Region;
+
+const geometry::Camera& requireCamera(const Operation& op) {
+  if (!op.camera) throw Error(ErrorCode::InvalidArgument, "a '" + op.type + "' operation with strokes needs the camera they were drawn in");
+  return *op.camera;
+}
+
+// Colors for the parts a division makes, in turn (flesh, stone, rind, ...).
+Color partColor(std::size_t i) {
+  static const Color palette[] = {{0.62f, 0.30f, 0.20f, 1}, {0.96f, 0.78f, 0.42f, 1}, {0.55f, 0.72f, 0.35f, 1},
+                                  {0.85f, 0.42f, 0.48f, 1}, {0.50f, 0.55f, 0.80f, 1}, {0.92f, 0.90f, 0.75f, 1}};
+  return palette[i % (sizeof(palette) / sizeof(palette[0]))];
+}
+
+Plane parsePlaneParam(const nlohmann::json& j) {
+  if (!j.is_array() || j.size() != 4)
+    throw Error(ErrorCode::InvalidArgument, "parameter 'plane' must be [a, b, c, d] (the plane a x + b y + c z + d = 0)");
+  double v[4];
+  for (int i = 0; i < 4; ++i) {
+    if (!j[std::size_t(i)].is_number()) throw Error(ErrorCode::InvalidArgument, "parameter 'plane' must hold 4 numbers");
+    v[i] = j[std::size_t(i)].get<double>();
+  }
+  const Plane p{Vec3(v[0], v[1], v[2]), v[3]};
+  geometry::planeFrame(p);  // throws naming a zero or non-finite normal
+  return p;
+}
+
+void voxelizeRegion(Model& model, const Operation& op, const OperationContext& ctx) {
+  const auto start = Clock::now();
+  Params p(op.params);
+  Region& r = model.region(p.string("region"));
+  if (!r.surface || r.surface->empty()) throw Error(ErrorCode::InvalidArgument, "region '" + r.name + "' has no surface to voxelize");
+  volume::VoxelizeOptions o;
+  o.resolution = p.integer("resolution", 128, 16, volume::kMaxGridResolution);
+  o.band = p.number("band", 3.0, 1.0, 16.0);
+  volume::VoxelizeReport report;
+  r.volume = volume::meshToVolume(*r.surface, o, &report);
+  r.deactivatedParts.clear();
+  r.derived = {};
+  rebuildPartition(model, {r.name}, p.integer("smooth_iterations", 10, 0, 100));
+  if (ctx.report) {
+    auto& j = *ctx.report;
+    const auto& d = r.volume->dims();
+    j["dims"] = {d.x(), d.y(), d.z()};
+    j["inside_voxels"] = report.insideVoxels;
+    j["disagreeing_voxels"] = report.disagreeingVoxels;
+    j["ms"] = {{"total", msSince(start)}};
+  }
+}
+
+void split(Model& model, const Operation& op, const OperationContext& ctx) {
+  Params p(op.params);
+  const geometry::Camera& camera = requireCamera(op);
+  if (op.strokes.size() != 1) throw Error(ErrorCode::InvalidStroke, "split takes exactly one straight stroke, got " + std::to_string(op.strokes.size()));
+  const std::string sideName = p.string("side", "left");
+  if (sideName != "left" && sideName != "right") throw Error(ErrorCode::InvalidArgument, "parameter 'side' must be left or right, got '" + sideName + "'");
+  const int side = sideName == "right" ? -1 : 1;
+  const Plane plane = splitPlane(camera, op.strokes[0], side);
+  const geometry::Stroke line = splitLine(op.strokes[0]);
+  std::vector<std::string> names;
+  for (const auto& r : model.regions())
+    if (r.volume && r.visible) names.push_back(r.name);
+  if (names.empty()) throw Error(ErrorCode::InvalidArgument, "split needs a region with a volume (voxelize an imported mesh first: voxelize_region)");
+  // The split must cross something: some region has material on both sides of the plane.
+  bool crosses = false;
+  for (const auto& n : names) {
+    const auto& s = model.region(n).surface;
+    if (!s) continue;
+    double lo = 1e300, hi = -1e300;
+    for (const Vec3& x : s->positions) {
+      lo = std::min(lo, plane.distance(x));
+      hi = std::max(hi, plane.distance(x));
+    }
+    crosses = crosses || (lo < 0 && hi > 0);
+  }
+  if (!crosses) throw Error(ErrorCode::InvalidStroke, "the split line misses the model: nothing lies on both sides of it");
+  // One section at a time: a split replaces earlier deactivations.
+  for (const auto& n : names) model.region(n).deactivatedParts = {model::ScreenMask{line, camera, side}};
+  rebuildPartition(model, names, p.integer("smooth_iterations", 10, 0, 100));
+  if (ctx.report) {
+    auto& j = *ctx.report;
+    j["plane"] = {plane.normal.x(), plane.normal.y(), plane.normal.z(), plane.offset};
+    j["section_camera"] = sectionCamera(camera, plane);
+  }
+}
+
+// The section plane a divide draws on: `plane`, or the split of the region (or of the first
+// region that has one).
+Plane sectionPlaneOf(const Model& model, const Params& p, const Operation& op) {
+  if (p.has("plane")) return parsePlaneParam(op.params.at("plane"));
+  for (const auto& r : model.regions()) {
+    if (p.has("region") && r.name != p.string("region")) continue;
+    if (!r.deactivatedParts.empty()) {
+      const model::ScreenMask& m = r.deactivatedParts.back();
+      return splitPlane(m.camera, m.stroke, m.side);
+    }
+  }
+  throw Error(ErrorCode::InvalidArgument, "divide needs a section: split the model first, or give the parameter 'plane'");
+}
+
+std::vector<Vec2> strokeInPlane(const Params& p, const Operation& op, const PlaneFrame& frame) {
+  std::vector<Vec2> pts;
+  if (p.has("plane_points")) {
+    const auto& j = op.params.at("plane_points");
+    if (!j.is_array()) throw Error(ErrorCode::InvalidArgument, "parameter 'plane_points' must be an array of [u, v] pairs");
+    for (std::size_t i = 0; i < j.size(); ++i) {
+      if (!j[i].is_array() || j[i].size() != 2 || !j[i][0].is_number() || !j[i][1].is_number())
+        throw Error(ErrorCode::InvalidArgument, "parameter 'plane_points' entry " + std::to_string(i) + " must be [u, v]");
+      pts.emplace_back(j[i][0].get<double>(), j[i][1].get<double>());
+    }
+    return pts;
+  }
+  if (op.strokes.size() != 1) throw Error(ErrorCode::InvalidStroke, "divide takes exactly one stroke (or 'plane_points'), got " + std::to_string(op.strokes.size()));
+  op.strokes[0].validate(3);
+  for (const Vec3& x : strokeOnPlane(requireCamera(op), op.strokes[0], Plane{frame.n, -frame.n.dot(frame.origin)})) pts.push_back(frame.to2d(x));
+  return pts;
+}
+
+// The region a stroke divides when the operation names none: the smallest visible region
+// with a volume holding the most stroke points.
+std::string regionUnder(const Model& model, const PlaneFrame& frame, const std::vector<Vec2>& pts) {
+  std::string best;
+  std::size_t bestCount = 0;
+  double bestVolume = 1e300;
+  for (const auto& r : model.regions()) {
+    if (!r.volume || !r.visible) continue;
+    std::size_t count = 0;
+    for (const Vec2& q : pts) count += r.volume->sample(frame.to3d(q)) < 0;
+    const double vol = r.surface ? std::abs(geometry::signedVolume(*r.surface)) : 0.0;
+    if (count > bestCount || (count == bestCount && count > 0 && vol < bestVolume)) {
+      best = r.name;
+      bestCount = count;
+      bestVolume = vol;
+    }
+  }
+  if (best.empty()) throw Error(ErrorCode::InvalidStroke, "the dividing stroke lies outside every region");
+  return best;
+}
+
+std::pair<std::string, std::string> partNames(const Params& p, const Operation& op, const Model& model, const std::string& parent, DivisionKind kind) {
+  if (p.has("names")) {
+    const auto& j = op.params.at("names");
+    if (!j.is_array() || j.size() != 2 || !j[0].is_string() || !j[1].is_string() || j[0].get<std::string>().empty() || j[1].get<std::string>().empty() ||
+        j[0] == j[1])
+      throw Error(ErrorCode::InvalidArgument, "parameter 'names' must be two different, non-empty names");
+    for (int i = 0; i < 2; ++i) {
+      const std::string n = j[std::size_t(i)].get<std::string>();
+      if (n != parent && model.find(n)) throw Error(ErrorCode::InvalidArgument, "parameter 'names': region '" + n + "' exists already");
+    }
+    return {j[0].get<std::string>(), j[1].get<std::string>()};
+  }
+  const bool closed = kind != DivisionKind::Open;
+  return {model.uniqueName(parent + (closed ? "-inner" : "-left")), model.uniqueName(parent + (closed ? "-outer" : "-right"))};
+}
+
+void divideOp(Model& model, const Operation& op, const OperationContext& ctx) {
+  const auto start = Clock::now();
+  Params p(op.params);
+  const Plane plane = sectionPlaneOf(model, p, op);
+  const PlaneFrame frame = sectionFrame(plane);
+  const std::vector<Vec2> pts = strokeInPlane(p, op, frame);
+  const std::string name = p.has("region") ? p.string("region") : regionUnder(model, frame, pts);
+  const Region& parent = model.region(name);
+  if (!parent.volume) throw Error(ErrorCode::InvalidArgument, "region '" + name + "' has no volume to divide (voxelize_region first)");
+  DivideOptions o;
+  o.kind = parseKind(p.string("kind", "auto"));
+  o.sweepOpen = p.boolean("sweep", false);
+  o.offsetVariance = p.number("offset_variance", o.offsetVariance, 0.0, 1.0);
+  const auto t0 = Clock::now();
+  const volume::DenseField distance = volume::signedDistanceField(*parent.volume);
+  const double distanceMs = msSince(t0);
+  const Division division = divide(distance, frame, pts, o);
+  auto [inner, outer] = splitVolume(*parent.volume, division.field);
+  auto empty = [](const volume::ScalarGrid& g) {
+    for (std::size_t b = 0; b < g.brickCount(); ++b) {
+      if (g.brickUniform(b) ? g.brickValue(b) < 0 : std::any_of(g.brickData(b)->begin(), g.brickData(b)->end(), [](float v) { return v < 0; })) return false;
+    }
+    return true;
+  };
+  if (empty(inner) || empty(outer)) throw Error(ErrorCode::InvalidStroke, "the stroke leaves all of region '" + name + "' on one side; nothing was divided");
+  const auto [innerName, outerName] = partNames(p, op, model, name, division.kind);
+  // The parent's place becomes the outer part (regions keep their order); the inner part is new.
+  Region a;
+  a.name = innerName;
+  a.material.color = p.has("colors") ? model::parseColor(op.params.at("colors").at(0), "parameter 'colors'[0]") : partColor(model.size());
+  a.volume = std::move(inner);
+  a.deactivatedParts = parent.deactivatedParts;
+  a.parent = name;
+  Region& b = model.region(name);
+  if (p.has("colors")) b.material.color = model::parseColor(op.params.at("colors").at(1), "parameter 'colors'[1]");
+  b.volume = std::move(outer);
+  b.parent = name;
+  b.name = outerName;
+  b.derived = {};
+  model.add(std::move(a));
+  rebuildPartition(model, partitionOf(model, outerName), p.integer("smooth_iterations", 10, 0, 100));
+  if (ctx.report) {
+    auto& j = *ctx.report;
+    j["kind"] = kindName(division.kind);
+    j["variance"] = division.variance;
+    j["region"] = name;
+    j["parts"] = {innerName, outerName};
+    if (division.kind == DivisionKind::Offset) j["depth"] = division.depth;
+    if (division.kind == DivisionKind::Sweep) j["sweep_steps"] = {division.stepsBackward, division.stepsForward};
+    j["ms"] = {{"distance", distanceMs}, {"total", msSince(start)}};
+  }
+}
+
+}  // namespace
+
+void registerSectionOperations() {
+  model::registerOperation("voxelize_region", voxelizeRegion);
+  model::registerOperation("split", split);
+  model::registerOperation("divide", divideOp);
+}
+
+}  // namespace cutaway::section
