@@ -43,6 +43,7 @@ struct Loaded {
   std::optional<geometry::Camera> view;
   std::size_t operations = 0;
   std::vector<std::string> operationTypes;
+  nlohmann::json reports;  ///< each operation's report (cutaway run --json)
 };
 
 Loaded load(const fs::path& path) {
@@ -53,7 +54,7 @@ Loaded load(const fs::path& path) {
     l.operations = doc.operations.size();
     for (const auto& op : doc.operations) l.operationTypes.push_back(op.type);
     try {
-      l.model = model::replay(doc, consoleProgress(path.filename().string()));
+      l.model = model::replay(doc, consoleProgress(path.filename().string()), &l.reports);
     } catch (const Error& e) {
       throw Error(e.code(), path.string() + ": " + e.what());
     }
@@ -334,7 +335,8 @@ int runRun(const RunArgs& args) {
                         {"triangles", job.loaded.model.triangleCount()},
                         {"watertight", watertight},
                         {"outputs", outputs},
-                        {"ms", {{"replay", job.replayMs}, {"export", exportMs}, {"render", renderMs}}}});
+                        {"ms", {{"replay", job.replayMs}, {"export", exportMs}, {"render", renderMs}}},
+                        {"operation_reports", job.loaded.reports}});
   }
   if (args.json) std::cout << json{{"documents", docs}, {"ms", {{"total", msSince(t0)}}}}.dump() << "\n";
   return 0;

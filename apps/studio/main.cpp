@@ -47,10 +47,11 @@ Vec2 toPixels(GLFWwindow* w, double x, double y) {
   return Vec2(x * fw / std::max(ww, 1), y * fh / std::max(wh, 1));
 }
 
-void onMouseButton(GLFWwindow* w, int button, int action, int) {
+void onMouseButton(GLFWwindow* w, int button, int action, int mods) {
   if (!gApp) return;
   MouseButton b = button == GLFW_MOUSE_BUTTON_RIGHT ? MouseButton::Right : button == GLFW_MOUSE_BUTTON_MIDDLE ? MouseButton::Middle : MouseButton::Left;
   const Vec2 p = gPointer;
+  gApp->shiftHeld = (mods & GLFW_MOD_SHIFT) != 0;
   if (action == GLFW_PRESS) {
     if (!uiWantsMouse()) gApp->mouseDown(b, p.x(), p.y());
   } else {

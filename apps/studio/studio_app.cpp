@@ -78,12 +78,12 @@ const model::Model& StudioApp::displayModel() const {
   return model();
 }
 
-bool StudioApp::apply(model::Operation op) {
+bool StudioApp::apply(model::Operation op, nlohmann::json* report) {
   // Only the trace needs the operation after a failed apply; keep a copy just then.
   std::optional<model::Operation> traced;
   if (mSettings.trace) traced = op;
   try {
-    mHistory->apply(std::move(op));
+    mHistory->apply(std::move(op), report);
   } catch (const std::exception& e) {
     if (traced) {
       model::Document d;

@@ -61,7 +61,7 @@ class StudioApp {
 
   /// Applies and records an operation; on failure shows the message, leaves the model as it
   /// was and returns false.
-  bool apply(model::Operation op);
+  bool apply(model::Operation op, nlohmann::json* report = nullptr);
   bool canUndo() const { return mHistory->canUndo(); }
   bool canRedo() const { return mHistory->canRedo(); }
   void undo();
@@ -174,6 +174,10 @@ class StudioApp {
   void note(std::string text);
   const std::string& errorMessage() const { return mError; }
   void clearError() { mError.clear(); }
+
+  /// Whether Shift was held when the last mouse button went down or up (the window layer sets
+  /// it; a tool reads it for a stroke's modifier, e.g. the Section tool's straight sweep).
+  bool shiftHeld = false;
 
   /// Display settings the UI edits.
   bool toon = true;

@@ -135,14 +135,18 @@ void Document::save(const std::filesystem::path& path) {
   baseDir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
 }
 
-Model replay(const Document& document, const ProgressFn& progress) {
+Model replay(const Document& document, const ProgressFn& progress, nlohmann::json* reports) {
   Model model;
   OperationContext ctx{document.baseDir};
   const std::size_t n = document.operations.size();
+  if (reports) *reports = nlohmann::json::array();
   for (std::size_t i = 0; i < n; ++i) {
     const auto& op = document.operations[i];
     try {
+      nlohmann::json report = nlohmann::json::object();
+      ctx.report = reports ? &report : nullptr;
       applyOperation(model, op, ctx);
+      if (reports) reports->push_back({{"op", op.type}, {"report", std::move(report)}});
     } catch (const Error& e) {
       throw Error(e.code(), "operations[" + std::to_string(i) + "] (" + op.type + "): " + e.what());
     }

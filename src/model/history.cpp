@@ -23,9 +23,9 @@ History::History(Document document, const ProgressFn& progress) : mDocument(std:
   mSavedId = mStateIds.back();
 }
 
-void History::apply(Operation op) {
+void History::apply(Operation op, nlohmann::json* report) {
   Model next = mSnapshots.back();
-  applyOperation(next, op, OperationContext{mDocument.baseDir});
+  applyOperation(next, op, OperationContext{mDocument.baseDir, report});
   mDocument.operations.push_back(std::move(op));
   mSnapshots.push_back(std::move(next));
   mStateIds.push_back(mNextId++);

@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <cstring>
-#include <unordered_map>
 
 #include "cutaway/error.h"
 #include "cutaway/parallel.h"
 #include "cutaway/sketch/sketch_volume.h"
+#include "cutaway/volume/brick_update.h"
 #include "cutaway/volume/surface_extraction.h"
 
 namespace cutaway::section {
@@ -18,65 +18,83 @@ std::pair<ScalarGrid, ScalarGrid> splitVolume(const ScalarGrid& v, const volume:
   if (v.dims() != field.dims || !(v.transform() == field.transform))
     throw Error(ErrorCode::InvalidArgument, "the dividing field is not on the region's grid");
   const float band = v.background() > 0 ? v.background() : float(3 * v.transform().voxelSize);
-  ScalarGrid a(v.dims(), band, v.transform()), b(v.dims(), band, v.transform());
-  constexpr int n = ScalarGrid::kBrickSize;
+  // Both parts start as copies of the region (bricks shared); a brick the field leaves as it
+  // was stays shared, so the region's extraction cache still holds for it.
+  ScalarGrid a = v, b = v;
+  const double h = v.transform().voxelSize;
   parallelFor(v.brickCount(), [&](std::size_t brick) {
-    // Outside the region both parts are outside: nothing to write.
-    if (v.brickUniform(brick) && v.brickValue(brick) >= band) return;
-    const Index3 base = v.brickCoord(brick) * n;
-    ScalarGrid::Brick va, vb;
-    bool sameA = true, sameB = true;
-    for (int k = 0; k < n; ++k)
-      for (int j = 0; j < n; ++j)
-        for (int i = 0; i < n; ++i) {
-          const Index3 q = (base + Index3(i, j, k)).cwiseMin(v.dims() - Index3::Ones());
-          const float p = v.get(q.x(), q.y(), q.z()), d = field.at(q.x(), q.y(), q.z());
-          const int o = ScalarGrid::voxelOffset(i, j, k);
-          va[std::size_t(o)] = std::clamp(std::max(p, d), -band, band);
-          vb[std::size_t(o)] = std::clamp(std::max(p, -d), -band, band);
-          sameA = sameA && va[std::size_t(o)] == va[0];
-          sameB = sameB && vb[std::size_t(o)] == vb[0];
-        }
+    if (v.brickUniform(brick) && v.brickValue(brick) >= band) return;  // outside: outside in both
+    auto part = [&](ScalarGrid& g, float sign) {
+      volume::rewriteBrick(g, brick, [&](const Vec3& x, float p) {
+        const Vec3 q = ((x - v.transform().origin) / h).array().round().cwiseMin(v.dims().cast<double>().array() - 1);
+        return std::clamp(std::max(p, sign * field.at(int(q.x()), int(q.y()), int(q.z()))), -band, band);
+      });
+    };
     // Each task writes only its own brick's slot in each grid.
-    if (sameA) a.setBrickUniform(brick, va[0]);
-    else std::copy(va.begin(), va.end(), a.writableBrick(brick).begin());
-    if (sameB) b.setBrickUniform(brick, vb[0]);
-    else std::copy(vb.begin(), vb.end(), b.writableBrick(brick).begin());
+    part(a, 1.0f);
+    part(b, -1.0f);
   }, 16);
   return {std::move(a), std::move(b)};
 }
 
 namespace {
 
-struct PositionKey {
-  std::uint64_t x, y, z;
-  bool operator==(const PositionKey&) const = default;
+// Vertex welding by bit-identical position: an open-addressing table (linear probing, power of
+// two slots) instead of std::unordered_map, whose node per vertex costs an allocation each.
+class PositionIndex {
+ public:
+  explicit PositionIndex(std::size_t expected) {
+    std::size_t n = 16;
+    while (n < 2 * expected) n *= 2;
+    mSlots.assign(n, Slot{});
+    mMask = n - 1;
+  }
+  /// The index of p's first occurrence, or `next` (recorded for p) when p is new.
+  std::uint32_t find(const Vec3& p, std::uint32_t next) {
+    std::uint64_t k[3];
+    std::memcpy(k, p.data(), sizeof k);
+    std::size_t h = std::size_t((k[0] * 0x9E3779B97F4A7C15ull) ^ (k[1] * 0xC2B2AE3D27D4EB4Full) ^ (k[2] * 0x165667B19E3779F9ull));
+    h ^= h >> 29;
+    for (std::size_t i = h & mMask;; i = (i + 1) & mMask) {
+      Slot& s = mSlots[i];
+      if (s.index == kEmpty) {
+        std::memcpy(s.key, k, sizeof k);
+        s.index = next;
+        return next;
+      }
+      if (std::memcmp(s.key, k, sizeof k) == 0) return s.index;
+    }
+  }
+
+ private:
+  static constexpr std::uint32_t kEmpty = ~std::uint32_t(0);
+  struct Slot {
+    std::uint64_t key[3] = {0, 0, 0};
+    std::uint32_t index = kEmpty;
+  };
+  std::vector<Slot> mSlots;
+  std::size_t mMask = 0;
 };
-struct PositionHash {
-  std::size_t operator()(const PositionKey& k) const { return std::size_t((k.x * 0x9E3779B97F4A7C15ull) ^ (k.y * 0xC2B2AE3D27D4EB4Full) ^ (k.z + (k.x >> 7))); }
-};
-PositionKey keyOf(const Vec3& p) {
-  PositionKey k;
-  std::memcpy(&k.x, &p.x(), 8);
-  std::memcpy(&k.y, &p.y(), 8);
-  std::memcpy(&k.z, &p.z(), 8);
-  return k;
-}
 
 }  // namespace
 
 void smoothTogether(std::vector<geometry::Mesh*> meshes, int iterations) {
   // One mesh of all, vertices at equal positions merged; each input vertex's index in it.
+  std::size_t vertices = 0, triangles = 0;
+  for (const auto* m : meshes) vertices += m->positions.size(), triangles += m->triangles.size();
   geometry::Mesh all;
-  std::unordered_map<PositionKey, std::uint32_t, PositionHash> index;
+  all.positions.reserve(vertices);
+  all.triangles.reserve(triangles);
+  PositionIndex index(vertices);
   std::vector<std::vector<std::uint32_t>> map(meshes.size());
   for (std::size_t m = 0; m < meshes.size(); ++m) {
     const geometry::Mesh& mesh = *meshes[m];
     map[m].resize(mesh.positions.size());
     for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
-      auto [it, added] = index.try_emplace(keyOf(mesh.positions[v]), std::uint32_t(all.positions.size()));
-      if (added) all.positions.push_back(mesh.positions[v]);
-      map[m][v] = it->second;
+      const std::uint32_t next = std::uint32_t(all.positions.size());
+      const std::uint32_t id = index.find(mesh.positions[v], next);
+      if (id == next) all.positions.push_back(mesh.positions[v]);
+      map[m][v] = id;
     }
     for (const Tri& t : mesh.triangles) all.triangles.push_back({map[m][t[0]], map[m][t[1]], map[m][t[2]]});
   }

@@ -32,7 +32,8 @@ const geometry::Camera& requireCamera(const Operation& op) {
   return *op.camera;
 }
 
-// Colors for the parts a division makes, in turn (flesh, stone, rind, ...).
+// Colors for the new (inner or left) part of each division, in turn: brown, apricot, green,
+// rose, blue, cream, so that nested parts differ from their neighbours.
 Color partColor(std::size_t i) {
   static const Color palette[] = {{0.62f, 0.30f, 0.20f, 1}, {0.96f, 0.78f, 0.42f, 1}, {0.55f, 0.72f, 0.35f, 1},
                                   {0.85f, 0.42f, 0.48f, 1}, {0.50f, 0.55f, 0.80f, 1}, {0.92f, 0.90f, 0.75f, 1}};
@@ -189,6 +190,12 @@ void divideOp(Model& model, const Operation& op, const OperationContext& ctx) {
   const std::string name = p.has("region") ? p.string("region") : regionUnder(model, frame, pts);
   const Region& parent = model.region(name);
   if (!parent.volume) throw Error(ErrorCode::InvalidArgument, "region '" + name + "' has no volume to divide (voxelize_region first)");
+  std::optional<std::pair<Color, Color>> colors;
+  if (p.has("colors")) {
+    const auto& j = op.params.at("colors");
+    if (!j.is_array() || j.size() != 2) throw Error(ErrorCode::InvalidArgument, "parameter 'colors' must be two colors: [inner or left part, outer or right part]");
+    colors = std::make_pair(model::parseColor(j[0], "parameter 'colors'[0]"), model::parseColor(j[1], "parameter 'colors'[1]"));
+  }
   DivideOptions o;
   o.kind = parseKind(p.string("kind", "auto"));
   o.sweepOpen = p.boolean("sweep", false);
@@ -196,7 +203,10 @@ void divideOp(Model& model, const Operation& op, const OperationContext& ctx) {
   const auto t0 = Clock::now();
   const volume::DenseField distance = volume::signedDistanceField(*parent.volume);
   const double distanceMs = msSince(t0);
+  const auto t1 = Clock::now();
   const Division division = divide(distance, frame, pts, o);
+  const double fieldMs = msSince(t1);
+  const auto t2 = Clock::now();
   auto [inner, outer] = splitVolume(*parent.volume, division.field);
   auto empty = [](const volume::ScalarGrid& g) {
     for (std::size_t b = 0; b < g.brickCount(); ++b) {
@@ -209,18 +219,20 @@ void divideOp(Model& model, const Operation& op, const OperationContext& ctx) {
   // The parent's place becomes the outer part (regions keep their order); the inner part is new.
   Region a;
   a.name = innerName;
-  a.material.color = p.has("colors") ? model::parseColor(op.params.at("colors").at(0), "parameter 'colors'[0]") : partColor(model.size());
+  a.material.color = colors ? colors->first : partColor(model.size() - 1);
   a.volume = std::move(inner);
   a.deactivatedParts = parent.deactivatedParts;
   a.parent = name;
   Region& b = model.region(name);
-  if (p.has("colors")) b.material.color = model::parseColor(op.params.at("colors").at(1), "parameter 'colors'[1]");
+  if (colors) b.material.color = colors->second;
   b.volume = std::move(outer);
   b.parent = name;
-  b.name = outerName;
-  b.derived = {};
+  b.name = outerName;  // keeps the region's extraction cache: most of its bricks are unchanged
   model.add(std::move(a));
+  const double partsMs = msSince(t2);
+  const auto t3 = Clock::now();
   rebuildPartition(model, partitionOf(model, outerName), p.integer("smooth_iterations", 10, 0, 100));
+  const double surfacesMs = msSince(t3);
   if (ctx.report) {
     auto& j = *ctx.report;
     j["kind"] = kindName(division.kind);
@@ -229,7 +241,7 @@ void divideOp(Model& model, const Operation& op, const OperationContext& ctx) {
     j["parts"] = {innerName, outerName};
     if (division.kind == DivisionKind::Offset) j["depth"] = division.depth;
     if (division.kind == DivisionKind::Sweep) j["sweep_steps"] = {division.stepsBackward, division.stepsForward};
-    j["ms"] = {{"distance", distanceMs}, {"total", msSince(start)}};
+    j["ms"] = {{"distance", distanceMs}, {"field", fieldMs}, {"parts", partsMs}, {"surfaces", surfacesMs}, {"total", msSince(start)}};
   }
 }
 

@@ -30,7 +30,7 @@ DenseField layoutGrid(const Mesh& mesh, const VoxelizeOptions& o) {
   DenseField f;
   f.transform.voxelSize = longest / inner;
   f.transform.origin = box.lo - Vec3::Constant(o.padding * f.transform.voxelSize);
-  for (int a = 0; a < 3; ++a) f.dims[a] = std::min(kMaxGridResolution, int(std::ceil(extent[a] / f.transform.voxelSize)) + 1 + 2 * o.padding);
+  for (int a = 0; a < 3; ++a) f.dims[a] = std::min(kMaxGridResolution, int(std::ceil(extent[a] / f.transform.voxelSize - 1e-9)) + 1 + 2 * o.padding);
   return f;
 }
 

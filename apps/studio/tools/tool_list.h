@@ -4,3 +4,4 @@
 // No include guard, on purpose.
 CUTAWAY_STUDIO_TOOL(Sketch)
 CUTAWAY_STUDIO_TOOL(CutExplorer)
+CUTAWAY_STUDIO_TOOL(Section)

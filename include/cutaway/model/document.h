@@ -49,7 +49,8 @@ class Document {
 };
 
 /// Replays every operation into a fresh Model. Throws Error naming the operation index and type
-/// that failed; `progress` is called after each operation.
-Model replay(const Document& document, const ProgressFn& progress = {});
+/// that failed; `progress` is called after each operation. With `reports`, it becomes an array
+/// holding each operation's report (OperationContext::report; {} for one that writes none).
+Model replay(const Document& document, const ProgressFn& progress = {}, nlohmann::json* reports = nullptr);
 
 }  // namespace cutaway::model

@@ -18,8 +18,9 @@ class History {
   const Document& document() const { return mDocument; }
   Document& document() { return mDocument; }
 
-  /// Applies and records `op`; clears the redo list. On error nothing changes.
-  void apply(Operation op);
+  /// Applies and records `op`; clears the redo list. On error nothing changes. `report`, when
+  /// given, receives the operation's report (OperationContext::report).
+  void apply(Operation op, nlohmann::json* report = nullptr);
   bool canUndo() const { return !mDocument.operations.empty(); }
   bool canRedo() const { return !mRedo.empty(); }
   /// Steps back one operation; the Model becomes bit-identical to what it was before it.

@@ -35,8 +35,8 @@ const char* kindName(DivisionKind kind);
 std::optional<DivisionKind> parseKind(const std::string& name);
 
 struct DivideOptions {
-  /// Force a kind instead of classifying the stroke (an open kind needs an open stroke, and a
-  /// closed kind a closed one).
+  /// Force a kind instead of classifying the stroke: offset or sweep take the stroke as closed
+  /// (joining its ends); open needs an open stroke.
   std::optional<DivisionKind> kind;
   /// An open stroke swept straight along the section's normal (Shift in Studio).
   bool sweepOpen = false;

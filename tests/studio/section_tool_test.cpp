@@ -1,0 +1,104 @@
+// The Section tool as a user drives it: voxelize an imported ball, split it with a straight
+// stroke (the view turns to the section), divide it by strokes on the section; what Studio
+// records replays to the same model.
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "cutaway/geometry/mesh_topology.h"
+#include "cutaway/model/document.h"
+#include "fixtures/mesh_fixtures.h"
+#include "studio/studio_test_util.h"
+#include "studio_app.h"
+
+namespace cutaway::studio {
+namespace {
+
+using fixtures::circlePoints;
+using fixtures::drawStroke;
+using fixtures::linePoints;
+
+struct SectionToolTest : ::testing::Test {
+  fixtures::TempDir home;
+  StudioApp app{StudioOptions{home.path(), 640, 400, 96}};
+  void settle() { app.update(app.now() + 10.0); }
+  void selectSection() {
+    for (std::size_t i = 0; i < app.tools().size(); ++i)
+      if (app.tools()[i]->name() == "Section") app.setTool(i);
+    ASSERT_EQ(app.tool().name(), "Section");
+  }
+  void importBall() {
+    const geometry::Mesh ball = geometry::makeUvSphere(1.0, 64, 32);
+    io::saveMesh(home / "ball.ply", {io::MeshPart{"ball", &ball}});
+    ASSERT_TRUE(app.importMesh(home / "ball.ply"));
+    settle();
+    app.frame();
+    settle();
+  }
+  void expectReplays() {
+    EXPECT_EQ(model::replay(app.document()).digest(), app.model().digest()) << "the recorded document does not replay to the shown model";
+  }
+};
+
+TEST_F(SectionToolTest, VoxelizeSplitAndDivideAPeach) {
+  importBall();
+  selectSection();
+  EXPECT_NE(app.tool().hint(app).find("Voxelize"), std::string::npos);
+  auto controls = app.tool().controls(app);
+  findControl<ToolControl::IntSlider>(controls, "Resolution")->set(64);
+  ASSERT_TRUE(app.command("voxelize"));
+  ASSERT_TRUE(app.errorMessage().empty()) << app.errorMessage();
+  const std::string name = app.model().regions().front().name;
+  ASSERT_TRUE(app.model().region(name).volume);
+  // A hesitant, slightly wobbly vertical line through the middle splits.
+  std::vector<Vec2> line = linePoints(Vec2(322, 20), Vec2(318, 380), 40);
+  for (std::size_t i = 0; i < line.size(); ++i) line[i].x() += (i % 3 == 0 ? 2.0 : -1.0);
+  drawStroke(app, line);
+  ASSERT_TRUE(app.errorMessage().empty()) << app.errorMessage();
+  EXPECT_EQ(app.document().operations.back().type, "split");
+  EXPECT_TRUE(app.animating());
+  settle();
+  // Now the view faces the section (the removed side is screen-left of the downward stroke).
+  EXPECT_NEAR(std::abs(app.camera().forward().x()), 1.0, 1e-3);  // the line leaned a little
+  // A circle in the middle of the section: an offset of the boundary.
+  const Vec3 c = app.camera().project(Vec3::Zero());
+  drawStroke(app, circlePoints(c.x(), c.y(), 60));
+  ASSERT_TRUE(app.errorMessage().empty()) << app.errorMessage();
+  EXPECT_EQ(app.document().operations.back().type, "divide");
+  EXPECT_NE(app.statusLine().find("offset"), std::string::npos) << app.statusLine();
+  EXPECT_EQ(app.model().size(), 2u);
+  // An open stroke across the outer part, with Shift: swept straight through.
+  app.shiftHeld = true;
+  const Vec3 a = app.camera().project(Vec3(0, -0.5, 1.6)), b = app.camera().project(Vec3(0, -0.5, -1.6));
+  drawStroke(app, linePoints(a.head<2>(), b.head<2>(), 40));
+  app.shiftHeld = false;
+  ASSERT_TRUE(app.errorMessage().empty()) << app.errorMessage();
+  EXPECT_NE(app.statusLine().find("straight"), std::string::npos) << app.statusLine();
+  EXPECT_EQ(app.document().operations.back().params.value("sweep", false), true);
+  EXPECT_EQ(app.model().size(), 3u);
+  for (const auto& r : app.model().regions()) EXPECT_TRUE(geometry::analyzeTopology(*r.surface).watertight()) << r.name;
+  expectReplays();
+  // A stroke outside every region: a message, nothing changed.
+  const auto before = app.model().digest();
+  drawStroke(app, circlePoints(20, 20, 10));
+  EXPECT_FALSE(app.errorMessage().empty());
+  EXPECT_EQ(app.model().digest(), before);
+  app.clearError();
+  // Undo takes back the last division.
+  app.undo();
+  EXPECT_EQ(app.model().size(), 2u);
+}
+
+TEST_F(SectionToolTest, ACurvedSplitStrokeOnlyExplains) {
+  importBall();
+  selectSection();
+  ASSERT_TRUE(app.command("voxelize"));
+  const std::size_t ops = app.document().operations.size();
+  drawStroke(app, {Vec2(320, 20), Vec2(420, 200), Vec2(320, 380)});
+  EXPECT_EQ(app.document().operations.size(), ops);
+  EXPECT_NE(app.statusLine().find("not straight"), std::string::npos) << app.statusLine();
+}
+
+}  // namespace
+}  // namespace cutaway::studio
