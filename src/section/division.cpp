@@ -10,6 +10,7 @@
 #include "cutaway/error.h"
 #include "cutaway/geometry/planar.h"
 #include "cutaway/geometry/stroke.h"
+#include "cutaway/memory.h"
 #include "cutaway/parallel.h"
 #include "cutaway/section/plane_raster.h"
 
@@ -49,7 +50,7 @@ DenseField fieldFrom(const DenseField& like, F&& value) {
   DenseField f;
   f.dims = like.dims;
   f.transform = like.transform;
-  f.values.resize(like.values.size());
+  resizePrefaulted(f.values, like.values.size());
   parallelFor(std::size_t(f.dims.z()), [&](std::size_t k) {
     for (int j = 0; j < f.dims.y(); ++j)
       for (int i = 0; i < f.dims.x(); ++i) f.values[f.index(i, j, int(k))] = float(value(f.transform.toWorld(Vec3(i, j, double(k)))));
@@ -104,7 +105,9 @@ DivisionKind classify(const std::vector<double>& distances, bool closed, double 
 
 // 6-connected components of the voxels where value < 0 (label 0: not in any).
 std::vector<std::uint32_t> negativeComponents(const DenseField& g, std::uint32_t& count) {
-  std::vector<std::uint32_t> label(g.values.size(), 0);
+  std::vector<std::uint32_t> label;
+  resizePrefaulted(label, g.values.size());
+  std::fill(label.begin(), label.end(), 0u);
   count = 0;
   std::vector<std::size_t> stack;
   const std::size_t sx = 1, sy = std::size_t(g.dims.x()), sz = sy * std::size_t(g.dims.y());
@@ -271,8 +274,11 @@ double sectionDepth(const DenseField& d, const PlaneFrame& f) {
 }
 
 DenseField offsetField(const DenseField& distance, double depth, const std::vector<Vec3>& points) {
-  DenseField g = distance;
-  for (float& v : g.values) v += float(depth);
+  DenseField g = fieldFrom(distance, [](const Vec3&) { return 0.0; });
+  const std::size_t slice = std::size_t(g.dims.x()) * g.dims.y();
+  parallelFor(std::size_t(g.dims.z()), [&](std::size_t k) {
+    for (std::size_t i = k * slice; i < (k + 1) * slice; ++i) g.values[i] = distance.values[i] + float(depth);
+  });
   std::uint32_t count = 0;
   const std::vector<std::uint32_t> label = negativeComponents(g, count);
   if (count == 0) throw Error(ErrorCode::InvalidStroke, "nothing of the region lies " + std::to_string(depth) + " deep; the offset surface is empty");

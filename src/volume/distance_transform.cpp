@@ -15,13 +15,16 @@ constexpr int kBlock = 16;
 
 // Line buffers of the calling pool thread, kept for the life of the thread.
 struct LineScratch {
-  std::vector<float> in, out, z;
+  std::vector<float> in, out, z, fv, half;
   std::vector<int> v;
   void reserve(int n) {
     if (int(v.size()) >= n + 1) return;
+    half.resize(std::size_t(n) + 1);
+    for (int d = 1; d <= n; ++d) half[std::size_t(d)] = 1.0f / float(2 * d);
     in.resize(std::size_t(n) * kBlock);
     out.resize(std::size_t(n) * kBlock);
     z.resize(std::size_t(n) + 1);
+    fv.resize(std::size_t(n) + 1);
     v.resize(std::size_t(n) + 1);
   }
 };
@@ -34,20 +37,21 @@ LineScratch& lineScratch(int n) {
 // out[q] = min_p (q - p)^2 + f[p] over the n samples of one line (f[p] >= kNoFeature: none):
 // the lower envelope of the parabolas rooted at (p, f[p]). v holds the envelope's parabolas,
 // z[k] the left end of parabola k's interval.
-void envelope(const float* f, int n, float* out, int* v, float* z) {
+// half[d] = 1 / (2 d): the intersection of two parabolas costs a multiply, not a division.
+void envelope(const float* f, int n, float* out, int* v, float* z, float* fv, const float* half) {
   int k = -1;
   for (int q = 0; q < n; ++q) {
     if (f[q] >= kNoFeature) continue;
     const float fq = f[q] + float(q) * float(q);
     float s = -kNoFeature;
     while (k >= 0) {
-      const int p = v[k];
-      s = (fq - (f[p] + float(p) * float(p))) / float(2 * (q - p));
+      s = (fq - fv[k]) * half[q - v[k]];
       if (s > z[k]) break;
       --k;
     }
     ++k;
     v[k] = q;
+    fv[k] = fq;
     z[k] = k == 0 ? -kNoFeature : s;
   }
   if (k < 0) {
@@ -85,84 +89,129 @@ void rowPass(const Index3& dims, const std::uint8_t* feature, float* out) {
 
 // Passes 2 and 3: the envelope along lines of n samples `stride` apart, for `count` groups of
 // up to kBlock neighbouring lines (x-adjacent, so each gathered row is one cache line). The
-// group g starts at start(g) and holds width(g) lines.
-template <class Start>
-void linePass(float* data, int n, std::size_t stride, std::size_t groups, int nx, Start&& start) {
+// group g starts at start(g); finish(index, value) gives what is stored (the last pass turns
+// squared distances into the caller's values there, saving a pass over the grid).
+template <class Start, class Finish>
+void linePass(float* data, int n, std::size_t stride, std::size_t groups, int nx, Start&& start, Finish&& finish) {
   parallelFor(groups, [&](std::size_t g) {
     const std::size_t base = start(g);
     const int x0 = int(g % std::size_t((nx + kBlock - 1) / kBlock)) * kBlock;
     const int w = std::min(kBlock, nx - x0);
     LineScratch& s = lineScratch(n);
+    bool anyFeature[kBlock] = {};
     for (int q = 0; q < n; ++q) {
       const float* row = data + base + std::size_t(q) * stride;
-      for (int l = 0; l < w; ++l) s.in[std::size_t(l) * n + q] = row[l];
+      for (int l = 0; l < w; ++l) {
+        s.in[std::size_t(l) * n + q] = row[l];
+        anyFeature[l] |= row[l] < kNoFeature;
+      }
     }
-    for (int l = 0; l < w; ++l) envelope(&s.in[std::size_t(l) * n], n, &s.out[std::size_t(l) * n], s.v.data(), s.z.data());
+    for (int l = 0; l < w; ++l) {
+      float* out = &s.out[std::size_t(l) * n];
+      if (anyFeature[l]) envelope(&s.in[std::size_t(l) * n], n, out, s.v.data(), s.z.data(), s.fv.data(), s.half.data());
+      else std::fill(out, out + n, kNoFeature);  // a line without features stays without
+    }
     for (int q = 0; q < n; ++q) {
-      float* row = data + base + std::size_t(q) * stride;
-      for (int l = 0; l < w; ++l) row[l] = s.out[std::size_t(l) * n + q];
+      const std::size_t at = base + std::size_t(q) * stride;
+      float* row = data + at;
+      for (int l = 0; l < w; ++l) row[l] = finish(at + std::size_t(l), s.out[std::size_t(l) * n + q]);
     }
   });
+}
+
+// The boundary voxels of a mask: those with a face neighbour of the other kind. Interior rows
+// run branch-free over x (vectorized); the grid's border rows check their neighbours.
+void boundaryVoxels(const Index3& dims, const std::uint8_t* inside, std::uint8_t* out) {
+  const int nx = dims.x(), ny = dims.y(), nz = dims.z();
+  const std::size_t sy = std::size_t(nx), sz = std::size_t(nx) * ny;
+  parallelFor(std::size_t(nz), [&](std::size_t kk) {
+    const int k = int(kk);
+    for (int j = 0; j < ny; ++j) {
+      const std::size_t row = std::size_t(j) * sy + kk * sz;
+      const std::uint8_t* c = inside + row;
+      std::uint8_t* o = out + row;
+      auto general = [&](int i) {
+        const std::size_t n = row + std::size_t(i);
+        const bool in = inside[n] != 0;
+        bool edge = false;
+        if (i > 0) edge |= (inside[n - 1] != 0) != in;
+        if (i + 1 < nx) edge |= (inside[n + 1] != 0) != in;
+        if (j > 0) edge |= (inside[n - sy] != 0) != in;
+        if (j + 1 < ny) edge |= (inside[n + sy] != 0) != in;
+        if (k > 0) edge |= (inside[n - sz] != 0) != in;
+        if (k + 1 < nz) edge |= (inside[n + sz] != 0) != in;
+        out[n] = edge;
+      };
+      if (j == 0 || j + 1 == ny || k == 0 || k + 1 == nz || nx < 3) {
+        for (int i = 0; i < nx; ++i) general(i);
+        continue;
+      }
+      general(0);
+      const std::uint8_t *l = c - 1, *r = c + 1, *d = c - sy, *u = c + sy, *b = c - sz, *f = c + sz;
+      for (int i = 1; i + 1 < nx; ++i) {
+        const bool in = c[i] != 0;
+        o[i] = std::uint8_t(((l[i] != 0) != in) | ((r[i] != 0) != in) | ((d[i] != 0) != in) | ((u[i] != 0) != in) | ((b[i] != 0) != in) | ((f[i] != 0) != in));
+      }
+      general(nx - 1);
+    }
+  });
+}
+
+// All three passes; finish(index, squared distance) gives what the last pass stores.
+template <class Finish>
+void transform(const Index3& dims, const std::uint8_t* feature, float* out, Finish&& finish) {
+  const int nx = dims.x(), ny = dims.y(), nz = dims.z();
+  const std::size_t blocks = std::size_t((nx + kBlock - 1) / kBlock);
+  auto keep = [](std::size_t, float v) { return v; };
+  rowPass(dims, feature, out);
+  // Along y: groups are (x block, z slice).
+  auto ySlices = [&](std::size_t g) { return std::size_t(g % blocks) * kBlock + std::size_t(g / blocks) * std::size_t(nx) * ny; };
+  auto zRows = [&](std::size_t g) { return std::size_t(g % blocks) * kBlock + std::size_t(g / blocks) * std::size_t(nx); };
+  if (nz == 1) {
+    linePass(out, ny, std::size_t(nx), blocks * nz, nx, ySlices, finish);
+    return;
+  }
+  linePass(out, ny, std::size_t(nx), blocks * nz, nx, ySlices, keep);
+  // Along z: groups are (x block, y row).
+  linePass(out, nz, std::size_t(nx) * ny, blocks * ny, nx, zRows, finish);
 }
 
 }  // namespace
 
 void DistanceTransform::squaredDistance(const Index3& dims, const std::uint8_t* feature, float* out) {
-  const int nx = dims.x(), ny = dims.y(), nz = dims.z();
-  const std::size_t blocks = std::size_t((nx + kBlock - 1) / kBlock);
-  rowPass(dims, feature, out);
-  // Along y: groups are (x block, z slice).
-  linePass(out, ny, std::size_t(nx), blocks * nz, nx, [&](std::size_t g) {
-    return std::size_t(g % blocks) * kBlock + std::size_t(g / blocks) * std::size_t(nx) * ny;
-  });
-  // Along z: groups are (x block, y row).
-  linePass(out, nz, std::size_t(nx) * ny, blocks * ny, nx, [&](std::size_t g) {
-    return std::size_t(g % blocks) * kBlock + std::size_t(g / blocks) * std::size_t(nx);
-  });
+  transform(dims, feature, out, [](std::size_t, float v) { return v; });
 }
 
 void DistanceTransform::signedDistance(const Index3& dims, const std::uint8_t* inside, double voxelSize, float* out) {
-  const int nx = dims.x(), ny = dims.y(), nz = dims.z();
   resizePrefaulted(mBoundary, std::size_t(dims.prod()));
   // Features: voxels with a face neighbour of the other kind (both sides of the surface).
-  parallelFor(std::size_t(nz), [&](std::size_t kk) {
-    const int k = int(kk);
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) {
-        const std::size_t n = std::size_t(i) + std::size_t(nx) * (std::size_t(j) + std::size_t(ny) * k);
-        const bool in = inside[n] != 0;
-        bool edge = false;
-        if (i > 0) edge |= (inside[n - 1] != 0) != in;
-        if (i + 1 < nx) edge |= (inside[n + 1] != 0) != in;
-        if (j > 0) edge |= (inside[n - nx] != 0) != in;
-        if (j + 1 < ny) edge |= (inside[n + nx] != 0) != in;
-        if (k > 0) edge |= (inside[n - std::size_t(nx) * ny] != 0) != in;
-        if (k + 1 < nz) edge |= (inside[n + std::size_t(nx) * ny] != 0) != in;
-        mBoundary[n] = edge;
-      }
-  });
-  squaredDistance(dims, mBoundary.data(), out);
+  boundaryVoxels(dims, inside, mBoundary.data());
   // The nearest boundary voxel is on the voxel's own side, half a voxel from the surface.
   const float h = float(voxelSize);
-  parallelFor(std::size_t(nz), [&](std::size_t k) {
-    const std::size_t begin = k * std::size_t(nx) * ny, end = begin + std::size_t(nx) * ny;
-    for (std::size_t n = begin; n < end; ++n) {
-      const float d = out[n] >= kNoFeature ? kNoFeature : (std::sqrt(out[n]) + 0.5f) * h;
-      out[n] = inside[n] ? -d : d;
-    }
+  transform(dims, mBoundary.data(), out, [&](std::size_t n, float sq) {
+    const float d = sq >= kNoFeature ? kNoFeature : (std::sqrt(sq) + 0.5f) * h;
+    return inside[n] ? -d : d;
   });
 }
 
 DenseField signedDistanceField(const ScalarGrid& grid, double band) {
   DenseField f = toDense(grid);
   const std::size_t n = f.values.size();
-  std::vector<std::uint8_t> inside(n);
-  for (std::size_t i = 0; i < n; ++i) inside[i] = f.values[i] < 0;
-  std::vector<float> d(n);
+  // Working memory mapped in one call each (a fresh page costs more than the work on it).
+  std::vector<std::uint8_t> inside;
+  std::vector<float> d;
+  resizePrefaulted(inside, n);
+  resizePrefaulted(d, n);
+  const std::size_t slice = std::size_t(f.dims.x()) * f.dims.y();
+  parallelFor(std::size_t(f.dims.z()), [&](std::size_t k) {
+    for (std::size_t i = k * slice; i < (k + 1) * slice; ++i) inside[i] = f.values[i] < 0;
+  });
   DistanceTransform().signedDistance(f.dims, inside.data(), f.transform.voxelSize, d.data());
   const float keep = float(band * f.transform.voxelSize);
-  for (std::size_t i = 0; i < n; ++i)
-    if (!(std::abs(f.values[i]) < keep)) f.values[i] = d[i];
+  parallelFor(std::size_t(f.dims.z()), [&](std::size_t k) {
+    for (std::size_t i = k * slice; i < (k + 1) * slice; ++i)
+      if (!(std::abs(f.values[i]) < keep)) f.values[i] = d[i];
+  });
   return f;
 }
 
