@@ -10,6 +10,8 @@
 #include "cutaway/geometry/closest_point.h"
 #include "cutaway/geometry/mesh_topology.h"
 #include "cutaway/geometry/primitives.h"
+#include "cutaway/geometry/stroke.h"
+#include "cutaway/section/division.h"
 #include "section/section_test_util.h"
 
 using namespace cutaway;
@@ -242,6 +244,32 @@ TEST(Divide, OpenStrokeWithoutTheModifierBulgesLikeItsSilhouette) {
   // ball ends above the stroke's point (y = sqrt(1 - 0.4^2)).
   EXPECT_NEAR(bulgeAt(plain, 0.7), 0.4 * std::sqrt(1 - 0.49 / 0.84), 0.04);
   EXPECT_NEAR(bulgeAt(swept, 0.7), 0.4, 0.05);   // swept: the same everywhere
+}
+
+TEST(Divide, AClosedStrokeDrawnPastItsStartIsTrimmedToItsLoop) {
+  // A hand closing a circle goes on past where it started (here by 30 degrees).
+  std::vector<Vec2> pts;
+  for (int i = 0; i <= 52; ++i) pts.push_back(0.5 * Vec2(std::cos(i * M_PI / 24), std::sin(i * M_PI / 24)) + Vec2(0, 0.02 * i / 52.0));
+  const std::vector<Vec2> loop = section::trimOvershoot(pts);
+  ASSERT_LT(loop.size(), pts.size());
+  EXPECT_LT((loop.front() - loop.back()).norm(), 0.1);
+  EXPECT_FALSE(geometry::Stroke(loop, true).selfIntersects());
+  // A loop run back over its own start (the last points on the first ones) too.
+  std::vector<Vec2> over;
+  for (int i = 0; i <= 50; ++i) over.push_back(Vec2(std::cos(i * M_PI / 24), std::sin(i * M_PI / 24)));
+  ASSERT_TRUE(geometry::Stroke(over).selfIntersects());
+  const std::vector<Vec2> loop2 = section::trimOvershoot(over);
+  EXPECT_FALSE(geometry::Stroke(loop2, true).selfIntersects());
+  EXPECT_NEAR(double(loop2.size()), 48.0, 1.0);  // one turn (ties between coinciding points decide the seam)
+  // A stroke that does not overshoot is kept as it is.
+  const std::vector<Vec2> open = {{0, 0}, {1, 0}, {1, 1}, {0, 1}, {0, 0.5}, {0.2, 0.4}, {0.3, 0.45}, {0.35, 0.5}};
+  EXPECT_EQ(section::trimOvershoot(open), open);
+  // And the division takes it as the circle.
+  model::Model m;
+  fixtures::addSolid(m, "fruit", geometry::makeUvSphere(1.0, 64, 32), 64);
+  nlohmann::json j = nlohmann::json::array();
+  for (const Vec2& p : pts) j.push_back({p.x(), p.y()});
+  EXPECT_EQ(divideIn(m, kPlaneY, j)["kind"], "offset");
 }
 
 TEST(Divide, BadStrokesChangeNothing) {
