@@ -1,3 +1,4 @@
+#include <optional>
 #include "cutaway/geometry/stroke.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -34,6 +35,17 @@ bool segmentsIntersect(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& 
   if (o3 == CGAL::COLLINEAR && onSegment(c, d, a)) return true;
   if (o4 == CGAL::COLLINEAR && onSegment(c, d, b)) return true;
   return false;
+}
+
+// Where segments a-b and c-d cross (strictly inside both), or nullopt.
+std::optional<Vec2> segmentCrossing(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
+  auto cross = [](const Vec2& u, const Vec2& v) { return u.x() * v.y() - u.y() * v.x(); };
+  const Vec2 r = b - a, q = d - c;
+  const double den = cross(r, q);
+  if (den == 0) return std::nullopt;
+  const double t = cross(c - a, q) / den, u = cross(c - a, r) / den;
+  if (t <= 0 || t >= 1 || u <= 0 || u >= 1) return std::nullopt;
+  return Vec2(a + t * r);
 }
 
 }  // namespace
@@ -188,6 +200,33 @@ std::optional<EndCorner> Stroke::endCorner(const StrokeOptions& options) const {
     }
   }
   return best;
+}
+
+Stroke Stroke::withoutOvershoot() const {
+  const std::vector<Vec2>& stroke = mPoints;
+  const std::size_t n = stroke.size();
+  if (n < 8) return *this;
+  // A hand closing a loop overshoots: the last stretch crosses the first, or runs back over
+  // it. Keep the loop between the crossing points, or between the nearest head and tail points.
+  const std::size_t head = std::max<std::size_t>(2, n / 4), tail = n - std::max<std::size_t>(2, n / 4);
+  for (std::size_t i = 0; i + 1 < head; ++i)
+    for (std::size_t j = n - 2; j >= tail; --j)
+      if (const auto x = segmentCrossing(stroke[i], stroke[i + 1], stroke[j], stroke[j + 1])) {
+        std::vector<Vec2> loop{*x};
+        loop.insert(loop.end(), stroke.begin() + std::ptrdiff_t(i + 1), stroke.begin() + std::ptrdiff_t(j + 1));
+        return Stroke(std::move(loop), mClosed);  // its last point joins its first, the crossing
+      }
+  if (!Stroke(stroke).selfIntersects()) return *this;
+  double length = 0;
+  for (std::size_t i = 1; i < n; ++i) length += (stroke[i] - stroke[i - 1]).norm();
+  std::size_t bi = 0, bj = n - 1;
+  double best = 1e300;
+  for (std::size_t i = 0; i < head; ++i)
+    for (std::size_t j = tail; j < n; ++j)
+      if ((stroke[j] - stroke[i]).squaredNorm() < best) best = (stroke[j] - stroke[i]).squaredNorm(), bi = i, bj = j;
+  if (std::sqrt(best) > 0.05 * length) return *this;
+  // The tail point nearest the head one closes the loop; it is dropped as the head's twin.
+  return Stroke(std::vector<Vec2>(stroke.begin() + std::ptrdiff_t(bi), stroke.begin() + std::ptrdiff_t(bj)), mClosed);
 }
 
 }  // namespace cutaway::geometry

@@ -63,44 +63,7 @@ bool insideGrid(const DenseField& d, const Vec3& x) {
   return (v.array() >= -0.5).all() && (v.array() <= (d.dims.cast<double>().array() - 0.5)).all();
 }
 
-// Where segments a-b and c-d cross (strictly inside both), or nullopt.
-std::optional<Vec2> segmentCrossing(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
-  auto cross = [](const Vec2& u, const Vec2& v) { return u.x() * v.y() - u.y() * v.x(); };
-  const Vec2 r = b - a, q = d - c;
-  const double den = cross(r, q);
-  if (den == 0) return std::nullopt;
-  const double t = cross(c - a, q) / den, u = cross(c - a, r) / den;
-  if (t <= 0 || t >= 1 || u <= 0 || u >= 1) return std::nullopt;
-  return Vec2(a + t * r);
-}
-
 }  // namespace
-
-std::vector<Vec2> trimOvershoot(const std::vector<Vec2>& stroke) {
-  const std::size_t n = stroke.size();
-  if (n < 8) return stroke;
-  // A hand closing a loop overshoots: the last stretch crosses the first, or runs back over
-  // it. Keep the loop between the crossing points, or between the nearest head and tail points.
-  const std::size_t head = std::max<std::size_t>(2, n / 4), tail = n - std::max<std::size_t>(2, n / 4);
-  for (std::size_t i = 0; i + 1 < head; ++i)
-    for (std::size_t j = n - 2; j >= tail; --j)
-      if (const auto x = segmentCrossing(stroke[i], stroke[i + 1], stroke[j], stroke[j + 1])) {
-        std::vector<Vec2> loop{*x};
-        loop.insert(loop.end(), stroke.begin() + std::ptrdiff_t(i + 1), stroke.begin() + std::ptrdiff_t(j + 1));
-        return loop;  // its last point joins its first, the crossing
-      }
-  if (!geometry::Stroke(stroke).selfIntersects()) return stroke;
-  double length = 0;
-  for (std::size_t i = 1; i < n; ++i) length += (stroke[i] - stroke[i - 1]).norm();
-  std::size_t bi = 0, bj = n - 1;
-  double best = 1e300;
-  for (std::size_t i = 0; i < head; ++i)
-    for (std::size_t j = tail; j < n; ++j)
-      if ((stroke[j] - stroke[i]).squaredNorm() < best) best = (stroke[j] - stroke[i]).squaredNorm(), bi = i, bj = j;
-  if (std::sqrt(best) > 0.05 * length) return stroke;
-  // The tail point nearest the head one closes the loop; it is dropped as the head's twin.
-  return std::vector<Vec2>(stroke.begin() + std::ptrdiff_t(bi), stroke.begin() + std::ptrdiff_t(bj));
-}
 
 namespace {
 
@@ -188,12 +151,13 @@ double signedArea(const std::vector<Vec2>& p) {
 }
 
 // Step 3b: the sweep's field from its steps in both directions.
-DenseField sweepField(const DenseField& d, const PlaneFrame& f, const std::vector<Vec2>& stroke, const std::vector<SweepStep>& steps) {
+// `c0` is the drawn contour's center (its step at height 0), which every step's center and
+// scale are relative to.
+DenseField sweepField(const DenseField& d, const PlaneFrame& f, const std::vector<Vec2>& stroke, const std::vector<SweepStep>& steps, const Vec2& c0) {
   const double h = d.transform.voxelSize;
   geometry::Box2 box;
   for (const Vec2& p : stroke) box.extend(p);
   const PlaneRaster polygon = signedDistanceRaster(stroke, true, box.lo - Vec2::Constant(4 * h), box.hi + Vec2::Constant(4 * h), 0.5 * h);
-  const Vec2 c0 = steps.front().center;  // the drawn contour's (a backward step list starts with it too)
   const double far = 1e3 * h;
   return fieldFrom(d, [&](const Vec3& x) {
     const double t = f.n.dot(x - f.origin);
@@ -438,7 +402,7 @@ std::vector<SweepStep> sweepSteps(const DenseField& d, const PlaneFrame& f, cons
 }
 
 Division divide(const DenseField& distance, const PlaneFrame& f, const std::vector<Vec2>& strokeDrawn, const DivideOptions& o, const ProgressFn& progress) {
-  const std::vector<Vec2> strokeIn = trimOvershoot(strokeDrawn);
+  const std::vector<Vec2> strokeIn = geometry::Stroke(strokeDrawn).withoutOvershoot().points();
   checkStroke(distance, f, strokeIn);
   const double h = distance.transform.voxelSize;
   const bool closed = o.kind && *o.kind != DivisionKind::Open ? true : strokeIsClosed(strokeIn, 3 * h, o.closeFraction);
@@ -466,12 +430,13 @@ Division divide(const DenseField& distance, const PlaneFrame& f, const std::vect
   } else if (out.kind == DivisionKind::Sweep) {
     std::vector<SweepStep> forward = sweepSteps(distance, f, stroke, +1, o, depth, &out.stepsForward);
     std::vector<SweepStep> backward = sweepSteps(distance, f, stroke, -1, o, depth, &out.stepsBackward);
+    const Vec2 drawnCenter = forward.front().center;
     std::reverse(backward.begin(), backward.end());
     backward.pop_back();  // the drawn contour, first of forward too
     backward.insert(backward.end(), forward.begin(), forward.end());
     // The drawn polygon oriented counter-clockwise so that inside is negative.
     if (signedArea(stroke) < 0) std::reverse(stroke.begin(), stroke.end());
-    out.field = sweepField(distance, f, stroke, backward);
+    out.field = sweepField(distance, f, stroke, backward, drawnCenter);
   } else if (o.sweepOpen) {
     const geometry::Box2 box = planeFootprint(distance, f);
     const PlaneRaster r = signedDistanceRaster(stroke, false, box.lo, box.hi, h);

@@ -24,10 +24,15 @@ std::pair<ScalarGrid, ScalarGrid> splitVolume(const ScalarGrid& v, const volume:
   const double h = v.transform().voxelSize;
   parallelFor(v.brickCount(), [&](std::size_t brick) {
     if (v.brickUniform(brick) && v.brickValue(brick) >= band) return;  // outside: outside in both
+    // A field value of exactly 0 would put marching-cubes vertices of several edges on one
+    // voxel center (a pinch); it counts as a hair outside the first part, inside the second.
+    const float hair = float(1e-6 * h);
     auto part = [&](ScalarGrid& g, float sign) {
       volume::rewriteBrick(g, brick, [&](const Vec3& x, float p) {
         const Vec3 q = ((x - v.transform().origin) / h).array().round().cwiseMin(v.dims().cast<double>().array() - 1);
-        return std::clamp(std::max(p, sign * field.at(int(q.x()), int(q.y()), int(q.z()))), -band, band);
+        float d = field.at(int(q.x()), int(q.y()), int(q.z()));
+        if (d == 0) d = hair;
+        return std::clamp(std::max(p, sign * d), -band, band);
       });
     };
     // Each task writes only its own brick's slot in each grid.
@@ -106,6 +111,22 @@ void smoothTogether(std::vector<geometry::Mesh*> meshes, int iterations) {
   }
 }
 
+namespace {
+
+// The grid with values of exactly 0 moved a hair outside: a split plane through voxel centers
+// leaves zeros there, which would put marching-cubes vertices of several edges on one point (a
+// pinch). Bricks without a zero stay shared.
+ScalarGrid withoutExactZeros(ScalarGrid g) {
+  const float hair = float(1e-6 * g.transform().voxelSize);
+  parallelFor(g.brickCount(), [&](std::size_t b) {
+    if (g.brickUniform(b) && g.brickValue(b) != 0) return;
+    volume::rewriteBrick(g, b, [&](const Vec3&, float v) { return v == 0 ? hair : v; });
+  }, 64);
+  return g;
+}
+
+}  // namespace
+
 void rebuildPartition(model::Model& model, const std::vector<std::string>& names, int smoothIterations) {
   std::vector<std::string> withVolume;
   for (const auto& n : names)
@@ -116,7 +137,7 @@ void rebuildPartition(model::Model& model, const std::vector<std::string>& names
     const model::Region& r = model.region(withVolume[i]);
     const auto previous = r.derived.get<volume::SurfaceCache>();
     caches[i] = previous ? std::make_shared<volume::SurfaceCache>(*previous) : std::make_shared<volume::SurfaceCache>();
-    meshes[i] = volume::extractSurface(sketch::activeVolume(r), {}, caches[i].get());
+    meshes[i] = volume::extractSurface(withoutExactZeros(sketch::activeVolume(r)), {}, caches[i].get());
   }
   std::vector<geometry::Mesh*> pointers;
   for (auto& m : meshes) pointers.push_back(&m);

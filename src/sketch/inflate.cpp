@@ -46,7 +46,8 @@ HeightField inflate(const std::vector<geometry::Stroke>& input, const InflateOpt
     } catch (const Error& e) {
       throw Error(ErrorCode::InvalidStroke, name + ": " + e.what());
     }
-    geometry::Stroke s(input[c].points(), true);
+    // A loop drawn past its start is taken as the loop.
+    geometry::Stroke s(input[c].withoutOvershoot().points(), true);
     // Resample for an even outline, then test the outline as a closed polygon.
     const double len = s.length();
     s = s.resampled(std::max(len / 400.0, 1.0));

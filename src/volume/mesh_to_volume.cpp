@@ -181,7 +181,9 @@ ScalarGrid meshToVolume(const Mesh& mesh, const VoxelizeOptions& o, VoxelizeRepo
     const bool in = votes[n] >= 4;  // a majority of the six rays
     inside += in;
     disagree += votes[n] > 0 && votes[n] < 6;
-    const float d = std::min(f.values[n], band);
+    // A voxel center on a face (distance 0) would put marching-cubes vertices of several edges
+    // at one point (a pinch); it sits a hair off the surface on its side instead.
+    const float d = std::max(std::min(f.values[n], band), float(1e-6 * f.transform.voxelSize));
     f.values[n] = in ? -d : d;
   }
   if (inside == 0) throw Error(ErrorCode::InvalidArgument, "the mesh encloses no voxel at resolution " + std::to_string(o.resolution) + " (is it open, flat or tiny?)");

@@ -61,6 +61,10 @@ class Stroke {
   /// Whether any two non-adjacent segments cross (O(n^2), fine for strokes of a few hundred
   /// points; robust orientation tests).
   bool selfIntersects() const;
+  /// A loop drawn past its start, as hands close them (its last quarter crossing its first, or
+  /// running back over it to within 5% of its length), trimmed to the loop: from the crossing
+  /// point (or the nearest head point) to the point before it. Any other stroke as it is.
+  Stroke withoutOvershoot() const;
   /// The sharpest corner in the last part of the stroke, if its turning angle exceeds the
   /// threshold.
   std::optional<EndCorner> endCorner(const StrokeOptions& options = {}) const;

@@ -69,7 +69,7 @@ struct Division {
 /// Divides the region whose signed distance field is `distance` (negative inside, exact
 /// Euclidean, on the region's grid; volume::signedDistanceField) by `stroke`, points in the
 /// section frame's 2D coordinates (section_plane.h); a loop drawn past its start is trimmed
-/// (trimOvershoot). Throws Error(InvalidStroke) naming the
+/// (geometry::Stroke::withoutOvershoot). Throws Error(InvalidStroke) naming the
 /// problem for a stroke with fewer than 3 points, NaN, one that crosses itself, a closed stroke
 /// not wholly inside the region, an open stroke whose ends are not outside it or that never
 /// enters it, or one outside the grid; Error(Cancelled) when `progress` says stop.
@@ -78,10 +78,6 @@ Division divide(const volume::DenseField& distance, const geometry::PlaneFrame& 
 
 // The steps of divide(), each with its own tests.
 
-/// A closed stroke drawn past its start (its last quarter crossing its first) trimmed to the
-/// loop that starts at the crossing point and runs to the point before it; any other stroke as
-/// it is.
-std::vector<Vec2> trimOvershoot(const std::vector<Vec2>& stroke);
 
 /// Whether a stroke in plane coordinates is closed (its ends within options.closeFraction of
 /// its length, or `minGap`).
