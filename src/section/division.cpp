@@ -107,38 +107,82 @@ DivisionKind classify(const std::vector<double>& distances, bool closed, double 
   return DivisionKind::Open;
 }
 
-// 6-connected components of the voxels where value < 0 (label 0: not in any).
-std::vector<std::uint32_t> negativeComponents(const DenseField& g, std::uint32_t& count) {
-  std::vector<std::uint32_t> label;
-  resizePrefaulted(label, g.values.size());
-  std::fill(label.begin(), label.end(), 0u);
-  count = 0;
-  std::vector<std::size_t> stack;
-  const std::size_t sx = 1, sy = std::size_t(g.dims.x()), sz = sy * std::size_t(g.dims.y());
-  for (std::size_t start = 0; start < g.values.size(); ++start) {
-    if (label[start] || !(g.values[start] < 0)) continue;
-    label[start] = ++count;
-    stack.push_back(start);
-    while (!stack.empty()) {
-      const std::size_t n = stack.back();
-      stack.pop_back();
-      const int i = int(n % sy), j = int((n / sy) % std::size_t(g.dims.y())), k = int(n / sz);
-      auto visit = [&](bool ok, std::size_t m) {
-        if (ok && !label[m] && g.values[m] < 0) {
-          label[m] = count;
-          stack.push_back(m);
+// The 6-connected components of the voxels where a field is < 0, as runs along x (one row
+// is y, z fixed) joined by union-find with the overlapping runs of the rows below in y and z:
+// work per run instead of per voxel.
+class NegativeComponents {
+ public:
+  explicit NegativeComponents(const DenseField& g) : mNx(g.dims.x()), mNy(g.dims.y()) {
+    const std::size_t rows = std::size_t(g.dims.y()) * g.dims.z();
+    mRowStart.assign(rows + 1, 0);
+    for (std::size_t r = 0; r < rows; ++r) {
+      const float* v = g.values.data() + r * std::size_t(mNx);
+      for (int i = 0; i < mNx;) {
+        if (!(v[i] < 0)) {
+          ++i;
+          continue;
         }
-      };
-      visit(i > 0, n - sx);
-      visit(i + 1 < g.dims.x(), n + sx);
-      visit(j > 0, n - sy);
-      visit(j + 1 < g.dims.y(), n + sy);
-      visit(k > 0, n - sz);
-      visit(k + 1 < g.dims.z(), n + sz);
+        const int i0 = i;
+        while (i < mNx && v[i] < 0) ++i;
+        mRuns.push_back(Run{i0, i - 1});
+        mParent.push_back(std::uint32_t(mParent.size()));
+      }
+      mRowStart[r + 1] = std::uint32_t(mRuns.size());
+      if (r % std::size_t(mNy) != 0) join(r, r - 1);
+      if (r >= std::size_t(mNy)) join(r, r - std::size_t(mNy));
+    }
+    mLabel.resize(mRuns.size());
+    std::vector<std::uint32_t> compact(mRuns.size(), 0);
+    for (std::uint32_t k = 0; k < mRuns.size(); ++k) {
+      const std::uint32_t root = find(k);
+      if (!compact[root]) compact[root] = ++mCount;
+      mLabel[k] = compact[root];
     }
   }
-  return label;
-}
+  std::uint32_t count() const { return mCount; }
+  /// The component (1..count()) of voxel (i, j, k), 0 when it is not negative.
+  std::uint32_t at(int i, int j, int k) const {
+    const std::size_t r = std::size_t(j) + std::size_t(mNy) * std::size_t(k);
+    auto b = mRuns.begin() + mRowStart[r], e = mRuns.begin() + mRowStart[r + 1];
+    auto it = std::upper_bound(b, e, i, [](int x, const Run& run) { return x < run.i0; });
+    if (it == b || (it - 1)->i1 < i) return 0;
+    return mLabel[std::size_t((it - 1) - mRuns.begin())];
+  }
+  /// Calls f(row, i0, i1) for every run of component `label`'s complement among the negative
+  /// voxels: the runs of every other component.
+  template <class F>
+  void forOtherRuns(std::uint32_t label, F&& f) const {
+    for (std::size_t r = 0; r + 1 < mRowStart.size(); ++r)
+      for (std::uint32_t k = mRowStart[r]; k < mRowStart[r + 1]; ++k)
+        if (mLabel[k] != label) f(r, mRuns[k].i0, mRuns[k].i1);
+  }
+
+ private:
+  struct Run {
+    int i0, i1;
+  };
+  std::uint32_t find(std::uint32_t x) {
+    while (mParent[x] != x) x = mParent[x] = mParent[mParent[x]];
+    return x;
+  }
+  // Unions the overlapping runs of rows a and b (both sorted by i).
+  void join(std::size_t a, std::size_t b) {
+    std::uint32_t p = mRowStart[a], q = mRowStart[b];
+    while (p < mRowStart[a + 1] && q < mRowStart[b + 1]) {
+      const Run &x = mRuns[p], &y = mRuns[q];
+      if (x.i0 <= y.i1 && y.i0 <= x.i1) {
+        const std::uint32_t rx = find(p), ry = find(q);
+        if (rx != ry) mParent[std::max(rx, ry)] = std::min(rx, ry);
+      }
+      if (x.i1 < y.i1) ++p;
+      else ++q;
+    }
+  }
+  int mNx, mNy;
+  std::vector<Run> mRuns;
+  std::vector<std::uint32_t> mParent, mLabel, mRowStart;
+  std::uint32_t mCount = 0;
+};
 
 // Signed area of a closed polygon (positive counter-clockwise).
 double signedArea(const std::vector<Vec2>& p) {
@@ -279,13 +323,16 @@ double sectionDepth(const DenseField& d, const PlaneFrame& f) {
 }
 
 DenseField offsetField(const DenseField& distance, double depth, const std::vector<Vec3>& points) {
-  DenseField g = fieldFrom(distance, [](const Vec3&) { return 0.0; });
+  DenseField g;
+  g.dims = distance.dims;
+  g.transform = distance.transform;
+  resizePrefaulted(g.values, distance.values.size());
   const std::size_t slice = std::size_t(g.dims.x()) * g.dims.y();
   parallelFor(std::size_t(g.dims.z()), [&](std::size_t k) {
     for (std::size_t i = k * slice; i < (k + 1) * slice; ++i) g.values[i] = distance.values[i] + float(depth);
   });
-  std::uint32_t count = 0;
-  const std::vector<std::uint32_t> label = negativeComponents(g, count);
+  const NegativeComponents components(g);
+  const std::uint32_t count = components.count();
   if (count == 0) throw Error(ErrorCode::InvalidStroke, "nothing of the region lies " + std::to_string(depth) + " deep; the offset surface is empty");
   if (count > 1) {
     // The component of the negative voxels nearest the stroke's points.
@@ -298,14 +345,16 @@ DenseField offsetField(const DenseField& distance, double depth, const std::vect
           for (int dx = -3; dx <= 3; ++dx) {
             const Index3 q = c + Index3(dx, dy, dz);
             if ((q.array() < 0).any() || (q.array() >= g.dims.array()).any()) continue;
-            const std::uint32_t l = label[g.index(q.x(), q.y(), q.z())];
+            const std::uint32_t l = components.at(q.x(), q.y(), q.z());
             if (l) nearest[l] = std::min(nearest[l], (q.cast<double>() - v).norm());
           }
     }
     const std::uint32_t keep = std::uint32_t(std::min_element(nearest.begin() + 1, nearest.end()) - nearest.begin());
     const float h = float(g.transform.voxelSize);
-    for (std::size_t n = 0; n < g.values.size(); ++n)
-      if (label[n] && label[n] != keep) g.values[n] = std::max(-g.values[n], h);
+    components.forOtherRuns(keep, [&](std::size_t row, int i0, int i1) {
+      float* v = g.values.data() + row * std::size_t(g.dims.x());
+      for (int i = i0; i <= i1; ++i) v[i] = std::max(-v[i], h);
+    });
   }
   return g;
 }
