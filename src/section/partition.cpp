@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "cutaway/error.h"
+#include "cutaway/memory.h"
 #include "cutaway/parallel.h"
 #include "cutaway/sketch/sketch_volume.h"
 #include "cutaway/volume/brick_update.h"
@@ -45,39 +46,38 @@ std::pair<ScalarGrid, ScalarGrid> splitVolume(const ScalarGrid& v, const volume:
 namespace {
 
 // Vertex welding by bit-identical position: an open-addressing table (linear probing, power of
-// two slots) instead of std::unordered_map, whose node per vertex costs an allocation each.
+// two slots) of indices into the welded positions, 4 bytes a slot, mapped in one call; not
+// std::unordered_map, whose node per vertex costs an allocation and a page each.
 class PositionIndex {
  public:
-  explicit PositionIndex(std::size_t expected) {
+  PositionIndex(std::size_t expected, const std::vector<Vec3>& positions) : mPositions(positions) {
     std::size_t n = 16;
     while (n < 2 * expected) n *= 2;
-    mSlots.assign(n, Slot{});
+    resizePrefaulted(mSlots, n);
+    std::fill(mSlots.begin(), mSlots.end(), kEmpty);
     mMask = n - 1;
   }
-  /// The index of p's first occurrence, or `next` (recorded for p) when p is new.
+  /// The index of p's first occurrence, or `next` (recorded for p, which the caller then
+  /// appends to the positions) when p is new.
   std::uint32_t find(const Vec3& p, std::uint32_t next) {
     std::uint64_t k[3];
     std::memcpy(k, p.data(), sizeof k);
     std::size_t h = std::size_t((k[0] * 0x9E3779B97F4A7C15ull) ^ (k[1] * 0xC2B2AE3D27D4EB4Full) ^ (k[2] * 0x165667B19E3779F9ull));
     h ^= h >> 29;
     for (std::size_t i = h & mMask;; i = (i + 1) & mMask) {
-      Slot& s = mSlots[i];
-      if (s.index == kEmpty) {
-        std::memcpy(s.key, k, sizeof k);
-        s.index = next;
+      const std::uint32_t s = mSlots[i];
+      if (s == kEmpty) {
+        mSlots[i] = next;
         return next;
       }
-      if (std::memcmp(s.key, k, sizeof k) == 0) return s.index;
+      if (std::memcmp(mPositions[s].data(), k, sizeof k) == 0) return s;
     }
   }
 
  private:
   static constexpr std::uint32_t kEmpty = ~std::uint32_t(0);
-  struct Slot {
-    std::uint64_t key[3] = {0, 0, 0};
-    std::uint32_t index = kEmpty;
-  };
-  std::vector<Slot> mSlots;
+  const std::vector<Vec3>& mPositions;
+  std::vector<std::uint32_t> mSlots;
   std::size_t mMask = 0;
 };
 
@@ -90,7 +90,9 @@ void smoothTogether(std::vector<geometry::Mesh*> meshes, int iterations) {
   geometry::Mesh all;
   all.positions.reserve(vertices);
   all.triangles.reserve(triangles);
-  PositionIndex index(vertices);
+  prefault(all.positions.data(), vertices * sizeof(Vec3));
+  prefault(all.triangles.data(), triangles * sizeof(Tri));
+  PositionIndex index(vertices, all.positions);
   std::vector<std::vector<std::uint32_t>> map(meshes.size());
   for (std::size_t m = 0; m < meshes.size(); ++m) {
     const geometry::Mesh& mesh = *meshes[m];

@@ -197,16 +197,23 @@ void DistanceTransform::signedDistance(const Index3& dims, const std::uint8_t* i
 DenseField signedDistanceField(const ScalarGrid& grid, double band) {
   DenseField f = toDense(grid);
   const std::size_t n = f.values.size();
-  // Working memory mapped in one call each (a fresh page costs more than the work on it).
-  std::vector<std::uint8_t> inside;
-  std::vector<float> d;
+  // Working memory kept by the calling thread from call to call (a fresh page costs more than
+  // the work on it): the mask, the transform's output and its own buffers.
+  struct Workspace {
+    std::vector<std::uint8_t> inside;
+    std::vector<float> d;
+    DistanceTransform transform;
+  };
+  thread_local Workspace w;
+  std::vector<std::uint8_t>& inside = w.inside;
+  std::vector<float>& d = w.d;
   resizePrefaulted(inside, n);
   resizePrefaulted(d, n);
   const std::size_t slice = std::size_t(f.dims.x()) * f.dims.y();
   parallelFor(std::size_t(f.dims.z()), [&](std::size_t k) {
     for (std::size_t i = k * slice; i < (k + 1) * slice; ++i) inside[i] = f.values[i] < 0;
   });
-  DistanceTransform().signedDistance(f.dims, inside.data(), f.transform.voxelSize, d.data());
+  w.transform.signedDistance(f.dims, inside.data(), f.transform.voxelSize, d.data());
   const float keep = float(band * f.transform.voxelSize);
   parallelFor(std::size_t(f.dims.z()), [&](std::size_t k) {
     for (std::size_t i = k * slice; i < (k + 1) * slice; ++i)

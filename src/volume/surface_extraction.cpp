@@ -7,10 +7,48 @@
 #include <numeric>
 #include <unordered_map>
 
+#include "cutaway/memory.h"
 #include "cutaway/parallel.h"
 #include "cutaway/volume/brick_update.h"
 
 namespace cutaway::volume {
+
+namespace {
+
+// The merge's vertex table: each edge key's vertex index, by open addressing (linear probing,
+// power of two slots, mapped in one call); std::unordered_map spent an allocation per vertex.
+class EdgeKeyIndex {
+ public:
+  explicit EdgeKeyIndex(std::size_t expected) {
+    std::size_t n = 16;
+    while (n < 2 * expected) n *= 2;
+    resizePrefaulted(mSlots, n);
+    std::fill(mSlots.begin(), mSlots.end(), Slot{0, kEmpty});
+    mMask = n - 1;
+  }
+  /// The vertex of `key`, or `next` (recorded for it) when the key is new.
+  std::uint32_t find(std::uint64_t key, std::uint32_t next) {
+    for (std::size_t i = std::size_t((key * 0x9E3779B97F4A7C15ull) >> 20) & mMask;; i = (i + 1) & mMask) {
+      Slot& s = mSlots[i];
+      if (s.index == kEmpty) {
+        s = Slot{key, next};
+        return next;
+      }
+      if (s.key == key) return s.index;
+    }
+  }
+
+ private:
+  static constexpr std::uint32_t kEmpty = ~std::uint32_t(0);
+  struct Slot {
+    std::uint64_t key;
+    std::uint32_t index;
+  };
+  std::vector<Slot> mSlots;
+  std::size_t mMask = 0;
+};
+
+}  // namespace
 
 namespace {
 
@@ -176,7 +214,12 @@ struct Extraction {
         for (int x = 0; x < n; ++x) v[z][y][x] = grid.get(c0.x() + x, c0.y() + y, c0.z() + z);
     auto result = std::make_shared<BlockMesh>();
     BlockMesh& o = *result;
-    std::unordered_map<std::uint64_t, std::uint32_t> local;
+    // Each of the block's edges' vertex, by the edge's place in the block (a flat table kept by
+    // the thread and cleared after use, not a map with an allocation per vertex).
+    constexpr std::uint32_t kNone = ~std::uint32_t(0);
+    thread_local std::vector<std::uint32_t> local(std::size_t(n) * n * n * 3, kNone);
+    thread_local std::vector<std::size_t> used;
+    used.clear();
     const Index3 end = (c0 + Index3::Constant(kBlock)).cwiseMin(Index3(l.lo, l.lo, l.lo) + l.cells);
     for (int z = c0.z(); z < end.z(); ++z)
       for (int y = c0.y(); y < end.y(); ++y)
@@ -196,8 +239,10 @@ struct Extraction {
               const int a = kEdgeCorners[e][0], c = kEdgeCorners[e][1];
               const int axis = e / 4;
               const std::uint64_t key = l.edgeKey(x + (a & 1), y + ((a >> 1) & 1), z + ((a >> 2) & 1), axis);
-              auto [it, inserted] = local.emplace(key, std::uint32_t(o.positions.size()));
-              if (inserted) {
+              const std::size_t slot = std::size_t(axis) + 3 * (std::size_t(lx + (a & 1)) + n * (std::size_t(ly + ((a >> 1) & 1)) + n * std::size_t(lz + ((a >> 2) & 1))));
+              if (local[slot] == kNone) {
+                local[slot] = std::uint32_t(o.positions.size());
+                used.push_back(slot);
                 const float fa = corner[a], fc = corner[c];
                 const double s = std::clamp(double(l.iso - fa) / double(fc - fa), 0.0, 1.0);
                 const Vec3 pa(x + (a & 1), y + ((a >> 1) & 1), z + ((a >> 2) & 1));
@@ -205,11 +250,12 @@ struct Extraction {
                 o.positions.push_back(grid.transform().toWorld(pa + s * (pc - pa)));
                 o.keys.push_back(key);
               }
-              tri[std::size_t(k)] = it->second;
+              tri[std::size_t(k)] = local[slot];
             }
             o.triangles.push_back(tri);
           }
         }
+    for (const std::size_t slot : used) local[slot] = kNone;
     return o.triangles.empty() ? nullptr : std::shared_ptr<const BlockMesh>(std::move(result));
   }
 
@@ -260,17 +306,19 @@ struct Extraction {
     }
     mesh.positions.reserve(totalV);
     mesh.triangles.reserve(totalT);
-    std::unordered_map<std::uint64_t, std::uint32_t> global;
-    global.reserve(totalV / 4 + 16);
+    prefault(mesh.positions.data(), totalV * sizeof(Vec3));
+    prefault(mesh.triangles.data(), totalT * sizeof(Tri));
+    EdgeKeyIndex global(totalV);
     std::vector<std::uint32_t> remap;
     for (const auto& block : out) {
       if (!block) continue;
       const BlockMesh& o = *block;
       remap.resize(o.positions.size());
       for (std::size_t i = 0; i < o.positions.size(); ++i) {
-        auto [it, inserted] = global.emplace(o.keys[i], std::uint32_t(mesh.positions.size()));
-        if (inserted) mesh.positions.push_back(o.positions[i]);
-        remap[i] = it->second;
+        const std::uint32_t next = std::uint32_t(mesh.positions.size());
+        const std::uint32_t id = global.find(o.keys[i], next);
+        if (id == next) mesh.positions.push_back(o.positions[i]);
+        remap[i] = id;
       }
       for (const auto& t : o.triangles) mesh.triangles.push_back({remap[t[0]], remap[t[1]], remap[t[2]]});
     }
@@ -304,7 +352,8 @@ void taubinSmooth(geometry::Mesh& mesh, int iterations, double lambda, double mu
   for (const auto& t : mesh.triangles)
     for (auto v : t) start[v + 1] += 2;
   std::partial_sum(start.begin(), start.end(), start.begin());
-  std::vector<std::uint32_t> adj(start.back()), fill(start.begin(), start.end() - 1);
+  std::vector<std::uint32_t> adj, fill(start.begin(), start.end() - 1);
+  resizePrefaulted(adj, start.back());
   for (const auto& t : mesh.triangles)
     for (int k = 0; k < 3; ++k) {
       const std::uint32_t v = t[k];
@@ -317,7 +366,8 @@ void taubinSmooth(geometry::Mesh& mesh, int iterations, double lambda, double mu
     std::sort(b, e);
     count[v] = std::uint32_t(std::unique(b, e) - b);
   }, 4096);
-  std::vector<Vec3> next(nv);
+  std::vector<Vec3> next;
+  resizePrefaulted(next, nv);
   auto step = [&](double factor) {
     parallelFor(nv, [&](std::size_t v) {
       const std::uint32_t b = start[v], e = start[v] + count[v];

@@ -37,7 +37,8 @@ class DistanceTransform {
   std::vector<std::uint8_t> mBoundary;
 };
 
-/// One-off signed distance field of a signed grid's zero level (< 0 inside, world units):
+/// Signed distance field of a signed grid's zero level (< 0 inside, world units); the calling
+/// thread keeps its working memory (about 5 bytes a voxel) for the next call:
 /// exact Euclidean distance transform of its inside voxels, with the grid's own values kept
 /// where they lie within `band` voxels of the surface (they are sub-voxel accurate there).
 DenseField signedDistanceField(const ScalarGrid& grid, double band = 1.5);
