@@ -169,6 +169,7 @@ if(CUTAWAY_BUILD_TESTS)
     tests/geometry/triangulate_test.cpp
     tests/geometry/planar_test.cpp
     tests/geometry/bilinear_test.cpp
+    tests/geometry/closest_point_test.cpp
     tests/volume/grid_test.cpp
     tests/volume/surface_extraction_test.cpp
     tests/volume/brick_update_test.cpp

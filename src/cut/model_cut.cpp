@@ -16,7 +16,8 @@ Color darker(const Color& c, float f) { return Color{c.r * f, c.g * f, c.b * f, 
 // the normal by a hair of the mesh's size (a vertex itself can lie on a neighbour's surface, as
 // the parts of a divided region share theirs).
 Vec3 insidePoint(const geometry::Mesh& mesh) {
-  const double eps = 1e-5 * (mesh.bounds().hi - mesh.bounds().lo).norm();
+  // Inward is against the normal of an outward-wound mesh, along it for an inverted one.
+  const double eps = (geometry::signedVolume(mesh) < 0 ? -1e-5 : 1e-5) * (mesh.bounds().hi - mesh.bounds().lo).norm();
   for (const auto& t : mesh.triangles) {
     const Vec3 &a = mesh.positions[t[0]], &b = mesh.positions[t[1]], &c = mesh.positions[t[2]];
     const Vec3 n = (b - a).cross(c - a);
@@ -121,11 +122,13 @@ std::vector<std::shared_ptr<const geometry::Mesh>> ModelCutter::Impl::cutSolids(
     if (!cutters[i]) continue;
     CutResult& result = results[i];
     cutters[i]->cut(planes, CutOptions{}, result);
-    if (i == 0 && result.solid.empty()) throw Error(ErrorCode::InvalidArgument, "the planes remove all of region '" + names[0] + "'");
     if (result.solid.empty()) continue;
     result.solid.computeNormals();
     solids[i] = std::make_shared<const geometry::Mesh>(result.solid);
   }
+  // A partition's parts are cut each on its own: the cut fails only when nothing is left.
+  if (std::none_of(solids.begin(), solids.end(), [](const auto& s) { return s != nullptr; }))
+    throw Error(ErrorCode::InvalidArgument, "the planes remove all of region '" + names[0] + "'" + (n > 1 ? " and the regions in it" : ""));
   return solids;
 }
 

@@ -5,8 +5,22 @@
 namespace cutaway::geometry {
 
 Vec3 closestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
-  // Voronoi regions of the vertices, then of the edges, else the face.
+  // Voronoi regions of the vertices, then of the edges, else the face; a triangle without area
+  // (the region tests would divide 0 by 0) gives the nearest point of its three sides.
   const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double scale = std::max({ab.squaredNorm(), ac.squaredNorm(), (c - b).squaredNorm()});
+  if (!(ab.cross(ac).squaredNorm() > 1e-24 * scale * scale)) {
+    auto onSegment = [&](const Vec3& s, const Vec3& e) {
+      const Vec3 d = e - s;
+      const double l = d.squaredNorm();
+      const double t = l > 0 ? std::clamp((p - s).dot(d) / l, 0.0, 1.0) : 0.0;
+      return Vec3(s + t * d);
+    };
+    Vec3 best = a;
+    for (const Vec3& q : {onSegment(a, b), onSegment(b, c), onSegment(c, a)})
+      if ((q - p).squaredNorm() < (best - p).squaredNorm()) best = q;
+    return best;
+  }
   const double d1 = ab.dot(ap), d2 = ac.dot(ap);
   if (d1 <= 0 && d2 <= 0) return a;
   const Vec3 bp = p - b;
@@ -22,18 +36,6 @@ Vec3 closestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const V
   const double va = d3 * d6 - d5 * d4;
   if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
   const double sum = va + vb + vc;
-  if (!(sum > 0)) {  // degenerate: the nearest of the three edges
-    Vec3 best = a;
-    auto onSegment = [&](const Vec3& s, const Vec3& e) {
-      const Vec3 d = e - s;
-      const double l = d.squaredNorm();
-      const double t = l > 0 ? std::clamp((p - s).dot(d) / l, 0.0, 1.0) : 0.0;
-      return Vec3(s + t * d);
-    };
-    for (const Vec3& q : {onSegment(a, b), onSegment(b, c), onSegment(c, a)})
-      if ((q - p).squaredNorm() < (best - p).squaredNorm()) best = q;
-    return best;
-  }
   const double v = vb / sum, w = vc / sum;
   return a + ab * v + ac * w;
 }

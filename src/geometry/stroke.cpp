@@ -1,10 +1,10 @@
-#include <optional>
 #include "cutaway/geometry/stroke.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "cutaway/error.h"
@@ -44,7 +44,7 @@ std::optional<Vec2> segmentCrossing(const Vec2& a, const Vec2& b, const Vec2& c,
   const double den = cross(r, q);
   if (den == 0) return std::nullopt;
   const double t = cross(c - a, q) / den, u = cross(c - a, r) / den;
-  if (t <= 0 || t >= 1 || u <= 0 || u >= 1) return std::nullopt;
+  if (!(t > 0 && t < 1 && u > 0 && u < 1)) return std::nullopt;  // NaN too
   return Vec2(a + t * r);
 }
 

@@ -38,12 +38,6 @@ std::optional<DivisionKind> parseKind(const std::string& name) {
 
 namespace {
 
-double polylineLength(const std::vector<Vec2>& s) {
-  double l = 0;
-  for (std::size_t i = 1; i < s.size(); ++i) l += (s[i] - s[i - 1]).norm();
-  return l;
-}
-
 // A field of the grid's shape, each voxel's value from value(world).
 template <class F>
 DenseField fieldFrom(const DenseField& like, F&& value) {
@@ -67,16 +61,29 @@ bool insideGrid(const DenseField& d, const Vec3& x) {
 
 namespace {
 
-// Step 1: the stroke's checks that need no field.
-void checkStroke(const DenseField& d, const PlaneFrame& f, const std::vector<Vec2>& stroke) {
+// Step 1a: the drawn points are numbers near the grid (before anything resamples them: a point
+// a billion voxels away would make billions of samples).
+void checkPoints(const DenseField& d, const PlaneFrame& f, const std::vector<Vec2>& stroke) {
   if (stroke.size() < 3) throw Error(ErrorCode::InvalidStroke, "a dividing stroke needs at least 3 points, got " + std::to_string(stroke.size()));
-  for (std::size_t i = 0; i < stroke.size(); ++i)
+  const geometry::Box2 box = planeFootprint(d, f);
+  const double reach = (box.hi - box.lo).norm();
+  for (std::size_t i = 0; i < stroke.size(); ++i) {
     if (!stroke[i].allFinite()) throw Error(ErrorCode::InvalidStroke, "dividing stroke point " + std::to_string(i) + " is not a finite number");
+    const Vec2 off = stroke[i].cwiseMax(box.lo).cwiseMin(box.hi) - stroke[i];
+    if (off.norm() > reach)
+      throw Error(ErrorCode::InvalidStroke, "dividing stroke point " + std::to_string(i) + " (" + std::to_string(stroke[i].x()) + ", " + std::to_string(stroke[i].y()) +
+                                                ") lies far off the region's grid (more than its size away)");
+  }
+}
+
+// Step 1b: the stroke's checks that need no field, after trimming an overshoot.
+void checkStroke(const DenseField& d, const std::vector<Vec2>& stroke) {
+  if (stroke.size() < 3) throw Error(ErrorCode::InvalidStroke, "a dividing stroke needs at least 3 points, got " + std::to_string(stroke.size()));
   const double h = d.transform.voxelSize;
-  if (polylineLength(stroke) < 2 * h)
-    throw Error(ErrorCode::InvalidStroke, "the dividing stroke is too short (" + std::to_string(polylineLength(stroke)) + " world units, under two voxels)");
+  const double length = geometry::Stroke(stroke).length();
+  if (length < 2 * h)
+    throw Error(ErrorCode::InvalidStroke, "the dividing stroke is too short (" + std::to_string(length) + " world units, under two voxels)");
   if (geometry::Stroke(stroke).selfIntersects()) throw Error(ErrorCode::InvalidStroke, "the dividing stroke crosses itself");
-  (void)f;  // points past the grid are outside the region (the field's border is outside)
 }
 
 // Step 2: the kind of a checked stroke, with the variance that decided it.
@@ -183,16 +190,6 @@ class NegativeComponents {
   std::vector<std::uint32_t> mParent, mLabel, mRowStart;
   std::uint32_t mCount = 0;
 };
-
-// Signed area of a closed polygon (positive counter-clockwise).
-double signedArea(const std::vector<Vec2>& p) {
-  double a = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const Vec2 &u = p[i], &v = p[(i + 1) % p.size()];
-    a += u.x() * v.y() - u.y() * v.x();
-  }
-  return 0.5 * a;
-}
 
 // Step 3b: the sweep's field from its steps in both directions.
 // `c0` is the drawn contour's center (its step at height 0), which every step's center and
@@ -304,7 +301,7 @@ DenseField extrusionField(const DenseField& d, const PlaneFrame& f, const std::v
 bool strokeIsClosed(const std::vector<Vec2>& stroke, double minGap, double closeFraction) {
   if (stroke.size() < 3) return false;
   const double gap = (stroke.back() - stroke.front()).norm();
-  return gap <= std::max(minGap, closeFraction * polylineLength(stroke));
+  return gap <= std::max(minGap, closeFraction * geometry::Stroke(stroke).length());
 }
 
 double sectionDepth(const DenseField& d, const PlaneFrame& f) {
@@ -362,7 +359,7 @@ DenseField offsetField(const DenseField& distance, double depth, const std::vect
 std::vector<SweepStep> sweepSteps(const DenseField& d, const PlaneFrame& f, const std::vector<Vec2>& stroke, int direction,
                                   const DivideOptions& o, double normalization, int* stepsTaken) {
   const double h = d.transform.voxelSize;
-  const std::vector<Vec2> contour = geometry::Stroke(stroke, true).resampled(std::max(h, polylineLength(stroke) / 64)).points();
+  const std::vector<Vec2> contour = geometry::Stroke(stroke, true).resampled(std::max(h, geometry::Stroke(stroke).length() / 64)).points();
   const std::size_t n = contour.size();
   Vec2 c0 = Vec2::Zero();
   for (const Vec2& p : contour) c0 += p;
@@ -451,8 +448,9 @@ std::vector<SweepStep> sweepSteps(const DenseField& d, const PlaneFrame& f, cons
 }
 
 Division divide(const DenseField& distance, const PlaneFrame& f, const std::vector<Vec2>& strokeDrawn, const DivideOptions& o, const ProgressFn& progress) {
+  checkPoints(distance, f, strokeDrawn);
   const std::vector<Vec2> strokeIn = geometry::Stroke(strokeDrawn).withoutOvershoot().points();
-  checkStroke(distance, f, strokeIn);
+  checkStroke(distance, strokeIn);
   const double h = distance.transform.voxelSize;
   const bool closed = o.kind && *o.kind != DivisionKind::Open ? true : strokeIsClosed(strokeIn, 3 * h, o.closeFraction);
   std::vector<Vec2> stroke = strokeIn;
@@ -483,8 +481,6 @@ Division divide(const DenseField& distance, const PlaneFrame& f, const std::vect
     std::reverse(backward.begin(), backward.end());
     backward.pop_back();  // the drawn contour, first of forward too
     backward.insert(backward.end(), forward.begin(), forward.end());
-    // The drawn polygon oriented counter-clockwise so that inside is negative.
-    if (signedArea(stroke) < 0) std::reverse(stroke.begin(), stroke.end());
     out.field = sweepField(distance, f, stroke, backward, drawnCenter);
   } else if (o.sweepOpen) {
     const geometry::Box2 box = planeFootprint(distance, f);

@@ -45,7 +45,8 @@ Plane parsePlaneParam(const nlohmann::json& j) {
     throw Error(ErrorCode::InvalidArgument, "parameter 'plane' must be [a, b, c, d] (the plane a x + b y + c z + d = 0)");
   double v[4];
   for (int i = 0; i < 4; ++i) {
-    if (!j[std::size_t(i)].is_number()) throw Error(ErrorCode::InvalidArgument, "parameter 'plane' must hold 4 numbers");
+    if (!j[std::size_t(i)].is_number())
+      throw Error(ErrorCode::InvalidArgument, "parameter 'plane'[" + std::to_string(i) + "] must be a number, got " + j[std::size_t(i)].dump());
     v[i] = j[std::size_t(i)].get<double>();
   }
   const Plane p{Vec3(v[0], v[1], v[2]), v[3]};
@@ -61,11 +62,12 @@ void voxelizeRegion(Model& model, const Operation& op, const OperationContext& c
   volume::VoxelizeOptions o;
   o.resolution = p.integer("resolution", 128, 16, volume::kMaxGridResolution);
   o.band = p.number("band", 3.0, 1.0, 16.0);
+  const int smooth = p.integer("smooth_iterations", 10, 0, 100);
   volume::VoxelizeReport report;
   r.volume = volume::meshToVolume(*r.surface, o, &report);
   r.deactivatedParts.clear();
   r.derived = {};
-  rebuildPartition(model, {r.name}, p.integer("smooth_iterations", 10, 0, 100));
+  rebuildPartition(model, {r.name}, smooth);
   if (ctx.report) {
     auto& j = *ctx.report;
     const auto& d = r.volume->dims();
@@ -83,6 +85,7 @@ void split(Model& model, const Operation& op, const OperationContext& ctx) {
   const std::string sideName = p.string("side", "left");
   if (sideName != "left" && sideName != "right") throw Error(ErrorCode::InvalidArgument, "parameter 'side' must be left or right, got '" + sideName + "'");
   const int side = sideName == "right" ? -1 : 1;
+  const int smooth = p.integer("smooth_iterations", 10, 0, 100);
   const Plane plane = splitPlane(camera, op.strokes[0], side);
   const geometry::Stroke line = splitLine(op.strokes[0]);
   std::vector<std::string> names;
@@ -104,7 +107,7 @@ void split(Model& model, const Operation& op, const OperationContext& ctx) {
   if (!crosses) throw Error(ErrorCode::InvalidStroke, "the split line misses the model: nothing lies on both sides of it");
   // One section at a time: a split replaces earlier deactivations.
   for (const auto& n : names) model.region(n).deactivatedParts = {model::ScreenMask{line, camera, side}};
-  rebuildPartition(model, names, p.integer("smooth_iterations", 10, 0, 100));
+  rebuildPartition(model, names, smooth);
   if (ctx.report) {
     auto& j = *ctx.report;
     j["plane"] = {plane.normal.x(), plane.normal.y(), plane.normal.z(), plane.offset};
@@ -116,9 +119,11 @@ void split(Model& model, const Operation& op, const OperationContext& ctx) {
 // region that has one).
 Plane sectionPlaneOf(const Model& model, const Params& p, const Operation& op) {
   if (p.has("plane")) return parsePlaneParam(op.params.at("plane"));
+  // The split of a shown region with a volume (the regions split re-masks; a hidden region may
+  // keep an older one).
   for (const auto& r : model.regions()) {
     if (p.has("region") && r.name != p.string("region")) continue;
-    if (!r.deactivatedParts.empty()) {
+    if (r.visible && r.volume && !r.deactivatedParts.empty()) {
       const model::ScreenMask& m = r.deactivatedParts.back();
       return splitPlane(m.camera, m.stroke, m.side);
     }
@@ -196,6 +201,7 @@ void divideOp(Model& model, const Operation& op, const OperationContext& ctx) {
     if (!j.is_array() || j.size() != 2) throw Error(ErrorCode::InvalidArgument, "parameter 'colors' must be two colors: [inner or left part, outer or right part]");
     colors = std::make_pair(model::parseColor(j[0], "parameter 'colors'[0]"), model::parseColor(j[1], "parameter 'colors'[1]"));
   }
+  const int smooth = p.integer("smooth_iterations", 10, 0, 100);
   DivideOptions o;
   o.kind = parseKind(p.string("kind", "auto"));
   o.sweepOpen = p.boolean("sweep", false);
@@ -231,7 +237,7 @@ void divideOp(Model& model, const Operation& op, const OperationContext& ctx) {
   model.add(std::move(a));
   const double partsMs = msSince(t2);
   const auto t3 = Clock::now();
-  rebuildPartition(model, partitionOf(model, outerName), p.integer("smooth_iterations", 10, 0, 100));
+  rebuildPartition(model, partitionOf(model, outerName), smooth);
   const double surfacesMs = msSince(t3);
   if (ctx.report) {
     auto& j = *ctx.report;

@@ -204,7 +204,10 @@ DenseField signedDistanceField(const ScalarGrid& grid, double band) {
     std::vector<float> d;
     DistanceTransform transform;
   };
-  thread_local Workspace w;
+  // Kept only up to 256^3 voxels (about 85 MB); a larger grid's memory goes back after the call.
+  thread_local Workspace kept;
+  Workspace once;
+  Workspace& w = n <= (std::size_t(1) << 24) ? kept : once;
   std::vector<std::uint8_t>& inside = w.inside;
   std::vector<float>& d = w.d;
   resizePrefaulted(inside, n);

@@ -294,6 +294,7 @@ TEST(Divide, BadStrokesChangeNothing) {
   expectStrokeError(circle(Vec2(0.8, 0), 0.5), "crosses the region's boundary");
   expectStrokeError(line(Vec2(0, 0), Vec2(0, 1.4)), "start and end outside");
   expectStrokeError({{0, 0}, {std::nan(""), 0}, {0.2, 0.1}}, "finite");
+  expectStrokeError({{-1e9, 0}, {0, 0.5}, {1e9, 0}}, "far off");  // would be billions of samples
   EXPECT_THROW(divideIn(m, {0, 0, 0, 0}, circle(Vec2(0, 0), 0.5)), Error);
 }
 

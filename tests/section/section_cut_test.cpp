@@ -63,6 +63,19 @@ TEST(SectionCut, ThreeRegionFruitShowsThreeCapsThatTileTheSection) {
   EXPECT_NE(m.region("pulp").material.color, m.region("stone").material.color);
 }
 
+TEST(SectionCut, CuttingAwayTheFirstPartKeepsTheOther) {
+  // The part that keeps the divided region's place (first in the model) may be cut away whole.
+  model::Model m;
+  fixtures::addSolid(m, "ball", geometry::makeUvSphere(1.0, 64, 32), 64);
+  fixtures::divideIn(m, {0, 1, 0, 0}, fixtures::line(Vec2(0.3, -1.3), Vec2(0.3, 1.3)));
+  ASSERT_EQ(m.regions().front().name, "ball-right");
+  model::applyOperation(m, fixtures::sectionOp("plane_cut", {{"planes", {{1, 0, 0, -0.2}}}}));
+  EXPECT_FALSE(m.region("ball-right").visible);
+  EXPECT_TRUE(m.region("ball-left").visible);
+  EXPECT_TRUE(geometry::analyzeTopology(*m.region("ball-left").surface).watertight());
+  EXPECT_THROW(model::applyOperation(m, fixtures::sectionOp("plane_cut", {{"planes", {{1, 0, 0, 5}}}})), Error);
+}
+
 TEST(SectionPlane, SplitPlaneContainsTheViewRaysThroughTheStroke) {
   geometry::Camera cam;
   cam.eye = Vec3(0.3, 0.2, 4);

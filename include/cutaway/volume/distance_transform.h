@@ -29,8 +29,9 @@ class DistanceTransform {
   void squaredDistance(const Index3& dims, const std::uint8_t* feature, float* out);
 
   /// Signed distance in world units (< 0 inside) to the boundary of the voxels whose `inside`
-  /// byte is non-zero: |d| = distance to the nearest voxel of the other kind minus half a
-  /// voxel, the distance to the face between them. Writes dims.prod() values into `out`.
+  /// byte is non-zero: |d| = distance to the nearest boundary voxel of the voxel's own kind (one
+  /// with a face neighbour of the other kind) plus half a voxel; within about half a voxel of
+  /// the distance to the voxelized boundary. Writes dims.prod() values into `out`.
   void signedDistance(const Index3& dims, const std::uint8_t* inside, double voxelSize, float* out);
 
  private:
@@ -38,7 +39,7 @@ class DistanceTransform {
 };
 
 /// Signed distance field of a signed grid's zero level (< 0 inside, world units); the calling
-/// thread keeps its working memory (about 5 bytes a voxel) for the next call:
+/// thread keeps its working memory (about 5 bytes a voxel, grids up to 256^3) for the next call:
 /// exact Euclidean distance transform of its inside voxels, with the grid's own values kept
 /// where they lie within `band` voxels of the surface (they are sub-voxel accurate there).
 DenseField signedDistanceField(const ScalarGrid& grid, double band = 1.5);
