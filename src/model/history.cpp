@@ -25,7 +25,13 @@ History::History(Document document, const ProgressFn& progress) : mDocument(std:
 
 void History::apply(Operation op, nlohmann::json* report) {
   Model next = mSnapshots.back();
+  nlohmann::json local;
+  if (!report) report = &local;
   applyOperation(next, op, OperationContext{mDocument.baseDir, report});
+  // What the handler decided and asks to be recorded (OperationContext::report).
+  if (const auto it = report->find("record"); it != report->end() && it->is_object())
+    for (const auto& [key, value] : it->items())
+      if (!op.params.contains(key)) op.params[key] = value;
   mDocument.operations.push_back(std::move(op));
   mSnapshots.push_back(std::move(next));
   mStateIds.push_back(mNextId++);

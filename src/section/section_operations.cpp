@@ -242,6 +242,7 @@ void divideOp(Model& model, const Operation& op, const OperationContext& ctx) {
   if (ctx.report) {
     auto& j = *ctx.report;
     j["kind"] = kindName(division.kind);
+    if (!p.has("kind")) j["record"] = {{"kind", kindName(division.kind)}};  // the class, in the Document
     j["variance"] = division.variance;
     j["region"] = name;
     j["parts"] = {innerName, outerName};

@@ -67,6 +67,8 @@ TEST_F(SectionToolTest, VoxelizeSplitAndDivideAPeach) {
   ASSERT_TRUE(app.errorMessage().empty()) << app.errorMessage();
   EXPECT_EQ(app.document().operations.back().type, "divide");
   EXPECT_NE(app.statusLine().find("offset"), std::string::npos) << app.statusLine();
+  // The class the stroke was taken as is recorded in the operation (replays the same).
+  EXPECT_EQ(app.document().operations.back().params.value("kind", ""), "offset");
   EXPECT_EQ(app.model().size(), 2u);
   // An open stroke across the outer part, with Shift: swept straight through.
   app.shiftHeld = true;

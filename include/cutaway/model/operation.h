@@ -17,7 +17,9 @@ namespace cutaway::model {
 struct OperationContext {
   std::filesystem::path baseDir;  ///< where relative paths resolve from
   /// Where a handler may write figures about what it did (counts, "ms" timings), for the CLI's
-  /// --json output and Studio's status line; null: nobody asks.
+  /// --json output and Studio's status line; null: nobody asks. A "record" object in it holds
+  /// parameters that History writes into the recorded operation (what the handler decided, such
+  /// as the kind a stroke was taken as), which must not change what a replay gives.
   nlohmann::json* report = nullptr;
 };
 
