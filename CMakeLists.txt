@@ -190,6 +190,7 @@ if(CUTAWAY_BUILD_TESTS)
     tests/cut/plane_steps_test.cpp
     tests/section/division_test.cpp
     tests/section/section_cut_test.cpp
+    tests/section/section_examples_test.cpp
     tests/examples_replay_test.cpp
   )
   # One GoogleTest environment registers the built-in operations for every suite that replays.
