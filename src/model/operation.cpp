@@ -23,6 +23,11 @@ Registry& registry() {
 
 }  // namespace
 
+const geometry::Camera& requireCamera(const Operation& op) {
+  if (!op.camera) throw Error(ErrorCode::InvalidArgument, "a '" + op.type + "' operation needs the camera its strokes were drawn in");
+  return *op.camera;
+}
+
 void registerOperation(const std::string& type, OperationHandler handler) {
   auto& reg = registry();
   std::lock_guard<std::mutex> lock(reg.mutex);

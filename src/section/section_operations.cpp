@@ -26,11 +26,7 @@ using model::Operation;
 using model::OperationContext;
 using model::Params;
 using model::Region;
-
-const geometry::Camera& requireCamera(const Operation& op) {
-  if (!op.camera) throw Error(ErrorCode::InvalidArgument, "a '" + op.type + "' operation with strokes needs the camera they were drawn in");
-  return *op.camera;
-}
+using model::requireCamera;
 
 // Colors for the new (inner or left) part of each division, in turn: brown, apricot, green,
 // rose, blue, cream, so that nested parts differ from their neighbours.

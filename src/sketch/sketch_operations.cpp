@@ -19,11 +19,7 @@ using model::Operation;
 using model::OperationContext;
 using model::Params;
 using model::Region;
-
-const geometry::Camera& requireCamera(const Operation& op) {
-  if (!op.camera) throw Error(ErrorCode::InvalidArgument, "a '" + op.type + "' operation needs the camera its strokes were drawn in");
-  return *op.camera;
-}
+using model::requireCamera;
 
 // Re-extracts the region's surface from its active volume; `active` passes one an operation
 // has already computed (it must equal activeVolume(r)).

@@ -19,10 +19,7 @@ using fixtures::circlePoints;
 using fixtures::drawStroke;
 using fixtures::linePoints;
 
-struct SectionToolTest : ::testing::Test {
-  fixtures::TempDir home;
-  StudioApp app{StudioOptions{home.path(), 640, 400, 96}};
-  void settle() { app.update(app.now() + 10.0); }
+struct SectionToolTest : fixtures::StudioToolTest {
   void selectSection() {
     for (std::size_t i = 0; i < app.tools().size(); ++i)
       if (app.tools()[i]->name() == "Section") app.setTool(i);
@@ -35,9 +32,6 @@ struct SectionToolTest : ::testing::Test {
     settle();
     app.frame();
     settle();
-  }
-  void expectReplays() {
-    EXPECT_EQ(model::replay(app.document()).digest(), app.model().digest()) << "the recorded document does not replay to the shown model";
   }
 };
 

@@ -20,16 +20,10 @@ using fixtures::circlePoints;
 using fixtures::drawStroke;
 using fixtures::linePoints;
 
-struct SketchToolTest : ::testing::Test {
-  fixtures::TempDir home;
-  StudioApp app{StudioOptions{home.path(), 640, 400, 96}};
-  void settle() { app.update(app.now() + 10.0); }
+struct SketchToolTest : fixtures::StudioToolTest {
   const model::Region& body() { return app.model().region("body"); }
   long genus() { return geometry::analyzeTopology(*body().surface).genus(); }
   std::string lastOp() { return app.document().operations.back().type; }
-  void expectReplays() {
-    EXPECT_EQ(model::replay(app.document()).digest(), app.model().digest()) << "the recorded document does not replay to the shown model";
-  }
   void sphere(double r = 110) {
     drawStroke(app, circlePoints(320, 200, r));
     ASSERT_TRUE(app.command("create"));

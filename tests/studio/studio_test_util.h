@@ -5,12 +5,29 @@
 #include <filesystem>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "cutaway/geometry/primitives.h"
 #include "cutaway/io/mesh_io.h"
+#include "cutaway/model/document.h"
+#include "fixtures/mesh_fixtures.h"
 #include "fixtures/sketch_fixtures.h"
 #include "studio_app.h"
 
 namespace cutaway::fixtures {
+
+/// A Studio of 640 x 400 view pixels (96 voxels for sketches) with its own home folder, as the
+/// tool tests drive it.
+struct StudioToolTest : ::testing::Test {
+  TempDir home;
+  studio::StudioApp app{studio::StudioOptions{home.path(), 640, 400, 96}};
+  /// Lets every camera animation finish.
+  void settle() { app.update(app.now() + 10.0); }
+  /// The recorded Document replays to the model Studio shows.
+  void expectReplays() {
+    EXPECT_EQ(model::replay(app.document()).digest(), app.model().digest()) << "the recorded document does not replay to the shown model";
+  }
+};
 
 inline void drawStroke(studio::StudioApp& app, const std::vector<Vec2>& points) {
   app.mouseDown(studio::MouseButton::Left, points.front().x(), points.front().y());

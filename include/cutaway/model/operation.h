@@ -27,6 +27,10 @@ struct OperationContext {
 /// parameter on bad input; applyOperation() guarantees the model is unchanged when they throw.
 using OperationHandler = std::function<void(Model& model, const Operation& op, const OperationContext& ctx)>;
 
+/// The camera `op`'s strokes were drawn in; throws Error(InvalidArgument) naming the operation
+/// type when it has none.
+const geometry::Camera& requireCamera(const Operation& op);
+
 /// Registers a handler for `type` (replacing any earlier one).
 void registerOperation(const std::string& type, OperationHandler handler);
 /// Names of all registered operation types, sorted.
