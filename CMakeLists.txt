@@ -80,7 +80,7 @@ cutaway_module(io
 target_include_directories(cutaway_io SYSTEM PRIVATE ${STB_INCLUDE_DIR} ${TINYOBJ_INCLUDE_DIR} ${TINYGLTF_INCLUDE_DIR})
 cutaway_module(model
   SOURCES src/model/model.cpp src/model/derived.cpp src/model/params.cpp src/model/document.cpp src/model/history.cpp
-          src/model/operation.cpp src/model/region_operations.cpp src/model/model_export.cpp
+          src/model/operation.cpp src/model/region_operations.cpp src/model/model_export.cpp src/model/particles.cpp
   PUBLIC cutaway::io cutaway::volume cutaway::geometry nlohmann_json::nlohmann_json)
 cutaway_module(sketch
   SOURCES src/sketch/inflate.cpp src/sketch/sketch_volume.cpp src/sketch/sketch_operations.cpp src/sketch/extrude.cpp
@@ -91,16 +91,20 @@ cutaway_module(cut
   PUBLIC cutaway::model)
 cutaway_module(section
   SOURCES src/section/section_plane.cpp src/section/plane_raster.cpp src/section/division.cpp src/section/partition.cpp
-          src/section/section_operations.cpp
+          src/section/section_operations.cpp src/section/section_query.cpp
   PUBLIC cutaway::sketch cutaway::model)
+cutaway_module(paint
+  SOURCES src/paint/guide_field.cpp src/paint/particle_synthesis.cpp src/paint/solid_texture.cpp src/paint/region_paint.cpp
+          src/paint/paint_operations.cpp
+  PUBLIC cutaway::section cutaway::model)
 # The one file above all modules: composes their Document operations.
 cutaway_module(operations SOURCES src/operations.cpp
-  PUBLIC cutaway::section cutaway::sketch cutaway::cut cutaway::model)
+  PUBLIC cutaway::paint cutaway::section cutaway::sketch cutaway::cut cutaway::model)
 
 # The umbrella: every module of the core (no OpenGL).
 add_library(cutaway_core INTERFACE)
 add_library(cutaway::core ALIAS cutaway_core)
-target_link_libraries(cutaway_core INTERFACE cutaway::operations cutaway::section cutaway::sketch cutaway::cut cutaway::model
+target_link_libraries(cutaway_core INTERFACE cutaway::operations cutaway::paint cutaway::section cutaway::sketch cutaway::cut cutaway::model
   cutaway::io cutaway::volume cutaway::geometry cutaway::base)
 
 # ---------------------------------------------------------------- renderer (OpenGL, EGL)

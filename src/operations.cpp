@@ -4,6 +4,7 @@
 
 #include "cutaway/cut/cut_operations.h"
 #include "cutaway/model/region_operations.h"
+#include "cutaway/paint/paint_operations.h"
 #include "cutaway/section/section_operations.h"
 #include "cutaway/sketch/sketch_operations.h"
 
@@ -16,6 +17,7 @@ void registerBuiltinOperations() {
     sketch::registerSketchOperations();
     cut::registerCutOperations();
     section::registerSectionOperations();
+    paint::registerPaintOperations();
   });
 }
 

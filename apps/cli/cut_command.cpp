@@ -69,7 +69,7 @@ int runCut(const CutArgs& args) {
   const double loadMs = msSince(t0);
 
   nlohmann::json report;
-  model::applyOperation(model, model::Operation{"plane_cut", {}, std::nullopt, cut::cutParams(settings)}, model::OperationContext{{}, &report});
+  model::applyOperation(model, model::Operation{"plane_cut", {}, std::nullopt, cut::cutParams(settings)}, model::OperationContext{{}, &report, {}});
   const model::Region& outer = model.region("outer");
   const geometry::Mesh& solid = *outer.surface;
 

@@ -32,16 +32,18 @@ struct ModelCutter::Impl {
   std::vector<std::string> names;  // names[0] is the outer region
   std::vector<std::optional<PlaneCutter>> cutters;  // one per filled region
   std::shared_ptr<OrthoImages> images;
+  // Each region's solid texture (painted particles baked, owada2008 Figure 9), or null.
+  std::vector<std::shared_ptr<const volume::SolidTexture>> solidTextures;
   // Scratch kept between cuts (a dragged plane): the cuts' and the textures' working buffers.
   // What goes into the Model is copied out of them, as the Model shares immutable meshes.
   mutable std::vector<CutResult> results;
   mutable CapTexturer texturer;
 
   std::vector<std::shared_ptr<const geometry::Mesh>> cutSolids(const std::vector<Plane>& planes) const;
-  std::vector<model::GroupTexture> textureCaps(const geometry::Mesh& outerSolid, const std::vector<Plane>& planes,
-                                               std::size_t& coveredTexels) const;
+  std::vector<model::GroupTexture> textureCaps(const geometry::Mesh& solid, const std::vector<Plane>& planes, const CapMaterial& material,
+                                               std::size_t* coveredTexels) const;
   void applyToRegions(const std::vector<std::shared_ptr<const geometry::Mesh>>& solids, std::size_t planeCount,
-                      const std::vector<model::GroupTexture>& textures, model::Model& model) const;
+                      const std::vector<std::vector<model::GroupTexture>>& textures, model::Model& model) const;
 };
 
 ModelCutter::ModelCutter(const model::Model& model, ModelCutOptions options) : mImpl(std::make_unique<Impl>()) {
@@ -78,6 +80,7 @@ ModelCutter::ModelCutter(const model::Model& model, ModelCutOptions options) : m
     if (!surface || surface->empty()) throw Error(ErrorCode::InvalidArgument, "region '" + name + "' has no surface to cut");
     meshes.push_back(surface.get());
     volumes.push_back(std::abs(geometry::signedVolume(*surface)));
+    m.solidTextures.push_back(model.region(name).derived.get<volume::SolidTexture>());
   }
   // Each region's parent: the smallest region that contains it. A region inside none (a part
   // of a partition beside the others, or one in another's cavity) is cut as a solid of its own.
@@ -132,21 +135,18 @@ std::vector<std::shared_ptr<const geometry::Mesh>> ModelCutter::Impl::cutSolids(
   return solids;
 }
 
-// Step 2: the outer solid's cap textures from the three images, one per plane that has a cap.
-std::vector<model::GroupTexture> ModelCutter::Impl::textureCaps(const geometry::Mesh& outerSolid, const std::vector<Plane>& planes,
-                                                                std::size_t& coveredTexels) const {
+// Step 2: the cap textures of one region's solid, one per plane that has a cap: from the three
+// images (the outer region) or from the region's solid texture.
+std::vector<model::GroupTexture> ModelCutter::Impl::textureCaps(const geometry::Mesh& solid, const std::vector<Plane>& planes,
+                                                                const CapMaterial& material, std::size_t* coveredTexels) const {
   std::vector<model::GroupTexture> textures;
-  coveredTexels = 0;
-  if (!images) return textures;
-  CapMaterial material;
-  material.images = images.get();
   CapTextureOptions texOptions;
   texOptions.columns = texOptions.rows = options.capGrid;
   for (std::size_t k = 0; k < planes.size(); ++k) {
     const auto group = std::uint32_t(kGroupCap + k);
     const PlaneFrame frame = planeFrame(planes[k]);
-    const CapTexture& tex = texturer.texture(outerSolid, group, frame, material, texOptions);
-    if (k == 0) coveredTexels = tex.coveredTexels;
+    const CapTexture& tex = texturer.texture(solid, group, frame, material, texOptions);
+    if (k == 0 && coveredTexels) *coveredTexels = tex.coveredTexels;
     if (tex.coveredTexels == 0) continue;
     const Vec2 lo = tex.lo, hi = tex.hi;
     textures.push_back(model::GroupTexture{group, std::make_shared<const io::Image>(texturer.takeImage()), frame.origin, frame.u, frame.v, lo, hi});
@@ -156,7 +156,7 @@ std::vector<model::GroupTexture> ModelCutter::Impl::textureCaps(const geometry::
 
 // Step 3: the regions take their solids, cap colors and textures (nothing here throws).
 void ModelCutter::Impl::applyToRegions(const std::vector<std::shared_ptr<const geometry::Mesh>>& solids, std::size_t planeCount,
-                                       const std::vector<model::GroupTexture>& textures, model::Model& model) const {
+                                       const std::vector<std::vector<model::GroupTexture>>& textures, model::Model& model) const {
   for (std::size_t i = 0; i < names.size(); ++i) {
     model::Region& r = model.region(names[i]);
     if (!solids[i]) {
@@ -168,8 +168,7 @@ void ModelCutter::Impl::applyToRegions(const std::vector<std::shared_ptr<const g
     r.surface = solids[i];
     r.groupColors = {r.material.color, wallColor};
     for (std::size_t k = 0; k < planeCount; ++k) r.groupColors.push_back(capColor);
-    r.groupTextures.clear();
-    if (i == 0) r.groupTextures = textures;
+    r.groupTextures = textures[i];
   }
 }
 
@@ -181,7 +180,18 @@ void ModelCutter::cut(const std::vector<Plane>& planes, model::Model& model, Mod
   // Textures before any region changes, so a throw leaves the model as it was.
   const auto t1 = Clock::now();
   std::size_t coveredTexels = 0;
-  const auto textures = solids[0] ? m.textureCaps(*solids[0], planes, coveredTexels) : std::vector<model::GroupTexture>{};
+  std::vector<std::vector<model::GroupTexture>> textures(solids.size());
+  for (std::size_t i = 0; i < solids.size(); ++i) {
+    if (!solids[i]) continue;
+    CapMaterial material;
+    if (i == 0 && m.images)
+      material.images = m.images.get();
+    else if (m.solidTextures[i])
+      material.grid = &m.solidTextures[i]->grid;
+    else
+      continue;
+    textures[i] = m.textureCaps(*solids[i], planes, material, i == 0 ? &coveredTexels : nullptr);
+  }
   const double textureMs = msSince(t1);
   m.applyToRegions(solids, planes.size(), textures, model);
   if (report) {

@@ -137,7 +137,7 @@ void Document::save(const std::filesystem::path& path) {
 
 Model replay(const Document& document, const ProgressFn& progress, nlohmann::json* reports) {
   Model model;
-  OperationContext ctx{document.baseDir};
+  OperationContext ctx{document.baseDir, nullptr, {}};
   const std::size_t n = document.operations.size();
   if (reports) *reports = nlohmann::json::array();
   for (std::size_t i = 0; i < n; ++i) {

@@ -7,7 +7,7 @@ namespace cutaway::model {
 History::History(Document document, const ProgressFn& progress) : mDocument(std::move(document)) {
   mSnapshots.emplace_back();
   mStateIds.push_back(0);
-  OperationContext ctx{mDocument.baseDir};
+  OperationContext ctx{mDocument.baseDir, nullptr, {}};
   for (std::size_t i = 0; i < mDocument.operations.size(); ++i) {
     Model next = mSnapshots.back();
     const auto& op = mDocument.operations[i];
@@ -23,11 +23,11 @@ History::History(Document document, const ProgressFn& progress) : mDocument(std:
   mSavedId = mStateIds.back();
 }
 
-void History::apply(Operation op, nlohmann::json* report) {
+void History::apply(Operation op, nlohmann::json* report, const ProgressFn& progress) {
   Model next = mSnapshots.back();
   nlohmann::json local;
   if (!report) report = &local;
-  applyOperation(next, op, OperationContext{mDocument.baseDir, report});
+  applyOperation(next, op, OperationContext{mDocument.baseDir, report, progress});
   // What the handler decided and asks to be recorded (OperationContext::report).
   if (const auto it = report->find("record"); it != report->end() && it->is_object())
     for (const auto& [key, value] : it->items())

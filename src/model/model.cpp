@@ -17,6 +17,7 @@ void Region::digest(Digest& d) const {
   d.value(deactivated);
   d.value(hollowWhenCut);
   if (!parent.empty()) d.string("parent:" + parent);  // absent before divisions: older digests hold
+  if (!paint.empty()) paint.digest(d);                // absent before painting: older digests hold
   d.array(groupColors);
   d.value(groupTextures.size());
   for (const auto& t : groupTextures) {

@@ -13,7 +13,9 @@
 #include "cutaway/section/division.h"
 #include "cutaway/section/partition.h"
 #include "cutaway/section/section_plane.h"
+#include "cutaway/section/section_query.h"
 #include "cutaway/timing.h"
+#include "cutaway/volume/color_grid.h"
 #include "cutaway/volume/distance_transform.h"
 #include "cutaway/volume/mesh_to_volume.h"
 
@@ -63,6 +65,7 @@ void voxelizeRegion(Model& model, const Operation& op, const OperationContext& c
   r.volume = volume::meshToVolume(*r.surface, o, &report);
   r.deactivatedParts.clear();
   r.derived = {};
+  r.paint.multiplied = false;  // the particles went with the derived data; multiply again
   rebuildPartition(model, {r.name}, smooth);
   if (ctx.report) {
     auto& j = *ctx.report;
@@ -115,16 +118,8 @@ void split(Model& model, const Operation& op, const OperationContext& ctx) {
 // region that has one).
 Plane sectionPlaneOf(const Model& model, const Params& p, const Operation& op) {
   if (p.has("plane")) return parsePlaneParam(op.params.at("plane"));
-  // The split of a shown region with a volume (the regions split re-masks; a hidden region may
-  // keep an older one).
-  for (const auto& r : model.regions()) {
-    if (p.has("region") && r.name != p.string("region")) continue;
-    if (r.visible && r.volume && !r.deactivatedParts.empty()) {
-      const model::ScreenMask& m = r.deactivatedParts.back();
-      return splitPlane(m.camera, m.stroke, m.side);
-    }
-  }
-  throw Error(ErrorCode::InvalidArgument, "divide needs a section: split the model first, or give the parameter 'plane'");
+  if (auto plane = currentSectionPlane(model, p.has("region") ? p.string("region") : std::string())) return *plane;
+  throw Error(ErrorCode::InvalidArgument, std::string(op.type) + " needs a section: split the model first, or give the parameter 'plane'");
 }
 
 std::vector<Vec2> strokeInPlane(const Params& p, const Operation& op, const PlaneFrame& frame) {
@@ -143,27 +138,6 @@ std::vector<Vec2> strokeInPlane(const Params& p, const Operation& op, const Plan
   op.strokes[0].validate(3);
   for (const Vec3& x : strokeOnPlane(requireCamera(op), op.strokes[0], Plane{frame.n, -frame.n.dot(frame.origin)})) pts.push_back(frame.to2d(x));
   return pts;
-}
-
-// The region a stroke divides when the operation names none: the smallest visible region
-// with a volume holding the most stroke points.
-std::string regionUnder(const Model& model, const PlaneFrame& frame, const std::vector<Vec2>& pts) {
-  std::string best;
-  std::size_t bestCount = 0;
-  double bestVolume = 1e300;
-  for (const auto& r : model.regions()) {
-    if (!r.volume || !r.visible) continue;
-    std::size_t count = 0;
-    for (const Vec2& q : pts) count += r.volume->sample(frame.to3d(q)) < 0;
-    const double vol = r.surface ? std::abs(geometry::signedVolume(*r.surface)) : 0.0;
-    if (count > bestCount || (count == bestCount && count > 0 && vol < bestVolume)) {
-      best = r.name;
-      bestCount = count;
-      bestVolume = vol;
-    }
-  }
-  if (best.empty()) throw Error(ErrorCode::InvalidStroke, "the dividing stroke lies outside every region");
-  return best;
 }
 
 std::pair<std::string, std::string> partNames(const Params& p, const Operation& op, const Model& model, const std::string& parent, DivisionKind kind) {
@@ -188,7 +162,9 @@ void divideOp(Model& model, const Operation& op, const OperationContext& ctx) {
   const Plane plane = sectionPlaneOf(model, p, op);
   const PlaneFrame frame = sectionFrame(plane);
   const std::vector<Vec2> pts = strokeInPlane(p, op, frame);
-  const std::string name = p.has("region") ? p.string("region") : regionUnder(model, frame, pts);
+  std::vector<Vec3> world;
+  for (const Vec2& q : pts) world.push_back(frame.to3d(q));
+  const std::string name = p.has("region") ? p.string("region") : regionUnder(model, world);
   const Region& parent = model.region(name);
   if (!parent.volume) throw Error(ErrorCode::InvalidArgument, "region '" + name + "' has no volume to divide (voxelize_region first)");
   std::optional<std::pair<Color, Color>> colors;
@@ -230,6 +206,10 @@ void divideOp(Model& model, const Operation& op, const OperationContext& ctx) {
   b.volume = std::move(outer);
   b.parent = name;
   b.name = outerName;  // keeps the region's extraction cache: most of its bricks are unchanged
+  // Painted particles were laid out for the undivided region: the parts are painted anew.
+  b.paint = {};
+  b.derived.reset<model::ParticleSet>();
+  b.derived.reset<volume::SolidTexture>();
   model.add(std::move(a));
   const double partsMs = msSince(t2);
   const auto t3 = Clock::now();

@@ -9,7 +9,7 @@
 
 #include "cutaway/cut/plane_cut.h"
 #include "cutaway/io/image.h"
-#include "cutaway/volume/grid.h"
+#include "cutaway/volume/color_grid.h"
 
 namespace cutaway::cut {
 
@@ -41,7 +41,7 @@ std::array<double, 3> orthoWeights(const OrthoImages& images, const Vec3& p);
 Color sampleOrtho(const OrthoImages& images, const Vec3& p);
 
 /// Packed RGBA8 colors (r in the low byte), nearest-voxel sampled.
-using ColorGrid = volume::Grid<std::uint32_t>;
+using volume::ColorGrid;
 
 /// Where a cap's colors come from: exactly one of the three.
 struct CapMaterial {

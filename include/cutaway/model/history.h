@@ -19,8 +19,9 @@ class History {
   Document& document() { return mDocument; }
 
   /// Applies and records `op`; clears the redo list. On error nothing changes. `report`, when
-  /// given, receives the operation's report (OperationContext::report).
-  void apply(Operation op, nlohmann::json* report = nullptr);
+  /// given, receives the operation's report (OperationContext::report); `progress` is passed to
+  /// the handler (OperationContext::progress), and a cancel leaves everything as it was.
+  void apply(Operation op, nlohmann::json* report = nullptr, const ProgressFn& progress = {});
   bool canUndo() const { return !mDocument.operations.empty(); }
   bool canRedo() const { return !mRedo.empty(); }
   /// Steps back one operation; the Model becomes bit-identical to what it was before it.

@@ -13,6 +13,7 @@
 #include "cutaway/hash.h"
 #include "cutaway/io/image.h"
 #include "cutaway/model/derived.h"
+#include "cutaway/model/particles.h"
 #include "cutaway/volume/grid.h"
 
 namespace cutaway::model {
@@ -74,6 +75,9 @@ struct Region {
   std::vector<Color> groupColors;
   /// Optional textures by surface triangle group (cut caps); drawn instead of the color.
   std::vector<GroupTexture> groupTextures;
+  /// The particles painted into the region and how they were multiplied (owada2008 section 7);
+  /// the synthesized particles and the baked solid texture are in `derived`.
+  RegionPaint paint;
 
   /// Recomputable data kept for later operations and renderers; not content, not digested.
   DerivedData derived;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "cutaway/model/document.h"
+#include "cutaway/progress.h"
 
 namespace cutaway::model {
 
@@ -21,6 +22,9 @@ struct OperationContext {
   /// parameters that History writes into the recorded operation (what the handler decided, such
   /// as the kind a stroke was taken as), which must not change what a replay gives.
   nlohmann::json* report = nullptr;
+  /// Progress of a long handler (a synthesis); it may cancel (the handler then throws
+  /// Error(Cancelled) and the model is unchanged). Empty: nobody watches.
+  ProgressFn progress;
 };
 
 /// Edits `model` as `op` says. Handlers validate first and throw cutaway::Error naming the
