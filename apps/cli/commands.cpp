@@ -1,5 +1,6 @@
 #include "commands.h"
 
+#include <algorithm>
 #include <unistd.h>
 
 #include <cstdio>
@@ -75,6 +76,13 @@ std::pair<int, int> parseSize(const std::string& s) {
   if (std::sscanf(s.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') || w < 16 || h < 16 || w > 8192 || h > 8192)
     throw Error(ErrorCode::InvalidArgument, "--size must be WxH with each side in [16, 8192], got '" + s + "'");
   return {w, h};
+}
+
+render::ParticleDisplay parseParticles(const std::string& s) {
+  if (s == "none") return render::ParticleDisplay::None;
+  if (s == "billboards") return render::ParticleDisplay::Billboards;
+  if (s == "meshes") return render::ParticleDisplay::Meshes;
+  throw Error(ErrorCode::InvalidArgument, "--particles must be none, billboards or meshes, got '" + s + "'");
 }
 
 geometry::Camera makeCamera(const std::string& spec, const model::Model& model, const std::optional<geometry::Camera>& view,
@@ -271,12 +279,14 @@ int runRun(const RunArgs& args) {
     std::string f;
     while (std::getline(ss, f, ','))
       if (!f.empty()) {
-        if (f != "obj" && f != "ply" && f != "stl" && f != "glb" && f != "png")
-          throw Error(ErrorCode::InvalidArgument, "--export: unknown format '" + f + "' (use obj, ply, stl, glb, png)");
+        if (f != "obj" && f != "ply" && f != "stl" && f != "glb" && f != "png" && f != "particles")
+          throw Error(ErrorCode::InvalidArgument, "--export: unknown format '" + f + "' (use obj, ply, stl, glb, png, particles)");
         formats.push_back(f);
       }
   }
   auto [w, h] = parseSize(args.size);
+  render::RenderOptions renderOptions;
+  renderOptions.particles = parseParticles(args.particles);
   // Load and replay everything before writing anything, so bad input leaves no partial output.
   struct Job {
     fs::path path;
@@ -291,6 +301,12 @@ int runRun(const RunArgs& args) {
     Loaded l = load(p);
     jobs.push_back({p, std::move(l), msSince(t)});
   }
+  if (std::find(formats.begin(), formats.end(), "particles") != formats.end())
+    for (const auto& job : jobs) {
+      bool any = false;
+      for (const auto& r : job.loaded.model.regions()) any = any || r.derived.get<model::ParticleSet>() != nullptr;
+      if (!any) throw Error(ErrorCode::InvalidArgument, "--export particles: '" + job.path.string() + "' has no multiplied particles (no 'multiply' operation)");
+    }
   std::error_code ec;
   fs::create_directories(args.outDir, ec);
   if (ec) throw Error(ErrorCode::Io, "cannot create output folder '" + args.outDir + "': " + ec.message());
@@ -303,7 +319,7 @@ int runRun(const RunArgs& args) {
     const std::string stem = job.path.stem().string();
     double exportMs = 0, renderMs = 0;
     for (const auto& f : formats) {
-      const fs::path target = fs::path(args.outDir) / (stem + "." + f);
+      const fs::path target = fs::path(args.outDir) / (f == "particles" ? stem + ".particles.ply" : stem + "." + f);
       auto t = Clock::now();
       if (f == "png") {
         if (!renderer) {
@@ -312,8 +328,11 @@ int runRun(const RunArgs& args) {
         }
         renderer->setModel(job.loaded.model);
         geometry::Camera cam = makeCamera("", job.loaded.model, job.loaded.view, w, h, false);
-        io::savePng(target, renderer->renderImage(cam, render::RenderOptions{}));
+        io::savePng(target, renderer->renderImage(cam, renderOptions));
         renderMs += msSince(t);
+      } else if (f == "particles") {
+        model::exportParticles(job.loaded.model, target);
+        exportMs += msSince(t);
       } else {
         model::exportModel(job.loaded.model, target);
         exportMs += msSince(t);
@@ -344,6 +363,7 @@ int runRun(const RunArgs& args) {
 
 int runRender(const RenderArgs& args) {
   auto [w, h] = parseSize(args.size);
+  const render::ParticleDisplay particles = parseParticles(args.particles);
   fs::path out = args.out;
   if (out.extension() != ".png") throw Error(ErrorCode::InvalidArgument, "--out must name a .png file, got '" + args.out + "'");
   Loaded l = load(args.file);
@@ -351,6 +371,7 @@ int runRender(const RenderArgs& args) {
   render::RenderOptions opt;
   opt.toon = args.toon;
   opt.silhouettes = !args.noLines;
+  opt.particles = particles;
   io::Image img = render::renderHeadless(l.model, cam, opt);
   io::savePng(out, img);
   std::cout << "wrote " << out.string() << " (" << w << "x" << h << ")\n";

@@ -1,5 +1,10 @@
 #include "cutaway/model/model_export.h"
 
+#include <algorithm>
+#include <cstring>
+
+#include "cutaway/io/atomic_file.h"
+
 #include "cutaway/error.h"
 
 namespace cutaway::model {
@@ -56,6 +61,44 @@ void exportModel(const Model& model, const std::filesystem::path& path) {
   const ExportScene scene = exportScene(model);
   if (scene.parts.empty()) throw Error(ErrorCode::InvalidArgument, "nothing to export to '" + path.string() + "': no visible region has a surface");
   io::saveMesh(path, scene.meshParts());
+}
+
+namespace {
+template <class T>
+void appendLe(std::string& out, T v) {
+  char b[sizeof(T)];
+  std::memcpy(b, &v, sizeof(T));  // little-endian hosts only (x86-64, arm64), as the mesh writers
+  out.append(b, sizeof(T));
+}
+std::uint8_t byteOf(float c) { return std::uint8_t(std::clamp(c, 0.f, 1.f) * 255.f + 0.5f); }
+}  // namespace
+
+std::size_t exportParticles(const Model& model, const std::filesystem::path& path) {
+  std::size_t count = 0;
+  for (const auto& r : model.regions())
+    if (auto s = r.derived.get<ParticleSet>()) count += s->particles.size();
+  if (count == 0) throw Error(ErrorCode::InvalidArgument, "no region has particles to export (paint and multiply first)");
+  std::string out =
+      "ply\nformat binary_little_endian 1.0\ncomment Cutaway particles (owada2008 color particles)\nelement vertex " + std::to_string(count) +
+      "\nproperty float x\nproperty float y\nproperty float z\nproperty float qw\nproperty float qx\nproperty float qy\nproperty float qz\n"
+      "property float scale\nproperty uchar red\nproperty uchar green\nproperty uchar blue\nproperty uchar alpha\nproperty int example\n"
+      "property int region\nproperty float field\nend_header\n";
+  out.reserve(out.size() + count * 47);
+  for (std::size_t ri = 0; ri < model.regions().size(); ++ri) {
+    const auto s = model.regions()[ri].derived.get<ParticleSet>();
+    if (!s) continue;
+    for (const Particle& p : s->particles) {
+      for (int a = 0; a < 3; ++a) appendLe(out, float(p.position[a]));
+      for (double q : {p.rotation.w(), p.rotation.x(), p.rotation.y(), p.rotation.z()}) appendLe(out, float(q));
+      appendLe(out, float(p.scale));
+      for (float c : {p.color.r, p.color.g, p.color.b, p.color.a}) appendLe(out, byteOf(c));
+      appendLe(out, std::int32_t(p.example));
+      appendLe(out, std::int32_t(ri));
+      appendLe(out, float(p.field));
+    }
+  }
+  io::writeFileAtomic(path, out);
+  return count;
 }
 
 }  // namespace cutaway::model

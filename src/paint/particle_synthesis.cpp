@@ -251,6 +251,7 @@ void ParticleSynthesizer::synthesize(const SynthesisInput& in, const SynthesisOp
   for (std::size_t j = 0; j < remaining.size(); ++j) remaining[j] = std::uint32_t(j);
   Rng rng(options.seed);
   std::size_t synthesized = 0;
+  reportProgress(options.progress, 0.0, "multiplying particles");
   while (!remaining.empty() && synthesized < options.maxParticles) {
     const std::size_t idx = rng.below(remaining.size());
     const std::uint32_t j = remaining[idx];

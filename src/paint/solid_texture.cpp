@@ -37,8 +37,9 @@ struct Stamp {
 // Blends a color with coverage `a` over the packed texel (over operator, result opaque where
 // the texel was).
 std::uint32_t over(std::uint32_t dst, const Color& c, double a) {
-  const Color d = volume::unpackColor(dst);
   const float t = float(a * c.a);
+  if (t >= 1.f) return volume::packColor(Color{c.r, c.g, c.b, 1.f});  // opaque: exactly the particle's color
+  const Color d = volume::unpackColor(dst);
   return volume::packColor(Color{d.r + t * (c.r - d.r), d.g + t * (c.g - d.g), d.b + t * (c.b - d.b), d.a + t * (1.f - d.a)});
 }
 

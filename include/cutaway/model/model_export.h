@@ -34,4 +34,12 @@ ExportScene exportScene(const Model& model);
 /// only), atomically. Throws Error(InvalidArgument) when no region has a visible surface.
 void exportModel(const Model& model, const std::filesystem::path& path);
 
+/// Writes every region's synthesized particles (derived ParticleSet, owada2008 section 7) as a
+/// binary little-endian PLY point cloud, atomically: per particle x y z (float), the rotation
+/// qw qx qy qz and scale (float), red green blue alpha (uchar), example and region (int: the
+/// example's index in its region, the region's index in the model) and field (float, the
+/// guiding field's value). Returns the number of particles written; throws
+/// Error(InvalidArgument) when no region has particles (multiply first).
+std::size_t exportParticles(const Model& model, const std::filesystem::path& path);
+
 }  // namespace cutaway::model
