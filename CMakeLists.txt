@@ -236,7 +236,7 @@ if(CUTAWAY_BUILD_TESTS)
   endif()
   if(TARGET cutaway_studio_lib)
     add_executable(cutaway-studio-tests tests/studio/studio_app_test.cpp tests/studio/view_navigation_test.cpp
-                                        tests/studio/sketch_tool_test.cpp tests/studio/cut_explorer_tool_test.cpp tests/studio/section_tool_test.cpp
+                                        tests/studio/sketch_tool_test.cpp tests/studio/cut_explorer_tool_test.cpp tests/studio/section_tool_test.cpp tests/studio/paint_tool_test.cpp
                                         tests/studio/tool_interface_test.cpp)
     target_include_directories(cutaway-studio-tests PRIVATE tests)
     target_link_libraries(cutaway-studio-tests PRIVATE cutaway_test_environment cutaway_studio_lib GTest::gtest GTest::gtest_main)

@@ -333,6 +333,33 @@ void StudioApp::startJob(std::string label, std::function<void(Job&)> work) {
   mJob->done = std::async(std::launch::async, [work, job] { work(*job); });
 }
 
+void StudioApp::applyInBackground(std::string label, model::Operation op, std::function<void(const nlohmann::json&)> done) {
+  waitForJob();  // a job still finishing changes the history first
+  // The worker applies to a copy of the history (its snapshots share their data), so the UI
+  // keeps drawing the current model and a cancel or an error leaves it as it was.
+  auto copy = std::make_shared<model::History>(*mHistory);
+  const std::uint64_t version = mDocumentVersion;
+  startJob(label, [this, label, copy, version, op = std::move(op), done = std::move(done)](Job& job) mutable {
+    auto report = std::make_shared<nlohmann::json>(nlohmann::json::object());
+    try {
+      copy->apply(std::move(op), report.get(), [&job](double f, std::string_view) {
+        job.fraction = std::clamp(f, 0.0, 1.0);
+        return !job.cancel;
+      });
+    } catch (const Error& e) {
+      if (e.code() != ErrorCode::Cancelled) throw Error(e.code(), std::string(e.what()) + "\n\nNothing was changed.");
+      job.finish = [this, label] { note(label + ": cancelled, nothing was changed"); };
+      return;
+    }
+    job.finish = [this, copy, version, report, done] {
+      if (mDocumentVersion != version) return note("The document changed while the operation ran: nothing was changed");
+      mHistory = std::make_unique<model::History>(std::move(*copy));
+      afterChange();
+      if (done) done(*report);
+    };
+  });
+}
+
 void StudioApp::waitForJob() {
   if (!mJob) return;
   mJob->done.wait();

@@ -122,6 +122,11 @@ class StudioApp {
   }
   /// Blocks until the background job ends (tests, quitting).
   void waitForJob();
+  /// Applies and records a long operation (multiply) as the background job `label`, with its
+  /// progress and Cancel: the shown model stays as it is until it succeeds; then `done` runs on
+  /// the UI thread with the operation's report. Cancelled or failed, nothing changes (a note
+  /// or a message says so); so too when the Document changed while it ran.
+  void applyInBackground(std::string label, model::Operation op, std::function<void(const nlohmann::json& report)> done = {});
 
   // ------------------------------------------------------------------ view
   geometry::Camera& camera() { return mCamera; }
