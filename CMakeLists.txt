@@ -195,6 +195,8 @@ if(CUTAWAY_BUILD_TESTS)
     tests/section/division_test.cpp
     tests/section/section_cut_test.cpp
     tests/section/section_examples_test.cpp
+    tests/paint/particle_synthesis_test.cpp
+    tests/paint/paint_operations_test.cpp
     tests/examples_replay_test.cpp
   )
   # One GoogleTest environment registers the built-in operations for every suite that replays.
@@ -267,7 +269,7 @@ endif()
 # ---------------------------------------------------------------- benchmarks
 if(CUTAWAY_BUILD_BENCH)
   find_package(benchmark REQUIRED)
-  add_executable(cutaway-bench bench/geometry_bench.cpp bench/volume_bench.cpp bench/model_bench.cpp bench/cut_bench.cpp bench/model_cut_bench.cpp bench/sketch_bench.cpp bench/section_bench.cpp bench/bench_main.cpp)
+  add_executable(cutaway-bench bench/geometry_bench.cpp bench/volume_bench.cpp bench/model_bench.cpp bench/cut_bench.cpp bench/model_cut_bench.cpp bench/sketch_bench.cpp bench/section_bench.cpp bench/paint_bench.cpp bench/bench_main.cpp)
   target_include_directories(cutaway-bench PRIVATE tests)
   target_link_libraries(cutaway-bench PRIVATE cutaway::core benchmark::benchmark)
   if(CUTAWAY_BUILD_RENDER)

@@ -121,6 +121,43 @@ Color sampleOrtho(const OrthoImages& im, const Vec3& p) {
 
 Eigen::Vector2f CapTexture::uv(const Vec2& q) const { return model::planeTextureUv(q, lo, hi); }
 
+namespace {
+// One row of texels colored from a color grid at the nearest voxel: `n` points from `start` by
+// `step`, covered where `covered` says (the others transparent); returns how many were covered.
+// The voxel position advances by a constant step, and the brick last read is kept.
+std::size_t gridRow(const ColorGrid& grid, const Vec3& start, const Vec3& step, const std::uint8_t* covered, int n, std::uint8_t* out) {
+  const Vec3 v0 = grid.transform().toVoxel(start), dv = step / grid.transform().voxelSize;
+  std::size_t count = 0;
+  std::size_t lastBrick = SIZE_MAX;
+  const ColorGrid::Brick* data = nullptr;
+  std::uint32_t uniform = grid.background();
+  for (int i = 0; i < n; ++i, out += 4) {
+    if (!covered[i]) {
+      std::fill_n(out, 4, std::uint8_t(0));
+      continue;
+    }
+    ++count;
+    const Vec3 v = v0 + double(i) * dv;
+    const int x = volume::nearestVoxel(v.x()), y = volume::nearestVoxel(v.y()), z = volume::nearestVoxel(v.z());
+    std::uint32_t rgba = grid.background();
+    if (grid.inside(x, y, z)) {
+      const std::size_t b = grid.brickIndex(x >> ColorGrid::kBrickLog2, y >> ColorGrid::kBrickLog2, z >> ColorGrid::kBrickLog2);
+      if (b != lastBrick) {
+        lastBrick = b;
+        data = grid.brickData(b);
+        uniform = grid.brickValue(b);
+      }
+      rgba = data ? (*data)[std::size_t(ColorGrid::voxelOffset(x, y, z))] : uniform;
+    }
+    out[0] = std::uint8_t(rgba & 255);
+    out[1] = std::uint8_t((rgba >> 8) & 255);
+    out[2] = std::uint8_t((rgba >> 16) & 255);
+    out[3] = 255;
+  }
+  return count;
+}
+}  // namespace
+
 const CapTexture& CapTexturer::texture(const geometry::Mesh& mesh, std::uint32_t group, const PlaneFrame& frame,
                                        const CapMaterial& material, const CapTextureOptions& options) {
   if (options.columns < 1 || options.columns > 4096 || options.rows < 1 || options.rows > 4096)
@@ -218,20 +255,17 @@ const CapTexture& CapTexturer::texture(const geometry::Mesh& mesh, std::uint32_t
       mRowCount[jj] = sampler->row(rowStart, step, row, n, texel(0, j));
       return;
     }
+    if (material.grid) {
+      mRowCount[jj] = gridRow(*material.grid, rowStart, step, row, n, texel(0, j));
+      return;
+    }
     for (int i = 0; i < n; ++i) {
       if (!row[i]) {
         std::fill_n(texel(i, j), 4, std::uint8_t(0));
         continue;
       }
       ++count;
-      const Vec3 p = rowStart + double(i) * step;
-      if (material.grid) {
-        const Vec3 v = material.grid->transform().toVoxel(p);
-        const std::uint32_t rgba = material.grid->get(int(std::lround(v.x())), int(std::lround(v.y())), int(std::lround(v.z())));
-        store(i, j, float(rgba & 255) / 255.f, float((rgba >> 8) & 255) / 255.f, float((rgba >> 16) & 255) / 255.f);
-      } else {
-        store(i, j, material.color.r, material.color.g, material.color.b);
-      }
+      store(i, j, material.color.r, material.color.g, material.color.b);
     }
     mRowCount[jj] = count;
   }, 8);

@@ -125,6 +125,14 @@ std::shared_ptr<const volume::SolidTexture> bakeRegionTexture(const model::Model
   return std::make_shared<const volume::SolidTexture>(bakeSolidTexture(particles, box, modelBounds, background, o));
 }
 
+namespace {
+// `progress` seen through the stage [lo, hi] of the whole.
+ProgressFn stage(const ProgressFn& progress, double lo, double hi) {
+  if (!progress) return {};
+  return [=](double f, std::string_view what) { return progress(lo + (hi - lo) * std::clamp(f, 0.0, 1.0), what); };
+}
+}  // namespace
+
 MultiplyResult multiplyRegion(const model::Model& model, const std::string& name, const MultiplyOptions& options) {
   const model::Region& r = model.region(name);
   if (r.paint.examples.empty()) throw Error(ErrorCode::InvalidArgument, "region '" + name + "' has no painted particle to multiply");
@@ -134,17 +142,21 @@ MultiplyResult multiplyRegion(const model::Model& model, const std::string& name
   const PaintDomain domain = paintDomain(model, name, options.resolution);
   out.dims = domain.lattice.dims;
   out.domainMs = msSince(t);
+  reportProgress(options.synthesis.progress, 0.1, "analysing the examples");
   t = Clock::now();
   out.analysis = analyzeExamples(domain.lattice, domain.inside, domain.boundaries, r.paint.examples, options.guide);
   out.analysisMs = msSince(t);
   t = Clock::now();
+  reportProgress(options.synthesis.progress, 0.3, "multiplying particles");
   SynthesisInput in{&domain.lattice, &domain.inside, &out.analysis, &r.paint.examples};
   auto particles = std::make_shared<model::ParticleSet>();
   ParticleSynthesizer synthesizer;
-  synthesizer.synthesize(in, options.synthesis, *particles, &out.stats);
+  SynthesisOptions so = options.synthesis;
+  so.progress = stage(options.synthesis.progress, 0.3, 0.9);
+  synthesizer.synthesize(in, so, *particles, &out.stats);
   out.synthesisMs = msSince(t);
   t = Clock::now();
-  out.texture = bakeRegionTexture(model, name, *particles, options.textureResolution, options.synthesis.progress);
+  out.texture = bakeRegionTexture(model, name, *particles, options.textureResolution, stage(options.synthesis.progress, 0.9, 1.0));
   out.bakeMs = msSince(t);
   out.particles = std::move(particles);
   return out;

@@ -85,18 +85,24 @@ volume::SolidTexture bakeSolidTexture(const model::ParticleSet& particles, const
     if ((s.lo.array() <= s.hi.array()).all()) stamps.push_back(std::move(s));
   }
 
-  // Step 3: draw them into a dense buffer, brick-thick z slabs in parallel; within a slab the
-  // particles go in order, so the result does not depend on the threads.
+  // Step 3: draw them brick-thick z slab by slab, slabs in parallel, each into its own dense
+  // slab buffer; within a slab the particles go in order, so the result does not depend on the
+  // threads. Step 4, in the same pass: the slab's bricks that hold anything but the background
+  // get storage; the others stay uniform (no memory).
   constexpr int kSlab = volume::ColorGrid::kBrickSize;
   const int slabs = (dims.z() + kSlab - 1) / kSlab;
-  std::vector<std::vector<std::uint32_t>> inSlab{std::size_t(slabs)};
+  std::vector<std::vector<std::uint32_t>> inSlab{static_cast<std::size_t>(slabs)};
   for (std::size_t i = 0; i < stamps.size(); ++i)
     for (int s = stamps[i].lo.z() / kSlab; s <= stamps[i].hi.z() / kSlab; ++s) inSlab[std::size_t(s)].push_back(std::uint32_t(i));
+  volume::SolidTexture out;
+  out.grid = volume::ColorGrid(dims, bg, transform);
+  volume::ColorGrid& g = out.grid;
   const std::size_t sx = std::size_t(dims.x()), sxy = sx * std::size_t(dims.y());
-  std::vector<std::uint32_t> texels(sxy * std::size_t(dims.z()));
   parallelFor(std::size_t(slabs), [&](std::size_t s) {
+    if (inSlab[s].empty()) return;
+    thread_local std::vector<std::uint32_t> texels;
+    texels.assign(sxy * kSlab, bg);
     const int z0 = int(s) * kSlab, z1 = std::min(dims.z(), z0 + kSlab);
-    std::fill(texels.begin() + std::ptrdiff_t(sxy * std::size_t(z0)), texels.begin() + std::ptrdiff_t(sxy * std::size_t(z1)), bg);
     for (std::uint32_t i : inSlab[s]) {
       const Stamp& st = stamps[i];
       for (int k = std::max(z0, st.lo.z()); k <= std::min(z1 - 1, st.hi.z()); ++k)
@@ -107,46 +113,34 @@ volume::SolidTexture bakeSolidTexture(const model::ParticleSet& particles, const
             for (std::size_t q = 1; q < st.points.size(); ++q) d = std::min(d, segmentDistance(p, st.points[q - 1], st.points[q]));
             const double a = brushCoverage(d, st.radius, st.softness);
             if (a <= 0) continue;
-            std::uint32_t& t = texels[std::size_t(ii) + sx * std::size_t(j) + sxy * std::size_t(k)];
+            std::uint32_t& t = texels[std::size_t(ii) + sx * std::size_t(j) + sxy * std::size_t(k - z0)];
             t = over(t, st.color, a);
           }
     }
-  });
-  reportProgress(options.progress, 0.9, "baking the solid texture");
-
-  // Step 4: into bricks; bricks of background only stay uniform (no storage).
-  volume::SolidTexture out;
-  out.grid = volume::ColorGrid(dims, bg, transform);
-  volume::ColorGrid& g = out.grid;
-  const Eigen::Vector3i bd = g.brickDims();
-  std::vector<std::uint8_t> used(g.brickCount(), 0);
-  parallelFor(std::size_t(bd.z()), [&](std::size_t bk) {
+    const Eigen::Vector3i bd = g.brickDims();
     for (int bj = 0; bj < bd.y(); ++bj)
       for (int bi = 0; bi < bd.x(); ++bi) {
-        const std::size_t b = g.brickIndex(bi, bj, int(bk));
-        for (int k = int(bk) * kSlab; k < std::min(dims.z(), int(bk + 1) * kSlab) && !used[b]; ++k)
-          for (int j = bj * kSlab; j < std::min(dims.y(), (bj + 1) * kSlab) && !used[b]; ++j) {
+        const int i0 = bi * kSlab, j0 = bj * kSlab;
+        const int i1 = std::min(dims.x(), i0 + kSlab), j1 = std::min(dims.y(), j0 + kSlab);
+        bool used = false;
+        for (int k = 0; k < z1 - z0 && !used; ++k)
+          for (int j = j0; j < j1 && !used; ++j) {
             const std::uint32_t* row = texels.data() + sx * std::size_t(j) + sxy * std::size_t(k);
-            for (int i = bi * kSlab; i < std::min(dims.x(), (bi + 1) * kSlab); ++i)
-              if (row[i] != bg) {
-                used[b] = 1;
-                break;
-              }
+            for (int i = i0; i < i1; ++i) used = used || row[i] != bg;
           }
+        if (!used) continue;
+        // Each task writes only the bricks of its own slab.
+        auto& brick = g.writableBrick(g.brickIndex(bi, bj, int(s)));
+        for (int k = 0; k < kSlab; ++k)
+          for (int j = 0; j < kSlab; ++j)
+            for (int i = 0; i < kSlab; ++i) {
+              const bool in = i0 + i < i1 && j0 + j < j1 && k < z1 - z0;
+              brick[std::size_t(volume::ColorGrid::voxelOffset(i, j, k))] =
+                  in ? texels[std::size_t(i0 + i) + sx * std::size_t(j0 + j) + sxy * std::size_t(k)] : bg;
+            }
       }
   });
-  for (std::size_t b = 0; b < g.brickCount(); ++b) {
-    if (!used[b]) continue;
-    const Eigen::Vector3i bc = g.brickCoord(b);
-    auto& brick = g.writableBrick(b);
-    for (int z = 0; z < kSlab; ++z)
-      for (int y = 0; y < kSlab; ++y)
-        for (int x = 0; x < kSlab; ++x) {
-          const int i = bc.x() * kSlab + x, j = bc.y() * kSlab + y, k = bc.z() * kSlab + z;
-          brick[std::size_t(volume::ColorGrid::voxelOffset(x, y, z))] =
-              i < dims.x() && j < dims.y() && k < dims.z() ? texels[std::size_t(i) + sx * std::size_t(j) + sxy * std::size_t(k)] : bg;
-        }
-  }
+  reportProgress(options.progress, 1.0, "baking the solid texture");
   return out;
 }
 

@@ -22,6 +22,13 @@ inline Color unpackColor(std::uint32_t v) {
   return Color{float(v & 255) / 255.f, float((v >> 8) & 255) / 255.f, float((v >> 16) & 255) / 255.f, float(v >> 24) / 255.f};
 }
 
+/// The voxel index nearest to voxel coordinate x (floor(x + 0.5), without a libm call).
+inline int nearestVoxel(double x) {
+  const double t = x + 0.5;
+  const int i = int(t);
+  return i - (double(i) > t);
+}
+
 /// Derived data of a region: its baked solid texture. Voxels outside the region hold its
 /// background color too, so a cap sampled at its very edge takes no foreign color.
 struct SolidTexture {
@@ -29,7 +36,7 @@ struct SolidTexture {
   /// The color at a world point (nearest voxel; the background outside the grid).
   std::uint32_t sample(const Vec3& world) const {
     const Vec3 v = grid.transform().toVoxel(world);
-    return grid.get(int(std::lround(v.x())), int(std::lround(v.y())), int(std::lround(v.z())));
+    return grid.get(nearestVoxel(v.x()), nearestVoxel(v.y()), nearestVoxel(v.z()));
   }
   void digest(Digest& d) const { grid.digest(d); }
 };
