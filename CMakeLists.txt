@@ -194,7 +194,6 @@ if(CUTAWAY_BUILD_TESTS)
     tests/cut/plane_steps_test.cpp
     tests/section/division_test.cpp
     tests/section/section_cut_test.cpp
-    tests/section/section_examples_test.cpp
     tests/paint/particle_synthesis_test.cpp
     tests/paint/paint_operations_test.cpp
     tests/examples_replay_test.cpp

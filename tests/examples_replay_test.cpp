@@ -1,6 +1,9 @@
 // Every Document in examples/ and every golden copy of an earlier release's examples replays to
 // the digest recorded when it was written (tests/data/golden/digests.json): a change that moves
-// any bit of a replayed model, or stops an old document from opening, fails here.
+// any bit of a replayed model, or stops an old document from opening, fails here. The owada2008
+// examples also say what the paper's text makes of them, checked on the same replay: the kind
+// each divide is taken as (metadata.expected_kinds) and the boundaries that guide each
+// multiplied region (metadata.expected_guides).
 
 #include <gtest/gtest.h>
 
@@ -21,10 +24,27 @@ const fs::path kSource = CUTAWAY_SOURCE_DIR;
 
 nlohmann::json recordedDigests() { return nlohmann::json::parse(io::readFile(kSource / "tests/data/golden/digests.json")); }
 
-std::string replayedDigest(const fs::path& path) {
+std::string digestOf(const model::Model& m) {
   Digest d;
-  d.value(model::replay(model::Document::load(path)).digest());
+  d.value(m.digest());
   return d.hex();
+}
+
+std::string replayedDigest(const fs::path& path) { return digestOf(model::replay(model::Document::load(path))); }
+
+// What the operations' reports say the document's divides were taken as and which boundaries
+// guided its multiplied regions, beside what its metadata expects.
+void expectTheTextsReading(const model::Document& doc, const nlohmann::json& reports) {
+  std::vector<std::string> kinds;
+  std::vector<std::vector<std::string>> guides;
+  for (const auto& r : reports) {
+    if (r["op"] == "divide") kinds.push_back(r["report"]["kind"].get<std::string>());
+    if (r["op"] == "multiply")
+      for (const auto& region : r["report"]["regions"]) guides.push_back(region["guide"].get<std::vector<std::string>>());
+  }
+  if (doc.metadata.contains("expected_kinds")) EXPECT_EQ(kinds, doc.metadata["expected_kinds"].get<std::vector<std::string>>());
+  if (doc.metadata.contains("expected_guides"))
+    EXPECT_EQ(guides, doc.metadata["expected_guides"].get<std::vector<std::vector<std::string>>>());
 }
 
 // Documents saved by release 0.1 (copies of its examples, with their data): they keep opening,
@@ -41,18 +61,28 @@ TEST(ExamplesReplay, GoldenDocumentsReplayToTheirRecordedDigests) {
 }
 
 // The examples as they are now; a deliberate change to one records its new digest here.
+// (One replay each: under the sanitizers they are the slowest test there is.)
 TEST(ExamplesReplay, EveryExampleReplaysToItsRecordedDigest) {
   const auto digests = recordedDigests()["examples"];
   std::set<std::string> seen;
+  std::size_t owada2008 = 0;
   for (const auto& entry : fs::directory_iterator(kSource / "examples")) {
     if (entry.path().extension() != ".json") continue;
     const std::string file = entry.path().filename().string();
     SCOPED_TRACE(file);
     seen.insert(file);
     ASSERT_TRUE(digests.contains(file)) << "record the digest of the new example in tests/data/golden/digests.json";
-    EXPECT_EQ(replayedDigest(entry.path()), digests[file].get<std::string>());
+    const model::Document doc = model::Document::load(entry.path());
+    nlohmann::json reports;
+    EXPECT_EQ(digestOf(model::replay(doc, {}, &reports)), digests[file].get<std::string>());
+    if (file.rfind("owada2008-", 0) == 0) {
+      EXPECT_TRUE(doc.metadata.contains("expected_kinds")) << "say in metadata.expected_kinds what each divide is";
+      expectTheTextsReading(doc, reports);
+      ++owada2008;
+    }
   }
   EXPECT_EQ(seen.size(), digests.size()) << "a recorded example is missing from examples/";
+  EXPECT_GE(owada2008, 14u);
 }
 
 }  // namespace

@@ -43,6 +43,41 @@ std::uint32_t over(std::uint32_t dst, const Color& c, double a) {
   return volume::packColor(Color{d.r + t * (c.r - d.r), d.g + t * (c.g - d.g), d.b + t * (c.b - d.b), d.a + t * (1.f - d.a)});
 }
 
+// Draws one particle into the slab [z0, z1) of `texels` (x fastest, the slab's first layer
+// first), each voxel once: over the box of each segment, a voxel is drawn by the segment
+// nearest to it among the segment and its neighbours (the earlier one on a tie).
+void drawStamp(const Stamp& st, int z0, int z1, const Eigen::Vector3i& dims, std::vector<std::uint32_t>& texels) {
+  const std::size_t sx = std::size_t(dims.x()), sxy = sx * std::size_t(dims.y());
+  const std::size_t segments = std::max<std::size_t>(1, st.points.size() - 1);
+  auto distance = [&](const Vec3& p, std::size_t q) {
+    return st.points.size() == 1 ? (p - st.points[0]).norm() : segmentDistance(p, st.points[q], st.points[q + 1]);
+  };
+  for (std::size_t q = 0; q < segments; ++q) {
+    const Vec3& a = st.points[q];
+    const Vec3& b = st.points.size() == 1 ? a : st.points[q + 1];
+    Eigen::Vector3i lo, hi;
+    for (int c = 0; c < 3; ++c) {
+      lo[c] = std::max(st.lo[c], int(std::floor(std::min(a[c], b[c]) - st.radius)));
+      hi[c] = std::min(st.hi[c], int(std::ceil(std::max(a[c], b[c]) + st.radius)));
+    }
+    lo.z() = std::max(lo.z(), z0);
+    hi.z() = std::min(hi.z(), z1 - 1);
+    for (int k = lo.z(); k <= hi.z(); ++k)
+      for (int j = lo.y(); j <= hi.y(); ++j)
+        for (int ii = lo.x(); ii <= hi.x(); ++ii) {
+          const Vec3 p(ii, j, k);
+          const double d = distance(p, q);
+          if (d >= st.radius) continue;
+          if (q > 0 && distance(p, q - 1) <= d) continue;         // the previous segment draws it
+          if (q + 1 < segments && distance(p, q + 1) < d) continue;  // the next one does
+          const double cover = brushCoverage(d, st.radius, st.softness);
+          if (cover <= 0) continue;
+          std::uint32_t& t = texels[std::size_t(ii) + sx * std::size_t(j) + sxy * std::size_t(k - z0)];
+          t = over(t, st.color, cover);
+        }
+  }
+}
+
 }  // namespace
 
 volume::SolidTexture bakeSolidTexture(const model::ParticleSet& particles, const geometry::Box3& regionBounds, const geometry::Box3& modelBounds,
@@ -103,20 +138,7 @@ volume::SolidTexture bakeSolidTexture(const model::ParticleSet& particles, const
     thread_local std::vector<std::uint32_t> texels;
     texels.assign(sxy * kSlab, bg);
     const int z0 = int(s) * kSlab, z1 = std::min(dims.z(), z0 + kSlab);
-    for (std::uint32_t i : inSlab[s]) {
-      const Stamp& st = stamps[i];
-      for (int k = std::max(z0, st.lo.z()); k <= std::min(z1 - 1, st.hi.z()); ++k)
-        for (int j = st.lo.y(); j <= st.hi.y(); ++j)
-          for (int ii = st.lo.x(); ii <= st.hi.x(); ++ii) {
-            const Vec3 p(ii, j, k);
-            double d = (p - st.points[0]).norm();
-            for (std::size_t q = 1; q < st.points.size(); ++q) d = std::min(d, segmentDistance(p, st.points[q - 1], st.points[q]));
-            const double a = brushCoverage(d, st.radius, st.softness);
-            if (a <= 0) continue;
-            std::uint32_t& t = texels[std::size_t(ii) + sx * std::size_t(j) + sxy * std::size_t(k - z0)];
-            t = over(t, st.color, a);
-          }
-    }
+    for (std::uint32_t i : inSlab[s]) drawStamp(stamps[i], z0, z1, dims, texels);
     const Eigen::Vector3i bd = g.brickDims();
     for (int bj = 0; bj < bd.y(); ++bj)
       for (int bi = 0; bi < bd.x(); ++bi) {
