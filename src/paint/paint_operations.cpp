@@ -208,7 +208,7 @@ void multiplyOp(Model& model, const Operation& op, const OperationContext& ctx) 
       nlohmann::json examples = nlohmann::json::array();
       for (const auto& e : m.analysis.examples)
         examples.push_back({{"density", e.density}, {"field", e.field}, {"angle_deg", e.angle * 180.0 / 3.14159265358979323846}});
-      regions.push_back({{"region", names[i]},
+      nlohmann::json entry = {{"region", names[i]},
                          {"particles", m.particles->particles.size()},
                          {"synthesized", m.stats.synthesized},
                          {"hit_limit", m.stats.hitLimit},
@@ -217,7 +217,12 @@ void multiplyOp(Model& model, const Operation& op, const OperationContext& ctx) 
                          {"guide", chosen},
                          {"variance", m.analysis.variance},
                          {"examples", examples},
-                         {"ms", {{"domain", m.domainMs}, {"analysis", m.analysisMs}, {"synthesis", m.synthesisMs}, {"bake", m.bakeMs}}}});
+                         {"ms", {{"domain", m.domainMs}, {"analysis", m.analysisMs}, {"synthesis", m.synthesisMs}, {"bake", m.bakeMs}}}};
+      // Copies keep the examples' spacing: examples far apart leave no room for any.
+      if (m.stats.synthesized == 0)
+        entry["warning"] = "no copy fits in region '" + names[i] + "': its examples are " + std::to_string(m.analysis.examples[0].density) +
+                           " apart; paint them as close together as the copies should be";
+      regions.push_back(std::move(entry));
     }
   }
   if (ctx.report) {

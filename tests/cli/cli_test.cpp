@@ -198,3 +198,28 @@ TEST(Cli, CutRejectsMissesOpenMeshesAndNaN) {
   expect2(q(dir / "outer.ply") + " --plane 1,2,3", "four numbers");
   EXPECT_FALSE(std::filesystem::exists(dir / "o"));
 }
+
+// A painted document exports its particles as a point cloud; a document without any is refused
+// before anything is written.
+TEST(Cli, RunExportsThePaintedParticles) {
+  fixtures::TempDir dir;
+  std::ofstream(dir / "painted.json") << R"({"format":"cutaway-document","version":1,"operations":[
+    {"op":"add_primitive","params":{"shape":"sphere","name":"ball"}},
+    {"op":"voxelize_region","params":{"region":"ball","resolution":32}},
+    {"op":"paint","params":{"points":[[0.5,0,0]],"width":0.05}},
+    {"op":"paint","params":{"points":[[0.5,0.12,0]],"width":0.05}},
+    {"op":"multiply","params":{"resolution":32,"texture_resolution":32}}]})";
+  auto r = runCli("run " + q(dir / "painted.json") + " --out " + q(dir / "out") + " --export particles --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& reports = j["documents"][0]["operation_reports"];
+  const std::size_t particles = reports[4]["report"]["regions"][0]["particles"].get<std::size_t>();
+  EXPECT_GT(particles, 2u);
+  const std::string ply = io::readFile(dir / "out" / "painted.particles.ply");
+  EXPECT_NE(ply.find("element vertex " + std::to_string(particles) + "\n"), std::string::npos);
+  std::ofstream(dir / "plain.json") << kDoc;
+  auto bad = runCli("run " + q(dir / "plain.json") + " --out " + q(dir / "out2") + " --export png,particles");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.out.find("multiply"), std::string::npos) << bad.out;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out2" / "plain.png"));
+}
