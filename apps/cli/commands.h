@@ -17,6 +17,7 @@ struct RunArgs {
   std::string outDir;
   std::string exports = "glb,png";
   std::string size = "960x720";
+  std::string particles = "none";  ///< none, billboards or meshes
   bool json = false;
 };
 
@@ -28,6 +29,7 @@ struct RenderArgs {
   bool toon = false;
   bool noLines = false;
   bool orthographic = false;
+  std::string particles = "none";  ///< none, billboards or meshes
 };
 
 struct CutArgs {

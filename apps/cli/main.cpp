@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   runCmd->add_option("--out", run.outDir, "output folder (created if missing)")->required();
   runCmd->add_option("--export", run.exports, "comma-separated formats: obj,ply,stl,glb,png")->capture_default_str();
   runCmd->add_option("--size", run.size, "PNG size WxH in pixels")->capture_default_str();
+  runCmd->add_option("--particles", run.particles, "color particles in the PNG: none|billboards|meshes")->capture_default_str();
   runCmd->add_flag("--json", run.json, "print one JSON object with the figures of the run on stdout");
 
   cli::RenderArgs render;
@@ -41,6 +42,7 @@ int main(int argc, char** argv) {
   renderCmd->add_flag("--toon", render.toon, "banded toon shading");
   renderCmd->add_flag("--no-lines", render.noLines, "no silhouette lines");
   renderCmd->add_flag("--ortho", render.orthographic, "orthographic projection");
+  renderCmd->add_option("--particles", render.particles, "draw painted regions' color particles: none|billboards|meshes")->capture_default_str();
 
   cli::CutArgs cut;
   auto* cutCmd = app.add_subcommand("cut", "Cut an outer mesh and its inner meshes by up to three planes; cap and texture the cut");

@@ -3,12 +3,16 @@
 #include <epoxy/gl.h>
 
 #include <algorithm>
-#include <numeric>
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <numeric>
 #include <string>
 #include <vector>
 
 #include "cutaway/error.h"
+#include "cutaway/model/particles.h"
+#include "cutaway/volume/color_grid.h"
 
 namespace cutaway::render {
 
@@ -25,8 +29,10 @@ out vec3 vNormal;
 out vec3 vPos;
 out vec4 vColor;
 out vec2 vUv;
+out vec3 vWorld;
 void main() {
   vUv = aUv;
+  vWorld = aPos;
   vec4 p = uView * vec4(aPos, 1.0);
   vPos = p.xyz;
   vNormal = mat3(uView) * aNormal;
@@ -35,15 +41,34 @@ void main() {
 }
 )";
 
-const char* kGeometryFs = R"(#version 330 core
+// The lighting every opaque surface gets: hemisphere, a key light near the view direction,
+// specular and rim (none of those two in toon mode, where the key light is banded).
+const char* kShading = R"(
+uniform int uToon;
+vec3 shade(vec3 n, vec3 v, vec3 base) {
+  vec3 l = normalize(vec3(-0.35, 0.45, 0.82));  // near the view direction, so faces turned to the viewer (caps) are lit
+  float d = max(dot(n, l), 0.0);
+  if (uToon == 1) d = d < 0.25 ? 0.3 : (d < 0.7 ? 0.7 : 1.0);
+  float hemi = mix(0.36, 0.5, 0.5 + 0.5 * n.y);
+  float spec = uToon == 1 ? 0.0 : pow(max(dot(n, normalize(l + v)), 0.0), 48.0) * 0.22;
+  float rim = uToon == 1 ? 0.0 : pow(1.0 - max(dot(n, v), 0.0), 3.0) * 0.12;
+  return base * (hemi + 0.62 * d) + vec3(spec + rim);
+}
+)";
+
+const char* kGeometryFsMain = R"(
 in vec3 vNormal;
 in vec3 vPos;
 in vec4 vColor;
 in vec2 vUv;
+in vec3 vWorld;
 uniform vec4 uColor;
-uniform int uToon;
 uniform int uTextured;
 uniform sampler2D uTex;
+uniform int uSolid;  // 1: the base color is the solid texture's voxel at the world position
+uniform sampler3D uSolidTex;
+uniform vec3 uSolidScale;  // world to texture coordinates: vWorld * uSolidScale + uSolidOffset
+uniform vec3 uSolidOffset;
 layout(location = 0) out vec4 outColor;
 layout(location = 1) out vec4 outNormalDepth;
 void main() {
@@ -51,17 +76,216 @@ void main() {
   vec3 v = normalize(-vPos);
   bool back = !gl_FrontFacing;
   if (back) n = -n;  // inside walls seen through openings
-  vec3 l = normalize(vec3(-0.35, 0.45, 0.82));  // near the view direction, so faces turned to the viewer (caps) are lit
-  float d = max(dot(n, l), 0.0);
-  if (uToon == 1) d = d < 0.25 ? 0.3 : (d < 0.7 ? 0.7 : 1.0);
-  float hemi = mix(0.36, 0.5, 0.5 + 0.5 * n.y);
-  float spec = uToon == 1 ? 0.0 : pow(max(dot(n, normalize(l + v)), 0.0), 48.0) * 0.22;
-  float rim = uToon == 1 ? 0.0 : pow(1.0 - max(dot(n, v), 0.0), 3.0) * 0.12;
-  vec3 base = uColor.rgb * (uTextured == 1 ? texture(uTex, vUv).rgb : vColor.rgb);
-  vec3 c = base * (hemi + 0.62 * d) + vec3(spec + rim);
+  vec3 base = uColor.rgb * (uTextured == 1 ? texture(uTex, vUv).rgb
+                             : uSolid == 1 ? texture(uSolidTex, vWorld * uSolidScale + uSolidOffset).rgb : vColor.rgb);
+  vec3 c = shade(n, v, base);
   if (back) c *= 0.7;
   outColor = vec4(c, 1.0);
   outNormalDepth = vec4(n, -vPos.z);
+}
+)";
+
+// Color particles. Their sample points sit in a buffer texture, two RGBA32UI texels each
+// (PointRecord): position and radius; softness, flags and RGBA8 color. A draw is instanced in
+// batches: each glyph is a quad (4 vertices of an index pattern, from gl_VertexID), glyph g of
+// instance n shows point uFirst + n * uPerInstance + g, so 100k points take a few instances,
+// not 100k (llvmpipe pays for every instance and every triangle, however small).
+const char* kParticleCommon = R"(
+uniform usamplerBuffer uPoints;
+uniform int uCount;        // points in uPoints
+uniform int uPerInstance;  // glyphs an instance draws
+uniform int uFirst;        // the point of the first instance's first glyph
+const int kFirst = 1, kLast = 2;  // flags: first point of its particle, last point
+struct Point {
+  vec3 p;
+  float r;
+  float softness;
+  int flags;
+  vec4 color;
+};
+Point fetchPoint(int i) {
+  uvec4 a = texelFetch(uPoints, 2 * i), c = texelFetch(uPoints, 2 * i + 1);
+  Point pt;
+  pt.p = uintBitsToFloat(a.xyz);
+  pt.r = uintBitsToFloat(a.w);
+  pt.softness = uintBitsToFloat(c.x);
+  pt.flags = int(c.y);
+  pt.color = vec4(uvec4(c.z & 255u, (c.z >> 8) & 255u, (c.z >> 16) & 255u, c.z >> 24)) / 255.0;
+  return pt;
+}
+// The quad's corner (-1 or 1 in x and y) of a glyph vertex.
+vec2 cornerOf(int vertex) { return vec2(float(vertex & 1), float((vertex >> 1) & 1)) * 2.0 - 1.0; }
+)";
+
+// Opaque capsules: the glyph of point i is the capsule from it to point i + 1 of the same
+// particle (a sphere for a one-point particle; nothing for a last point), ray-cast in the
+// fragment shader. Its quad is the rectangle along the capsule's axis around the circles that
+// hold its end spheres' projections (the capsule is the spheres' convex hull), in image-plane
+// coordinates (x / -z, y / -z in perspective, x, y in orthographic), which map affinely to NDC.
+const char* kCapsuleMain = R"(
+uniform mat4 uView;
+uniform mat4 uProj;
+uniform mat4 uProjInv;
+noperspective out vec4 vNear;  // the view ray through the pixel: its points on the near and far
+noperspective out vec4 vFar;   // planes, homogeneous (linear across the screen)
+flat out vec3 vA;
+flat out vec3 vB;
+flat out float vR;
+flat out vec4 vColor;
+bool perspective() { return uProj[2][3] != 0.0; }
+// The circle (center, radius) around the projection of sphere (c, r): a perspective sphere
+// projects to an ellipse whose major axis is radial, seen between angles theta -+ alpha from
+// the view axis. False when the sphere reaches behind the eye.
+bool sphereCircle(vec3 c, float r, out vec2 center, out float radius) {
+  if (!perspective()) {
+    center = c.xy;
+    radius = r;
+    return true;
+  }
+  float d = length(c);
+  if (d <= r || -c.z <= 0.0) return false;
+  float theta = acos(clamp(-c.z / d, -1.0, 1.0)), alpha = asin(r / d);
+  if (theta + alpha >= 1.55) return false;
+  float t1 = tan(theta + alpha), t0 = tan(theta - alpha);
+  vec2 radial = length(c.xy) > 1e-12 * d ? normalize(c.xy) : vec2(1.0, 0.0);
+  center = radial * 0.5 * (t1 + t0);
+  radius = 0.5 * (t1 - t0) * 1.001;
+  return true;
+}
+vec2 imageToNdc(vec2 q) {
+  vec4 p = uProj * vec4(q, -1.0, 1.0);
+  return p.xy / p.w;
+}
+void main() {
+  int i = uFirst + gl_InstanceID * uPerInstance + gl_VertexID / 4;
+  vec2 corner = cornerOf(gl_VertexID % 4);
+  gl_Position = vec4(2.0, 2.0, 2.0, 1.0);
+  vA = vB = vec3(0.0);
+  vR = 0.0;
+  vColor = vNear = vFar = vec4(0.0);
+  if (i >= uCount) return;
+  Point pt = fetchPoint(i);
+  if ((pt.flags & kLast) != 0 && (pt.flags & kFirst) == 0) return;
+  vec3 a = (uView * vec4(pt.p, 1.0)).xyz;
+  vec3 b = (pt.flags & kLast) != 0 ? a : (uView * vec4(fetchPoint(i + 1).p, 1.0)).xyz;
+  vec2 ca, cb;
+  float ra, rb;
+  if (!sphereCircle(a, pt.r, ca, ra) || !sphereCircle(b, pt.r, cb, rb)) return;
+  vec2 e = length(cb - ca) > 1e-12 ? normalize(cb - ca) : vec2(1.0, 0.0), f = vec2(-e.y, e.x);
+  vec2 lo = min(vec2(dot(ca, e), dot(ca, f)) - ra, vec2(dot(cb, e), dot(cb, f)) - rb);
+  vec2 hi = max(vec2(dot(ca, e), dot(ca, f)) + ra, vec2(dot(cb, e), dot(cb, f)) + rb);
+  vec2 ef = mix(lo, hi, 0.5 * corner + 0.5);
+  vA = a;
+  vB = b;
+  vR = pt.r;
+  vColor = pt.color;
+  vec2 ndc = imageToNdc(ef.x * e + ef.y * f);
+  vNear = uProjInv * vec4(ndc, -1.0, 1.0);
+  vFar = uProjInv * vec4(ndc, 1.0, 1.0);
+  gl_Position = vec4(ndc, 0.0, 1.0);  // the depth comes from the fragment shader
+}
+)";
+
+// The capsule seen through this pixel: its nearest point's shading, normal and depth, as
+// kGeometryFsMain writes them for surfaces (so outlines and occlusion treat both alike).
+const char* kCapsuleFsMain = R"(
+noperspective in vec4 vNear;
+noperspective in vec4 vFar;
+flat in vec3 vA;
+flat in vec3 vB;
+flat in float vR;
+flat in vec4 vColor;
+uniform mat4 uProj;
+layout(location = 0) out vec4 outColor;
+layout(location = 1) out vec4 outNormalDepth;
+// Ray parameter of the first hit of o + t d (|d| = 1) with the capsule, or -1.
+float hitCapsule(vec3 o, vec3 d, vec3 a, vec3 b, float r) {
+  vec3 ba = b - a, oa = o - a;
+  float baba = dot(ba, ba), bard = dot(ba, d), baoa = dot(ba, oa), rdoa = dot(d, oa), oaoa = dot(oa, oa);
+  if (baba > 1e-12 * r * r) {
+    float qa = baba - bard * bard, qb = baba * rdoa - baoa * bard, qc = baba * oaoa - baoa * baoa - r * r * baba;
+    float h = qb * qb - qa * qc;
+    if (h < 0.0) return -1.0;
+    float t = (-qb - sqrt(h)) / qa;
+    float y = baoa + t * bard;
+    if (y > 0.0 && y < baba) return t;
+    oa = y <= 0.0 ? oa : o - b;  // the cap on that side
+  }
+  float hb = dot(d, oa), hc = dot(oa, oa) - r * r, h = hb * hb - hc;
+  return h < 0.0 ? -1.0 : -hb - sqrt(h);
+}
+void main() {
+  vec3 o = vNear.xyz / vNear.w, d = normalize(vFar.xyz / vFar.w - o);
+  // Start the ray just before the capsule, for float precision.
+  float reach = 0.5 * length(vB - vA) + vR;
+  float t0 = max(dot(0.5 * (vA + vB) - o, d) - 2.0 * reach, 0.0);
+  o += t0 * d;
+  float t = hitCapsule(o, d, vA, vB, vR);
+  if (t < 0.0) discard;
+  vec3 p = o + t * d;
+  vec3 ba = vB - vA;
+  float s = dot(ba, ba) > 0.0 ? clamp(dot(p - vA, ba) / dot(ba, ba), 0.0, 1.0) : 0.0;
+  vec3 n = normalize(p - vA - s * ba);
+  outColor = vec4(shade(n, normalize(-p), vColor.rgb), 1.0);
+  outNormalDepth = vec4(n, -p.z);
+  float z = uProj[2][2] * p.z + uProj[3][2], w = uProj[2][3] * p.z + uProj[3][3];  // clip z and w of p
+  if (z < -w) discard;  // before the near plane, where a mesh would be clipped
+  gl_FragDepth = 0.5 * z / w + 0.5;
+}
+)";
+
+// Camera-facing discs, a quad (4 vertices) a sample point; in pass 0 only those with an opaque
+// core (the quad just around it), in pass 1 only those with a translucent rim.
+const char* kBillboardMain = R"(
+uniform mat4 uView;
+uniform mat4 uProj;
+uniform int uPass;
+out vec2 vCorner;
+out vec4 vColor;
+out float vSoftness;
+void main() {
+  int i = uFirst + gl_InstanceID * uPerInstance + gl_VertexID / 4;
+  vCorner = cornerOf(gl_VertexID % 4);
+  gl_Position = vec4(2.0, 2.0, 2.0, 1.0);
+  vColor = vec4(0.0);
+  vSoftness = 0.0;
+  if (i >= uCount) return;
+  Point pt = fetchPoint(i);
+  bool core = pt.softness < 1.0 && pt.color.a >= 0.999, rim = pt.softness > 0.0 || pt.color.a < 0.999;
+  if (!(uPass == 0 ? core : rim)) return;
+  vColor = pt.color;
+  vSoftness = pt.softness;
+  if (uPass == 0) vCorner *= min(1.0, 1.02 * (1.0 - pt.softness));  // still in radii, as the fragment shader wants
+  vec4 p = uView * vec4(pt.p, 1.0);
+  p.xy += vCorner * pt.r;
+  gl_Position = uProj * p;
+}
+)";
+
+constexpr int kGlyphsPerInstance = 16384;  // quads: 65536 vertices, 16-bit indices
+
+std::string geometryFs() { return std::string("#version 330 core\n") + kShading + kGeometryFsMain; }
+std::string capsuleVs() { return std::string("#version 330 core\n") + kParticleCommon + kCapsuleMain; }
+std::string capsuleFs() { return std::string("#version 330 core\n") + kShading + kCapsuleFsMain; }
+std::string billboardVs() { return std::string("#version 330 core\n") + kParticleCommon + kBillboardMain; }
+
+// Opaque out to (1 - softness) of the radius, then linear to 0 at the radius (the bake's
+// brushCoverage). Pass 0 draws the opaque cores (writing depth), pass 1 blends the rest over
+// them, premultiplied.
+const char* kBillboardFs = R"(#version 330 core
+in vec2 vCorner;
+in vec4 vColor;
+in float vSoftness;
+uniform int uPass;
+layout(location = 0) out vec4 outColor;
+void main() {
+  float d = length(vCorner);
+  float hard = 1.0 - clamp(vSoftness, 0.0, 1.0);
+  float a = d <= hard ? 1.0 : (d >= 1.0 ? 0.0 : (1.0 - d) / (1.0 - hard));
+  a *= vColor.a;
+  bool opaque = a >= 0.999;
+  if (a <= 0.0 || opaque != (uPass == 0)) discard;
+  outColor = vec4(vColor.rgb * a, a);
 }
 )";
 
@@ -82,6 +306,8 @@ uniform sampler2D uColorTex;
 uniform sampler2D uNormalDepthTex;
 uniform sampler2D uGhostTex;
 uniform int uGhost;
+uniform sampler2D uParticleTex;  // premultiplied color particles, over everything else
+uniform int uParticles;
 uniform int uSuper;
 uniform float uRadius;
 uniform float uCreaseCos;
@@ -152,6 +378,10 @@ void main() {
         float dash = float(((p.x / cell) + (p.y / cell)) % 2);
         if (!onVisible && dash > 0.0) col = mix(col, vec3(0.2, 0.2, 0.25), 0.75 * ghostEdge(p));
       }
+      if (uParticles == 1) {
+        vec4 q = texelFetch(uParticleTex, p, 0);
+        col = col * (1.0 - q.a) + q.rgb;
+      }
       acc += col;
     }
   outColor = vec4(acc / float(uSuper * uSuper), 1.0);
@@ -199,6 +429,60 @@ void setMat(GLuint prog, const char* name, const Mat4& m) {
 
 void setColor(GLuint prog, const char* name, const Color& c) { glUniform4f(glGetUniformLocation(prog, name), c.r, c.g, c.b, c.a); }
 
+// A color grid's voxels, dense, x fastest (what glTexImage3D takes).
+std::vector<std::uint32_t> denseVoxels(const volume::ColorGrid& g) {
+  const volume::Index3 d = g.dims();
+  const std::size_t sx = std::size_t(d.x()), sxy = sx * std::size_t(d.y());
+  std::vector<std::uint32_t> out(sxy * std::size_t(d.z()));
+  constexpr int n = volume::ColorGrid::kBrickSize;
+  for (std::size_t b = 0; b < g.brickCount(); ++b) {
+    const volume::Index3 lo = g.brickCoord(b) * n;
+    const auto* data = g.brickData(b);
+    for (int k = lo.z(); k < std::min(d.z(), lo.z() + n); ++k)
+      for (int j = lo.y(); j < std::min(d.y(), lo.y() + n); ++j) {
+        std::uint32_t* row = out.data() + sxy * std::size_t(k) + sx * std::size_t(j);
+        for (int i = lo.x(); i < std::min(d.x(), lo.x() + n); ++i)
+          row[i] = data ? (*data)[std::size_t(volume::ColorGrid::voxelOffset(i, j, k))] : g.brickValue(b);
+      }
+  }
+  return out;
+}
+
+// One particle sample point as kParticleCommon's fetchPoint() reads it.
+struct PointRecord {
+  float position[3];
+  float radius;
+  float softness;
+  std::uint32_t flags;  // kFirstPoint, kLastPoint
+  std::uint32_t color;  // RGBA8, r in the low byte
+  std::uint32_t unused;
+};
+static_assert(sizeof(PointRecord) == 32);
+constexpr std::uint32_t kFirstPoint = 1, kLastPoint = 2;
+
+// Particle p's sample points in world space (as ParticleSet::worldPoints).
+void appendPoints(const model::ParticleSet& set, const model::Particle& p, std::vector<PointRecord>& out) {
+  const auto& shape = set.shapes[p.example];
+  const std::size_t n = shape.points.size();
+  const Eigen::Matrix3d rot = p.rotation.toRotationMatrix();
+  const std::uint32_t color = volume::packColor(p.color);
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec3 w = p.position + p.scale * (rot * shape.points[k]);
+    const std::uint32_t flags = (k == 0 ? kFirstPoint : 0) | (k + 1 == n ? kLastPoint : 0);
+    out.push_back(PointRecord{{float(w.x()), float(w.y()), float(w.z())}, float(0.5 * shape.width), float(shape.softness), flags, color, 0});
+  }
+}
+
+// The particle draws' index pattern: kGlyphsPerInstance quads.
+std::vector<std::uint16_t> quadPattern() {
+  std::vector<std::uint16_t> idx;
+  for (int g = 0; g < kGlyphsPerInstance; ++g) {
+    const int b = 4 * g;
+    for (int v : {b, b + 1, b + 3, b, b + 3, b + 2}) idx.push_back(std::uint16_t(v));
+  }
+  return idx;
+}
+
 }  // namespace
 
 struct Renderer::Impl {
@@ -217,19 +501,177 @@ struct Renderer::Impl {
     };
     std::vector<Draw> draws;
     std::vector<GLuint> textures;
+    int solid = -1;  // index into solids of the region's solid texture, or -1 (set by each setModel)
   };
-  GLuint geometryProgram = 0, compositeProgram = 0, emptyVao = 0;
+  // A region's solid texture as a 3D texture, nearest filtering, the background beyond it.
+  struct GpuSolid {
+    std::shared_ptr<const volume::SolidTexture> source;  // identity (and keeps the address unique)
+    GLuint texture = 0;
+    Eigen::Vector3f scale = Eigen::Vector3f::Zero(), offset = Eigen::Vector3f::Zero();  // world to texture coordinates
+  };
+  // A particle set's sample points (PointRecords) in buffer textures: one, unless the driver's
+  // buffer texture size makes it more (split between particles).
+  struct GpuParticles {
+    std::shared_ptr<const model::ParticleSet> source;
+    struct Chunk {
+      GLuint buffer = 0, texture = 0;
+      GLsizei points = 0;
+    };
+    std::vector<Chunk> chunks;
+  };
+  GLuint geometryProgram = 0, compositeProgram = 0, capsuleProgram = 0, billboardProgram = 0, emptyVao = 0;
   GLuint fbo = 0, colorTex = 0, normalTex = 0, depthRb = 0;
   GLuint ghostFbo = 0, ghostColorTex = 0, ghostTex = 0, ghostDepthRb = 0;
+  GLuint particleFbo = 0, particleTex = 0;  // billboards, over the main depth buffer
+  GLuint quadVao = 0, quadEbo = 0;  // the particle draws' index pattern
   int fboW = 0, fboH = 0;
   std::vector<GpuMesh> meshes;
   std::vector<GpuMesh> ghosts;  // whole solids of regions with deactivated parts
+  std::vector<GpuSolid> solids;
+  std::vector<GpuParticles> particleSets;  // of the visible regions
+  UploadCounts counts;
 
   void release(GpuMesh& m) {
     if (!m.textures.empty()) glDeleteTextures(GLsizei(m.textures.size()), m.textures.data());
     m.textures.clear();
     glDeleteBuffers(1, &m.vbo);
     glDeleteVertexArrays(1, &m.vao);
+  }
+  void release(GpuSolid& s) {
+    glDeleteTextures(1, &s.texture);
+    s.texture = 0;
+  }
+  void release(GpuParticles& p) {
+    for (auto& c : p.chunks) {
+      glDeleteTextures(1, &c.texture);
+      glDeleteBuffers(1, &c.buffer);
+    }
+    p.chunks.clear();
+  }
+
+  GpuSolid uploadSolid(std::shared_ptr<const volume::SolidTexture> solid) {
+    const volume::ColorGrid& g = solid->grid;
+    const volume::Index3 d = g.dims();
+    GLint maxSize = 0;
+    glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &maxSize);
+    if (d.maxCoeff() > maxSize)
+      throw Error(ErrorCode::Unsupported, "solid texture of " + std::to_string(d.maxCoeff()) + " voxels along an axis exceeds this OpenGL driver's 3D texture size " +
+                                              std::to_string(maxSize));
+    const std::vector<std::uint32_t> voxels = denseVoxels(g);
+    GpuSolid s;
+    s.source = std::move(solid);
+    glGenTextures(1, &s.texture);
+    glBindTexture(GL_TEXTURE_3D, s.texture);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    glTexImage3D(GL_TEXTURE_3D, 0, GL_RGBA8, d.x(), d.y(), d.z(), 0, GL_RGBA, GL_UNSIGNED_INT_8_8_8_8_REV, voxels.data());
+    glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_3D, GL_TEXTURE_MAX_LEVEL, 0);
+    for (GLenum wrap : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R}) glTexParameteri(GL_TEXTURE_3D, wrap, GL_CLAMP_TO_BORDER);
+    const Color bg = volume::unpackColor(g.background());
+    const float border[4] = {bg.r, bg.g, bg.b, bg.a};
+    glTexParameterfv(GL_TEXTURE_3D, GL_TEXTURE_BORDER_COLOR, border);
+    glBindTexture(GL_TEXTURE_3D, 0);
+    // Voxel (i, j, k) has its center at origin + voxelSize * (i, j, k) and covers texture
+    // coordinates [i, i + 1) / dims: nearest filtering then picks the voxel SolidTexture::sample does.
+    const auto& t = g.transform();
+    for (int a = 0; a < 3; ++a) {
+      s.scale[a] = float(1.0 / (t.voxelSize * d[a]));
+      s.offset[a] = float((0.5 - t.origin[a] / t.voxelSize) / d[a]);
+    }
+    ++counts.solidTextures;
+    return s;
+  }
+
+  GpuParticles uploadParticles(std::shared_ptr<const model::ParticleSet> set) {
+    GLint maxTexels = 0;
+    glGetIntegerv(GL_MAX_TEXTURE_BUFFER_SIZE, &maxTexels);
+    const std::size_t perChunk = std::max<std::size_t>(1, std::size_t(maxTexels) / 2);
+    GpuParticles g;
+    g.source = std::move(set);
+    const model::ParticleSet& ps = *g.source;
+    std::vector<PointRecord> records;
+    auto flush = [&] {
+      if (records.empty()) return;
+      GpuParticles::Chunk c;
+      glGenBuffers(1, &c.buffer);
+      glBindBuffer(GL_TEXTURE_BUFFER, c.buffer);
+      glBufferData(GL_TEXTURE_BUFFER, GLsizeiptr(records.size() * sizeof(PointRecord)), records.data(), GL_STATIC_DRAW);
+      glGenTextures(1, &c.texture);
+      glBindTexture(GL_TEXTURE_BUFFER, c.texture);
+      glTexBuffer(GL_TEXTURE_BUFFER, GL_RGBA32UI, c.buffer);
+      glBindTexture(GL_TEXTURE_BUFFER, 0);
+      glBindBuffer(GL_TEXTURE_BUFFER, 0);
+      c.points = GLsizei(records.size());
+      g.chunks.push_back(c);
+      records.clear();
+    };
+    for (const auto& p : ps.particles) {
+      if (p.example >= ps.shapes.size() || ps.shapes[p.example].points.empty()) continue;
+      if (!records.empty() && records.size() + ps.shapes[p.example].points.size() > perChunk) flush();
+      appendPoints(ps, p, records);
+    }
+    flush();
+    ++counts.particleSets;
+    return g;
+  }
+
+  // The index pattern the particle draws share (the vertices come from gl_VertexID).
+  void makeQuadPattern() {
+    const std::vector<std::uint16_t> quads = quadPattern();
+    glGenVertexArrays(1, &quadVao);
+    glBindVertexArray(quadVao);
+    glGenBuffers(1, &quadEbo);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, quadEbo);  // part of the vertex array
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(quads.size() * sizeof(std::uint16_t)), quads.data(), GL_STATIC_DRAW);
+    glBindVertexArray(0);
+  }
+
+  // Draws a quad glyph for every particle point with `program` (current).
+  void drawParticleBatches(GLuint program) {
+    constexpr int perInstance = kGlyphsPerInstance, indicesPerGlyph = 6;
+    glBindVertexArray(quadVao);
+    glUniform1i(glGetUniformLocation(program, "uPoints"), 6);
+    glUniform1i(glGetUniformLocation(program, "uPerInstance"), perInstance);
+    const GLint count = glGetUniformLocation(program, "uCount"), first = glGetUniformLocation(program, "uFirst");
+    glActiveTexture(GL_TEXTURE6);
+    for (const auto& p : particleSets)
+      for (const auto& c : p.chunks) {
+        glBindTexture(GL_TEXTURE_BUFFER, c.texture);
+        glUniform1i(count, c.points);
+        const GLsizei full = c.points / perInstance, rest = c.points % perInstance;
+        glUniform1i(first, 0);
+        if (full > 0) glDrawElementsInstanced(GL_TRIANGLES, perInstance * indicesPerGlyph, GL_UNSIGNED_SHORT, nullptr, full);
+        glUniform1i(first, full * perInstance);
+        if (rest > 0) glDrawElements(GL_TRIANGLES, rest * indicesPerGlyph, GL_UNSIGNED_SHORT, nullptr);
+      }
+    glBindTexture(GL_TEXTURE_BUFFER, 0);
+    glActiveTexture(GL_TEXTURE0);
+    glBindVertexArray(0);
+  }
+
+  // Moves the cached entry with this source from `cache` to `next` (uploading it when there is
+  // none) and returns its index in `next`. `upload` makes an entry from the source.
+  template <class Gpu, class Source, class Upload>
+  static int reuseOrUpload(const std::shared_ptr<const Source>& source, std::vector<Gpu>& cache, std::vector<Gpu>& next, Upload upload) {
+    for (std::size_t k = 0; k < next.size(); ++k)
+      if (next[k].source == source) return int(k);
+    auto it = std::find_if(cache.begin(), cache.end(), [&](const Gpu& g) { return g.source == source; });
+    if (it != cache.end()) {
+      next.push_back(std::move(*it));
+      *it = Gpu{};  // moved: nothing left to release
+    } else {
+      next.push_back(upload(source));
+    }
+    return int(next.size() - 1);
+  }
+
+  // Replaces `cache` by `next`, releasing what was not carried over.
+  template <class Gpu>
+  void replaceCache(std::vector<Gpu>& cache, std::vector<Gpu>&& next) {
+    for (auto& g : cache)
+      if (g.source) release(g);
+    cache = std::move(next);
   }
 
   GpuMesh upload(const model::Region& r) {
@@ -321,36 +763,43 @@ struct Renderer::Impl {
     glEnableVertexAttribArray(3);
     glVertexAttribPointer(3, 2, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(10 * sizeof(float)));
     glBindVertexArray(0);
+    ++counts.surfaces;
     return g;
   }
 
   void releaseFbos() {
-    for (GLuint* f : {&fbo, &ghostFbo}) glDeleteFramebuffers(1, f);
-    for (GLuint* t : {&colorTex, &normalTex, &ghostColorTex, &ghostTex}) glDeleteTextures(1, t);
+    for (GLuint* f : {&fbo, &ghostFbo, &particleFbo}) glDeleteFramebuffers(1, f);
+    for (GLuint* t : {&colorTex, &normalTex, &ghostColorTex, &ghostTex, &particleTex}) glDeleteTextures(1, t);
     for (GLuint* r : {&depthRb, &ghostDepthRb}) glDeleteRenderbuffers(1, r);
-    fbo = ghostFbo = 0;
+    fbo = ghostFbo = particleFbo = 0;
   }
 
   // A color + normal/depth target with its own depth buffer.
   void makeTarget(int w, int h, GLuint& target, GLuint& color, GLuint& normal, GLuint& depth) {
     glGenFramebuffers(1, &target);
     glBindFramebuffer(GL_FRAMEBUFFER, target);
-    auto makeTex = [&](GLuint& tex, GLint internal, GLenum format, GLenum type, GLenum attachment) {
-      glGenTextures(1, &tex);
-      glBindTexture(GL_TEXTURE_2D, tex);
-      glTexImage2D(GL_TEXTURE_2D, 0, internal, w, h, 0, format, type, nullptr);
-      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-      glFramebufferTexture2D(GL_FRAMEBUFFER, attachment, GL_TEXTURE_2D, tex, 0);
-    };
-    makeTex(color, GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, GL_COLOR_ATTACHMENT0);
-    makeTex(normal, GL_RGBA32F, GL_RGBA, GL_FLOAT, GL_COLOR_ATTACHMENT1);
+    makeTex(w, h, color, GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, GL_COLOR_ATTACHMENT0);
+    makeTex(w, h, normal, GL_RGBA32F, GL_RGBA, GL_FLOAT, GL_COLOR_ATTACHMENT1);
     glGenRenderbuffers(1, &depth);
     glBindRenderbuffer(GL_RENDERBUFFER, depth);
     glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, w, h);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
     const GLenum bufs[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
     glDrawBuffers(2, bufs);
+    checkTarget();
+  }
+
+  // A w x h texture, nearest filtering, attached to the bound framebuffer.
+  static void makeTex(int w, int h, GLuint& tex, GLint internal, GLenum format, GLenum type, GLenum attachment) {
+    glGenTextures(1, &tex);
+    glBindTexture(GL_TEXTURE_2D, tex);
+    glTexImage2D(GL_TEXTURE_2D, 0, internal, w, h, 0, format, type, nullptr);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, attachment, GL_TEXTURE_2D, tex, 0);
+  }
+
+  static void checkTarget() {
     if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
       throw Error(ErrorCode::Unsupported, "offscreen framebuffer is incomplete on this OpenGL driver");
   }
@@ -362,32 +811,171 @@ struct Renderer::Impl {
     fboH = h;
     makeTarget(w, h, fbo, colorTex, normalTex, depthRb);
     makeTarget(w, h, ghostFbo, ghostColorTex, ghostTex, ghostDepthRb);
+    // Billboards: their own color, the surfaces' depth (tested, so surfaces in front hide them).
+    glGenFramebuffers(1, &particleFbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, particleFbo);
+    makeTex(w, h, particleTex, GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, GL_COLOR_ATTACHMENT0);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depthRb);
+    checkTarget();
   }
+
+  void setCamera(GLuint program, const geometry::Camera& camera) {
+    glUseProgram(program);
+    setMat(program, "uView", camera.viewMatrix());
+    setMat(program, "uProj", camera.projectionMatrix());
+  }
+
+  void drawSurfaces(const geometry::Camera& camera, const RenderOptions& options);
+  void drawParticleMeshes(const geometry::Camera& camera, const RenderOptions& options);
+  void drawGhosts();
+  void drawBillboards(const geometry::Camera& camera);
+  void composite(const geometry::Camera& camera, const RenderOptions& options, int ss, bool ghosts, bool billboards, unsigned targetFbo);
 };
+
+void Renderer::Impl::drawSurfaces(const geometry::Camera& camera, const RenderOptions& options) {
+  GLuint gp = geometryProgram;
+  setCamera(gp, camera);
+  glUniform1i(glGetUniformLocation(gp, "uToon"), options.toon ? 1 : 0);
+  setColor(gp, "uColor", Color{1, 1, 1, 1});  // colors are baked into the vertices
+  glUniform1i(glGetUniformLocation(gp, "uTex"), 3);
+  glUniform1i(glGetUniformLocation(gp, "uSolidTex"), 5);
+  for (const auto& m : meshes) {
+    const GpuSolid* solid = m.solid >= 0 ? &solids[std::size_t(m.solid)] : nullptr;
+    glUniform1i(glGetUniformLocation(gp, "uSolid"), solid ? 1 : 0);
+    if (solid) {
+      glActiveTexture(GL_TEXTURE5);
+      glBindTexture(GL_TEXTURE_3D, solid->texture);
+      glUniform3fv(glGetUniformLocation(gp, "uSolidScale"), 1, solid->scale.data());
+      glUniform3fv(glGetUniformLocation(gp, "uSolidOffset"), 1, solid->offset.data());
+    }
+    glActiveTexture(GL_TEXTURE3);
+    glBindVertexArray(m.vao);
+    for (const auto& d : m.draws) {
+      glUniform1i(glGetUniformLocation(gp, "uTextured"), d.texture ? 1 : 0);
+      glBindTexture(GL_TEXTURE_2D, d.texture);
+      glDrawArrays(GL_TRIANGLES, d.first, d.count);
+    }
+  }
+  glUniform1i(glGetUniformLocation(gp, "uTextured"), 0);
+  glUniform1i(glGetUniformLocation(gp, "uSolid"), 0);
+  glActiveTexture(GL_TEXTURE5);
+  glBindTexture(GL_TEXTURE_3D, 0);
+  glActiveTexture(GL_TEXTURE0);
+  glBindVertexArray(0);
+}
+
+// Opaque capsules into the surfaces' buffers: shaded, outlined and depth-tested like them.
+void Renderer::Impl::drawParticleMeshes(const geometry::Camera& camera, const RenderOptions& options) {
+  GLuint cp = capsuleProgram;
+  setCamera(cp, camera);
+  const Eigen::Matrix4f projInv = camera.projectionMatrix().cast<float>().inverse();
+  glUniformMatrix4fv(glGetUniformLocation(cp, "uProjInv"), 1, GL_FALSE, projInv.data());
+  glUniform1i(glGetUniformLocation(cp, "uToon"), options.toon ? 1 : 0);
+  drawParticleBatches(cp);
+}
+
+void Renderer::Impl::drawGhosts() {
+  glBindFramebuffer(GL_FRAMEBUFFER, ghostFbo);
+  const float zero[4] = {0, 0, 0, 0};
+  glClearBufferfv(GL_COLOR, 0, zero);
+  glClearBufferfv(GL_COLOR, 1, zero);
+  glClear(GL_DEPTH_BUFFER_BIT);
+  glUseProgram(geometryProgram);  // its camera and uniforms are still those of drawSurfaces()
+  for (const auto& m : ghosts) {
+    glBindVertexArray(m.vao);
+    glDrawArrays(GL_TRIANGLES, 0, m.indexCount);
+  }
+  glBindVertexArray(0);
+}
+
+// Billboards over the surfaces' depth: first the opaque cores (writing depth, so nearer cores
+// hide farther ones whatever their order), then the soft rims blended over them without
+// writing depth. The surfaces' depth hides particles behind a surface.
+void Renderer::Impl::drawBillboards(const geometry::Camera& camera) {
+  glBindFramebuffer(GL_FRAMEBUFFER, particleFbo);
+  const float zero[4] = {0, 0, 0, 0};
+  glClearBufferfv(GL_COLOR, 0, zero);
+  GLuint bp = billboardProgram;
+  setCamera(bp, camera);
+  for (int pass = 0; pass < 2; ++pass) {
+    glUniform1i(glGetUniformLocation(bp, "uPass"), pass);
+    glDepthMask(pass == 0 ? GL_TRUE : GL_FALSE);
+    if (pass == 1) {
+      glEnable(GL_BLEND);
+      glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    }
+    drawParticleBatches(bp);
+  }
+  glDisable(GL_BLEND);
+  glDepthMask(GL_TRUE);
+}
+
+void Renderer::Impl::composite(const geometry::Camera& camera, const RenderOptions& options, int ss, bool ghostLines, bool billboards,
+                               unsigned targetFbo) {
+  glBindFramebuffer(GL_FRAMEBUFFER, targetFbo);
+  glViewport(0, 0, camera.width, camera.height);
+  glDisable(GL_DEPTH_TEST);
+  GLuint cp = compositeProgram;
+  glUseProgram(cp);
+  const GLuint inputs[4] = {colorTex, normalTex, ghostTex, particleTex};
+  for (int k = 0; k < 4; ++k) {
+    glActiveTexture(GLenum(GL_TEXTURE0 + k));
+    glBindTexture(GL_TEXTURE_2D, inputs[k]);
+  }
+  glUniform1i(glGetUniformLocation(cp, "uColorTex"), 0);
+  glUniform1i(glGetUniformLocation(cp, "uNormalDepthTex"), 1);
+  glUniform1i(glGetUniformLocation(cp, "uGhostTex"), 2);
+  glUniform1i(glGetUniformLocation(cp, "uParticleTex"), 3);
+  glUniform1i(glGetUniformLocation(cp, "uGhost"), ghostLines ? 1 : 0);
+  glUniform1i(glGetUniformLocation(cp, "uParticles"), billboards ? 1 : 0);
+  glUniform1i(glGetUniformLocation(cp, "uSuper"), ss);
+  glUniform1f(glGetUniformLocation(cp, "uRadius"), std::clamp(options.lineWidthPx, 0.5f, 8.0f) * float(ss) * 0.5f);
+  glUniform1f(glGetUniformLocation(cp, "uCreaseCos"), std::cos(options.creaseAngleDeg * float(M_PI) / 180.0f));
+  glUniform1i(glGetUniformLocation(cp, "uLines"), options.silhouettes ? 1 : 0);
+  setColor(cp, "uBgTop", options.backgroundTop);
+  setColor(cp, "uBgBottom", options.backgroundBottom);
+  glUniform2f(glGetUniformLocation(cp, "uOutSize"), float(camera.width), float(camera.height));
+  glBindVertexArray(emptyVao);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glBindVertexArray(0);
+  glActiveTexture(GL_TEXTURE0);
+}
 
 Renderer::Renderer() : mImpl(std::make_unique<Impl>()) {
   const auto* version = reinterpret_cast<const char*>(glGetString(GL_VERSION));
   if (!version) throw Error(ErrorCode::Unsupported, "no current OpenGL context");
   if (epoxy_gl_version() < 33)
     throw Error(ErrorCode::Unsupported, std::string("OpenGL 3.3 is required, the context offers ") + version);
-  mImpl->geometryProgram = link(kGeometryVs, kGeometryFs);
+  mImpl->geometryProgram = link(kGeometryVs, geometryFs().c_str());
   mImpl->compositeProgram = link(kCompositeVs, kCompositeFs);
+  mImpl->capsuleProgram = link(capsuleVs().c_str(), capsuleFs().c_str());
+  mImpl->billboardProgram = link(billboardVs().c_str(), kBillboardFs);
   glGenVertexArrays(1, &mImpl->emptyVao);
+  mImpl->makeQuadPattern();
 }
 
 Renderer::~Renderer() {
   for (auto& m : mImpl->meshes) mImpl->release(m);
   for (auto& m : mImpl->ghosts) mImpl->release(m);
+  for (auto& s : mImpl->solids) mImpl->release(s);
+  for (auto& p : mImpl->particleSets) mImpl->release(p);
   if (mImpl->fbo) mImpl->releaseFbos();
-  glDeleteVertexArrays(1, &mImpl->emptyVao);
-  glDeleteProgram(mImpl->geometryProgram);
-  glDeleteProgram(mImpl->compositeProgram);
+  glDeleteBuffers(1, &mImpl->quadEbo);
+  for (GLuint* v : {&mImpl->emptyVao, &mImpl->quadVao}) glDeleteVertexArrays(1, v);
+  for (GLuint p : {mImpl->geometryProgram, mImpl->compositeProgram, mImpl->capsuleProgram, mImpl->billboardProgram}) glDeleteProgram(p);
 }
 
 void Renderer::setModel(const model::Model& model) {
   std::vector<Impl::GpuMesh> next;
+  std::vector<Impl::GpuSolid> solids;
+  std::vector<Impl::GpuParticles> particleSets;
+  auto uploadSolid = [&](const auto& s) { return mImpl->uploadSolid(s); };
+  auto uploadParticles = [&](const auto& p) { return mImpl->uploadParticles(p); };
   for (const auto& r : model.regions()) {
-    if (!r.visible || r.deactivated || !r.surface || r.surface->empty()) continue;
+    if (!r.visible || r.deactivated) continue;
+    if (const auto set = r.derived.get<model::ParticleSet>())
+      Impl::reuseOrUpload(set, mImpl->particleSets, particleSets, uploadParticles);
+    if (!r.surface || r.surface->empty()) continue;
     auto it = std::find_if(mImpl->meshes.begin(), mImpl->meshes.end(), [&](const Impl::GpuMesh& g) {
       if (g.source != r.surface.get() || !(g.color == r.material.color) || g.groupColors != r.groupColors) return false;
       if (g.images.size() != r.groupTextures.size()) return false;
@@ -403,10 +991,14 @@ void Renderer::setModel(const model::Model& model) {
     } else {
       next.push_back(mImpl->upload(r));
     }
+    const auto solid = r.derived.get<volume::SolidTexture>();
+    next.back().solid = solid ? Impl::reuseOrUpload(solid, mImpl->solids, solids, uploadSolid) : -1;
   }
   for (auto& m : mImpl->meshes)
     if (m.vao) mImpl->release(m);
   mImpl->meshes = std::move(next);
+  mImpl->replaceCache(mImpl->solids, std::move(solids));
+  mImpl->replaceCache(mImpl->particleSets, std::move(particleSets));
   // Ghosts change only with deactivation; re-upload them when they do.
   std::vector<Impl::GpuMesh> ghosts;
   for (const auto& r : model.regions()) {
@@ -441,69 +1033,25 @@ void Renderer::draw(const geometry::Camera& camera, const RenderOptions& options
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
   glDisable(GL_CULL_FACE);
+  glDisable(GL_BLEND);
   const float zero[4] = {0, 0, 0, 0};
   glClearBufferfv(GL_COLOR, 0, zero);
   glClearBufferfv(GL_COLOR, 1, zero);
   glClear(GL_DEPTH_BUFFER_BIT);
-  GLuint gp = mImpl->geometryProgram;
-  glUseProgram(gp);
-  setMat(gp, "uView", camera.viewMatrix());
-  setMat(gp, "uProj", camera.projectionMatrix());
-  glUniform1i(glGetUniformLocation(gp, "uToon"), options.toon ? 1 : 0);
-  setColor(gp, "uColor", Color{1, 1, 1, 1});  // colors are baked into the vertices
-  glUniform1i(glGetUniformLocation(gp, "uTex"), 3);
-  glActiveTexture(GL_TEXTURE3);
-  for (const auto& m : mImpl->meshes) {
-    glBindVertexArray(m.vao);
-    for (const auto& d : m.draws) {
-      glUniform1i(glGetUniformLocation(gp, "uTextured"), d.texture ? 1 : 0);
-      glBindTexture(GL_TEXTURE_2D, d.texture);
-      glDrawArrays(GL_TRIANGLES, d.first, d.count);
-    }
-  }
-  glUniform1i(glGetUniformLocation(gp, "uTextured"), 0);
-  glActiveTexture(GL_TEXTURE0);
-  glBindVertexArray(0);
+  mImpl->drawSurfaces(camera, options);
+  const bool anyParticles = std::any_of(mImpl->particleSets.begin(), mImpl->particleSets.end(), [](const auto& p) { return !p.chunks.empty(); });
+  if (anyParticles && options.particles == ParticleDisplay::Meshes) mImpl->drawParticleMeshes(camera, options);
+  const bool billboards = anyParticles && options.particles == ParticleDisplay::Billboards;
+  if (billboards) mImpl->drawBillboards(camera);
   const bool ghosts = !mImpl->ghosts.empty() && options.silhouettes;
   if (ghosts) {
-    glBindFramebuffer(GL_FRAMEBUFFER, mImpl->ghostFbo);
-    glClearBufferfv(GL_COLOR, 0, zero);
-    glClearBufferfv(GL_COLOR, 1, zero);
-    glClear(GL_DEPTH_BUFFER_BIT);
-    for (const auto& m : mImpl->ghosts) {
-      glBindVertexArray(m.vao);
-      glDrawArrays(GL_TRIANGLES, 0, m.indexCount);
-    }
-    glBindVertexArray(0);
+    mImpl->setCamera(mImpl->geometryProgram, camera);
+    mImpl->drawGhosts();
   }
-
-  glBindFramebuffer(GL_FRAMEBUFFER, targetFbo);
-  glViewport(0, 0, camera.width, camera.height);
-  glDisable(GL_DEPTH_TEST);
-  GLuint cp = mImpl->compositeProgram;
-  glUseProgram(cp);
-  glActiveTexture(GL_TEXTURE0);
-  glBindTexture(GL_TEXTURE_2D, mImpl->colorTex);
-  glActiveTexture(GL_TEXTURE1);
-  glBindTexture(GL_TEXTURE_2D, mImpl->normalTex);
-  glActiveTexture(GL_TEXTURE2);
-  glBindTexture(GL_TEXTURE_2D, mImpl->ghostTex);
-  glUniform1i(glGetUniformLocation(cp, "uColorTex"), 0);
-  glUniform1i(glGetUniformLocation(cp, "uNormalDepthTex"), 1);
-  glUniform1i(glGetUniformLocation(cp, "uGhostTex"), 2);
-  glUniform1i(glGetUniformLocation(cp, "uGhost"), ghosts ? 1 : 0);
-  glUniform1i(glGetUniformLocation(cp, "uSuper"), ss);
-  glUniform1f(glGetUniformLocation(cp, "uRadius"), std::clamp(options.lineWidthPx, 0.5f, 8.0f) * float(ss) * 0.5f);
-  glUniform1f(glGetUniformLocation(cp, "uCreaseCos"), std::cos(options.creaseAngleDeg * float(M_PI) / 180.0f));
-  glUniform1i(glGetUniformLocation(cp, "uLines"), options.silhouettes ? 1 : 0);
-  setColor(cp, "uBgTop", options.backgroundTop);
-  setColor(cp, "uBgBottom", options.backgroundBottom);
-  glUniform2f(glGetUniformLocation(cp, "uOutSize"), float(camera.width), float(camera.height));
-  glBindVertexArray(mImpl->emptyVao);
-  glDrawArrays(GL_TRIANGLES, 0, 3);
-  glBindVertexArray(0);
-  glActiveTexture(GL_TEXTURE0);
+  mImpl->composite(camera, options, ss, ghosts, billboards, targetFbo);
 }
+
+UploadCounts Renderer::uploads() const { return mImpl->counts; }
 
 io::Image Renderer::renderImage(const geometry::Camera& camera, const RenderOptions& options) {
   camera.validate();

@@ -2,7 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <cstdio>
+
 #include "cutaway/geometry/primitives.h"
+#include "cutaway/model/document.h"
+#include "cutaway/model/operation.h"
+#include "cutaway/model/particles.h"
+#include "cutaway/volume/color_grid.h"
 
 using namespace cutaway;
 
@@ -108,4 +115,242 @@ TEST(Renderer, GroupTexturesAreDrawn) {
   io::Image img = render::renderHeadless(m, cam);
   const auto* c = img.pixel(32, 32);
   EXPECT_GT(c[2], c[0] + 60) << "the top face shows the blue texture, not the yellow material";
+}
+
+namespace {
+// A solid texture over [-1.1, 1.1]^3 (voxel 0.05): red where x < 0, blue where x >= 0, white
+// beyond the grid.
+std::shared_ptr<const volume::SolidTexture> redBlueTexture() {
+  auto t = std::make_shared<volume::SolidTexture>();
+  const int n = 44;
+  t->grid = volume::ColorGrid(volume::Index3(n, n, n), volume::packColor(Color{1, 1, 1, 1}),
+                              volume::GridTransform{Vec3::Constant(-1.075), 0.05});
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i)
+        t->grid.set(i, j, k, volume::packColor(t->grid.transform().toWorld(Vec3(i, j, k)).x() < 0 ? Color{1, 0, 0, 1} : Color{0, 0, 1, 1}));
+  return t;
+}
+
+// The unit sphere cut open by the plane z = 0 (the half z > 0 removed), seen from +z: the cap
+// faces the camera.
+model::Model cutSphere(Color c) {
+  model::Model m = sphereModel(c);
+  model::applyOperation(m, model::Operation{"plane_cut", {}, std::nullopt, {{"planes", {{0, 0, 1, 0}}}}});
+  return m;
+}
+
+// A particle set of one-point (dab) and two-point (stroke) examples.
+model::ParticleSet particles(const std::vector<std::pair<Vec3, int>>& placed, const Color& color, double softness = 0) {
+  model::ParticleSet s;
+  s.shapes.push_back({{Vec3::Zero()}, 0.3, softness});
+  s.shapes.push_back({{Vec3(-0.3, 0, 0), Vec3(0.3, 0, 0)}, 0.2, softness});
+  for (const auto& [at, example] : placed) {
+    model::Particle p;
+    p.position = at;
+    p.color = color;
+    p.example = std::uint32_t(example);
+    s.particles.push_back(p);
+  }
+  return s;
+}
+
+const std::uint8_t* pixelAt(const io::Image& img, const geometry::Camera& cam, const Vec3& world) {
+  const Vec3 s = cam.project(world);
+  return img.pixel(int(s.x()), int(s.y()));
+}
+}  // namespace
+
+TEST(Renderer, SolidTextureColorsTheCutFace) {
+  model::Model m = cutSphere(Color{0.3f, 0.8f, 0.3f, 1});
+  const geometry::Camera cam = geometry::Camera::framing(Vec3(-1, -1, -1), Vec3(1, 1, 1), 0, 0, 160, 160);  // from +z
+  const Vec3 left(-0.5, 0.2, 0), right(0.5, -0.2, 0);
+  const io::Image plain = render::renderHeadless(m, cam);
+  for (const Vec3& p : {left, right}) {
+    const auto* c = pixelAt(plain, cam, p);
+    EXPECT_GT(c[1], c[0] + 40) << "untextured, the cap shows the green material";
+  }
+  m.region("ball").derived.set(redBlueTexture());
+  const io::Image img = render::renderHeadless(m, cam);
+  const auto* l = pixelAt(img, cam, left);
+  const auto* r = pixelAt(img, cam, right);
+  EXPECT_GT(l[0], l[1] + 80) << "the painted interior is red where x < 0";
+  EXPECT_GT(l[0], l[2] + 80);
+  EXPECT_GT(r[2], r[0] + 80) << "and blue where x > 0";
+  EXPECT_GT(r[2], r[1] + 80);
+  // The outer wall takes the texture too: from behind (-z) the sphere's skin is red and blue.
+  const geometry::Camera back = geometry::Camera::framing(Vec3(-1, -1, -1), Vec3(1, 1, 1), 180, 0, 160, 160);
+  const io::Image skin = render::renderHeadless(m, back);
+  const auto* sl = pixelAt(skin, back, Vec3(-0.5, 0, -0.8));
+  const auto* sr = pixelAt(skin, back, Vec3(0.5, 0, -0.8));
+  EXPECT_GT(sl[0], sl[2] + 60);
+  EXPECT_GT(sr[2], sr[0] + 60);
+}
+
+TEST(Renderer, SolidTextureIsSampledAtTheNearestVoxel) {
+  // A box's front face (z = 1) over a checker of red, green and blue voxels 0.2 wide; points a
+  // third of a voxel off each center show that voxel's color, as SolidTexture::sample gives it.
+  auto t = std::make_shared<volume::SolidTexture>();
+  t->grid = volume::ColorGrid(volume::Index3(12, 12, 12), 0, volume::GridTransform{Vec3::Constant(-1.05), 0.2});
+  const Color rgb[3] = {{1, 0, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 1}};
+  for (int k = 0; k < 12; ++k)
+    for (int j = 0; j < 12; ++j)
+      for (int i = 0; i < 12; ++i) t->grid.set(i, j, k, volume::packColor(rgb[(i + 2 * j + k) % 3]));
+  model::Model m;
+  model::Region r;
+  r.name = "box";
+  r.surface = std::make_shared<const geometry::Mesh>(geometry::makeBox(Vec3(2, 2, 2)));
+  r.derived.set(std::shared_ptr<const volume::SolidTexture>(t));
+  m.add(r);
+  const geometry::Camera cam = geometry::Camera::framing(Vec3(-1, -1, -1), Vec3(1, 1, 1), 0, 0, 240, 240);
+  render::RenderOptions opt;
+  opt.silhouettes = false;
+  const io::Image img = render::renderHeadless(m, cam, opt);
+  int checked = 0;
+  for (int j = 1; j < 10; ++j)
+    for (int i = 1; i < 10; ++i)
+      for (const Vec2 off : {Vec2(0.3, 0.3), Vec2(-0.3, 0.3), Vec2(0.3, -0.3), Vec2(-0.3, -0.3)}) {
+        const Vec3 w(-1.05 + 0.2 * (i + off.x()), -1.05 + 0.2 * (j + off.y()), 1.0);
+        const Color want = volume::unpackColor(t->sample(w));
+        const auto* c = pixelAt(img, cam, w);
+        const int channel = want.r > 0.5f ? 0 : want.g > 0.5f ? 1 : 2;
+        EXPECT_GT(c[channel], c[(channel + 1) % 3] + 60) << "at " << w.transpose();
+        EXPECT_GT(c[channel], c[(channel + 2) % 3] + 60) << "at " << w.transpose();
+        ++checked;
+      }
+  EXPECT_EQ(checked, 324);
+}
+
+TEST(Renderer, GroupTextureWinsOverSolidTexture) {
+  geometry::Mesh box = geometry::makeBox(Vec3(1, 1, 1));
+  box.groups.assign(box.triangles.size(), 0);
+  for (std::size_t t = 0; t < box.triangles.size(); ++t) {
+    bool top = true;
+    for (auto v : box.triangles[t]) top = top && box.positions[v].y() > 0.49;
+    if (top) box.groups[t] = 1;
+  }
+  auto green = std::make_shared<io::Image>(2, 2);
+  for (int i = 0; i < 4; ++i) green->rgba[std::size_t(4 * i + 1)] = 255, green->rgba[std::size_t(4 * i + 3)] = 255;
+  model::Model m;
+  model::Region r;
+  r.name = "box";
+  r.surface = std::make_shared<const geometry::Mesh>(box);
+  r.groupTextures.push_back(model::GroupTexture{1, green, Vec3(0, 0.5, 0), Vec3::UnitX(), Vec3::UnitZ(), Vec2(-0.5, -0.5), Vec2(0.5, 0.5)});
+  r.derived.set(redBlueTexture());
+  m.add(r);
+  const geometry::Camera top = geometry::Camera::framing(Vec3(-0.5, -0.5, -0.5), Vec3(0.5, 0.5, 0.5), 0, 90, 64, 64);
+  const auto* t = pixelAt(render::renderHeadless(m, top), top, Vec3(-0.25, 0.5, 0));
+  EXPECT_GT(t[1], t[0] + 60) << "the top face keeps its green cap texture";
+  const geometry::Camera front = geometry::Camera::framing(Vec3(-0.5, -0.5, -0.5), Vec3(0.5, 0.5, 0.5), 0, 0, 64, 64);
+  const auto* f = pixelAt(render::renderHeadless(m, front), front, Vec3(-0.25, 0, 0.5));
+  EXPECT_GT(f[0], f[1] + 60) << "the untextured front face shows the solid texture's red";
+}
+
+TEST(Renderer, ParticlesAreDrawnAsBillboardsOrMeshes) {
+  model::Model m = sphereModel(Color{0.6f, 0.6f, 0.6f, 1});
+  // In front of the sphere (toward the camera at +z): a dab and a stroke; inside it, a dab.
+  const Vec3 dab(0, 0, 1.3), stroke(0, 0.7, 1.2), inside(0.4, -0.4, 0);
+  m.region("ball").derived.set(std::make_shared<const model::ParticleSet>(particles({{dab, 0}, {stroke, 1}, {inside, 0}}, Color{1, 0, 1, 1})));
+  const geometry::Camera cam = geometry::Camera::framing(Vec3(-1.5, -1.5, -1.5), Vec3(1.5, 1.5, 1.5), 0, 0, 200, 200);
+  auto magenta = [](const std::uint8_t* c) { return c[0] > c[1] + 80 && c[2] > c[1] + 80; };
+  render::RenderOptions opt;
+  const io::Image none = render::renderHeadless(m, cam, opt);
+  EXPECT_FALSE(magenta(pixelAt(none, cam, dab))) << "ParticleDisplay::None draws no particles";
+  opt.particles = render::ParticleDisplay::Billboards;
+  const io::Image bb = render::renderHeadless(m, cam, opt);
+  EXPECT_TRUE(magenta(pixelAt(bb, cam, dab)));
+  EXPECT_TRUE(magenta(pixelAt(bb, cam, stroke + Vec3(0.3, 0, 0)))) << "a disc at each sample point";
+  EXPECT_FALSE(magenta(pixelAt(bb, cam, inside))) << "the sphere's surface hides the particle inside it";
+  const auto* edge = pixelAt(bb, cam, dab + Vec3(0.22, 0, 0));  // outside the disc (radius 0.15)
+  EXPECT_FALSE(magenta(edge));
+  opt.particles = render::ParticleDisplay::Meshes;
+  const io::Image meshes = render::renderHeadless(m, cam, opt);
+  EXPECT_TRUE(magenta(pixelAt(meshes, cam, dab)));
+  EXPECT_TRUE(magenta(pixelAt(meshes, cam, stroke))) << "a tube between the stroke's points";
+  EXPECT_FALSE(magenta(pixelAt(meshes, cam, inside)));
+}
+
+TEST(Renderer, SoftBillboardsFadeToTheirEdge) {
+  model::Model m = sphereModel(Color{0.6f, 0.6f, 0.6f, 1});
+  const Vec3 dab(0, 0, 1.3);
+  m.region("ball").derived.set(std::make_shared<const model::ParticleSet>(particles({{dab, 0}}, Color{0, 0, 1, 1}, 1.0)));
+  const geometry::Camera cam = geometry::Camera::framing(Vec3(-1.5, -1.5, -1.5), Vec3(1.5, 1.5, 1.5), 0, 0, 300, 300);
+  render::RenderOptions opt;
+  opt.particles = render::ParticleDisplay::Billboards;
+  opt.silhouettes = false;
+  const io::Image img = render::renderHeadless(m, cam, opt);
+  // Radius 0.15, fully soft: alpha 1 - d / radius. The disc is a little larger on screen than
+  // at the sphere's depth, so sample well inside.
+  const auto* center = pixelAt(img, cam, dab);
+  const auto* rim = pixelAt(img, cam, dab + Vec3(0.09, 0, 0));
+  EXPECT_GT(center[2] - center[0], 150) << "nearly opaque blue at the center";
+  EXPECT_GT(rim[2] - rim[0], 20) << "partly blue toward the edge";
+  EXPECT_LT(rim[2] - rim[0], center[2] - center[0] - 60);
+}
+
+TEST(Renderer, UnchangedModelUploadsNothing) {
+  render::HeadlessContext context;
+  render::Renderer renderer;
+  model::Model m = sphereModel(Color{0.6f, 0.6f, 0.6f, 1});
+  m.region("ball").derived.set(redBlueTexture());
+  m.region("ball").derived.set(std::make_shared<const model::ParticleSet>(particles({{Vec3(0, 0, 1.3), 0}}, Color{1, 0, 1, 1})));
+  renderer.setModel(m);
+  const geometry::Camera cam = geometry::Camera::framing(Vec3(-1.5, -1.5, -1.5), Vec3(1.5, 1.5, 1.5), 0, 0, 64, 64);
+  render::RenderOptions opt;
+  opt.particles = render::ParticleDisplay::Billboards;
+  renderer.renderImage(cam, opt);
+  const render::UploadCounts once{1, 1, 1};
+  EXPECT_EQ(renderer.uploads(), once);
+  const model::Model snapshot = m;  // shares the derived data
+  renderer.setModel(snapshot);
+  renderer.renderImage(cam, opt);
+  EXPECT_EQ(renderer.uploads(), once) << "a re-render of an unchanged model uploads nothing";
+  m.region("ball").derived.set(std::make_shared<const model::ParticleSet>(particles({{Vec3(0, 0, 1.2), 0}}, Color{1, 0, 1, 1})));
+  renderer.setModel(m);
+  EXPECT_EQ(renderer.uploads(), (render::UploadCounts{1, 1, 2})) << "only the new particle set is sent";
+}
+
+TEST(Renderer, HundredThousandParticlesRenderQuickly) {
+  // Sizes as the paint module makes them: sample points about a width apart. Half the
+  // particles are dabs, half five-point strokes: 300k sample points.
+  model::ParticleSet set;
+  set.shapes.push_back({{Vec3::Zero()}, 0.02, 0.0});
+  set.shapes.push_back({{Vec3(-0.04, 0, 0), Vec3(-0.02, 0, 0), Vec3::Zero(), Vec3(0.02, 0, 0), Vec3(0.04, 0, 0)}, 0.02, 0.5});
+  std::uint64_t state = 12345;
+  auto uniform = [&] {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return double(state >> 11) / double(1ull << 53);
+  };
+  while (set.particles.size() < 100000) {
+    const Vec3 p(2 * uniform() - 1, 2 * uniform() - 1, 2 * uniform() - 1);
+    if (p.norm() > 1) continue;
+    model::Particle q;
+    q.position = 1.4 * p;
+    q.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(6.28 * uniform(), Vec3(uniform() - 0.5, uniform() - 0.5, uniform() - 0.5).normalized()));
+    q.color = Color{0.9f, 0.5f, 0.1f, 1};
+    q.example = std::uint32_t(set.particles.size() % 2);
+    set.particles.push_back(q);
+  }
+  model::Model m = sphereModel(Color{0.6f, 0.6f, 0.6f, 1});
+  m.region("ball").derived.set(std::make_shared<const model::ParticleSet>(std::move(set)));
+  render::HeadlessContext context;
+  render::Renderer renderer;
+  const auto t0 = std::chrono::steady_clock::now();
+  renderer.setModel(m);
+  std::printf("100k particles: setModel %.0f ms\n", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  const geometry::Camera cam = geometry::Camera::framing(Vec3(-1.5, -1.5, -1.5), Vec3(1.5, 1.5, 1.5), 35, 25, 960, 720);
+  for (auto mode : {render::ParticleDisplay::None, render::ParticleDisplay::Billboards, render::ParticleDisplay::Meshes}) {
+    render::RenderOptions opt;
+    opt.particles = mode;
+    double ms[2];
+    for (double& t : ms) {  // the first draw includes compiling the shaders
+      const auto t1 = std::chrono::steady_clock::now();
+      const io::Image img = renderer.renderImage(cam, opt);
+      t = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count();
+      EXPECT_EQ(img.width, 960);
+    }
+    const char* name = mode == render::ParticleDisplay::None ? "none" : mode == render::ParticleDisplay::Billboards ? "billboards" : "meshes";
+    RecordProperty(std::string("ms_") + name, int(ms[1]));
+    std::printf("100k particles, %s: %.0f ms first, %.0f ms again\n", name, ms[0], ms[1]);
+  }
 }

@@ -1,8 +1,12 @@
 #pragma once
 /// The one OpenGL 3.3 core renderer, used by Studio (in its window) and by the CLI (headless,
 /// through EGL). It draws any Model: each visible region shaded in its color, silhouettes and
-/// creases as dark lines, over a soft background gradient.
+/// creases as dark lines, over a soft background gradient. A region with a solid texture
+/// (volume::SolidTexture, owada2008 section 4) takes its color from it at every fragment, so
+/// cut and section faces show the painted interior; its color particles (model::ParticleSet)
+/// are drawn on request (RenderOptions::particles).
 
+#include <cstddef>
 #include <memory>
 
 #include "cutaway/geometry/camera.h"
@@ -10,6 +14,16 @@
 #include "cutaway/model/model.h"
 
 namespace cutaway::render {
+
+/// How the regions' color particles (model::ParticleSet, derived data of painted regions) are drawn.
+enum class ParticleDisplay {
+  None,        ///< not drawn
+  Billboards,  ///< each sample point a camera-facing disc of the shape's width in the particle's
+               ///< color, opaque out to (1 - softness) of its radius, fading linearly to the edge;
+               ///< blended over the surfaces, hidden where a surface is in front
+  Meshes,      ///< each particle an opaque shaded chain of capsules of the shape's width through its
+               ///< points (ray-cast, one quad a segment), outlined and occluding like surfaces
+};
 
 struct RenderOptions {
   Color backgroundTop{0.93f, 0.94f, 0.96f, 1.0f};
@@ -19,6 +33,16 @@ struct RenderOptions {
   float creaseAngleDeg = 50.0f;  ///< normal change across a pixel that counts as a crease line
   bool toon = false;             ///< banded (toon) shading instead of smooth shading
   int supersample = 2;           ///< render at this multiple of the size, then filter down; 1..4
+  ParticleDisplay particles = ParticleDisplay::None;  ///< how color particles are drawn
+};
+
+/// What a Renderer has sent to the GPU since it was made (the caches' test: setModel() of an
+/// unchanged model adds nothing).
+struct UploadCounts {
+  std::size_t surfaces = 0;       ///< region and ghost surfaces (vertex buffers)
+  std::size_t solidTextures = 0;  ///< solid textures (3D textures)
+  std::size_t particleSets = 0;   ///< particle sets (buffer textures)
+  bool operator==(const UploadCounts&) const = default;
 };
 
 /// Needs a current OpenGL 3.3 core context on the calling thread for its whole life.
@@ -29,12 +53,15 @@ class Renderer {
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
-  /// Uploads the visible regions' surfaces (cached: unchanged surfaces are not re-sent).
+  /// Uploads the visible regions' surfaces, solid textures and particle sets (cached: surfaces,
+  /// and derived data with the same shared pointer, are not re-sent).
   void setModel(const model::Model& model);
   /// Draws into framebuffer `targetFbo` (0 = the window), camera.width x camera.height pixels.
   void draw(const geometry::Camera& camera, const RenderOptions& options, unsigned targetFbo = 0);
   /// Draws off screen and reads the pixels back (rows top to bottom).
   io::Image renderImage(const geometry::Camera& camera, const RenderOptions& options);
+  /// Uploads done so far.
+  UploadCounts uploads() const;
 
  private:
   struct Impl;
