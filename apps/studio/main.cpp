@@ -276,6 +276,7 @@ int main(int argc, char** argv) {
         render::RenderOptions ro;
         ro.toon = app.toon;
         ro.silhouettes = app.silhouettes;
+        ro.particles = render::ParticleDisplay(app.particles);
         ro.supersample = 1;  // interactive: one sample per pixel keeps llvmpipe fluid
         renderer.draw(app.camera(), ro, 0);
       } catch (const std::exception& e) {

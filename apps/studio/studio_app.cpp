@@ -534,6 +534,10 @@ CommandTable StudioApp::appCommands() {
       {"help", "Shortcuts", "F1", "Show or hide the shortcuts", true, [this] { showHelp = !showHelp; }},
       {"toon", "Toon shading", "T", "Toon shading on or off", true, [this] { toon = !toon; }},
       {"lines", "Silhouettes", "L", "Silhouettes on or off", true, [this] { silhouettes = !silhouettes; }},
+      {"particles", "Particles", "", "Draw the painted color particles: off, billboards, capsules (in turn)", true, [this] {
+         particles = (particles + 1) % 3;
+         note(std::string("Particles: ") + (particles == 0 ? "off (cut faces show them)" : particles == 1 ? "billboards" : "capsules"));
+       }},
       {"quit", "Quit", "Ctrl+Q", "Quit (asks first when there are unsaved changes)", true, [this] { requestQuit(); }},
   };
 }

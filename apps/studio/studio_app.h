@@ -162,7 +162,7 @@ class StudioApp {
   std::size_t toolIndex() const { return mToolIndex; }
   void setTool(std::size_t index);
   /// Studio's own commands: "new", "undo", "redo", "frame", "save", "help", "toon", "lines",
-  /// "quit".
+  /// "particles" (cycles the particle display), "quit".
   CommandTable appCommands();
   /// One of appCommands() by name, for a tool to show in its toolbar; throws for an unknown one.
   Command appCommand(const std::string& name);
@@ -188,6 +188,9 @@ class StudioApp {
   bool toon = true;
   bool silhouettes = true;
   bool showHelp = false;
+  /// How painted color particles are drawn: 0 not at all (the solid texture shows them on cut
+  /// faces), 1 as soft billboards, 2 as small shaded capsules (render::ParticleDisplay).
+  int particles = 0;
 
  private:
   void afterChange(bool documentReplaced = false);

@@ -95,6 +95,12 @@ void menuBar(StudioApp& app, UiState& ui) {
     if (ImGui::MenuItem("Frame the model", "F")) app.frame();
     ImGui::MenuItem("Toon shading", "T", &app.toon);
     ImGui::MenuItem("Silhouettes", "L", &app.silhouettes);
+    if (ImGui::BeginMenu("Particles")) {
+      const char* names[] = {"Off (cut faces show them)", "Billboards", "Capsules"};
+      for (int i = 0; i < 3; ++i)
+        if (ImGui::MenuItem(names[i], nullptr, app.particles == i)) app.particles = i;
+      ImGui::EndMenu();
+    }
     ImGui::MenuItem("Shortcuts", "F1", &app.showHelp);
     ImGui::EndMenu();
   }

@@ -67,6 +67,12 @@ TEST_F(ToolInterfaceTest, CommandTablesListTheToolbarInOrderAndDispatchByName) {
   EXPECT_FALSE(app.command("no_such_command"));
   EXPECT_TRUE(app.command("toon"));
   EXPECT_FALSE(app.toon);
+  // The particle display cycles off, billboards, capsules, off.
+  EXPECT_EQ(app.particles, 0);
+  for (int expected : {1, 2, 0}) {
+    EXPECT_TRUE(app.command("particles"));
+    EXPECT_EQ(app.particles, expected);
+  }
   EXPECT_THROW(app.appCommand("no_such_command"), std::exception);
   app.setTool(1);
   EXPECT_EQ(names(app.tool().commands(app)), (std::vector<std::string>{"add_plane", "remove_plane", "reset_planes", "apply_cut", "undo"}));
