@@ -183,6 +183,12 @@ json regionsJson(const model::Model& model) {
   json regions = json::array();
   for (const auto& r : model.regions()) {
     json j{{"name", r.name}, {"color", fmtColor(r.material.color)}, {"visible", r.visible}, {"deactivated", r.deactivated}};
+    if (!r.parent.empty()) j["parent"] = r.parent;
+    if (!r.paint.empty()) {
+      const auto particles = r.derived.get<model::ParticleSet>();
+      j["paint"] = json{{"examples", r.paint.examples.size()}, {"multiplied", r.paint.multiplied},
+                        {"particles", particles ? particles->particles.size() : 0}};
+    }
     if (r.surface) j["surface"] = meshJson(*r.surface);
     if (r.volume) {
       const auto& d = r.volume->dims();
@@ -219,6 +225,9 @@ int runInfo(const InfoArgs& args) {
     for (const auto& r : out["regions"]) {
       std::cout << "  region '" << r["name"].get<std::string>() << "' " << r["color"].get<std::string>()
                 << (r["visible"].get<bool>() ? "" : " (hidden)") << (r["deactivated"].get<bool>() ? " (deactivated)" : "") << "\n";
+      if (r.contains("parent")) std::cout << "    divided from '" << r["parent"].get<std::string>() << "'\n";
+      if (r.contains("paint"))
+        std::cout << "    painted: " << r["paint"]["examples"] << " example particle(s), " << r["paint"]["particles"] << " particle(s) multiplied\n";
       if (r.contains("surface")) printMesh(r["surface"], "    ");
       if (r.contains("volume_grid")) std::cout << "    volume " << r["volume_grid"]["dims"].dump() << "\n";
     }
