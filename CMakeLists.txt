@@ -97,6 +97,8 @@ cutaway_module(paint
   SOURCES src/paint/guide_field.cpp src/paint/particle_synthesis.cpp src/paint/solid_texture.cpp src/paint/region_paint.cpp
           src/paint/paint_operations.cpp
   PUBLIC cutaway::section cutaway::model)
+cutaway_module(deform SOURCES src/deform/arap_2d.cpp src/deform/barycentric.cpp src/deform/tessellate.cpp
+  PUBLIC cutaway::geometry)
 # The one file above all modules: composes their Document operations.
 cutaway_module(operations SOURCES src/operations.cpp
   PUBLIC cutaway::paint cutaway::section cutaway::sketch cutaway::cut cutaway::model)
@@ -104,7 +106,7 @@ cutaway_module(operations SOURCES src/operations.cpp
 # The umbrella: every module of the core (no OpenGL).
 add_library(cutaway_core INTERFACE)
 add_library(cutaway::core ALIAS cutaway_core)
-target_link_libraries(cutaway_core INTERFACE cutaway::operations cutaway::paint cutaway::section cutaway::sketch cutaway::cut cutaway::model
+target_link_libraries(cutaway_core INTERFACE cutaway::operations cutaway::deform cutaway::paint cutaway::section cutaway::sketch cutaway::cut cutaway::model
   cutaway::io cutaway::volume cutaway::geometry cutaway::base)
 
 # ---------------------------------------------------------------- renderer (OpenGL, EGL)
@@ -196,6 +198,7 @@ if(CUTAWAY_BUILD_TESTS)
     tests/section/section_cut_test.cpp
     tests/paint/particle_synthesis_test.cpp
     tests/paint/paint_operations_test.cpp
+    tests/deform/arap_2d_test.cpp
     tests/examples_replay_test.cpp
   )
   # One GoogleTest environment registers the built-in operations for every suite that replays.
@@ -268,7 +271,7 @@ endif()
 # ---------------------------------------------------------------- benchmarks
 if(CUTAWAY_BUILD_BENCH)
   find_package(benchmark REQUIRED)
-  add_executable(cutaway-bench bench/geometry_bench.cpp bench/volume_bench.cpp bench/model_bench.cpp bench/cut_bench.cpp bench/model_cut_bench.cpp bench/sketch_bench.cpp bench/section_bench.cpp bench/paint_bench.cpp bench/bench_main.cpp)
+  add_executable(cutaway-bench bench/geometry_bench.cpp bench/volume_bench.cpp bench/model_bench.cpp bench/cut_bench.cpp bench/model_cut_bench.cpp bench/sketch_bench.cpp bench/section_bench.cpp bench/paint_bench.cpp bench/deform_bench.cpp bench/bench_main.cpp)
   target_include_directories(cutaway-bench PRIVATE tests)
   target_link_libraries(cutaway-bench PRIVATE cutaway::core benchmark::benchmark)
   if(CUTAWAY_BUILD_RENDER)
