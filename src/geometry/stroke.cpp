@@ -8,6 +8,7 @@
 #include <string>
 
 #include "cutaway/error.h"
+#include "cutaway/geometry/camera.h"
 
 namespace cutaway::geometry {
 
@@ -227,6 +228,26 @@ Stroke Stroke::withoutOvershoot() const {
   if (std::sqrt(best) > 0.05 * length) return *this;
   // The tail point nearest the head one closes the loop; it is dropped as the head's twin.
   return Stroke(std::vector<Vec2>(stroke.begin() + std::ptrdiff_t(bi), stroke.begin() + std::ptrdiff_t(bj)), mClosed);
+}
+
+Stroke extendToScreenEdges(const Stroke& stroke, const Camera& camera) {
+  stroke.validate(2);
+  std::vector<Vec2> p = stroke.points();
+  const double far = 4.0 * (camera.width + camera.height);
+  // End directions over a few pixels, so hand jitter at the very end does not steer them.
+  auto direction = [&](bool atEnd) {
+    const std::size_t n = p.size();
+    const Vec2 from = atEnd ? p[n - 1] : p[0];
+    for (std::size_t k = 1; k < n; ++k) {
+      const Vec2 q = atEnd ? p[n - 1 - k] : p[k];
+      if ((q - from).norm() >= 8.0 || k + 1 == n) return Vec2((from - q).normalized());
+    }
+    return Vec2(1, 0);
+  };
+  const Vec2 d0 = direction(false), d1 = direction(true);
+  p.insert(p.begin(), p.front() + far * d0);
+  p.push_back(p.back() + far * d1);
+  return Stroke(std::move(p), false);
 }
 
 }  // namespace cutaway::geometry

@@ -11,7 +11,10 @@
 #include <vector>
 
 #include "cutaway/error.h"
+#include "cutaway/geometry/planar.h"
+#include "cutaway/geometry/plane.h"
 #include "cutaway/model/particles.h"
+#include "cutaway/parallel.h"
 #include "cutaway/volume/color_grid.h"
 
 namespace cutaway::render {
@@ -234,31 +237,50 @@ void main() {
 }
 )";
 
-// Camera-facing discs, a quad (4 vertices) a sample point; in pass 0 only those with an opaque
-// core (the quad just around it), in pass 1 only those with a translucent rim.
+// Camera-facing brush strokes, as the bake draws them: the glyph of point i covers the segment
+// from it to point i + 1 of the same particle (a disc for a one-point particle; nothing for a
+// last point), a quad in the view plane around the segment's view-space xy, a radius wider on
+// every side, at its ends' depths (a planar quad, so vAt interpolates exactly). In pass 0 only
+// the glyphs with an opaque core (the quad shrunk to just around it), in pass 1 only those with
+// a translucent rim.
 const char* kBillboardMain = R"(
 uniform mat4 uView;
 uniform mat4 uProj;
 uniform int uPass;
-out vec2 vCorner;
-out vec4 vColor;
-out float vSoftness;
+out vec2 vAt;               // the fragment's view-space xy
+flat out vec4 vSegment;     // the segment's ends' view-space xy: a, b
+flat out vec4 vNeighbours;  // the start of the previous segment (xy), the end of the next (zw)
+flat out ivec2 vHas;        // whether there is a previous segment, a next segment
+flat out vec4 vColor;
+flat out vec2 vShape;       // radius, softness
+vec3 viewOf(int i) { return (uView * vec4(fetchPoint(i).p, 1.0)).xyz; }
 void main() {
   int i = uFirst + gl_InstanceID * uPerInstance + gl_VertexID / 4;
-  vCorner = cornerOf(gl_VertexID % 4);
+  vec2 corner = cornerOf(gl_VertexID % 4);
   gl_Position = vec4(2.0, 2.0, 2.0, 1.0);
-  vColor = vec4(0.0);
-  vSoftness = 0.0;
+  vAt = vec2(0.0);
+  vSegment = vNeighbours = vColor = vec4(0.0);
+  vHas = ivec2(0);
+  vShape = vec2(1.0, 0.0);
   if (i >= uCount) return;
   Point pt = fetchPoint(i);
+  bool last = (pt.flags & kLast) != 0;
+  if (last && (pt.flags & kFirst) == 0) return;
   bool core = pt.softness < 1.0 && pt.color.a >= 0.999, rim = pt.softness > 0.0 || pt.color.a < 0.999;
   if (!(uPass == 0 ? core : rim)) return;
+  Point q = last ? pt : fetchPoint(i + 1);
+  vec3 a = (uView * vec4(pt.p, 1.0)).xyz, b = (uView * vec4(q.p, 1.0)).xyz;
+  // Only translucent pixels care which segment draws them: the neighbours in pass 1 only.
+  if (uPass == 1) vHas = ivec2((pt.flags & kFirst) == 0 ? 1 : 0, (q.flags & kLast) == 0 ? 1 : 0);
+  vNeighbours = vec4(vHas.x == 1 ? viewOf(i - 1).xy : a.xy, vHas.y == 1 ? viewOf(i + 2).xy : b.xy);
+  vSegment = vec4(a.xy, b.xy);
   vColor = pt.color;
-  vSoftness = pt.softness;
-  if (uPass == 0) vCorner *= min(1.0, 1.02 * (1.0 - pt.softness));  // still in radii, as the fragment shader wants
-  vec4 p = uView * vec4(pt.p, 1.0);
-  p.xy += vCorner * pt.r;
-  gl_Position = uProj * p;
+  vShape = vec2(pt.r, pt.softness);
+  float reach = uPass == 0 ? min(1.0, 1.02 * (1.0 - pt.softness)) : 1.0;  // the core's, in radii
+  vec2 e = length(b.xy - a.xy) > 1e-12 ? normalize(b.xy - a.xy) : vec2(1.0, 0.0), f = vec2(-e.y, e.x);
+  vec3 end = corner.x < 0.0 ? a : b;
+  vAt = end.xy + (corner.x * e + corner.y * f) * reach * pt.r;
+  gl_Position = uProj * vec4(vAt, end.z, 1.0);
 }
 )";
 
@@ -269,18 +291,31 @@ std::string capsuleVs() { return std::string("#version 330 core\n") + kParticleC
 std::string capsuleFs() { return std::string("#version 330 core\n") + kShading + kCapsuleFsMain; }
 std::string billboardVs() { return std::string("#version 330 core\n") + kParticleCommon + kBillboardMain; }
 
-// Opaque out to (1 - softness) of the radius, then linear to 0 at the radius (the bake's
-// brushCoverage). Pass 0 draws the opaque cores (writing depth), pass 1 blends the rest over
-// them, premultiplied.
+// Opaque out to (1 - softness) of the radius from the segment, then linear to 0 at the radius
+// (the bake's brushCoverage). A pixel is drawn by its particle's nearest segment only, as the
+// bake draws each voxel of a stroke once, so soft rims do not add up where segments meet.
+// Pass 0 draws the opaque cores (writing depth), pass 1 blends the rest over them,
+// premultiplied.
 const char* kBillboardFs = R"(#version 330 core
-in vec2 vCorner;
-in vec4 vColor;
-in float vSoftness;
+in vec2 vAt;
+flat in vec4 vSegment;
+flat in vec4 vNeighbours;
+flat in ivec2 vHas;
+flat in vec4 vColor;
+flat in vec2 vShape;
 uniform int uPass;
 layout(location = 0) out vec4 outColor;
+float segmentDistance(vec2 p, vec2 a, vec2 b) {
+  vec2 ab = b - a;
+  float t = clamp(dot(p - a, ab) / max(dot(ab, ab), 1e-30), 0.0, 1.0);
+  return length(p - a - t * ab);
+}
 void main() {
-  float d = length(vCorner);
-  float hard = 1.0 - clamp(vSoftness, 0.0, 1.0);
+  float own = segmentDistance(vAt, vSegment.xy, vSegment.zw);
+  if (vHas.x == 1 && segmentDistance(vAt, vNeighbours.xy, vSegment.xy) < own) discard;
+  if (vHas.y == 1 && segmentDistance(vAt, vSegment.zw, vNeighbours.zw) <= own) discard;
+  float d = own / vShape.x;
+  float hard = 1.0 - clamp(vShape.y, 0.0, 1.0);
   float a = d <= hard ? 1.0 : (d >= 1.0 ? 0.0 : (1.0 - d) / (1.0 - hard));
   a *= vColor.a;
   bool opaque = a >= 0.999;
@@ -460,17 +495,150 @@ struct PointRecord {
 static_assert(sizeof(PointRecord) == 32);
 constexpr std::uint32_t kFirstPoint = 1, kLastPoint = 2;
 
-// Particle p's sample points in world space (as ParticleSet::worldPoints).
-void appendPoints(const model::ParticleSet& set, const model::Particle& p, std::vector<PointRecord>& out) {
-  const auto& shape = set.shapes[p.example];
-  const std::size_t n = shape.points.size();
-  const Eigen::Matrix3d rot = p.rotation.toRotationMatrix();
-  const std::uint32_t color = volume::packColor(p.color);
-  for (std::size_t k = 0; k < n; ++k) {
-    const Vec3 w = p.position + p.scale * (rot * shape.points[k]);
-    const std::uint32_t flags = (k == 0 ? kFirstPoint : 0) | (k + 1 == n ? kLastPoint : 0);
-    out.push_back(PointRecord{{float(w.x()), float(w.y()), float(w.z())}, float(0.5 * shape.width), float(shape.softness), flags, color, 0});
+// plane_cut's triangle groups (docs/document-format.md): 0 the outer surface, 1 the cavity
+// walls, kFirstCapGroup + p the cap on plane p (the renderer reads them without the cut module).
+constexpr std::uint32_t kFirstCapGroup = 2;
+
+// The planes of a plane_cut's caps on a surface, each with its unit normal toward the removed
+// side: a cap is counter-clockwise seen from there (docs/cut.md), so the sum of its triangles'
+// area vectors points there. A group past the walls whose triangles do not all lie within
+// `tolerance` of one plane (an imported mesh's own groups) is no cap.
+std::vector<geometry::Plane> capPlanes(const geometry::Mesh& mesh, double tolerance) {
+  if (mesh.groups.size() != mesh.triangles.size()) return {};
+  struct Sum {
+    Vec3 area = Vec3::Zero(), moment = Vec3::Zero();  // sums of area vectors, of area-weighted centroids
+    double weight = 0;
+    bool planar = true;
+  };
+  std::vector<Sum> sums;
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    if (mesh.groups[t] < kFirstCapGroup) continue;
+    const std::size_t g = mesh.groups[t] - kFirstCapGroup;
+    if (g >= sums.size()) sums.resize(g + 1);
+    const auto& tri = mesh.triangles[t];
+    const Vec3 &a = mesh.positions[tri[0]], &b = mesh.positions[tri[1]], &c = mesh.positions[tri[2]];
+    const Vec3 n = (b - a).cross(c - a);
+    sums[g].area += n;
+    sums[g].moment += n.norm() * (a + b + c) / 3.0;
+    sums[g].weight += n.norm();
   }
+  std::vector<geometry::Plane> planes(sums.size());
+  for (std::size_t g = 0; g < sums.size(); ++g) {
+    const double norm = sums[g].area.norm();
+    if (!(norm > 0) || !(sums[g].weight > 0)) {
+      sums[g].planar = false;
+      continue;
+    }
+    planes[g].normal = sums[g].area / norm;
+    planes[g].offset = -planes[g].normal.dot(sums[g].moment / sums[g].weight);
+  }
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    if (mesh.groups[t] < kFirstCapGroup) continue;
+    const std::size_t g = mesh.groups[t] - kFirstCapGroup;
+    for (const auto v : mesh.triangles[t])
+      if (sums[g].planar && !(std::abs(planes[g].normal.dot(mesh.positions[v]) + planes[g].offset) <= tolerance)) sums[g].planar = false;
+  }
+  std::vector<geometry::Plane> caps;
+  for (std::size_t g = 0; g < sums.size(); ++g)
+    if (sums[g].planar) caps.push_back(planes[g]);
+  return caps;
+}
+
+// The part of a region its particles are drawn in: outside all of its deactivated parts and
+// not cut away by a plane_cut. A ScreenMask's part is what projects through its camera onto its
+// side of the end-extended stroke (strictly; the boundary stays shown), as
+// sketch::cutScreenRegion removes it; a cut removes the intersection of the removed sides of
+// its cap planes (docs/cut.md), found from the region's surface (capPlanes).
+class ShownPart {
+ public:
+  ShownPart(const std::vector<model::ScreenMask>& masks, const geometry::Mesh* surface) {
+    for (const auto& m : masks) {
+      std::vector<Vec2> line;
+      try {
+        line = geometry::extendToScreenEdges(m.stroke, m.camera).points();
+      } catch (const Error&) {
+        continue;  // a stroke Stroke::validate refuses is no line: it hides nothing
+      }
+      mMasks.push_back(Mask{m.camera.projectionMatrix() * m.camera.viewMatrix(), double(m.camera.width), double(m.camera.height), std::move(line),
+                            m.side >= 0 ? 1.0 : -1.0});
+    }
+    if (surface && !surface->empty()) {
+      const geometry::Box3 box = surface->bounds();
+      const double size = (box.hi - box.lo).norm();
+      mCuts = capPlanes(*surface, 1e-6 * size);
+      mCutTolerance = 1e-9 * size;
+    }
+  }
+  // Whether nothing is hidden.
+  bool whole() const { return mMasks.empty() && mCuts.empty(); }
+  bool contains(const Vec3& x) const {
+    for (const Mask& m : mMasks) {
+      const Eigen::Vector4d q = m.viewProj * x.homogeneous();
+      const Vec2 screen((q.x() / q.w() + 1.0) * 0.5 * m.width, (1.0 - q.y() / q.w()) * 0.5 * m.height);  // as Camera::project
+      if (m.side * geometry::leftDistance(m.line, screen) > 0) return false;
+    }
+    if (mCuts.empty()) return true;
+    return !std::all_of(mCuts.begin(), mCuts.end(), [&](const geometry::Plane& p) { return p.normal.dot(x) + p.offset > mCutTolerance; });
+  }
+
+ private:
+  struct Mask {
+    Mat4 viewProj;
+    double width, height;
+    std::vector<Vec2> line;  // the end-extended stroke
+    double side;
+  };
+  std::vector<Mask> mMasks;
+  std::vector<geometry::Plane> mCuts;  // unit normals
+  double mCutTolerance = 0;
+};
+
+bool sameMasks(const std::vector<model::ScreenMask>& a, const std::vector<model::ScreenMask>& b) {
+  return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const model::ScreenMask& x, const model::ScreenMask& y) {
+    return x.side == y.side && x.camera == y.camera && x.stroke.closed() == y.stroke.closed() && x.stroke.points() == y.stroke.points();
+  });
+}
+
+// The sample points of a particle set that lie in the shown part, as PointRecords, particle
+// after particle; ends[i] is the end of particle i's records. Each run of consecutive shown
+// points of a particle is a chain of its own (kFirstPoint to kLastPoint), so a stroke that
+// crosses into a hidden part ends at its last shown point.
+std::vector<PointRecord> shownRecords(const model::ParticleSet& set, const ShownPart& part, std::vector<std::size_t>& ends) {
+  const std::size_t n = set.particles.size();
+  std::vector<std::size_t> offset(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto e = set.particles[i].example;
+    offset[i + 1] = offset[i] + (e < set.shapes.size() ? set.shapes[e].points.size() : 0);
+  }
+  std::vector<PointRecord> all(offset[n]);
+  std::vector<std::uint8_t> keep(offset[n], 1);
+  parallelFor(
+      n,
+      [&](std::size_t i) {
+        const std::size_t first = offset[i], count = offset[i + 1] - first;
+        if (count == 0) return;
+        const model::Particle& p = set.particles[i];
+        const auto& shape = set.shapes[p.example];
+        const Eigen::Matrix3d rot = p.rotation.toRotationMatrix();
+        const std::uint32_t color = volume::packColor(p.color);
+        for (std::size_t k = 0; k < count; ++k) {
+          const Vec3 w = p.position + p.scale * (rot * shape.points[k]);  // as ParticleSet::worldPoints
+          if (!part.whole()) keep[first + k] = part.contains(w);
+          all[first + k] = PointRecord{{float(w.x()), float(w.y()), float(w.z())}, float(0.5 * shape.width), float(shape.softness), 0, color, 0};
+        }
+        for (std::size_t k = 0; k < count; ++k)
+          all[first + k].flags = (k == 0 || !keep[first + k - 1] ? kFirstPoint : 0) | (k + 1 == count || !keep[first + k + 1] ? kLastPoint : 0);
+      },
+      256);
+  std::vector<PointRecord> out;
+  out.reserve(all.size());
+  ends.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t k = offset[i]; k < offset[i + 1]; ++k)
+      if (keep[k]) out.push_back(all[k]);
+    ends[i] = out.size();
+  }
+  return out;
 }
 
 // The particle draws' index pattern: kGlyphsPerInstance quads.
@@ -509,15 +677,22 @@ struct Renderer::Impl {
     GLuint texture = 0;
     Eigen::Vector3f scale = Eigen::Vector3f::Zero(), offset = Eigen::Vector3f::Zero();  // world to texture coordinates
   };
-  // A particle set's sample points (PointRecords) in buffer textures: one, unless the driver's
-  // buffer texture size makes it more (split between particles).
+  // The sample points (PointRecords) of a particle set that lie in the shown part of its region
+  // (ShownPart of the region's surface and deactivated parts, the cache's key with the set) in
+  // buffer textures: one, unless the driver's buffer texture size makes it more (split between
+  // particles).
   struct GpuParticles {
     std::shared_ptr<const model::ParticleSet> source;
+    std::shared_ptr<const geometry::Mesh> surface;
+    std::vector<model::ScreenMask> masks;
     struct Chunk {
       GLuint buffer = 0, texture = 0;
       GLsizei points = 0;
     };
     std::vector<Chunk> chunks;
+    bool shows(const std::shared_ptr<const model::ParticleSet>& set, const model::Region& r) const {
+      return source == set && surface == r.surface && sameMasks(masks, r.deactivatedParts);
+    }
   };
   GLuint geometryProgram = 0, compositeProgram = 0, capsuleProgram = 0, billboardProgram = 0, emptyVao = 0;
   GLuint fbo = 0, colorTex = 0, normalTex = 0, depthRb = 0;
@@ -583,35 +758,39 @@ struct Renderer::Impl {
     return s;
   }
 
-  GpuParticles uploadParticles(std::shared_ptr<const model::ParticleSet> set) {
+  GpuParticles uploadParticles(std::shared_ptr<const model::ParticleSet> set, const model::Region& region) {
     GLint maxTexels = 0;
     glGetIntegerv(GL_MAX_TEXTURE_BUFFER_SIZE, &maxTexels);
     const std::size_t perChunk = std::max<std::size_t>(1, std::size_t(maxTexels) / 2);
     GpuParticles g;
     g.source = std::move(set);
-    const model::ParticleSet& ps = *g.source;
-    std::vector<PointRecord> records;
-    auto flush = [&] {
-      if (records.empty()) return;
+    g.surface = region.surface;
+    g.masks = region.deactivatedParts;
+    std::vector<std::size_t> ends;
+    const std::vector<PointRecord> records = shownRecords(*g.source, ShownPart(g.masks, g.surface.get()), ends);
+    auto upload = [&](std::size_t begin, std::size_t end) {
+      if (begin == end) return;
       GpuParticles::Chunk c;
       glGenBuffers(1, &c.buffer);
       glBindBuffer(GL_TEXTURE_BUFFER, c.buffer);
-      glBufferData(GL_TEXTURE_BUFFER, GLsizeiptr(records.size() * sizeof(PointRecord)), records.data(), GL_STATIC_DRAW);
+      glBufferData(GL_TEXTURE_BUFFER, GLsizeiptr((end - begin) * sizeof(PointRecord)), records.data() + begin, GL_STATIC_DRAW);
       glGenTextures(1, &c.texture);
       glBindTexture(GL_TEXTURE_BUFFER, c.texture);
       glTexBuffer(GL_TEXTURE_BUFFER, GL_RGBA32UI, c.buffer);
       glBindTexture(GL_TEXTURE_BUFFER, 0);
       glBindBuffer(GL_TEXTURE_BUFFER, 0);
-      c.points = GLsizei(records.size());
+      c.points = GLsizei(end - begin);
       g.chunks.push_back(c);
-      records.clear();
     };
-    for (const auto& p : ps.particles) {
-      if (p.example >= ps.shapes.size() || ps.shapes[p.example].points.empty()) continue;
-      if (!records.empty() && records.size() + ps.shapes[p.example].points.size() > perChunk) flush();
-      appendPoints(ps, p, records);
+    std::size_t begin = 0, end = 0;  // the chunk being filled
+    for (const std::size_t next : ends) {
+      if (next - begin > perChunk && end > begin) {
+        upload(begin, end);
+        begin = end;
+      }
+      end = next;
     }
-    flush();
+    upload(begin, end);
     ++counts.particleSets;
     return g;
   }
@@ -650,18 +829,18 @@ struct Renderer::Impl {
     glBindVertexArray(0);
   }
 
-  // Moves the cached entry with this source from `cache` to `next` (uploading it when there is
-  // none) and returns its index in `next`. `upload` makes an entry from the source.
-  template <class Gpu, class Source, class Upload>
-  static int reuseOrUpload(const std::shared_ptr<const Source>& source, std::vector<Gpu>& cache, std::vector<Gpu>& next, Upload upload) {
+  // Moves the cached entry that `same` accepts from `cache` to `next` (making it with `upload()`
+  // when there is none) and returns its index in `next`.
+  template <class Gpu, class Same, class Upload>
+  static int reuseOrUpload(std::vector<Gpu>& cache, std::vector<Gpu>& next, Same same, Upload upload) {
     for (std::size_t k = 0; k < next.size(); ++k)
-      if (next[k].source == source) return int(k);
-    auto it = std::find_if(cache.begin(), cache.end(), [&](const Gpu& g) { return g.source == source; });
+      if (same(next[k])) return int(k);
+    auto it = std::find_if(cache.begin(), cache.end(), same);
     if (it != cache.end()) {
       next.push_back(std::move(*it));
       *it = Gpu{};  // moved: nothing left to release
     } else {
-      next.push_back(upload(source));
+      next.push_back(upload());
     }
     return int(next.size() - 1);
   }
@@ -969,12 +1148,12 @@ void Renderer::setModel(const model::Model& model) {
   std::vector<Impl::GpuMesh> next;
   std::vector<Impl::GpuSolid> solids;
   std::vector<Impl::GpuParticles> particleSets;
-  auto uploadSolid = [&](const auto& s) { return mImpl->uploadSolid(s); };
-  auto uploadParticles = [&](const auto& p) { return mImpl->uploadParticles(p); };
   for (const auto& r : model.regions()) {
     if (!r.visible || r.deactivated) continue;
     if (const auto set = r.derived.get<model::ParticleSet>())
-      Impl::reuseOrUpload(set, mImpl->particleSets, particleSets, uploadParticles);
+      Impl::reuseOrUpload(
+          mImpl->particleSets, particleSets, [&](const Impl::GpuParticles& g) { return g.shows(set, r); },
+          [&] { return mImpl->uploadParticles(set, r); });
     if (!r.surface || r.surface->empty()) continue;
     auto it = std::find_if(mImpl->meshes.begin(), mImpl->meshes.end(), [&](const Impl::GpuMesh& g) {
       if (g.source != r.surface.get() || !(g.color == r.material.color) || g.groupColors != r.groupColors) return false;
@@ -992,7 +1171,10 @@ void Renderer::setModel(const model::Model& model) {
       next.push_back(mImpl->upload(r));
     }
     const auto solid = r.derived.get<volume::SolidTexture>();
-    next.back().solid = solid ? Impl::reuseOrUpload(solid, mImpl->solids, solids, uploadSolid) : -1;
+    next.back().solid = solid ? Impl::reuseOrUpload(
+                                    mImpl->solids, solids, [&](const Impl::GpuSolid& g) { return g.source == solid; },
+                                    [&] { return mImpl->uploadSolid(solid); })
+                              : -1;
   }
   for (auto& m : mImpl->meshes)
     if (m.vao) mImpl->release(m);

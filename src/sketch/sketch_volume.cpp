@@ -31,8 +31,6 @@ struct Projector {
   }
 };
 
-double cross2(const Vec2& u, const Vec2& w) { return u.x() * w.y() - u.y() * w.x(); }
-
 // Applies `f(world, oldValue) -> newValue` to every voxel of the bricks that `touches(center,
 // halfDiagonal)` does not rule out; a brick whose new values are all equal becomes uniform.
 template <class Touches, class F>
@@ -101,67 +99,21 @@ std::size_t addInflated(ScalarGrid& grid, const HeightField& field, const geomet
       });
 }
 
-geometry::Stroke extendToScreenEdges(const geometry::Stroke& stroke, const geometry::Camera& camera) {
-  stroke.validate(2);
-  std::vector<Vec2> p = stroke.points();
-  const double far = 4.0 * (camera.width + camera.height);
-  // End directions over a few pixels, so hand jitter at the very end does not steer them.
-  auto direction = [&](bool atEnd) {
-    const std::size_t n = p.size();
-    Vec2 from = atEnd ? p[n - 1] : p[0];
-    for (std::size_t k = 1; k < n; ++k) {
-      const Vec2 q = atEnd ? p[n - 1 - k] : p[k];
-      if ((q - from).norm() >= 8.0 || k + 1 == n) return Vec2((from - q).normalized());
-    }
-    return Vec2(1, 0);
-  };
-  const Vec2 d0 = direction(false), d1 = direction(true);
-  p.insert(p.begin(), p.front() + far * d0);
-  p.push_back(p.back() + far * d1);
-  return geometry::Stroke(std::move(p), false);
-}
-
-double leftDistance(const geometry::Stroke& s, const Vec2& q) {
-  const auto& p = s.points();
-  double best = 1e300;
-  double sign = 1;
-  for (std::size_t k = 0; k + 1 < p.size(); ++k) {
-    const Vec2 a = p[k], b = p[k + 1], ab = b - a;
-    if (ab.squaredNorm() <= 0) continue;
-    const auto [t, d] = geometry::nearestOnSegment(q, a, b);
-    if (d >= best) continue;
-    best = d;
-    if (t > 0 && t < 1) {
-      sign = cross2(ab, q - a) < 0 ? 1.0 : -1.0;  // screen y points down: negative cross is left
-    } else {
-      // Nearest to a vertex: side of the mean tangent there (right for collinear neighbours too).
-      const std::size_t v = t <= 0 ? k : k + 1;
-      Vec2 tangent = ab.normalized();
-      if (v > 0 && v + 1 < p.size()) {
-        const Vec2 in = p[v] - p[v - 1], out = p[v + 1] - p[v];
-        if (in.norm() > 0 && out.norm() > 0) tangent = in.normalized() + out.normalized();
-      }
-      sign = cross2(tangent, q - p[v]) < 0 ? 1.0 : -1.0;
-    }
-  }
-  return sign * best;
-}
-
 std::size_t cutScreenRegion(ScalarGrid& grid, const geometry::Stroke& stroke, const geometry::Camera& camera, int side) {
-  const geometry::Stroke ext = extendToScreenEdges(stroke, camera);
+  const geometry::Stroke ext = geometry::extendToScreenEdges(stroke, camera);
   const Projector screen(camera);
   const double band = kBandVoxels * grid.transform().voxelSize;
   const double sgn = side >= 0 ? 1.0 : -1.0;
   return updateBricks(
       grid,
       [&](const Vec3& center, double halfDiag) {
-        const double d = sgn * leftDistance(ext, screen(center)) * pixelSize(camera, center);
+        const double d = sgn * geometry::leftDistance(ext.points(), screen(center)) * pixelSize(camera, center);
         if (d - halfDiag > band) return 2;
         if (d + halfDiag < -band) return 0;
         return 1;
       },
       [&](const Vec3& x, float old) {
-        return std::max(double(old), sgn * leftDistance(ext, screen(x)) * pixelSize(camera, x));
+        return std::max(double(old), sgn * geometry::leftDistance(ext.points(), screen(x)) * pixelSize(camera, x));
       });
 }
 

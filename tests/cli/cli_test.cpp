@@ -130,6 +130,21 @@ TEST(Cli, RenderWritesThePicture) {
   EXPECT_EQ(img.height, 90);
 }
 
+TEST(Cli, RenderParticlesTakesAKnownMode) {
+  fixtures::TempDir dir;
+  std::ofstream(dir / "demo.json") << kDoc;
+  auto bad = runCli("render " + q(dir / "demo.json") + " --out " + q(dir / "bad.png") + " --size 120x90 --particles bogus");
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_NE(bad.out.find("--particles"), std::string::npos) << bad.out;
+  EXPECT_NE(bad.out.find("'bogus'"), std::string::npos) << bad.out;
+  EXPECT_FALSE(std::filesystem::exists(dir / "bad.png")) << "nothing written";
+  auto good = runCli("render " + q(dir / "demo.json") + " --out " + q(dir / "good.png") + " --size 120x90 --particles billboards");
+  ASSERT_EQ(good.code, 0) << good.out;
+  io::Image img = io::loadImage(dir / "good.png");
+  EXPECT_EQ(img.width, 120);
+  EXPECT_EQ(img.height, 90);
+}
+
 TEST(Cli, InfoDescribesAVolume) {
   fixtures::TempDir dir;
   volume::ScalarGrid g(volume::Index3(20, 20, 20), 1.0f, volume::GridTransform{Vec3::Zero(), 0.5});

@@ -260,6 +260,7 @@ TEST(Renderer, ParticlesAreDrawnAsBillboardsOrMeshes) {
   const io::Image bb = render::renderHeadless(m, cam, opt);
   EXPECT_TRUE(magenta(pixelAt(bb, cam, dab)));
   EXPECT_TRUE(magenta(pixelAt(bb, cam, stroke + Vec3(0.3, 0, 0)))) << "a disc at each sample point";
+  EXPECT_TRUE(magenta(pixelAt(bb, cam, stroke))) << "and a stretched one between them";
   EXPECT_FALSE(magenta(pixelAt(bb, cam, inside))) << "the sphere's surface hides the particle inside it";
   const auto* edge = pixelAt(bb, cam, dab + Vec3(0.22, 0, 0));  // outside the disc (radius 0.15)
   EXPECT_FALSE(magenta(edge));
@@ -353,4 +354,165 @@ TEST(Renderer, HundredThousandParticlesRenderQuickly) {
     RecordProperty(std::string("ms_") + name, int(ms[1]));
     std::printf("100k particles, %s: %.0f ms first, %.0f ms again\n", name, ms[0], ms[1]);
   }
+}
+
+namespace {
+// A solid texture of one color over [-1.1, 1.1]^3 (the painted inside of the unit sphere).
+std::shared_ptr<const volume::SolidTexture> plainTexture(const Color& c) {
+  auto t = std::make_shared<volume::SolidTexture>();
+  t->grid = volume::ColorGrid(volume::Index3(8, 8, 8), volume::packColor(c), volume::GridTransform{Vec3::Constant(-1.1), 2.2 / 7});
+  return t;
+}
+
+bool magenta(const std::uint8_t* c) { return c[0] > c[1] + 80 && c[2] > c[1] + 80; }
+bool cyan(const std::uint8_t* c) { return c[1] > c[0] + 80 && c[2] > c[0] + 80; }
+bool orange(const std::uint8_t* c) { return c[0] > c[2] + 80 && c[1] > c[2] + 30; }
+
+int countPixels(const io::Image& img, bool (*is)(const std::uint8_t*)) {
+  int n = 0;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) n += is(img.pixel(x, y));
+  return n;
+}
+
+// Magenta particles at `hidden`, cyan ones at `shown`: dabs, and strokes (0.6 long along x).
+std::shared_ptr<const model::ParticleSet> twoColorParticles(const std::vector<std::pair<Vec3, int>>& hidden,
+                                                            const std::vector<std::pair<Vec3, int>>& shown) {
+  model::ParticleSet s = particles(hidden, Color{1, 0, 1, 1});
+  const model::ParticleSet c = particles(shown, Color{0, 1, 1, 1});
+  s.particles.insert(s.particles.end(), c.particles.begin(), c.particles.end());
+  return std::make_shared<const model::ParticleSet>(std::move(s));
+}
+
+// The unit sphere voxelized and split by the plane x = 0 through `splitCamera` (from +z): a
+// stroke down the screen's middle, its left (world +x) hidden.
+model::Model splitSphere(const geometry::Camera& splitCamera) {
+  model::Model m;
+  model::applyOperation(m, model::Operation{"add_primitive", {}, std::nullopt, {{"shape", "sphere"}, {"radius", 1.0}, {"name", "ball"}}});
+  model::applyOperation(m, model::Operation{"voxelize_region", {}, std::nullopt, {{"region", "ball"}, {"resolution", 48}}});
+  const Vec3 c = splitCamera.project(Vec3::Zero());
+  model::applyOperation(m, model::Operation{"split", {geometry::Stroke({Vec2(c.x(), 20), Vec2(c.x(), splitCamera.height - 20.0)})}, splitCamera, {}});
+  return m;
+}
+
+std::vector<render::ParticleDisplay> particleModes() { return {render::ParticleDisplay::Billboards, render::ParticleDisplay::Meshes}; }
+}  // namespace
+
+TEST(Renderer, SplitHidesTheParticlesOfTheHiddenSide) {
+  geometry::Camera splitCamera;
+  splitCamera.eye = Vec3(0, 0, 4);
+  model::Model m = splitSphere(splitCamera);
+  model::Region& ball = m.region("ball");
+  ASSERT_EQ(ball.deactivatedParts.size(), 1u);
+  // Hidden (x > 0): dabs and a stroke inside the removed half, a stroke crossing into the shown
+  // half (its shown point is inside the solid); shown (x < 0): a dab beside the sphere, seen
+  // from +x past its outline, and one inside.
+  const Vec3 shownDab(-0.3, 0, 1.3);
+  ball.derived.set(twoColorParticles({{Vec3(0.5, 0.3, 0), 0}, {Vec3(0.5, -0.3, 0.2), 0}, {Vec3(0.5, 0, -0.4), 1}, {Vec3(0.1, -0.5, 0), 1}},
+                                     {{shownDab, 0}, {Vec3(-0.5, 0, 0), 0}}));
+  ball.derived.set(plainTexture(Color{1.0f, 0.6f, 0.1f, 1}));
+  // Seen from the removed side, facing the section x = 0.
+  const geometry::Camera cam = geometry::Camera::framing(Vec3(-1.5, -1.5, -1.5), Vec3(1.5, 1.5, 1.5), 90, 0, 200, 200);
+  ASSERT_NEAR(cam.forward().dot(Vec3(-1, 0, 0)), 1.0, 1e-9);
+  for (const auto mode : particleModes()) {
+    render::RenderOptions opt;
+    opt.particles = mode;
+    const io::Image img = render::renderHeadless(m, cam, opt);
+    EXPECT_EQ(countPixels(img, magenta), 0) << "no particle of the hidden side is drawn";
+    EXPECT_TRUE(cyan(pixelAt(img, cam, shownDab))) << "the shown side's particles are";
+    EXPECT_TRUE(orange(pixelAt(img, cam, Vec3(0, 0.3, 0)))) << "the section shows its painted texture";
+    // The same surface without its mask: the hidden side's particles float before the section.
+    model::Model unmasked = m;
+    unmasked.region("ball").deactivatedParts.clear();
+    const io::Image all = render::renderHeadless(unmasked, cam, opt);
+    EXPECT_GT(countPixels(all, magenta), 100);
+    EXPECT_TRUE(magenta(pixelAt(all, cam, Vec3(0.5, 0.3, 0))));
+  }
+}
+
+TEST(Renderer, PlaneCutRemovesTheParticlesOfTheCutAwayPart) {
+  auto painted = [] {
+    model::Model m = sphereModel(Color{0.6f, 0.6f, 0.6f, 1});
+    model::Region& r = m.region("ball");
+    // Cut away by z > 0 (and x > 0 for the second plane): inside and before the cap; kept: a dab
+    // beside the sphere, one above it on the x < 0 side, and a stroke inside.
+    r.derived.set(twoColorParticles({{Vec3(0.3, 0.3, 0.4), 0}, {Vec3(0.4, -0.2, 0.5), 0}, {Vec3(0.2, -0.5, 0.3), 1}, {Vec3(0.5, 0.1, 1.2), 0}},
+                                    {{Vec3(1.25, 0, -0.3), 0}, {Vec3(-0.5, 0, 1.2), 0}, {Vec3(0, 0, -0.5), 1}}));
+    r.derived.set(plainTexture(Color{1.0f, 0.6f, 0.1f, 1}));
+    return m;
+  };
+  const geometry::Camera cam = geometry::Camera::framing(Vec3(-1.5, -1.5, -1.5), Vec3(1.5, 1.5, 1.5), 0, 0, 200, 200);  // from +z
+  model::Model one = painted(), two = painted();
+  model::applyOperation(one, model::Operation{"plane_cut", {}, std::nullopt, {{"planes", {{0, 0, 1, 0}}}}});
+  model::applyOperation(two, model::Operation{"plane_cut", {}, std::nullopt, {{"planes", {{0, 0, 1, 0}, {1, 0, 0, 0}}}}});
+  for (const auto mode : particleModes()) {
+    render::RenderOptions opt;
+    opt.particles = mode;
+    const io::Image a = render::renderHeadless(one, cam, opt);
+    EXPECT_EQ(countPixels(a, magenta), 0) << "no particle of the cut-away half is drawn";
+    EXPECT_FALSE(cyan(pixelAt(a, cam, Vec3(-0.5, 0, 1.2)))) << "z > 0 is cut away whatever x";
+    EXPECT_TRUE(cyan(pixelAt(a, cam, Vec3(1.25, 0, -0.3)))) << "the kept half's particles are drawn";
+    EXPECT_TRUE(orange(pixelAt(a, cam, Vec3(0.3, 0.3, 0)))) << "the cap shows its painted texture";
+    // Two planes remove the intersection of their sides: the wedge x > 0, z > 0.
+    const io::Image b = render::renderHeadless(two, cam, opt);
+    EXPECT_EQ(countPixels(b, magenta), 0);
+    EXPECT_TRUE(cyan(pixelAt(b, cam, Vec3(-0.5, 0, 1.2)))) << "x < 0 is kept by the second plane";
+    EXPECT_TRUE(cyan(pixelAt(b, cam, Vec3(1.25, 0, -0.3))));
+  }
+}
+
+TEST(Renderer, ParticleBuffersFollowTheShownPart) {
+  geometry::Camera splitCamera;
+  splitCamera.eye = Vec3(0, 0, 4);
+  model::Model m = splitSphere(splitCamera);
+  m.region("ball").derived.set(twoColorParticles({{Vec3(0.5, 0, 1.3), 0}}, {{Vec3(-0.5, 0, 1.3), 0}}));
+  render::HeadlessContext context;
+  render::Renderer renderer;
+  renderer.setModel(m);
+  const std::size_t sets = renderer.uploads().particleSets;
+  EXPECT_EQ(sets, 1u);
+  renderer.setModel(model::Model(m));
+  EXPECT_EQ(renderer.uploads().particleSets, sets) << "same set, surface and masks: nothing sent";
+  model::Model other = m;
+  other.region("ball").deactivatedParts[0].side = -other.region("ball").deactivatedParts[0].side;
+  renderer.setModel(other);
+  EXPECT_EQ(renderer.uploads().particleSets, sets + 1) << "other masks: filtered again";
+  const geometry::Camera cam = geometry::Camera::framing(Vec3(-1.5, -1.5, -1.5), Vec3(1.5, 1.5, 1.5), 0, 0, 200, 200);
+  render::RenderOptions opt;
+  opt.particles = render::ParticleDisplay::Billboards;
+  const io::Image img = renderer.renderImage(cam, opt);
+  EXPECT_TRUE(magenta(pixelAt(img, cam, Vec3(0.5, 0, 1.3)))) << "the other side is shown now";
+  EXPECT_FALSE(cyan(pixelAt(img, cam, Vec3(-0.5, 0, 1.3))));
+  model::Model cut = other;
+  model::applyOperation(cut, model::Operation{"plane_cut", {}, std::nullopt, {{"planes", {{0, 0, 1, -0.5}}}}});
+  renderer.setModel(cut);
+  EXPECT_EQ(renderer.uploads().particleSets, sets + 2) << "another surface: filtered again";
+  EXPECT_FALSE(magenta(pixelAt(renderer.renderImage(cam, opt), cam, Vec3(0.5, 0, 1.3)))) << "z > 0.5 is cut away";
+}
+
+TEST(Renderer, BillboardStrokesAreContinuousAndEvenlySoft) {
+  // One soft three-point stroke in front of the sphere: each segment one stretched disc, each
+  // pixel from its nearest segment, so the joint is as soft as the middle of a segment.
+  model::ParticleSet set;
+  set.shapes.push_back({{Vec3(-0.4, 0, 0), Vec3(0, 0, 0), Vec3(0.4, 0, 0)}, 0.3, 1.0});
+  model::Particle p;
+  p.position = Vec3(0, 0, 1.3);
+  p.color = Color{0, 0, 1, 1};
+  set.particles.push_back(p);
+  model::Model m = sphereModel(Color{0.6f, 0.6f, 0.6f, 1});
+  m.region("ball").derived.set(std::make_shared<const model::ParticleSet>(std::move(set)));
+  const geometry::Camera cam = geometry::Camera::framing(Vec3(-1.5, -1.5, -1.5), Vec3(1.5, 1.5, 1.5), 0, 0, 300, 300);
+  render::RenderOptions opt;
+  opt.particles = render::ParticleDisplay::Billboards;
+  opt.silhouettes = false;
+  const io::Image img = render::renderHeadless(m, cam, opt);
+  auto blueness = [&](const Vec3& at) {
+    const auto* c = pixelAt(img, cam, at);
+    return int(c[2]) - int(c[0]);
+  };
+  for (const double x : {-0.3, -0.2, -0.1, 0.1, 0.2, 0.3}) EXPECT_GT(blueness(Vec3(x, 0, 1.3)), 150) << "opaque along the axis at x " << x;
+  const int joint = blueness(Vec3(0, 0.07, 1.3)), middle = blueness(Vec3(0.2, 0.07, 1.3));
+  EXPECT_GT(middle, 20) << "partly blue half a radius off the axis";
+  EXPECT_LT(middle, 200);
+  EXPECT_NEAR(joint, middle, 12) << "the joint's rim is blended once";
 }

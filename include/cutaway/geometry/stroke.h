@@ -8,6 +8,8 @@
 
 namespace cutaway::geometry {
 
+class Camera;
+
 /// A corner found near the end of a stroke (owada2003 section 3.3: a cut stroke that ends with
 /// a corner deactivates instead of cutting; the corner's direction picks the side).
 struct EndCorner {
@@ -73,5 +75,12 @@ class Stroke {
   std::vector<Vec2> mPoints;
   bool mClosed = false;
 };
+
+/// The open stroke with a point added before its first and after its last, far past the
+/// camera's viewport (4 (width + height) pixels beyond them), outward along the line from the
+/// first point at least 8 pixels from that end (or from the other end) to the end: the line a
+/// ScreenMask (a sketch cut, a deactivation, a split) divides the screen by; see leftDistance
+/// in planar.h. Throws as stroke.validate(2).
+Stroke extendToScreenEdges(const Stroke& stroke, const Camera& camera);
 
 }  // namespace cutaway::geometry

@@ -4,7 +4,9 @@
 /// creases as dark lines, over a soft background gradient. A region with a solid texture
 /// (volume::SolidTexture, owada2008 section 4) takes its color from it at every fragment, so
 /// cut and section faces show the painted interior; its color particles (model::ParticleSet)
-/// are drawn on request (RenderOptions::particles).
+/// are drawn on request (RenderOptions::particles), those in the part of the region that is
+/// shown only: none in its deactivated parts (a split, a deactivation) or cut away by a
+/// plane_cut, so the section and cut faces show their painted texture.
 
 #include <cstddef>
 #include <memory>
@@ -18,9 +20,11 @@ namespace cutaway::render {
 /// How the regions' color particles (model::ParticleSet, derived data of painted regions) are drawn.
 enum class ParticleDisplay {
   None,        ///< not drawn
-  Billboards,  ///< each sample point a camera-facing disc of the shape's width in the particle's
-               ///< color, opaque out to (1 - softness) of its radius, fading linearly to the edge;
-               ///< blended over the surfaces, hidden where a surface is in front
+  Billboards,  ///< each particle a camera-facing brush stroke of the shape's width in its color:
+               ///< each segment between consecutive sample points one stretched disc (a disc for a
+               ///< one-point particle), opaque out to (1 - softness) of the radius from the
+               ///< segment, fading linearly to the edge, each pixel from the nearest segment (as
+               ///< the bake draws strokes); blended over the surfaces, hidden where one is in front
   Meshes,      ///< each particle an opaque shaded chain of capsules of the shape's width through its
                ///< points (ray-cast, one quad a segment), outlined and occluding like surfaces
 };
@@ -54,7 +58,10 @@ class Renderer {
   Renderer& operator=(const Renderer&) = delete;
 
   /// Uploads the visible regions' surfaces, solid textures and particle sets (cached: surfaces,
-  /// and derived data with the same shared pointer, are not re-sent).
+  /// and derived data with the same shared pointer, are not re-sent). A particle set is sent as
+  /// the sample points in its region's shown part, a run of consecutive shown points of a
+  /// particle a chain of its own; that is re-made when the set, the region's surface (whose
+  /// cap triangle groups give its cut planes) or its deactivated parts change.
   void setModel(const model::Model& model);
   /// Draws into framebuffer `targetFbo` (0 = the window), camera.width x camera.height pixels.
   void draw(const geometry::Camera& camera, const RenderOptions& options, unsigned targetFbo = 0);

@@ -34,14 +34,10 @@ volume::ScalarGrid makeSketchGrid(const HeightField& field, const geometry::Came
 /// Returns the number of voxels that changed.
 std::size_t addInflated(volume::ScalarGrid& grid, const HeightField& field, const geometry::Camera& camera, const Vec3& anchor);
 
-/// Signed screen distance (pixels) from p to the stroke with both ends extended to far beyond
-/// the screen: positive on the stroke's left as the user sees it.
-double leftDistance(const geometry::Stroke& extendedStroke, const Vec2& p);
-/// The stroke with its ends extended along their directions far past the viewport.
-geometry::Stroke extendToScreenEdges(const geometry::Stroke& stroke, const geometry::Camera& camera);
-
 /// Removes everything that projects onto the `side` of the stroke (+1 left), leaving a flat cut
-/// face along the extended stroke. Returns the number of voxels that changed.
+/// face along the extended stroke: the points x where side * geometry::leftDistance(
+/// geometry::extendToScreenEdges(stroke, camera).points(), camera.project(x)) > 0 (the test the
+/// renderer hides a deactivated part's particles by). Returns the number of voxels that changed.
 std::size_t cutScreenRegion(volume::ScalarGrid& grid, const geometry::Stroke& stroke, const geometry::Camera& camera, int side = 1);
 
 /// The region's volume with its deactivated parts removed (a copy; bricks are shared).
