@@ -97,11 +97,13 @@ cutaway_module(paint
   SOURCES src/paint/guide_field.cpp src/paint/particle_synthesis.cpp src/paint/solid_texture.cpp src/paint/region_paint.cpp
           src/paint/paint_operations.cpp
   PUBLIC cutaway::section cutaway::model)
-cutaway_module(deform SOURCES src/deform/arap_2d.cpp src/deform/barycentric.cpp src/deform/tessellate.cpp
-  PUBLIC cutaway::geometry)
+# The ARAP solver needs only geometry; the Model deformation (model_deform.cpp) re-synthesizes
+# painted particles, so the module sits above paint.
+cutaway_module(deform SOURCES src/deform/arap_2d.cpp src/deform/barycentric.cpp src/deform/tessellate.cpp src/deform/model_deform.cpp
+  PUBLIC cutaway::paint cutaway::section cutaway::model)
 # The one file above all modules: composes their Document operations.
 cutaway_module(operations SOURCES src/operations.cpp
-  PUBLIC cutaway::paint cutaway::section cutaway::sketch cutaway::cut cutaway::model)
+  PUBLIC cutaway::deform cutaway::paint cutaway::section cutaway::sketch cutaway::cut cutaway::model)
 
 # The umbrella: every module of the core (no OpenGL).
 add_library(cutaway_core INTERFACE)
@@ -199,6 +201,7 @@ if(CUTAWAY_BUILD_TESTS)
     tests/paint/particle_synthesis_test.cpp
     tests/paint/paint_operations_test.cpp
     tests/deform/arap_2d_test.cpp
+    tests/deform/model_deform_test.cpp
     tests/examples_replay_test.cpp
   )
   # One GoogleTest environment registers the built-in operations for every suite that replays.

@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "cutaway/model/operation.h"
+#include "cutaway/model/particles.h"
 #include "cutaway/render/renderer.h"
 #include "fixtures/sketch_fixtures.h"
 
@@ -68,3 +69,42 @@ static void BM_Studio_Frame(benchmark::State& state) {
   state.counters["triangles"] = double(s->model.triangleCount());
 }
 BENCHMARK(BM_Studio_Frame)->Args({256, 1, 1})->Args({256, 2, 1})->Args({256, 1, 0})->Args({32, 1, 1})->Unit(benchmark::kMillisecond)->Iterations(20)->Repetitions(3)->ReportAggregatesOnly(true);
+
+// 100,000 color particles in a ball (half dabs, half five-point strokes: 300k sample points),
+// drawn at 960 x 720 with 2x supersampling as `cutaway render` does: 0 none, 1 billboards,
+// 2 capsules (render::ParticleDisplay). Moved here from the renderer tests (a timing).
+static void BM_RenderParticles(benchmark::State& state) {
+  scene(32);  // the headless context
+  static model::Model m = [] {
+    model::ParticleSet set;
+    set.shapes.push_back({{Vec3::Zero()}, 0.02, 0.0});
+    set.shapes.push_back({{Vec3(-0.04, 0, 0), Vec3(-0.02, 0, 0), Vec3::Zero(), Vec3(0.02, 0, 0), Vec3(0.04, 0, 0)}, 0.02, 0.5});
+    std::uint64_t seed = 12345;
+    auto uniform = [&] {
+      seed = seed * 6364136223846793005ull + 1442695040888963407ull;
+      return double(seed >> 11) / double(1ull << 53);
+    };
+    while (set.particles.size() < 100000) {
+      const Vec3 p(2 * uniform() - 1, 2 * uniform() - 1, 2 * uniform() - 1);
+      if (p.norm() > 1) continue;
+      model::Particle q;
+      q.position = 1.4 * p;
+      q.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(6.28 * uniform(), Vec3(uniform() - 0.5, uniform() - 0.5, uniform() - 0.5).normalized()));
+      q.color = Color{0.9f, 0.5f, 0.1f, 1};
+      q.example = std::uint32_t(set.particles.size() % 2);
+      set.particles.push_back(q);
+    }
+    model::Model model;
+    model::applyOperation(model, model::Operation{"add_primitive", {}, std::nullopt, {{"shape", "sphere"}, {"radius", 1.0}, {"name", "ball"}}});
+    model.region("ball").derived.set(std::make_shared<const model::ParticleSet>(std::move(set)));
+    return model;
+  }();
+  static render::Renderer renderer;
+  renderer.setModel(m);
+  const geometry::Camera cam = geometry::Camera::framing(Vec3(-1.5, -1.5, -1.5), Vec3(1.5, 1.5, 1.5), 35, 25, 960, 720);
+  render::RenderOptions opt;
+  opt.particles = render::ParticleDisplay(state.range(0));
+  benchmark::DoNotOptimize(renderer.renderImage(cam, opt));  // shaders compiled, buffers uploaded
+  for (auto _ : state) benchmark::DoNotOptimize(renderer.renderImage(cam, opt));
+}
+BENCHMARK(BM_RenderParticles)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(5)->Repetitions(3)->ReportAggregatesOnly(true);

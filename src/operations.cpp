@@ -3,6 +3,7 @@
 #include <mutex>
 
 #include "cutaway/cut/cut_operations.h"
+#include "cutaway/deform/model_deform.h"
 #include "cutaway/model/region_operations.h"
 #include "cutaway/paint/paint_operations.h"
 #include "cutaway/section/section_operations.h"
@@ -18,6 +19,7 @@ void registerBuiltinOperations() {
     cut::registerCutOperations();
     section::registerSectionOperations();
     paint::registerPaintOperations();
+    deform::registerDeformOperations();
   });
 }
 

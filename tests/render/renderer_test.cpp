@@ -311,51 +311,6 @@ TEST(Renderer, UnchangedModelUploadsNothing) {
   EXPECT_EQ(renderer.uploads(), (render::UploadCounts{1, 1, 2})) << "only the new particle set is sent";
 }
 
-TEST(Renderer, HundredThousandParticlesRenderQuickly) {
-  // Sizes as the paint module makes them: sample points about a width apart. Half the
-  // particles are dabs, half five-point strokes: 300k sample points.
-  model::ParticleSet set;
-  set.shapes.push_back({{Vec3::Zero()}, 0.02, 0.0});
-  set.shapes.push_back({{Vec3(-0.04, 0, 0), Vec3(-0.02, 0, 0), Vec3::Zero(), Vec3(0.02, 0, 0), Vec3(0.04, 0, 0)}, 0.02, 0.5});
-  std::uint64_t state = 12345;
-  auto uniform = [&] {
-    state = state * 6364136223846793005ull + 1442695040888963407ull;
-    return double(state >> 11) / double(1ull << 53);
-  };
-  while (set.particles.size() < 100000) {
-    const Vec3 p(2 * uniform() - 1, 2 * uniform() - 1, 2 * uniform() - 1);
-    if (p.norm() > 1) continue;
-    model::Particle q;
-    q.position = 1.4 * p;
-    q.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(6.28 * uniform(), Vec3(uniform() - 0.5, uniform() - 0.5, uniform() - 0.5).normalized()));
-    q.color = Color{0.9f, 0.5f, 0.1f, 1};
-    q.example = std::uint32_t(set.particles.size() % 2);
-    set.particles.push_back(q);
-  }
-  model::Model m = sphereModel(Color{0.6f, 0.6f, 0.6f, 1});
-  m.region("ball").derived.set(std::make_shared<const model::ParticleSet>(std::move(set)));
-  render::HeadlessContext context;
-  render::Renderer renderer;
-  const auto t0 = std::chrono::steady_clock::now();
-  renderer.setModel(m);
-  std::printf("100k particles: setModel %.0f ms\n", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-  const geometry::Camera cam = geometry::Camera::framing(Vec3(-1.5, -1.5, -1.5), Vec3(1.5, 1.5, 1.5), 35, 25, 960, 720);
-  for (auto mode : {render::ParticleDisplay::None, render::ParticleDisplay::Billboards, render::ParticleDisplay::Meshes}) {
-    render::RenderOptions opt;
-    opt.particles = mode;
-    double ms[2];
-    for (double& t : ms) {  // the first draw includes compiling the shaders
-      const auto t1 = std::chrono::steady_clock::now();
-      const io::Image img = renderer.renderImage(cam, opt);
-      t = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count();
-      EXPECT_EQ(img.width, 960);
-    }
-    const char* name = mode == render::ParticleDisplay::None ? "none" : mode == render::ParticleDisplay::Billboards ? "billboards" : "meshes";
-    RecordProperty(std::string("ms_") + name, int(ms[1]));
-    std::printf("100k particles, %s: %.0f ms first, %.0f ms again\n", name, ms[0], ms[1]);
-  }
-}
-
 namespace {
 // A solid texture of one color over [-1.1, 1.1]^3 (the painted inside of the unit sphere).
 std::shared_ptr<const volume::SolidTexture> plainTexture(const Color& c) {

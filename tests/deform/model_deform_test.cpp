@@ -1,0 +1,153 @@
+// Deforming a whole Model on the screen (owada2008 section 7.3, Figure 8): the volumes follow
+// the screen mesh, and painted particles are synthesized again rather than displaced.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "cutaway/deform/barycentric.h"
+#include "cutaway/deform/model_deform.h"
+#include "cutaway/error.h"
+#include "cutaway/geometry/mesh_topology.h"
+#include "cutaway/model/history.h"
+#include "paint/paint_test_util.h"
+#include "section/section_test_util.h"
+
+using namespace cutaway;
+using fixtures::sectionOp;
+
+namespace {
+
+geometry::Camera frontCamera() {
+  geometry::Camera c;
+  c.eye = Vec3(0, 0, 5);
+  c.target = Vec3::Zero();
+  c.up = Vec3::UnitY();
+  c.width = 640;
+  c.height = 480;
+  return c;
+}
+
+// A unit ball voxelized at 64 with dabs 0.08 apart at depth 0.35 on its left (x < 0), multiplied at 64.
+model::Model paintedBall() {
+  model::Model m;
+  fixtures::addSolid(m, "ball", geometry::makeUvSphere(1.0, 48), 64);
+  for (int i = 0; i < 3; ++i) {
+    const double a = i * 0.08 / 0.65;
+    model::applyOperation(m, sectionOp("paint", {{"points", {{-0.65 * std::cos(a), 0.65 * std::sin(a), 0.0}}}, {"width", 0.04}}));
+  }
+  model::applyOperation(m, sectionOp("multiply", {{"resolution", 64}, {"texture_resolution", 64}}));
+  return m;
+}
+
+model::Operation deformOp(const geometry::Camera& c, nlohmann::json anchors, nlohmann::json targets) {
+  model::Operation op = sectionOp("deform", {{"anchors", std::move(anchors)}, {"targets", std::move(targets)}});
+  op.camera = c;
+  return op;
+}
+
+// Mean distance from each particle to its k nearest others.
+double meanKnn(const std::vector<Vec3>& p, std::size_t k) {
+  double sum = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    std::vector<double> d;
+    for (std::size_t j = 0; j < p.size(); ++j)
+      if (j != i) d.push_back((p[i] - p[j]).norm());
+    std::partial_sort(d.begin(), d.begin() + std::ptrdiff_t(k), d.end());
+    for (std::size_t q = 0; q < k; ++q) sum += d[q];
+  }
+  return sum / double(p.size() * k);
+}
+
+std::vector<Vec3> positions(const model::ParticleSet& s) {
+  std::vector<Vec3> out;
+  for (const auto& p : s.particles) out.push_back(p.position);
+  return out;
+}
+
+}  // namespace
+
+TEST(ModelDeform, StretchingAPaintedBallResynthesizesItsParticles) {
+  model::Model m = paintedBall();
+  const geometry::Camera cam = frontCamera();
+  const auto before = m.region("ball").derived.get<model::ParticleSet>();
+  ASSERT_TRUE(before);
+  const double volumeBefore = geometry::signedVolume(*m.region("ball").surface);
+  // Columns of anchors: two hold the left of the ball (where the examples are, so they are
+  // carried rigidly), one beside its right is dragged 60% of the width out: the right half
+  // stretches.
+  nlohmann::json anchors = nlohmann::json::array(), targets = nlohmann::json::array();
+  std::vector<Vec2> anchorPx, targetPx;
+  const double width = cam.project(Vec3(1.1, 0, 0)).x() - cam.project(Vec3(-1.1, 0, 0)).x();
+  const double drag = 0.6 * width;
+  for (double x : {-1.1, -0.3, 1.1})
+    for (double y : {-1.0, -0.5, 0.0, 0.5, 1.0}) {
+      const Vec3 s = cam.project(Vec3(x, y, 0));
+      anchorPx.push_back(s.head<2>());
+      targetPx.push_back(s.head<2>() + Vec2(x > 0 ? drag : 0.0, 0.0));
+      anchors.push_back({anchorPx.back().x(), anchorPx.back().y()});
+      targets.push_back({targetPx.back().x(), targetPx.back().y()});
+    }
+  nlohmann::json report;
+  model::OperationContext ctx;
+  ctx.report = &report;
+  model::applyOperation(m, deformOp(cam, anchors, targets), ctx);
+  const model::Region& ball = m.region("ball");
+  EXPECT_EQ(report["regions_resynthesized"], 1);
+  // The solid is longer along x, closed, and larger.
+  const geometry::Box3 box = ball.surface->bounds();
+  EXPECT_GT(box.hi.x() - box.lo.x(), 2.6);  // 2 before
+  EXPECT_NEAR(box.hi.y() - box.lo.y(), 2.0, 0.5);  // ARAP bulges a little across a stretch
+  EXPECT_TRUE(geometry::analyzeTopology(*ball.surface).watertight());
+  const double volumeAfter = geometry::signedVolume(*ball.surface);
+  EXPECT_GT(volumeAfter, 1.2 * volumeBefore);
+  // The examples moved with it; the particles were synthesized again: their spacing is the
+  // examples' as before, and their number grew with the layer.
+  const auto after = ball.derived.get<model::ParticleSet>();
+  ASSERT_TRUE(after);
+  EXPECT_NE(after, before);
+  const double knnBefore = meanKnn(positions(*before), 4), knnAfter = meanKnn(positions(*after), 4);
+  EXPECT_NEAR(knnAfter / knnBefore, 1.0, 0.10);
+  EXPECT_GT(after->particles.size(), before->particles.size());
+  // Plain displacement of the old particles would spread them out: the contrast.
+  std::vector<Vec3> displaced;
+  {
+    // The same deformation applied to the old particle positions (a second model, deformed
+    // with the particles carried as examples would be, through the public point mapping).
+    model::Model probe = paintedBall();
+    model::Region& pr = probe.region("ball");
+    pr.paint.multiplied = false;  // carry only
+    pr.paint.examples.clear();
+    for (const auto& p : before->particles) {
+      model::ParticleExample e;
+      e.points = {p.position};
+      pr.paint.examples.push_back(e);
+    }
+    deform::deformModel(probe, cam, anchorPx, targetPx);
+    for (const auto& e : probe.region("ball").paint.examples) displaced.push_back(e.points[0]);
+  }
+  EXPECT_GT(meanKnn(displaced, 4) / knnBefore, 1.10) << "re-synthesized: " << knnAfter / knnBefore;
+}
+
+TEST(ModelDeform, ReplaysUndoesAndRefusesBadInput) {
+  model::Document doc;
+  doc.operations.push_back(sectionOp("add_primitive", {{"shape", "sphere"}, {"radius", 1.0}, {"name", "ball"}}));
+  doc.operations.push_back(sectionOp("voxelize_region", {{"region", "ball"}, {"resolution", 40}}));
+  model::History h(doc);
+  const auto digest = h.model().digest();
+  const geometry::Camera cam = frontCamera();
+  h.apply(deformOp(cam, {{200, 240}, {440, 240}}, {{200, 240}, {440, 300}}));
+  EXPECT_NE(h.model().digest(), digest);
+  EXPECT_EQ(model::replay(h.document()).digest(), h.model().digest());
+  h.undo();
+  EXPECT_EQ(h.model().digest(), digest);
+  for (const auto& bad : {deformOp(cam, {{200, 240}}, {{210, 240}}),                          // one anchor
+                          deformOp(cam, {{200, 240}, {440, 240}}, {{200, 240}}),              // counts differ
+                          deformOp(cam, {{200, 240}, {201, 240}}, {{200, 240}, {300, 240}}),  // one vertex
+                          deformOp(cam, {{200, 240}, {440, 240}}, {{200, 240}, {NAN, 240}})}) {
+    EXPECT_THROW(h.apply(bad), Error);
+    EXPECT_EQ(h.model().digest(), digest);
+  }
+  model::Operation noCamera = sectionOp("deform", {{"anchors", {{1, 1}, {2, 2}}}, {"targets", {{1, 1}, {2, 2}}}});
+  EXPECT_THROW(h.apply(noCamera), Error);
+}
