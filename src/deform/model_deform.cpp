@@ -78,12 +78,15 @@ Vec3 preimage(const ScreenDeformation& d, const geometry::Camera& camera, const 
 void resampleGroup(Model& model, const std::vector<std::string>& names, const ScreenDeformation& d, const geometry::Camera& camera) {
   const volume::ScalarGrid& first = *model.region(names[0]).volume;
   const double vs = first.transform().voxelSize;
-  // The new box: the surfaces' vertices (or the old grid's corners) carried forward.
+  // The new box: the solids' inside voxels (every other one along each axis, and the whole
+  // volume, not only the shown surface: a split hides half of it) carried forward.
   std::vector<Vec3> pts;
   for (const auto& n : names) {
-    const Region& r = model.region(n);
-    if (r.surface && !r.surface->empty())
-      pts.insert(pts.end(), r.surface->positions.begin(), r.surface->positions.end());
+    const volume::ScalarGrid& g = *model.region(n).volume;
+    for (int k = 0; k < g.dims().z(); k += 2)
+      for (int j = 0; j < g.dims().y(); j += 2)
+        for (int i = 0; i < g.dims().x(); i += 2)
+          if (g.get(i, j, k) < 0) pts.push_back(g.transform().toWorld(Vec3(i, j, k)));
   }
   if (pts.empty()) {
     const geometry::Box3 gb = first.bounds();

@@ -151,3 +151,29 @@ TEST(ModelDeform, ReplaysUndoesAndRefusesBadInput) {
   model::Operation noCamera = sectionOp("deform", {{"anchors", {{1, 1}, {2, 2}}}, {"targets", {{1, 1}, {2, 2}}}});
   EXPECT_THROW(h.apply(noCamera), Error);
 }
+
+// A split hides half of each region's surface, not of its volume: the deformed volume keeps
+// the hidden half (a regression: the new grid was once laid over the shown surface only).
+TEST(ModelDeform, ASplitModelKeepsItsHiddenHalf) {
+  model::Model m;
+  fixtures::addSolid(m, "ball", geometry::makeUvSphere(1.0, 32), 40);
+  const geometry::Camera cam = frontCamera();
+  const Vec3 c = cam.project(Vec3::Zero());
+  model::applyOperation(m, model::Operation{"split", {geometry::Stroke({Vec2(c.x(), 20), Vec2(c.x(), cam.height - 20.0)})}, cam, {}});
+  ASSERT_LT(m.region("ball").surface->bounds().hi.x(), 0.1);  // half of it shown
+  // Pins only: nothing moves, and the whole ball must still be there.
+  const nlohmann::json pins = {{100, 100}, {540, 100}, {320, 420}};
+  model::applyOperation(m, deformOp(cam, pins, pins));
+  const volume::ScalarGrid& g = *m.region("ball").volume;
+  double lo = 1e300, hi = -1e300;
+  for (int k = 0; k < g.dims().z(); ++k)
+    for (int j = 0; j < g.dims().y(); ++j)
+      for (int i = 0; i < g.dims().x(); ++i)
+        if (g.get(i, j, k) < 0) {
+          const double x = g.transform().toWorld(Vec3(i, j, k)).x();
+          lo = std::min(lo, x);
+          hi = std::max(hi, x);
+        }
+  EXPECT_LT(lo, -0.9);
+  EXPECT_GT(hi, 0.9);
+}
