@@ -239,10 +239,12 @@ TEST(Renderer, GroupTextureWinsOverSolidTexture) {
   r.derived.set(redBlueTexture());
   m.add(r);
   const geometry::Camera top = geometry::Camera::framing(Vec3(-0.5, -0.5, -0.5), Vec3(0.5, 0.5, 0.5), 0, 90, 64, 64);
-  const auto* t = pixelAt(render::renderHeadless(m, top), top, Vec3(-0.25, 0.5, 0));
+  const io::Image fromTop = render::renderHeadless(m, top);
+  const auto* t = pixelAt(fromTop, top, Vec3(-0.25, 0.5, 0));
   EXPECT_GT(t[1], t[0] + 60) << "the top face keeps its green cap texture";
   const geometry::Camera front = geometry::Camera::framing(Vec3(-0.5, -0.5, -0.5), Vec3(0.5, 0.5, 0.5), 0, 0, 64, 64);
-  const auto* f = pixelAt(render::renderHeadless(m, front), front, Vec3(-0.25, 0, 0.5));
+  const io::Image fromFront = render::renderHeadless(m, front);
+  const auto* f = pixelAt(fromFront, front, Vec3(-0.25, 0, 0.5));
   EXPECT_GT(f[0], f[1] + 60) << "the untextured front face shows the solid texture's red";
 }
 
