@@ -54,15 +54,7 @@ std::vector<Vec3> parsePointList(const nlohmann::json& j, const char* key, int d
 
 // The section plane the operation paints on (its 'plane' parameter or the model's split).
 Plane paintPlane(const Model& model, const Params& p, const Operation& op) {
-  if (p.has("plane")) {
-    const auto& j = op.params.at("plane");
-    if (!j.is_array() || j.size() != 4) throw Error(ErrorCode::InvalidArgument, "parameter 'plane' must be [a, b, c, d] (a x + b y + c z + d = 0)");
-    const auto v = parsePointList(nlohmann::json::array({{j[0], j[1], j[2]}}), "plane", 3)[0];
-    if (!j[3].is_number()) throw Error(ErrorCode::InvalidArgument, "parameter 'plane'[3] must be a number");
-    const Plane plane{v, j[3].get<double>()};
-    geometry::planeFrame(plane);  // throws for a zero normal
-    return plane;
-  }
+  if (p.has("plane")) return section::parsePlaneParameter(op.params.at("plane"));
   if (auto plane = section::currentSectionPlane(model, p.has("region") ? p.string("region") : std::string())) return *plane;
   throw Error(ErrorCode::InvalidArgument, op.type + " needs a section to paint on: split the model first, or give 'points' or 'plane'");
 }

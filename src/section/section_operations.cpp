@@ -38,20 +38,6 @@ Color partColor(std::size_t i) {
   return palette[i % (sizeof(palette) / sizeof(palette[0]))];
 }
 
-Plane parsePlaneParam(const nlohmann::json& j) {
-  if (!j.is_array() || j.size() != 4)
-    throw Error(ErrorCode::InvalidArgument, "parameter 'plane' must be [a, b, c, d] (the plane a x + b y + c z + d = 0)");
-  double v[4];
-  for (int i = 0; i < 4; ++i) {
-    if (!j[std::size_t(i)].is_number())
-      throw Error(ErrorCode::InvalidArgument, "parameter 'plane'[" + std::to_string(i) + "] must be a number, got " + j[std::size_t(i)].dump());
-    v[i] = j[std::size_t(i)].get<double>();
-  }
-  const Plane p{Vec3(v[0], v[1], v[2]), v[3]};
-  geometry::planeFrame(p);  // throws naming a zero or non-finite normal
-  return p;
-}
-
 void voxelizeRegion(Model& model, const Operation& op, const OperationContext& ctx) {
   const auto start = Clock::now();
   Params p(op.params);
@@ -117,7 +103,7 @@ void split(Model& model, const Operation& op, const OperationContext& ctx) {
 // The section plane a divide draws on: `plane`, or the split of the region (or of the first
 // region that has one).
 Plane sectionPlaneOf(const Model& model, const Params& p, const Operation& op) {
-  if (p.has("plane")) return parsePlaneParam(op.params.at("plane"));
+  if (p.has("plane")) return parsePlaneParameter(op.params.at("plane"));
   if (auto plane = currentSectionPlane(model, p.has("region") ? p.string("region") : std::string())) return *plane;
   throw Error(ErrorCode::InvalidArgument, std::string(op.type) + " needs a section: split the model first, or give the parameter 'plane'");
 }

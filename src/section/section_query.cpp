@@ -6,6 +6,20 @@
 
 namespace cutaway::section {
 
+geometry::Plane parsePlaneParameter(const nlohmann::json& j) {
+  if (!j.is_array() || j.size() != 4)
+    throw Error(ErrorCode::InvalidArgument, "parameter 'plane' must be [a, b, c, d] (the plane a x + b y + c z + d = 0)");
+  double v[4];
+  for (int i = 0; i < 4; ++i) {
+    if (!j[std::size_t(i)].is_number())
+      throw Error(ErrorCode::InvalidArgument, "parameter 'plane'[" + std::to_string(i) + "] must be a number, got " + j[std::size_t(i)].dump());
+    v[i] = j[std::size_t(i)].get<double>();
+  }
+  const geometry::Plane p{Vec3(v[0], v[1], v[2]), v[3]};
+  geometry::planeFrame(p);  // throws naming a zero or non-finite normal
+  return p;
+}
+
 std::optional<geometry::Plane> currentSectionPlane(const model::Model& model, const std::string& region) {
   // The split of a shown region with a volume (the regions a split re-masks; a hidden region
   // may keep an older one).

@@ -7,9 +7,15 @@
 #include <vector>
 
 #include "cutaway/geometry/plane.h"
+#include <nlohmann/json.hpp>
+
 #include "cutaway/model/model.h"
 
 namespace cutaway::section {
+
+/// A plane parameter [a, b, c, d] (a x + b y + c z + d = 0) of an operation; throws
+/// Error(InvalidArgument) naming the entry that is not a number, or a zero or non-finite normal.
+geometry::Plane parsePlaneParameter(const nlohmann::json& j);
 
 /// The plane of the current split: that of the shown region with a volume named `region` (any
 /// such region when empty) whose surface is masked by a split; nullopt when the model is not split.
