@@ -8,6 +8,7 @@ option(CUTAWAY_BUILD_STUDIO "Build Cutaway Studio (GLFW + Dear ImGui)" ON)
 option(CUTAWAY_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 option(CUTAWAY_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(CUTAWAY_PCH "Precompile the common third-party headers (faster builds)" ON)
+option(CUTAWAY_BUILD_TOOLS "Build the example data generators (tools/)" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -110,6 +111,9 @@ cutaway_module(paint
 # painted particles, so the module sits above paint.
 cutaway_module(deform SOURCES src/deform/arap_2d.cpp src/deform/barycentric.cpp src/deform/tessellate.cpp src/deform/model_deform.cpp
   PUBLIC cutaway::paint cutaway::section cutaway::model)
+# Copy-paste along stroke handles (the copy-paste paper): the ARAP solver and the mesh files.
+cutaway_module(repeat SOURCES src/repeat/depth_image.cpp src/repeat/repetition.cpp src/repeat/source.cpp src/repeat/paste.cpp
+  PUBLIC cutaway::deform cutaway::io cutaway::geometry)
 # The one file above all modules: composes their Document operations.
 cutaway_module(operations SOURCES src/operations.cpp
   PUBLIC cutaway::deform cutaway::paint cutaway::section cutaway::sketch cutaway::cut cutaway::model)
@@ -117,7 +121,7 @@ cutaway_module(operations SOURCES src/operations.cpp
 # The umbrella: every module of the core (no OpenGL).
 add_library(cutaway_core INTERFACE)
 add_library(cutaway::core ALIAS cutaway_core)
-target_link_libraries(cutaway_core INTERFACE cutaway::operations cutaway::deform cutaway::paint cutaway::section cutaway::sketch cutaway::cut cutaway::model
+target_link_libraries(cutaway_core INTERFACE cutaway::operations cutaway::repeat cutaway::deform cutaway::paint cutaway::section cutaway::sketch cutaway::cut cutaway::model
   cutaway::io cutaway::volume cutaway::geometry cutaway::base)
 
 # ---------------------------------------------------------------- renderer (OpenGL, EGL)
@@ -135,7 +139,7 @@ endif()
 
 # ---------------------------------------------------------------- the cutaway command
 if(CUTAWAY_BUILD_RENDER)
-  add_executable(cutaway apps/cli/main.cpp apps/cli/commands.cpp apps/cli/cut_command.cpp)
+  add_executable(cutaway apps/cli/main.cpp apps/cli/commands.cpp apps/cli/cut_command.cpp apps/cli/repeat_command.cpp)
   target_link_libraries(cutaway PRIVATE cutaway::core cutaway::render CLI11::CLI11)
   target_compile_options(cutaway PRIVATE -Wall -Wextra -Wno-unused-parameter)
 endif()
@@ -214,6 +218,8 @@ if(CUTAWAY_BUILD_TESTS)
     tests/paint/paint_operations_test.cpp
     tests/deform/arap_2d_test.cpp
     tests/deform/model_deform_test.cpp
+    tests/repeat/repetition_test.cpp
+    tests/repeat/paste_test.cpp
     tests/examples_replay_test.cpp
   )
   # One GoogleTest environment registers the built-in operations for every suite that replays.
@@ -272,7 +278,7 @@ if(CUTAWAY_BUILD_TESTS)
   if(TARGET cutaway_studio_lib)
     add_executable(cutaway-studio-tests tests/studio/studio_app_test.cpp tests/studio/view_navigation_test.cpp
                                         tests/studio/sketch_tool_test.cpp tests/studio/cut_explorer_tool_test.cpp tests/studio/section_tool_test.cpp tests/studio/paint_tool_test.cpp
-                                        tests/studio/tool_interface_test.cpp)
+                                        tests/studio/deform_tool_test.cpp tests/studio/tool_interface_test.cpp)
     target_include_directories(cutaway-studio-tests PRIVATE tests)
     target_link_libraries(cutaway-studio-tests PRIVATE cutaway_test_environment cutaway_studio_lib GTest::gtest GTest::gtest_main)
     cutaway_test_flags(cutaway-studio-tests)
@@ -294,7 +300,9 @@ if(CUTAWAY_BUILD_TESTS)
         list(APPEND CUTAWAY_E2E_ENV "CUTAWAY_E2E_RESOLUTION=96")
       endif()
       # Serial: timing-driven input must not compete with other tests for the 2 cores.
-      set_tests_properties(studio_end_to_end PROPERTIES TIMEOUT 900 ENVIRONMENT "${CUTAWAY_E2E_ENV}" RUN_SERIAL TRUE)
+      # Label "window": the debug (ASan) test preset skips it (2+ minutes serial under the
+      # sanitizers; the Studio logic is covered there by cutaway-studio-tests).
+      set_tests_properties(studio_end_to_end PROPERTIES TIMEOUT 900 ENVIRONMENT "${CUTAWAY_E2E_ENV}" RUN_SERIAL TRUE LABELS window)
     else()
       message(WARNING "xvfb-run not found (apt-get install xvfb xauth xdotool x11-apps): the Studio end-to-end test is not registered")
     endif()
@@ -304,8 +312,9 @@ endif()
 # ---------------------------------------------------------------- benchmarks
 if(CUTAWAY_BUILD_BENCH)
   find_package(benchmark REQUIRED)
-  add_executable(cutaway-bench bench/geometry_bench.cpp bench/volume_bench.cpp bench/model_bench.cpp bench/cut_bench.cpp bench/model_cut_bench.cpp bench/sketch_bench.cpp bench/section_bench.cpp bench/paint_bench.cpp bench/deform_bench.cpp bench/bench_main.cpp)
+  add_executable(cutaway-bench bench/geometry_bench.cpp bench/volume_bench.cpp bench/model_bench.cpp bench/cut_bench.cpp bench/model_cut_bench.cpp bench/sketch_bench.cpp bench/section_bench.cpp bench/paint_bench.cpp bench/deform_bench.cpp bench/repeat_bench.cpp bench/bench_main.cpp)
   target_include_directories(cutaway-bench PRIVATE tests)
+  target_compile_definitions(cutaway-bench PRIVATE CUTAWAY_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_link_libraries(cutaway-bench PRIVATE cutaway::core benchmark::benchmark)
   if(CUTAWAY_PCH)
     target_precompile_headers(cutaway-bench PRIVATE ${CMAKE_SOURCE_DIR}/cmake/precompiled.h)
@@ -348,8 +357,10 @@ if(CUTAWAY_FUZZ)
 endif()
 
 # ---------------------------------------------------------------- example data generator
-add_executable(cutaway-make-organ-example tools/make_organ_example.cpp)
-target_include_directories(cutaway-make-organ-example PRIVATE tests)
-target_link_libraries(cutaway-make-organ-example PRIVATE cutaway::core)
-add_executable(cutaway-make-owada-examples tools/make_owada_examples.cpp)
-target_link_libraries(cutaway-make-owada-examples PRIVATE cutaway::core)
+if(CUTAWAY_BUILD_TOOLS)
+  add_executable(cutaway-make-organ-example tools/make_organ_example.cpp)
+  target_include_directories(cutaway-make-organ-example PRIVATE tests)
+  target_link_libraries(cutaway-make-organ-example PRIVATE cutaway::core)
+  add_executable(cutaway-make-owada-examples tools/make_owada_examples.cpp)
+  target_link_libraries(cutaway-make-owada-examples PRIVATE cutaway::core)
+endif()

@@ -7,12 +7,16 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <filesystem>
 #include <map>
 #include <memory>
 
 #include "cutaway/deform/arap_2d.h"
 #include "cutaway/deform/barycentric.h"
+#include "cutaway/deform/model_deform.h"
 #include "cutaway/deform/tessellate.h"
+#include "cutaway/model/document.h"
+#include "cutaway/model/operation.h"
 
 using namespace cutaway;
 using namespace cutaway::deform;
@@ -181,3 +185,85 @@ static void BM_ArapMapPoints(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_ArapMapPoints)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(0.3)->Repetitions(5)->ReportAggregatesOnly(true);
+
+// ---------------------------------------------------------------- deforming a painted Model
+// owada2008 Figure 8: the painted peach of Figure 1c-e (examples/owada2008-fig1c-e-peach-
+// painted.json: skin, flesh and stone divided on the section, fibers and dots painted,
+// multiplied), voxelized at 128 instead of 96, seen through the document's view (960 x 720).
+// The user pins the bottom and the middle and pulls the top up and sideways.
+
+namespace {
+
+struct PaintedPeach {
+  model::Model model;
+  geometry::Camera camera;
+  std::vector<Vec2> anchors{{480, 600}, {480, 360}, {480, 140}};
+  std::vector<Vec2> targets{{480, 600}, {480, 360}, {540, 90}};
+};
+
+const PaintedPeach& paintedPeach() {
+  static const PaintedPeach peach = [] {
+    model::Document doc = model::Document::load(std::filesystem::path(CUTAWAY_SOURCE_DIR) / "examples/owada2008-fig1c-e-peach-painted.json");
+    for (auto& op : doc.operations)
+      if (op.type == "voxelize_region") op.params["resolution"] = 128;
+    PaintedPeach p;
+    p.model = model::replay(doc);
+    p.camera = *doc.view;
+    return p;
+  }();
+  return peach;
+}
+
+model::Operation deformOperation(const PaintedPeach& p) {
+  model::Operation op;
+  op.type = "deform";
+  op.camera = p.camera;
+  for (std::size_t i = 0; i < p.anchors.size(); ++i) {
+    op.params["anchors"].push_back({p.anchors[i].x(), p.anchors[i].y()});
+    op.params["targets"].push_back({p.targets[i].x(), p.targets[i].y()});
+  }
+  return op;
+}
+
+}  // namespace
+
+// The whole deformation after release (issue 14: at most 1 s at 128): the screen mesh, every
+// region's volume resampled, surfaces rebuilt, examples carried, particles synthesized again.
+static void BM_DeformPaintedModel(benchmark::State& state) {
+  const PaintedPeach& p = paintedPeach();
+  const model::Operation op = deformOperation(p);
+  nlohmann::json report;
+  for (auto _ : state) {
+    model::Model m = p.model;
+    model::OperationContext ctx;
+    ctx.report = &report;
+    model::applyOperation(m, op, ctx);
+    benchmark::DoNotOptimize(m);
+  }
+  for (const char* stage : {"arap", "volumes", "surfaces", "paint"}) state.counters[std::string(stage) + "_ms"] = report["ms"][stage].get<double>();
+  state.counters["resynthesized"] = report["regions_resynthesized"].get<double>();
+}
+BENCHMARK(BM_DeformPaintedModel)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true)->Iterations(1);
+
+// One step of a drag in Studio's Deform tool: the preview moves every region's surface
+// vertices (the peach's three surfaces) with the screen mesh.
+static void BM_DeformPreviewDrag(benchmark::State& state) {
+  const PaintedPeach& p = paintedPeach();
+  DeformPreview preview(p.model, p.camera);
+  preview.setAnchors(p.anchors);
+  model::Model out;
+  std::size_t vertices = 0;
+  for (const auto& r : p.model.regions())
+    if (r.surface) vertices += r.surface->positions.size();
+  int step = 0;
+  for (auto _ : state) {
+    std::vector<Vec2> targets = p.targets;
+    targets.back() += Vec2(step % 7, step % 5);
+    ++step;
+    preview.deform(targets, out);
+    benchmark::DoNotOptimize(out);
+  }
+  state.counters["surface_vertices"] = double(vertices);
+  state.counters["mesh_vertices"] = double(preview.screenMesh().vertices.size());
+}
+BENCHMARK(BM_DeformPreviewDrag)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);

@@ -44,7 +44,30 @@ struct CutArgs {
   bool json = false;
 };
 
+struct RepeatAnalyzeArgs {
+  std::string source;
+  std::string axis = "x";
+  std::string roi;   ///< x0,y0,x1,y1 pixels; empty: the whole source
+  int pixels = 1024;
+  bool noAlign = false;
+  std::string out;   ///< the analysis file to write; empty: none
+  bool json = false;
+};
+
+struct RepeatPasteArgs {
+  std::string source;
+  std::string handles;
+  std::string analysis;  ///< empty: the whole source stretches along the handle
+  std::string axis = "x";
+  int repetitions = 0;
+  bool step1Only = false;
+  std::string out;
+  bool json = false;
+};
+
 int runInfo(const InfoArgs& args);
+int runRepeatAnalyze(const RepeatAnalyzeArgs& args);
+int runRepeatPaste(const RepeatPasteArgs& args);
 int runCut(const CutArgs& args);
 int runRun(const RunArgs& args);
 int runRender(const RenderArgs& args);

@@ -59,6 +59,28 @@ int main(int argc, char** argv) {
   cutCmd->add_option("--out", cut.outDir, "output folder: solid.obj, cap.png, cut.glb")->required();
   cutCmd->add_flag("--json", cut.json, "print one JSON object with the figures of the cut on stdout");
 
+  auto* repeatCmd = app.add_subcommand("repeat", "Copy-paste of geometry with repetitive patterns along stroke handles");
+  repeatCmd->require_subcommand(1);
+  cli::RepeatAnalyzeArgs analyze;
+  auto* analyzeCmd = repeatCmd->add_subcommand("analyze", "Find the repeated elements of a source (its depth image's spectrum)");
+  analyzeCmd->add_option("SOURCE", analyze.source, "mesh (.obj .ply .stl .glb .gltf) or point cloud (.ply)")->required();
+  analyzeCmd->add_option("--axis", analyze.axis, "x|y: the direction the elements repeat in, after alignment")->capture_default_str();
+  analyzeCmd->add_option("--roi", analyze.roi, "x0,y0,x1,y1: the region of interest, pixels of the window framing the aligned source");
+  analyzeCmd->add_option("--pixels", analyze.pixels, "item window size along its longer side")->capture_default_str();
+  analyzeCmd->add_flag("--no-align", analyze.noAlign, "keep the source as it is (no PCA alignment)");
+  analyzeCmd->add_option("--out", analyze.out, "write the analysis (alignment and split) for `repeat paste --analysis`");
+  analyzeCmd->add_flag("--json", analyze.json, "print one JSON object on stdout");
+  cli::RepeatPasteArgs pasteArgs;
+  auto* pasteCmd = repeatCmd->add_subcommand("paste", "Paste a source along two handles with as many whole elements as fit");
+  pasteCmd->add_option("SOURCE", pasteArgs.source, "mesh or point cloud (the file the analysis was made of)")->required();
+  pasteCmd->add_option("--handles", pasteArgs.handles, "handles file (.json, format cutaway-repeat-handles)")->required();
+  pasteCmd->add_option("--analysis", pasteArgs.analysis, "analysis file from `repeat analyze --out` (without it the whole source stretches)");
+  pasteCmd->add_option("--axis", pasteArgs.axis, "x|y without --analysis: the source's axis to lay along the path")->capture_default_str();
+  pasteCmd->add_option("--repetitions", pasteArgs.repetitions, "how many elements to paste (0: as many as fit)")->capture_default_str();
+  pasteCmd->add_flag("--step1-only", pasteArgs.step1Only, "ARAP step 1 only: parts may scale as they bend");
+  pasteCmd->add_option("--out", pasteArgs.out, "output file (.ply .obj .glb; .stl for meshes)")->required();
+  pasteCmd->add_flag("--json", pasteArgs.json, "print one JSON object on stdout");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {
@@ -73,6 +95,8 @@ int main(int argc, char** argv) {
     if (*runCmd) return cli::runRun(run);
     if (*renderCmd) return cli::runRender(render);
     if (*cutCmd) return cli::runCut(cut);
+    if (*analyzeCmd) return cli::runRepeatAnalyze(analyze);
+    if (*pasteCmd) return cli::runRepeatPaste(pasteArgs);
   } catch (const Error& e) {
     std::fprintf(stderr, "cutaway: error: %s\n", e.what());
     return exitCodeFor(e.code());

@@ -333,7 +333,8 @@ void StudioApp::startJob(std::string label, std::function<void(Job&)> work) {
   mJob->done = std::async(std::launch::async, [work, job] { work(*job); });
 }
 
-void StudioApp::applyInBackground(std::string label, model::Operation op, std::function<void(const nlohmann::json&)> done) {
+void StudioApp::applyInBackground(std::string label, model::Operation op, std::function<void(const nlohmann::json&)> done,
+                                  std::function<void()> ended) {
   waitForJob();  // a job still finishing changes the history first
   // The worker applies to a copy of the history (its snapshots share their data), so the UI
   // keeps drawing the current model and a cancel or an error leaves it as it was.
@@ -358,6 +359,7 @@ void StudioApp::applyInBackground(std::string label, model::Operation op, std::f
       if (done) done(*report);
     };
   });
+  mJob->ended = std::move(ended);
 }
 
 void StudioApp::waitForJob() {
@@ -412,6 +414,7 @@ void StudioApp::update(double now) {
     } catch (const std::exception& e) {
       error(job->label + ": " + e.what());
     }
+    if (job->ended) job->ended();
   }
 }
 

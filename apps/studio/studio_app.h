@@ -114,6 +114,7 @@ class StudioApp {
     std::atomic<bool> cancel{false};
     std::future<void> done;
     std::function<void()> finish;  ///< runs on the UI thread when done succeeds
+    std::function<void()> ended;   ///< runs on the UI thread after finish, whatever the outcome
   };
   /// The background job in progress, or nullptr.
   Job* job() { return mJob.get(); }
@@ -125,8 +126,10 @@ class StudioApp {
   /// Applies and records a long operation (multiply) as the background job `label`, with its
   /// progress and Cancel: the shown model stays as it is until it succeeds; then `done` runs on
   /// the UI thread with the operation's report. Cancelled or failed, nothing changes (a note
-  /// or a message says so); so too when the Document changed while it ran.
-  void applyInBackground(std::string label, model::Operation op, std::function<void(const nlohmann::json& report)> done = {});
+  /// or a message says so); so too when the Document changed while it ran. `ended` runs on the
+  /// UI thread last, whatever the outcome (a tool drops its preview there).
+  void applyInBackground(std::string label, model::Operation op, std::function<void(const nlohmann::json& report)> done = {},
+                         std::function<void()> ended = {});
 
   // ------------------------------------------------------------------ view
   geometry::Camera& camera() { return mCamera; }

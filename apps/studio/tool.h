@@ -40,6 +40,13 @@ struct Overlay {
     Color color{0.1f, 0.1f, 0.15f, 1};
     bool filled = true;
   };
+  /// An axis-aligned square (an anchor handle).
+  struct Square {
+    Vec2 center;
+    float half = 5.0f;  ///< half the side, pixels
+    Color color{0.9f, 0.1f, 0.1f, 1};
+    bool filled = true;
+  };
   struct Label {
     Vec2 at;
     std::string text;
@@ -47,6 +54,7 @@ struct Overlay {
   };
   std::vector<Line> lines;
   std::vector<Disc> discs;
+  std::vector<Square> squares;
   std::vector<Label> labels;
 };
 

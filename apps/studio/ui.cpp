@@ -237,6 +237,13 @@ void overlays(StudioApp& app) {
     else dl->AddCircle(pt(d.center), d.radius, toU32(d.color), 0, 2);
     dl->AddCircle(pt(d.center), d.radius, IM_COL32(255, 255, 255, 200), 0, 1.5f);
   }
+  for (const auto& q : o.squares) {
+    const ImVec2 c = pt(q.center);
+    const ImVec2 lo(c.x - q.half, c.y - q.half), hi(c.x + q.half, c.y + q.half);
+    if (q.filled) dl->AddRectFilled(lo, hi, toU32(q.color));
+    else dl->AddRect(lo, hi, toU32(q.color), 0, 0, 2);
+    dl->AddRect(lo, hi, IM_COL32(255, 255, 255, 220), 0, 0, 1.5f);
+  }
   for (const auto& t : o.labels) dl->AddText(pt(t.at), toU32(t.color), t.text.c_str());
   const auto& live = app.liveStroke();
   if (live.size() >= 2) {

@@ -49,10 +49,28 @@ Mesh2 screenMesh(const Model& model, const geometry::Camera& camera, const Model
   return tessellateRectangle(lo - pad, hi + pad, t);
 }
 
-// Step 2: ARAP with a handle at the mesh vertex nearest each anchor, moved as the anchor moved.
-std::vector<Vec2> deformScreen(const Mesh2& mesh, const std::vector<Vec2>& anchors, const std::vector<Vec2>& targets, const ArapOptions& o) {
+void checkAnchors(const std::vector<Vec2>& anchors) {
+  if (anchors.size() < 2) throw Error(ErrorCode::InvalidArgument, "a deformation needs at least 2 anchors, got " + std::to_string(anchors.size()));
+  for (std::size_t i = 0; i < anchors.size(); ++i)
+    if (!anchors[i].allFinite()) throw Error(ErrorCode::InvalidArgument, "anchor " + std::to_string(i) + " is not finite");
+}
+
+void checkTargets(const std::vector<Vec2>& anchors, const std::vector<Vec2>& targets) {
+  if (targets.size() != anchors.size())
+    throw Error(ErrorCode::InvalidArgument, "a deformation needs one target per anchor: " + std::to_string(anchors.size()) + " anchors, " +
+                                                std::to_string(targets.size()) + " targets");
+  for (std::size_t i = 0; i < targets.size(); ++i)
+    if (!targets[i].allFinite()) throw Error(ErrorCode::InvalidArgument, "the target of anchor " + std::to_string(i) + " is not finite");
+}
+
+void checkOptions(const ModelDeformOptions& o) {
+  if (!(o.cellPixels >= 2 && o.cellPixels <= 200))
+    throw Error(ErrorCode::InvalidArgument, "the screen mesh cell must be in [2, 200] pixels, got " + std::to_string(o.cellPixels));
+}
+
+// The handles: the mesh vertex nearest each anchor, one anchor per vertex.
+std::vector<int> anchorVertices(const Mesh2& mesh, const std::vector<Vec2>& anchors) {
   std::vector<int> handles;
-  std::vector<Vec2> handleTargets;
   for (std::size_t a = 0; a < anchors.size(); ++a) {
     int best = 0;
     for (std::size_t v = 1; v < mesh.vertices.size(); ++v)
@@ -60,9 +78,23 @@ std::vector<Vec2> deformScreen(const Mesh2& mesh, const std::vector<Vec2>& ancho
     if (std::find(handles.begin(), handles.end(), best) != handles.end())
       throw Error(ErrorCode::InvalidArgument, "anchors " + std::to_string(a) + " and an earlier one are too close together (one screen mesh vertex)");
     handles.push_back(best);
-    handleTargets.push_back(mesh.vertices[std::size_t(best)] + (targets[a] - anchors[a]));
   }
-  return arapDeform(mesh, handles, handleTargets, o);
+  return handles;
+}
+
+// Each handle's target: its vertex moved as its anchor moved.
+void handleTargets(const Mesh2& mesh, const std::vector<int>& handles, const std::vector<Vec2>& anchors, const std::vector<Vec2>& targets,
+                   std::vector<Vec2>& out) {
+  out.resize(handles.size());
+  for (std::size_t a = 0; a < handles.size(); ++a) out[a] = mesh.vertices[std::size_t(handles[a])] + (targets[a] - anchors[a]);
+}
+
+// Step 2: ARAP with a handle at the mesh vertex nearest each anchor, moved as the anchor moved.
+std::vector<Vec2> deformScreen(const Mesh2& mesh, const std::vector<Vec2>& anchors, const std::vector<Vec2>& targets, const ArapOptions& o) {
+  const std::vector<int> handles = anchorVertices(mesh, anchors);
+  std::vector<Vec2> moved;
+  handleTargets(mesh, handles, anchors, targets, moved);
+  return arapDeform(mesh, handles, moved, o);
 }
 
 // Where the deformed world point x came from (same depth along the view).
@@ -132,14 +164,9 @@ void moveSurface(Region& r, const ScreenDeformation& d, const geometry::Camera& 
 void deformModel(Model& model, const geometry::Camera& camera, const std::vector<Vec2>& anchors, const std::vector<Vec2>& targets,
                  const ModelDeformOptions& options, ModelDeformReport* report) {
   camera.validate();
-  if (anchors.size() < 2) throw Error(ErrorCode::InvalidArgument, "a deformation needs at least 2 anchors, got " + std::to_string(anchors.size()));
-  if (targets.size() != anchors.size())
-    throw Error(ErrorCode::InvalidArgument, "a deformation needs one target per anchor: " + std::to_string(anchors.size()) + " anchors, " +
-                                                std::to_string(targets.size()) + " targets");
-  for (std::size_t i = 0; i < anchors.size(); ++i)
-    if (!anchors[i].allFinite() || !targets[i].allFinite()) throw Error(ErrorCode::InvalidArgument, "anchor " + std::to_string(i) + " or its target is not finite");
-  if (!(options.cellPixels >= 2 && options.cellPixels <= 200))
-    throw Error(ErrorCode::InvalidArgument, "the screen mesh cell must be in [2, 200] pixels, got " + std::to_string(options.cellPixels));
+  checkAnchors(anchors);
+  checkTargets(anchors, targets);
+  checkOptions(options);
   ModelDeformReport rep;
   const geometry::Box3 boundsBefore = model.bounds();
   auto t = Clock::now();
@@ -217,6 +244,49 @@ void deformModel(Model& model, const geometry::Camera& camera, const std::vector
   }
   rep.paintMs = msSince(t);
   if (report) *report = rep;
+}
+
+DeformPreview::DeformPreview(const Model& model, const geometry::Camera& camera, const ModelDeformOptions& options)
+    : mModel(model), mCamera(camera), mArap(options.arap) {
+  camera.validate();
+  checkOptions(options);
+  mRest = deform::screenMesh(model, camera, options);
+  mLocator = MeshLocator(mRest);
+  mArap.setMesh(mRest);
+  for (std::size_t i = 0; i < mModel.regions().size(); ++i) {
+    const Region& r = mModel.regions()[i];
+    if (!r.surface || r.surface->empty()) continue;
+    BoundSurface b;
+    b.region = i;
+    bindToScreen(camera, mLocator, r.surface->positions, b.points);
+    mBound.push_back(std::move(b));
+  }
+}
+
+void DeformPreview::setAnchors(const std::vector<Vec2>& anchors) {
+  checkAnchors(anchors);
+  std::vector<int> handles = anchorVertices(mRest, anchors);
+  mArap.setHandles(handles);
+  mHandles = std::move(handles);
+  mAnchors = anchors;
+}
+
+void DeformPreview::deform(const std::vector<Vec2>& targets, Model& out) {
+  if (mAnchors.empty()) throw Error(ErrorCode::InvalidArgument, "the deformation preview has no anchors");
+  checkTargets(mAnchors, targets);
+  handleTargets(mRest, mHandles, mAnchors, targets, mHandleTargets);
+  mArap.deform(mHandleTargets, mDeformed);
+  out = mModel;
+  for (const BoundSurface& b : mBound) {
+    Region& r = out.region(mModel.regions()[b.region].name);
+    deformOnScreen(mCamera, mLocator, b.points, mDeformed, mMoved);
+    auto mesh = std::make_shared<geometry::Mesh>(*r.surface);
+    mesh->positions = mMoved;
+    mesh->computeNormals();
+    r.surface = std::move(mesh);
+    r.groupTextures.clear();
+    r.derived = {};
+  }
 }
 
 namespace {

@@ -177,3 +177,61 @@ TEST(ModelDeform, ASplitModelKeepsItsHiddenHalf) {
   EXPECT_LT(lo, -0.9);
   EXPECT_GT(hi, 0.9);
 }
+
+// The live preview (Studio's Deform tool while dragging) moves the surfaces where the
+// deformation on release puts them: the same screen mesh and handles, surface vertices carried
+// instead of volumes resampled. Pins that stay move nothing; the model given is not touched.
+TEST(DeformPreview, ShowsWhereTheDeformationPutsTheSurfaces) {
+  model::Model m;
+  fixtures::addSolid(m, "ball", geometry::makeUvSphere(1.0, 48), 64);
+  const auto digest = m.digest();
+  const geometry::Camera cam = frontCamera();
+  const std::vector<Vec2> anchors{{200, 240}, {440, 240}, {320, 120}};
+  deform::DeformPreview preview(m, cam);
+  preview.setAnchors(anchors);
+
+  model::Model shown;
+  preview.deform(anchors, shown);  // nothing dragged yet
+  const auto& rest = m.region("ball").surface->positions;
+  const auto& still = shown.region("ball").surface->positions;
+  ASSERT_EQ(still.size(), rest.size());
+  double worst = 0;
+  for (std::size_t i = 0; i < rest.size(); ++i) worst = std::max(worst, (still[i] - rest[i]).norm());
+  EXPECT_LT(worst, 1e-9);
+
+  std::vector<Vec2> targets = anchors;
+  targets[1] += Vec2(80, 20);  // the right side pulled out and down
+  preview.deform(targets, shown);
+  EXPECT_EQ(m.digest(), digest) << "the preview changed the model it was given";
+  EXPECT_EQ(shown.region("ball").surface->triangleCount(), m.region("ball").surface->triangleCount());
+  EXPECT_EQ(preview.deformedScreen().size(), preview.screenMesh().vertices.size());
+
+  model::Model released = m;
+  std::vector<Vec2> a(anchors.begin(), anchors.end()), t(targets.begin(), targets.end());
+  deform::deformModel(released, cam, a, t);
+  const geometry::Box3 p = shown.region("ball").surface->bounds(), r = released.region("ball").surface->bounds();
+  const double voxel = 2.0 / 64;
+  for (int axis = 0; axis < 3; ++axis) {
+    EXPECT_NEAR(p.lo[axis], r.lo[axis], 2.5 * voxel) << "axis " << axis;
+    EXPECT_NEAR(p.hi[axis], r.hi[axis], 2.5 * voxel) << "axis " << axis;
+  }
+  EXPECT_GT(p.hi.x(), m.region("ball").surface->bounds().hi.x() + 0.2) << "the pulled side did not follow";
+}
+
+TEST(DeformPreview, RefusesWhatTheDeformationRefuses) {
+  model::Model m;
+  fixtures::addSolid(m, "ball", geometry::makeUvSphere(1.0, 24), 24);
+  const geometry::Camera cam = frontCamera();
+  deform::DeformPreview preview(m, cam);
+  model::Model out;
+  EXPECT_THROW(preview.deform({{1, 1}, {2, 2}}, out), Error);        // no anchors yet
+  EXPECT_THROW(preview.setAnchors({{200, 240}}), Error);              // one anchor
+  EXPECT_THROW(preview.setAnchors({{200, 240}, {201, 240}}), Error);  // one mesh vertex
+  preview.setAnchors({{200, 240}, {440, 240}});
+  EXPECT_THROW(preview.deform({{200, 240}}, out), Error);            // one target for two anchors
+  EXPECT_THROW(preview.deform({{200, 240}, {NAN, 240}}, out), Error);
+  EXPECT_THROW(deform::DeformPreview(model::Model{}, cam), Error);    // nothing to deform
+  deform::ModelDeformOptions tiny;
+  tiny.cellPixels = 1;
+  EXPECT_THROW(deform::DeformPreview(m, cam, tiny), Error);
+}

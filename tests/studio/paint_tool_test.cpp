@@ -65,11 +65,6 @@ struct PaintToolTest : fixtures::StudioToolTest {
     ASSERT_LT(size(stone), size(outer)) << "the second region is the one inside";
     selectTool("Paint");
   }
-  void selectTool(const std::string& name) {
-    for (std::size_t i = 0; i < app.tools().size(); ++i)
-      if (app.tools()[i]->name() == name) app.setTool(i);
-    ASSERT_EQ(app.tool().name(), name);
-  }
   void select(const std::string& label) {
     auto controls = app.tool().controls(app);
     auto* radio = findControl<ToolControl::Radio>(controls, label);

@@ -20,11 +20,7 @@ using fixtures::drawStroke;
 using fixtures::linePoints;
 
 struct SectionToolTest : fixtures::StudioToolTest {
-  void selectSection() {
-    for (std::size_t i = 0; i < app.tools().size(); ++i)
-      if (app.tools()[i]->name() == "Section") app.setTool(i);
-    ASSERT_EQ(app.tool().name(), "Section");
-  }
+  void selectSection() { selectTool("Section"); }
   void importBall() {
     const geometry::Mesh ball = geometry::makeUvSphere(1.0, 64, 32);
     io::saveMesh(home / "ball.ply", {io::MeshPart{"ball", &ball}});

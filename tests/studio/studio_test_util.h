@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -23,6 +24,12 @@ struct StudioToolTest : ::testing::Test {
   studio::StudioApp app{studio::StudioOptions{home.path(), 640, 400, 96}};
   /// Lets every camera animation finish.
   void settle() { app.update(app.now() + 10.0); }
+  /// Makes the tool named `name` the current one.
+  void selectTool(const std::string& name) {
+    for (std::size_t i = 0; i < app.tools().size(); ++i)
+      if (app.tools()[i]->name() == name) app.setTool(i);
+    ASSERT_EQ(app.tool().name(), name);
+  }
   /// The recorded Document replays to the model Studio shows.
   void expectReplays() {
     EXPECT_EQ(model::replay(app.document()).digest(), app.model().digest()) << "the recorded document does not replay to the shown model";

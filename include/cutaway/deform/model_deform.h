@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cutaway/deform/arap_2d.h"
+#include "cutaway/deform/barycentric.h"
 #include "cutaway/geometry/camera.h"
 #include "cutaway/model/model.h"
 #include "cutaway/progress.h"
@@ -36,6 +37,47 @@ struct ModelDeformReport {
 /// unchanged only if the caller kept a copy (applyOperation does).
 void deformModel(model::Model& model, const geometry::Camera& camera, const std::vector<Vec2>& anchors, const std::vector<Vec2>& targets,
                  const ModelDeformOptions& options = {}, ModelDeformReport* report = nullptr);
+
+/// The live preview of a deformation (Studio's Deform tool while an anchor is dragged): the
+/// screen mesh and handles deformModel() uses for the same model, camera, options and anchors,
+/// prepared once; each deform() moves only the regions' surface vertices (bound to the screen
+/// mesh at construction), so a drag costs one ARAP back substitution plus one pass over the
+/// vertices. The volumes, the rebuilt surfaces and the particles are deformModel()'s, on
+/// release. Not thread-safe.
+class DeformPreview {
+ public:
+  /// Takes a copy of `model` (its data shared) and binds its surfaces. Throws
+  /// Error(InvalidArgument) as deformModel() for an invalid camera, an empty model or a cell
+  /// size out of range, and when a surface vertex is behind the eye.
+  DeformPreview(const model::Model& model, const geometry::Camera& camera, const ModelDeformOptions& options = {});
+  /// Sets the anchors (pixels, at least 2) and factors the solve. Throws as deformModel() (too
+  /// few, not finite, two on one mesh vertex), keeping the anchors it had.
+  void setAnchors(const std::vector<Vec2>& anchors);
+  const std::vector<Vec2>& anchors() const { return mAnchors; }
+  /// Writes the model with its surfaces moved as anchors -> `targets` (one per anchor) say into
+  /// `out`; derived data (particles, solid textures: of the old shape) is left out. Throws
+  /// Error(InvalidArgument) when no anchors are set or the count differs.
+  void deform(const std::vector<Vec2>& targets, model::Model& out);
+  /// The rest screen mesh (pixels) and, after deform(), where its vertices went.
+  const Mesh2& screenMesh() const { return mRest; }
+  const std::vector<Vec2>& deformedScreen() const { return mDeformed; }
+
+ private:
+  struct BoundSurface {
+    std::size_t region = 0;
+    std::vector<ScreenPoint> points;
+  };
+  model::Model mModel;
+  geometry::Camera mCamera;
+  Mesh2 mRest;
+  MeshLocator mLocator;
+  ArapDeformer mArap;
+  std::vector<Vec2> mAnchors;
+  std::vector<int> mHandles;
+  std::vector<BoundSurface> mBound;
+  std::vector<Vec2> mDeformed, mHandleTargets;
+  std::vector<Vec3> mMoved;
+};
 
 /// The `deform` Document operation (parameters in docs/document-format.md).
 void registerDeformOperations();

@@ -1,0 +1,135 @@
+// cutaway repeat analyze / paste: copy-paste of geometry with repetitive patterns (the
+// copy-paste paper). analyze finds the repeated elements of a source in its item window;
+// paste lays the source along two handles with as many whole elements as fit.
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "cutaway/error.h"
+#include "cutaway/io/mesh_io.h"
+#include "cutaway/repeat/paste.h"
+#include "cutaway/repeat/source.h"
+#include "cutaway/timing.h"
+
+namespace cutaway::cli {
+
+namespace {
+
+repeat::Axis parseAxis(const std::string& s) {
+  if (s == "x") return repeat::Axis::X;
+  if (s == "y") return repeat::Axis::Y;
+  throw Error(ErrorCode::InvalidArgument, "--axis must be x or y, got '" + s + "'");
+}
+
+geometry::Box2 parseRoi(const std::string& s) {
+  double v[4];
+  if (std::sscanf(s.c_str(), "%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2], &v[3]) != 4)
+    throw Error(ErrorCode::InvalidArgument, "--roi must be x0,y0,x1,y1 (pixels of the item window), got '" + s + "'");
+  geometry::Box2 b;
+  b.extend(Vec2(v[0], v[1]));
+  b.extend(Vec2(v[2], v[3]));
+  if (!(b.hi.x() > b.lo.x() && b.hi.y() > b.lo.y())) throw Error(ErrorCode::InvalidArgument, "--roi '" + s + "' is an empty rectangle");
+  return b;
+}
+
+std::string lowerExtension(const std::string& path) {
+  std::string e = std::filesystem::path(path).extension().string();
+  for (char& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return e;
+}
+
+}  // namespace
+
+int runRepeatAnalyze(const RepeatAnalyzeArgs& args) {
+  const auto t0 = Clock::now();
+  const repeat::Axis axis = parseAxis(args.axis);
+  if (args.pixels < 64 || args.pixels > 8192) throw Error(ErrorCode::InvalidArgument, "--pixels must be in [64, 8192], got " + std::to_string(args.pixels));
+  geometry::Mesh source = repeat::loadSource(args.source);
+  repeat::SourceAnalysis analysis;
+  if (!args.noAlign) analysis.alignment = repeat::pcaAlignment(source, axis);
+  repeat::applyAlignment(source, analysis.alignment);
+  // The region of interest, in pixels of the window that frames the aligned source; the item
+  // window then frames the ROI, and the stroke covers it along the axis.
+  if (!args.roi.empty()) source = repeat::selectRegion(source, repeat::itemCamera(source.bounds(), args.pixels), parseRoi(args.roi));
+  const geometry::Box3 box = source.bounds();
+  const geometry::Camera camera = repeat::itemCamera(box, args.pixels);
+  const auto tDepth = Clock::now();
+  const repeat::DepthImage depth = repeat::rasterizeDepth(source, camera);
+  const double depthMs = msSince(tDepth);
+  const int a = axis == repeat::Axis::X ? 0 : 1;
+  const Vec3 lo = camera.project(box.lo), hi = camera.project(box.hi);
+  const repeat::RepetitionSpan span{axis, lo[a], hi[a]};
+  const auto tAnalysis = Clock::now();
+  const repeat::Repetition rep = repeat::analyzeRepetition(depth, span);
+  const double analysisMs = msSince(tAnalysis);
+  analysis.split = repeat::splitFromRepetition(source, camera, rep, axis);
+  if (!args.out.empty()) repeat::saveAnalysis(args.out, analysis);
+
+  const repeat::ElementSplit& s = analysis.split;
+  nlohmann::json bounds = nlohmann::json::array();
+  for (int j = 0; j < s.elements; ++j) bounds.push_back({s.start + j * s.elementLength(), s.start + (j + 1) * s.elementLength()});
+  if (args.json) {
+    nlohmann::json j{{"wavelength_px", rep.wavelength},
+                     {"wavelength", s.elementLength()},
+                     {"elements", s.elements},
+                     {"element_bounds", bounds},
+                     {"head", s.headLength()},
+                     {"tail", s.tailLength()},
+                     {"prominence", rep.prominence},
+                     {"points", source.positions.size()},
+                     {"image", {camera.width, camera.height}},
+                     {"ms", {{"depth", depthMs}, {"analysis", analysisMs}, {"total", msSince(t0)}}}};
+    if (!args.out.empty()) j["outputs"] = {args.out};
+    std::cout << j.dump() << "\n";
+  } else {
+    std::printf("%s: %d elements of %.6g (%.2f pixels of a %dx%d item window), head %.4g, tail %.4g, prominence %.1f\n", args.source.c_str(),
+                s.elements, s.elementLength(), rep.wavelength, camera.width, camera.height, s.headLength(), s.tailLength(), rep.prominence);
+    std::printf("depth image %.1f ms, analysis %.1f ms\n", depthMs, analysisMs);
+    if (!args.out.empty()) std::printf("wrote %s\n", args.out.c_str());
+  }
+  return 0;
+}
+
+int runRepeatPaste(const RepeatPasteArgs& args) {
+  const auto t0 = Clock::now();
+  const std::string ext = lowerExtension(args.out);
+  if (ext != ".ply" && ext != ".obj" && ext != ".glb" && ext != ".stl")
+    throw Error(ErrorCode::InvalidArgument, "--out must end in .ply, .obj, .glb or .stl, got '" + args.out + "'");
+  const repeat::Handles handles = repeat::loadHandles(args.handles);
+  geometry::Mesh source = repeat::loadSource(args.source);
+  repeat::SourceAnalysis analysis;
+  if (!args.analysis.empty()) {
+    analysis = repeat::loadAnalysis(args.analysis);
+  } else {
+    const repeat::Axis axis = parseAxis(args.axis);
+    analysis.alignment = repeat::pcaAlignment(source, axis);
+  }
+  repeat::applyAlignment(source, analysis.alignment);
+  if (args.analysis.empty()) analysis.split = repeat::wholeSource(source, parseAxis(args.axis));
+  repeat::PasteOptions o;
+  o.repetitions = args.repetitions;
+  o.scaleAdjustment = !args.step1Only;
+  const repeat::PasteResult r = repeat::paste(source, analysis.split, handles, o);
+  if (r.mesh.triangles.empty() && ext == ".stl") throw Error(ErrorCode::InvalidArgument, "--out: STL holds triangles only; the pasted source is a point cloud (use .ply)");
+  io::saveMesh(args.out, {io::MeshPart{"pasted", &r.mesh, Color{0.75f, 0.62f, 0.45f, 1}}});
+  if (args.json) {
+    std::cout << nlohmann::json{{"repetitions", r.repetitions},
+                                {"stretch", r.stretch},
+                                {"scale", r.scale},
+                                {"points", r.mesh.positions.size()},
+                                {"triangles", r.mesh.triangles.size()},
+                                {"outputs", {args.out}},
+                                {"ms", {{"paste", r.ms}, {"total", msSince(t0)}}}}
+                     .dump()
+              << "\n";
+  } else {
+    std::printf("pasted %s: %d repetitions (stretched %+.1f%%), scale %.4g, %zu points, %zu triangles, %.1f ms\nwrote %s\n", args.source.c_str(),
+                r.repetitions, 100 * r.stretch, r.scale, r.mesh.positions.size(), r.mesh.triangles.size(), r.ms, args.out.c_str());
+  }
+  return 0;
+}
+
+}  // namespace cutaway::cli

@@ -1,0 +1,78 @@
+// Repeat module: the repetition analysis of a depth buffer and the paste along handles
+// (copy-paste paper). Targets in issue 15: the analysis of a 1024 x 1024 depth buffer at most
+// 50 ms (aim 20; the paper's literal sums are about 1.07e9 multiply-adds), a paste of 1,000,000
+// points at most 30 ms on 2 cores. Sources: a 12-picket fence (tests/fixtures/repeat_fixtures.h).
+
+#include <benchmark/benchmark.h>
+
+#include "cutaway/repeat/depth_image.h"
+#include "cutaway/repeat/paste.h"
+#include "cutaway/repeat/repetition.h"
+#include "cutaway/repeat/source.h"
+#include "fixtures/repeat_fixtures.h"
+
+using namespace cutaway;
+using namespace cutaway::repeat;
+
+namespace {
+
+// A fence's depth image, `size` pixels square, the stroke across all of it.
+struct FenceImage {
+  DepthImage depth;
+  RepetitionSpan span;
+  explicit FenceImage(int size) {
+    fixtures::FenceSpec spec;
+    spec.pickets = 12;
+    spec.height = 11.5;  // about square
+    const geometry::Mesh fence = fixtures::makeFence(spec);
+    geometry::Camera cam = itemCamera(fence.bounds(), size);
+    cam.width = cam.height = size;
+    depth = rasterizeDepth(fence, cam);
+    span = RepetitionSpan{Axis::X, 0, double(size)};
+  }
+};
+
+}  // namespace
+
+// The spectrum alone (every whole wavelength from 2 to w/2, every raster).
+static void BM_RepetitionSpectrum(benchmark::State& state) {
+  const FenceImage image(int(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(repetitionSpectrum(image.depth, image.span));
+  state.counters["rasters"] = image.depth.height;
+}
+BENCHMARK(BM_RepetitionSpectrum)->Arg(256)->Arg(512)->Arg(1024)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
+// The paper's literal sums, for contrast (small sizes only: 1024 takes seconds).
+static void BM_RepetitionSpectrumReference(benchmark::State& state) {
+  const FenceImage image(int(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(repetitionSpectrumReference(image.depth, image.span));
+}
+BENCHMARK(BM_RepetitionSpectrumReference)->Arg(256)->Unit(benchmark::kMillisecond);
+
+// The whole analysis as `cutaway repeat analyze` runs it: spectrum, peak, sub-pixel refinement,
+// phase and cuts.
+static void BM_AnalyzeRepetition(benchmark::State& state) {
+  const FenceImage image(int(state.range(0)));
+  int elements = 0;
+  for (auto _ : state) elements = analyzeRepetition(image.depth, image.span).elements;
+  state.counters["elements"] = elements;
+}
+BENCHMARK(BM_AnalyzeRepetition)->Arg(1024)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
+// Pasting a point cloud of about `points` points along a curved path (a handle edit).
+static void BM_Paste(benchmark::State& state) {
+  fixtures::FenceSpec spec;
+  spec.pickets = 6;
+  const geometry::Mesh fence = fixtures::makeFence(spec);
+  const geometry::Mesh cloud = sampleSurface(fence, std::size_t(state.range(0)), 1);
+  ElementSplit split = wholeSource(cloud, Axis::X);
+  split.start = -0.25, split.end = 5.75, split.elements = 6, split.wavelengthPixels = 100;  // the fence's own pickets
+  Handles h;
+  for (int i = 0; i <= 32; ++i) h.path.emplace_back(8 * std::cos(i * 0.75 / 32), 0, 8 * std::sin(i * 0.75 / 32));  // 6 long: 6 elements
+  h.verticalFrom = h.path.front();
+  h.verticalTo = h.path.front() + Vec3(0, 3, 0);
+  std::size_t points = 0;
+  for (auto _ : state) points = paste(cloud, split, h).mesh.positions.size();
+  state.counters["points_out"] = double(points);
+}
+BENCHMARK(BM_Paste)->Arg(1000000)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);

@@ -1,0 +1,290 @@
+// The repetition analysis of the copy-paste paper (section 3.3, Figure 8); see repetition.h.
+
+#include "cutaway/repeat/repetition.h"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <numbers>
+
+#include "cutaway/error.h"
+#include "cutaway/parallel.h"
+
+namespace cutaway::repeat {
+
+namespace {
+
+// The stroke's rasters as rows of `w` mean-free samples (rasters that see nothing dropped).
+struct Rasters {
+  int w = 0;
+  int first = 0;  // pixel index of sample 0 along the axis
+  std::vector<double> values;  // rows x w
+  std::size_t rows() const { return w ? values.size() / std::size_t(w) : 0; }
+  const double* row(std::size_t r) const { return values.data() + r * std::size_t(w); }
+};
+
+Rasters gatherRasters(const DepthImage& image, const RepetitionSpan& span) {
+  const bool alongX = span.axis == Axis::X;
+  const int length = alongX ? image.width : image.height, across = alongX ? image.height : image.width;
+  if (!std::isfinite(span.from) || !std::isfinite(span.to)) throw Error(ErrorCode::InvalidArgument, "the repetition stroke's ends are not finite");
+  const double lo = std::min(span.from, span.to), hi = std::max(span.from, span.to);
+  const int i0 = std::max(0, int(std::ceil(lo - 0.5))), i1 = std::min(length - 1, int(std::floor(hi - 0.5)));
+  Rasters r;
+  r.first = i0;
+  r.w = i1 - i0 + 1;
+  if (r.w < 4)
+    throw Error(ErrorCode::InvalidArgument, "the repetition stroke covers " + std::to_string(std::max(0, r.w)) +
+                                                " pixels of the image along its axis; it needs at least 4");
+  int b0 = 0, b1 = across - 1;
+  if (span.bandTo >= span.bandFrom) b0 = std::max(0, span.bandFrom), b1 = std::min(across - 1, span.bandTo);
+  auto depth = [&](int along, int band) { return alongX ? image.at(along, band) : image.at(band, along); };
+  float farthest = -DepthImage::kEmpty;
+  for (int b = b0; b <= b1; ++b)
+    for (int i = i0; i <= i1; ++i)
+      if (const float d = depth(i, b); d < DepthImage::kEmpty) farthest = std::max(farthest, d);
+  if (!(farthest > -DepthImage::kEmpty)) throw Error(ErrorCode::InvalidArgument, "nothing is seen under the repetition stroke");
+  for (int b = b0; b <= b1; ++b) {
+    bool seen = false;
+    for (int i = i0; i <= i1 && !seen; ++i) seen = depth(i, b) < DepthImage::kEmpty;
+    if (!seen) continue;
+    const std::size_t at = r.values.size();
+    double mean = 0;
+    for (int i = i0; i <= i1; ++i) {
+      const float d = depth(i, b);
+      r.values.push_back(d < DepthImage::kEmpty ? d : farthest);
+      mean += r.values.back();
+    }
+    mean /= r.w;
+    for (std::size_t k = at; k < r.values.size(); ++k) r.values[k] -= mean;
+  }
+  return r;
+}
+
+// The literal correlation of one raster with the wavelength l: sum_x z(x) e^(-2 pi i x / l).
+std::complex<double> correlate(const double* z, int w, double l) {
+  double c = 0, s = 0;
+  for (int x = 0; x < w; ++x) {
+    const double a = 2 * std::numbers::pi * x / l;
+    c += z[x] * std::cos(a);
+    s += z[x] * std::sin(a);
+  }
+  return {c, -s};
+}
+
+// cos and sin of 2 pi p / l for every whole l in [2, w/2] and p < l, packed by l.
+struct RootTables {
+  std::vector<std::size_t> offset;  // offset[l]: where wavelength l's p = 0 is
+  std::vector<double> cosine, sine;
+  explicit RootTables(int maxWavelength) : offset(std::size_t(maxWavelength) + 2, 0) {
+    for (int l = 2; l <= maxWavelength; ++l) offset[std::size_t(l) + 1] = offset[std::size_t(l)] + std::size_t(l);
+    cosine.resize(offset.back());
+    sine.resize(offset.back());
+    parallelFor(std::size_t(maxWavelength) + 1, [&](std::size_t l) {
+      if (l < 2) return;
+      for (std::size_t p = 0; p < l; ++p) {
+        const double a = 2 * std::numbers::pi * double(p) / double(l);
+        cosine[offset[l] + p] = std::cos(a);
+        sine[offset[l] + p] = std::sin(a);
+      }
+    }, 16);
+  }
+};
+
+// One raster's magnitudes at every whole wavelength, added to `out`: the raster folded modulo l
+// (fold[p] = sum of z(x) over x = p mod l), then the l-point correlation of the fold.
+void foldedSpectrum(const double* z, int w, const RootTables& roots, std::vector<double>& fold, std::vector<double>& out) {
+  const int maxL = w / 2;
+  for (int l = 2; l <= maxL; ++l) {
+    double* f = fold.data();
+    std::copy(z, z + l, f);
+    int x = l;
+    for (; x + l <= w; x += l)
+      for (int p = 0; p < l; ++p) f[p] += z[x + p];
+    for (int p = 0; x + p < w; ++p) f[p] += z[x + p];
+    const double* cs = roots.cosine.data() + roots.offset[std::size_t(l)];
+    const double* sn = roots.sine.data() + roots.offset[std::size_t(l)];
+    double c = 0, s = 0;
+    for (int p = 0; p < l; ++p) {
+      c += f[p] * cs[p];
+      s += f[p] * sn[p];
+    }
+    out[std::size_t(l)] += std::sqrt(c * c + s * s);
+  }
+}
+
+// The complex sum over rasters at wavelength l (its argument is the fundamental's phase).
+std::complex<double> summedCorrelation(const Rasters& r, double l) {
+  std::complex<double> sum = 0;
+  for (std::size_t k = 0; k < r.rows(); ++k) sum += correlate(r.row(k), r.w, l);
+  return sum;
+}
+
+double statistic(const Rasters& r, double l) {
+  std::vector<double> perRow(r.rows());
+  parallelFor(r.rows(), [&](std::size_t k) { perRow[k] = std::abs(correlate(r.row(k), r.w, l)); }, 8);
+  double sum = 0;
+  for (double v : perRow) sum += v;
+  return sum;
+}
+
+// Step: the peak, preferring a longer wavelength whose own local peak is nearly as high.
+int pickWavelength(const std::vector<double>& spectrum, double harmonicFraction) {
+  const int maxL = int(spectrum.size()) - 1;
+  int best = 2;
+  for (int l = 3; l <= maxL; ++l)
+    if (spectrum[std::size_t(l)] > spectrum[std::size_t(best)]) best = l;
+  const double bar = harmonicFraction * spectrum[std::size_t(best)];
+  for (int l = maxL - 1; l > best; --l)
+    if (spectrum[std::size_t(l)] >= bar && spectrum[std::size_t(l)] >= spectrum[std::size_t(l) - 1] && spectrum[std::size_t(l)] >= spectrum[std::size_t(l) + 1])
+      return l;
+  return best;
+}
+
+// The mean squared difference between the rasters and themselves shifted by `shift` pixels
+// (linear interpolation between pixels): zero at the period of an exactly periodic raster.
+double shiftedDifference(const Rasters& r, double shift) {
+  const int whole = int(std::floor(shift));
+  const double t = shift - whole;
+  const int n = r.w - whole - 1;
+  if (n < 1) return 1e300;
+  std::vector<double> perRow(r.rows());
+  parallelFor(r.rows(), [&](std::size_t k) {
+    const double* z = r.row(k);
+    double sum = 0;
+    for (int x = 0; x < n; ++x) {
+      const double d = z[x] - ((1 - t) * z[x + whole] + t * z[x + whole + 1]);
+      sum += d * d;
+    }
+    perRow[k] = sum;
+  }, 8);
+  double sum = 0;
+  for (double v : perRow) sum += v;
+  return sum / n;
+}
+
+// Golden-section search for the minimum of f in [a, b], to `tolerance`.
+template <class F>
+double goldenMinimum(F&& f, double a, double b, double tolerance) {
+  const double g = (std::sqrt(5.0) - 1) / 2;
+  double c = b - g * (b - a), d = a + g * (b - a);
+  double fc = f(c), fd = f(d);
+  while (b - a > tolerance) {
+    if (fc <= fd) {
+      b = d, d = c, fd = fc;
+      c = b - g * (b - a), fc = f(c);
+    } else {
+      a = c, c = d, fc = fd;
+      d = a + g * (b - a), fd = f(d);
+    }
+  }
+  return 0.5 * (a + b);
+}
+
+// Step: the wavelength below a pixel. The spectrum's peak is biased when the stroke holds few
+// periods (the window's leakage: 5% at 2.5 periods), so the period is taken where the rasters
+// best match themselves shifted, searched within 12% of the peak (a scan, then golden section
+// to 1e-3 pixel around the best step).
+double refineWavelength(const Rasters& r, int peak) {
+  const double lo = std::max(2.0, 0.88 * peak), hi = std::min(double(r.w) / 1.5, 1.12 * peak);
+  if (!(hi > lo)) return double(peak);
+  const int steps = 24;
+  const double step = (hi - lo) / steps;
+  int best = 0;
+  double bestValue = 1e300;
+  for (int i = 0; i <= steps; ++i)
+    if (const double v = shiftedDifference(r, lo + i * step); v < bestValue) bestValue = v, best = i;
+  const double a = std::max(lo, lo + (best - 1) * step), b = std::min(hi, lo + (best + 1) * step);
+  return goldenMinimum([&](double s) { return shiftedDifference(r, s); }, a, b, 1e-3);
+}
+
+// Step: the cuts at the depth maxima of the fundamental, and the elements whose centers lie on
+// the stroke.
+std::vector<double> elementBoundaries(const Rasters& r, double l, double lo, double hi) {
+  const std::complex<double> z = summedCorrelation(r, l);
+  const double phase = std::atan2(-z.imag(), z.real());  // z(x) ~ A cos(2 pi x / l - phase)
+  const double origin = r.first + 0.5 + l * phase / (2 * std::numbers::pi);  // a depth maximum
+  // The first cut whose element's center is on the stroke, then every one after it.
+  double b = origin + l * std::ceil((lo - 0.5 * l - origin) / l);
+  std::vector<double> cuts;
+  for (; b + 0.5 * l <= hi + 1e-9; b += l) cuts.push_back(b);
+  if (!cuts.empty()) cuts.push_back(cuts.back() + l);
+  return cuts;
+}
+
+}  // namespace
+
+std::vector<double> repetitionSpectrum(const DepthImage& image, const RepetitionSpan& span) {
+  const Rasters r = gatherRasters(image, span);
+  const int maxL = r.w / 2;
+  const RootTables roots(maxL);
+  // Rasters in fixed chunks, each summed on its own and the chunks added in order: the same
+  // result on any number of threads.
+  constexpr std::size_t kChunk = 16;
+  const std::size_t chunks = (r.rows() + kChunk - 1) / kChunk;
+  std::vector<std::vector<double>> partial(chunks, std::vector<double>(std::size_t(maxL) + 1, 0.0));
+  parallelFor(chunks, [&](std::size_t c) {
+    std::vector<double> fold(std::size_t(maxL) + 1);
+    for (std::size_t k = c * kChunk; k < std::min(r.rows(), (c + 1) * kChunk); ++k) foldedSpectrum(r.row(k), r.w, roots, fold, partial[c]);
+  });
+  std::vector<double> out(std::size_t(maxL) + 1, 0.0);
+  for (const auto& p : partial)
+    for (std::size_t l = 0; l < out.size(); ++l) out[l] += p[l];
+  return out;
+}
+
+std::vector<double> repetitionSpectrumReference(const DepthImage& image, const RepetitionSpan& span) {
+  const Rasters r = gatherRasters(image, span);
+  std::vector<double> out(std::size_t(r.w / 2) + 1, 0.0);
+  for (int l = 2; l <= r.w / 2; ++l)
+    for (std::size_t k = 0; k < r.rows(); ++k) out[std::size_t(l)] += std::abs(correlate(r.row(k), r.w, l));
+  return out;
+}
+
+double repetitionStatistic(const DepthImage& image, const RepetitionSpan& span, double wavelength) {
+  if (!(wavelength > 0) || !std::isfinite(wavelength))
+    throw Error(ErrorCode::InvalidArgument, "a wavelength must be positive, got " + std::to_string(wavelength));
+  return statistic(gatherRasters(image, span), wavelength);
+}
+
+Repetition analyzeRepetition(const DepthImage& image, const RepetitionSpan& span, const RepetitionOptions& options) {
+  if (!(options.minProminence > 1) || !(options.harmonicFraction > 0 && options.harmonicFraction <= 1) ||
+      !(options.minCorrelation > -1 && options.minCorrelation < 1))
+    throw Error(ErrorCode::InvalidArgument,
+                "repetition options out of range: minProminence must be > 1, harmonicFraction in (0, 1], minCorrelation in (-1, 1)");
+  Repetition out;
+  out.spectrum = repetitionSpectrum(image, span);
+  const int maxL = int(out.spectrum.size()) - 1;
+  if (maxL < 3) throw Error(ErrorCode::InvalidArgument, "no repetition found: the stroke is too short to hold 2 elements");
+  const int peak = pickWavelength(out.spectrum, options.harmonicFraction);
+  double mean = 0;
+  for (int l = 2; l <= maxL; ++l) mean += out.spectrum[std::size_t(l)];
+  mean /= (maxL - 1);
+  out.prominence = mean > 0 ? out.spectrum[std::size_t(peak)] / mean : 0.0;
+  if (peak >= maxL)
+    throw Error(ErrorCode::InvalidArgument, "no repetition found: the strongest wavelength is the longest tried (" + std::to_string(maxL) +
+                                                " pixels): the stroke covers fewer than 2 elements, or the part does not repeat");
+  if (out.prominence < options.minProminence)
+    throw Error(ErrorCode::InvalidArgument, "no repetition found: the strongest wavelength (" + std::to_string(peak) + " pixels) stands only " +
+                                                std::to_string(out.prominence) + " times above the spectrum's mean (needs " +
+                                                std::to_string(options.minProminence) + ")");
+  const Rasters r = gatherRasters(image, span);
+  out.wavelength = options.refine ? refineWavelength(r, peak) : double(peak);
+  // A repetition looks like itself one element along: the rasters' correlation with
+  // themselves shifted by the wavelength, 1 - D / (2 variance).
+  double variance = 0;
+  for (double v : r.values) variance += v * v;
+  variance /= r.w;
+  out.correlation = variance > 0 ? 1 - shiftedDifference(r, out.wavelength) / (2 * variance) : 0.0;
+  if (out.correlation < options.minCorrelation)
+    throw Error(ErrorCode::InvalidArgument, "no repetition found: the part one wavelength (" + std::to_string(out.wavelength) +
+                                                " pixels) along matches itself with a correlation of only " + std::to_string(out.correlation) +
+                                                " (needs " + std::to_string(options.minCorrelation) + ")");
+  out.boundaries = elementBoundaries(r, out.wavelength, std::min(span.from, span.to), std::max(span.from, span.to));
+  out.elements = out.boundaries.empty() ? 0 : int(out.boundaries.size()) - 1;
+  if (out.elements < 2)
+    throw Error(ErrorCode::InvalidArgument, "no repetition found: only " + std::to_string(out.elements) + " element of " +
+                                                std::to_string(out.wavelength) + " pixels has its center on the stroke");
+  return out;
+}
+
+}  // namespace cutaway::repeat

@@ -1,0 +1,266 @@
+// Copy-paste sources: loading, PCA alignment, the item window, the ROI and the split (see
+// source.h).
+
+#include "cutaway/repeat/source.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "cutaway/error.h"
+#include "cutaway/io/atomic_file.h"
+#include "cutaway/io/mesh_io.h"
+#include <nlohmann/json.hpp>
+
+namespace cutaway::repeat {
+
+geometry::Mesh loadSource(const std::filesystem::path& path) {
+  geometry::Mesh m = io::loadMesh(path);
+  if (m.positions.empty()) throw Error(ErrorCode::FileFormat, path.string() + ": no point to copy (the file has no vertex)");
+  return m;
+}
+
+geometry::Mesh sampleSurface(const geometry::Mesh& mesh, std::size_t count, std::uint64_t seed) {
+  if (count == 0) throw Error(ErrorCode::InvalidArgument, "the sample count must be at least 1");
+  std::vector<double> area(mesh.triangles.size());
+  double total = 0;
+  for (std::size_t t = 0; t < area.size(); ++t) {
+    const Tri& tri = mesh.triangles[t];
+    area[t] = 0.5 * (mesh.positions[tri[1]] - mesh.positions[tri[0]]).cross(mesh.positions[tri[2]] - mesh.positions[tri[0]]).norm();
+    total += area[t];
+  }
+  if (!(total > 0)) throw Error(ErrorCode::InvalidArgument, "the mesh has no surface area to sample");
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  geometry::Mesh out;
+  out.positions.reserve(count + mesh.triangles.size());
+  const bool colors = !mesh.colors.empty();
+  for (std::size_t t = 0; t < area.size(); ++t) {
+    const double share = double(count) * area[t] / total;
+    std::size_t n = std::size_t(share);
+    if (unit(rng) < share - double(n)) ++n;
+    if (n == 0) continue;
+    const Tri& tri = mesh.triangles[t];
+    const Vec3 &a = mesh.positions[tri[0]], &b = mesh.positions[tri[1]], &c = mesh.positions[tri[2]];
+    const Vec3f normal = (b - a).cross(c - a).normalized().cast<float>();
+    for (std::size_t k = 0; k < n; ++k) {
+      double u = unit(rng), v = unit(rng);
+      if (u + v > 1) u = 1 - u, v = 1 - v;
+      out.positions.push_back(a + u * (b - a) + v * (c - a));
+      out.normals.push_back(normal);
+      if (colors) {
+        const Color &ca = mesh.colors[tri[0]], &cb = mesh.colors[tri[1]], &cc = mesh.colors[tri[2]];
+        const float fu = float(u), fv = float(v), fw = 1.0f - fu - fv;
+        out.colors.push_back(Color{fw * ca.r + fu * cb.r + fv * cc.r, fw * ca.g + fu * cb.g + fv * cc.g, fw * ca.b + fu * cb.b + fv * cc.b,
+                                   fw * ca.a + fu * cb.a + fv * cc.a});
+      }
+    }
+  }
+  return out;
+}
+
+namespace {
+
+// Centroid and covariance: area-weighted over the triangles of a mesh (each triangle's exact
+// second moment), by point over a cloud.
+void moments(const geometry::Mesh& m, Vec3& centroid, Mat3& covariance) {
+  if (m.triangles.empty()) {
+    centroid = Vec3::Zero();
+    for (const Vec3& p : m.positions) centroid += p;
+    centroid /= double(m.positions.size());
+    covariance = Mat3::Zero();
+    for (const Vec3& p : m.positions) covariance += (p - centroid) * (p - centroid).transpose();
+    covariance /= double(m.positions.size());
+    return;
+  }
+  double area = 0;
+  centroid = Vec3::Zero();
+  for (const Tri& t : m.triangles) {
+    const Vec3 &a = m.positions[t[0]], &b = m.positions[t[1]], &c = m.positions[t[2]];
+    const double w = 0.5 * (b - a).cross(c - a).norm();
+    area += w;
+    centroid += w * (a + b + c) / 3.0;
+  }
+  if (!(area > 0)) {  // degenerate triangles only: as a cloud
+    geometry::Mesh cloud;
+    cloud.positions = m.positions;
+    return moments(cloud, centroid, covariance);
+  }
+  centroid /= area;
+  covariance = Mat3::Zero();
+  for (const Tri& t : m.triangles) {
+    const Vec3 a = m.positions[t[0]] - centroid, b = m.positions[t[1]] - centroid, c = m.positions[t[2]] - centroid;
+    const double w = 0.5 * (b - a).cross(c - a).norm();
+    const Vec3 s = a + b + c;
+    // The second moment of a uniform triangle: (s s^T + a a^T + b b^T + c c^T) / 12.
+    covariance += w * (s * s.transpose() + a * a.transpose() + b * b.transpose() + c * c.transpose()) / 12.0;
+  }
+  covariance /= area;
+}
+
+}  // namespace
+
+Alignment pcaAlignment(const geometry::Mesh& source, Axis axis) {
+  if (source.positions.empty()) throw Error(ErrorCode::InvalidArgument, "cannot align an empty source");
+  Vec3 centroid;
+  Mat3 covariance;
+  moments(source, centroid, covariance);
+  Eigen::SelfAdjointEigenSolver<Mat3> eig(covariance);
+  // Eigenvalues ascending: columns 2, 1, 0 are the largest, middle and smallest axes.
+  Mat3 axes;  // rows: the world directions that become x, y, z
+  const Vec3 largest = eig.eigenvectors().col(2), middle = eig.eigenvectors().col(1);
+  if (axis == Axis::X) axes.row(0) = largest, axes.row(1) = middle;
+  else axes.row(0) = middle, axes.row(1) = largest;
+  axes.row(2) = axes.row(0).cross(axes.row(1));
+  Alignment a;
+  a.rotation = axes;
+  a.translation = -(axes * centroid);
+  return a;
+}
+
+void applyAlignment(geometry::Mesh& source, const Alignment& a) { source.transform(a.rotation, a.translation); }
+
+geometry::Camera itemCamera(const geometry::Box3& bounds, int pixels) {
+  if (bounds.empty()) throw Error(ErrorCode::InvalidArgument, "the item window has nothing to show (empty source)");
+  if (pixels < 16 || pixels > 8192) throw Error(ErrorCode::InvalidArgument, "the item window must be 16 to 8192 pixels, got " + std::to_string(pixels));
+  const Vec3 size = bounds.size().cwiseMax(Vec3::Constant(1e-9));
+  const double longer = std::max(size.x(), size.y());
+  geometry::Camera c;
+  c.projection = geometry::Projection::Orthographic;
+  c.width = std::max(16, int(std::lround(pixels * size.x() / longer)));
+  c.height = std::max(16, int(std::lround(pixels * size.y() / longer)));
+  // The box fills the view with a 5% margin on its longer side: height covers y, width x.
+  const double worldPerPixel = 1.1 * longer / pixels;
+  c.orthoHeight = worldPerPixel * c.height;
+  const Vec3 center = bounds.center();
+  c.target = center;
+  c.eye = center + Vec3(0, 0, size.z() + longer);
+  c.up = Vec3::UnitY();
+  c.zNear = 1e-3 * longer;
+  c.zFar = 2 * size.z() + 3 * longer;
+  return c;
+}
+
+geometry::Mesh selectRegion(const geometry::Mesh& source, const geometry::Camera& camera, const geometry::Box2& pixels) {
+  if (pixels.empty() || !(pixels.hi - pixels.lo).allFinite()) throw Error(ErrorCode::InvalidArgument, "the region of interest is an empty rectangle");
+  std::vector<std::uint32_t> remap(source.positions.size(), UINT32_MAX);
+  geometry::Mesh out;
+  for (std::size_t i = 0; i < source.positions.size(); ++i) {
+    const Vec3 s = camera.project(source.positions[i]);
+    if (!(s.x() >= pixels.lo.x() && s.x() <= pixels.hi.x() && s.y() >= pixels.lo.y() && s.y() <= pixels.hi.y())) continue;
+    remap[i] = std::uint32_t(out.positions.size());
+    out.positions.push_back(source.positions[i]);
+    if (!source.normals.empty()) out.normals.push_back(source.normals[i]);
+    if (!source.colors.empty()) out.colors.push_back(source.colors[i]);
+    if (!source.uvs.empty()) out.uvs.push_back(source.uvs[i]);
+  }
+  if (out.positions.empty()) throw Error(ErrorCode::InvalidArgument, "the region of interest holds no point of the source");
+  for (std::size_t t = 0; t < source.triangles.size(); ++t) {
+    const Tri& tri = source.triangles[t];
+    if (remap[tri[0]] == UINT32_MAX || remap[tri[1]] == UINT32_MAX || remap[tri[2]] == UINT32_MAX) continue;
+    out.triangles.push_back({remap[tri[0]], remap[tri[1]], remap[tri[2]]});
+    if (!source.groups.empty()) out.groups.push_back(source.groups[t]);
+  }
+  if (!source.groups.empty()) out.groupNames = source.groupNames;
+  return out;
+}
+
+ElementSplit wholeSource(const geometry::Mesh& source, Axis axis) {
+  const geometry::Box3 b = source.bounds();
+  if (b.empty()) throw Error(ErrorCode::InvalidArgument, "the source is empty");
+  const int a = axis == Axis::X ? 0 : 1;
+  ElementSplit s;
+  s.axis = axis;
+  s.lo = s.start = b.lo[a];
+  s.hi = s.end = b.hi[a];
+  if (!(s.hi > s.lo)) throw Error(ErrorCode::InvalidArgument, "the source has no extent along its axis");
+  return s;
+}
+
+ElementSplit splitFromRepetition(const geometry::Mesh& source, const geometry::Camera& camera, const Repetition& repetition, Axis axis) {
+  ElementSplit s = wholeSource(source, axis);
+  if (repetition.boundaries.size() < 2) throw Error(ErrorCode::InvalidArgument, "the repetition has no element");
+  const int a = axis == Axis::X ? 0 : 1;
+  // Pixels along the axis to world: pixel x grows with world x, pixel y against world y.
+  auto world = [&](double px) {
+    const Vec3 p = axis == Axis::X ? camera.unproject(Vec3(px, 0.5 * camera.height, 0.5)) : camera.unproject(Vec3(0.5 * camera.width, px, 0.5));
+    return p[a];
+  };
+  const double first = world(repetition.boundaries.front()), last = world(repetition.boundaries.back());
+  s.start = std::min(first, last);
+  s.end = std::max(first, last);
+  s.elements = repetition.elements;
+  s.wavelengthPixels = repetition.wavelength;
+  return s;
+}
+
+nlohmann::json analysisToJson(const SourceAnalysis& a) {
+  nlohmann::json rotation = nlohmann::json::array();
+  for (int r = 0; r < 3; ++r) rotation.push_back({a.alignment.rotation(r, 0), a.alignment.rotation(r, 1), a.alignment.rotation(r, 2)});
+  const ElementSplit& s = a.split;
+  return {{"format", "cutaway-repeat-analysis"},
+          {"version", 1},
+          {"rotation", rotation},
+          {"translation", {a.alignment.translation.x(), a.alignment.translation.y(), a.alignment.translation.z()}},
+          {"axis", s.axis == Axis::X ? "x" : "y"},
+          {"lo", s.lo},
+          {"hi", s.hi},
+          {"start", s.start},
+          {"end", s.end},
+          {"elements", s.elements},
+          {"wavelength_px", s.wavelengthPixels}};
+}
+
+SourceAnalysis analysisFromJson(const nlohmann::json& j, const std::string& source) {
+  auto fail = [&](const std::string& what) -> void { throw Error(ErrorCode::FileFormat, source + ": " + what); };
+  if (!j.is_object() || j.value("format", std::string()) != "cutaway-repeat-analysis") fail("not an analysis file (\"format\": \"cutaway-repeat-analysis\" expected)");
+  if (j.value("version", 0) != 1) fail("unsupported version (1 expected)");
+  auto number = [&](const char* key) {
+    if (!j.contains(key) || !j[key].is_number()) fail(std::string("'") + key + "' must be a number");
+    const double v = j[key].get<double>();
+    if (!std::isfinite(v)) fail(std::string("'") + key + "' is not finite");
+    return v;
+  };
+  SourceAnalysis a;
+  const auto& rot = j.contains("rotation") ? j["rotation"] : nlohmann::json();
+  if (!rot.is_array() || rot.size() != 3) fail("'rotation' must be 3 rows of 3 numbers");
+  for (int r = 0; r < 3; ++r) {
+    if (!rot[std::size_t(r)].is_array() || rot[std::size_t(r)].size() != 3) fail("'rotation' must be 3 rows of 3 numbers");
+    for (int c = 0; c < 3; ++c) {
+      if (!rot[std::size_t(r)][std::size_t(c)].is_number()) fail("'rotation' must be 3 rows of 3 numbers");
+      a.alignment.rotation(r, c) = rot[std::size_t(r)][std::size_t(c)].get<double>();
+    }
+  }
+  if (!(std::abs(a.alignment.rotation.determinant() - 1) < 1e-6) || !((a.alignment.rotation * a.alignment.rotation.transpose() - Mat3::Identity()).norm() < 1e-6))
+    fail("'rotation' is not a rotation");
+  const auto& t = j.contains("translation") ? j["translation"] : nlohmann::json();
+  if (!t.is_array() || t.size() != 3 || !t[0].is_number() || !t[1].is_number() || !t[2].is_number()) fail("'translation' must be [x, y, z]");
+  a.alignment.translation = Vec3(t[0].get<double>(), t[1].get<double>(), t[2].get<double>());
+  const std::string axis = j.value("axis", std::string());
+  if (axis != "x" && axis != "y") fail("'axis' must be \"x\" or \"y\"");
+  ElementSplit& s = a.split;
+  s.axis = axis == "x" ? Axis::X : Axis::Y;
+  s.lo = number("lo"), s.hi = number("hi"), s.start = number("start"), s.end = number("end");
+  s.wavelengthPixels = number("wavelength_px");
+  if (!j.contains("elements") || !j["elements"].is_number_integer() || j["elements"].get<int>() < 1) fail("'elements' must be a whole number >= 1");
+  s.elements = j["elements"].get<int>();
+  if (!(s.end > s.start) || !(s.hi > s.lo)) fail("the split's ranges are empty ('start' < 'end' and 'lo' < 'hi' expected)");
+  return a;
+}
+
+void saveAnalysis(const std::filesystem::path& path, const SourceAnalysis& analysis) {
+  io::writeFileAtomic(path, analysisToJson(analysis).dump(1) + "\n");
+}
+
+SourceAnalysis loadAnalysis(const std::filesystem::path& path) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(io::readFile(path));
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(ErrorCode::FileFormat, path.string() + ": not JSON (" + e.what() + ")");
+  }
+  return analysisFromJson(j, path.string());
+}
+
+}  // namespace cutaway::repeat
