@@ -59,7 +59,7 @@ static void BM_AnalyzeRepetition(benchmark::State& state) {
 }
 BENCHMARK(BM_AnalyzeRepetition)->Arg(1024)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
-// Pasting a point cloud of about `points` points along a curved path (a handle edit).
+// Pasting a point cloud of about `points` points along a curved path (one step of a handle edit).
 static void BM_Paste(benchmark::State& state) {
   fixtures::FenceSpec spec;
   spec.pickets = 6;
@@ -71,8 +71,10 @@ static void BM_Paste(benchmark::State& state) {
   for (int i = 0; i <= 32; ++i) h.path.emplace_back(8 * std::cos(i * 0.75 / 32), 0, 8 * std::sin(i * 0.75 / 32));  // 6 long: 6 elements
   h.verticalFrom = h.path.front();
   h.verticalTo = h.path.front() + Vec3(0, 3, 0);
-  std::size_t points = 0;
-  for (auto _ : state) points = paste(cloud, split, h).mesh.positions.size();
-  state.counters["points_out"] = double(points);
+  // As a handle edit runs it: the source split once, the result's arrays kept.
+  const Paster paster(cloud, split);
+  PasteResult result;
+  for (auto _ : state) paster.paste(h, {}, result);
+  state.counters["points_out"] = double(result.mesh.positions.size());
 }
 BENCHMARK(BM_Paste)->Arg(1000000)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);

@@ -109,7 +109,6 @@ struct Frame {
 struct Layout {
   int repetitions = 1;
   double scale = 1, element = 0, pasted = 0, head = 0, tail = 0, base = 0;
-  int representative = 0;  // which source element is copied
 };
 
 Layout fitLayout(const ElementSplit& split, double height, const Handles& handles, int forced) {
@@ -119,7 +118,6 @@ Layout fitLayout(const ElementSplit& split, double height, const Handles& handle
   l.tail = split.tailLength();
   l.element = split.elementLength();
   l.base = std::min(split.lo, split.start);
-  l.representative = split.elements / 2;
   const double available = handles.pathLength() / l.scale - l.head - l.tail;
   const bool repeats = split.wavelengthPixels > 0;
   if (!(available > (repeats ? 0.5 * l.element : 0.0)))
@@ -131,8 +129,8 @@ Layout fitLayout(const ElementSplit& split, double height, const Handles& handle
   return l;
 }
 
-// Step 2a: a mesh's triangles that cross the plane u = c split there (new vertices shared along
-// each cut edge, colors and normals interpolated), so every triangle lies in one part.
+// A mesh's triangles that cross the plane u = c split there (new vertices shared along each
+// cut edge, colors, normals and UVs interpolated), so every triangle lies in one part.
 void cutAt(geometry::Mesh& m, const Frame& f, double c) {
   std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> onEdge;
   auto side = [&](std::uint32_t v) { return m.positions[v][f.u] < c; };
@@ -156,95 +154,21 @@ void cutAt(geometry::Mesh& m, const Frame& f, double c) {
   const std::size_t count = m.triangles.size();
   for (std::size_t t = 0; t < count; ++t) {
     const Tri tri = m.triangles[t];
-    // Rotate so vertex 0 is the one alone on its side.
-    int alone = -1;
+    int alone = -1;  // the vertex alone on its side of the plane
     for (int k = 0; k < 3; ++k)
       if (side(tri[std::size_t(k)]) != side(tri[std::size_t((k + 1) % 3)]) && side(tri[std::size_t(k)]) != side(tri[std::size_t((k + 2) % 3)])) alone = k;
     if (alone < 0) continue;
     const std::uint32_t a = tri[std::size_t(alone)], b = tri[std::size_t((alone + 1) % 3)], d = tri[std::size_t((alone + 2) % 3)];
     const std::uint32_t ab = crossing(a, b), ad = crossing(a, d);
-    const std::uint32_t group = m.groups.empty() ? 0 : m.groups[t];
     m.triangles[t] = {a, ab, ad};
     m.triangles.push_back({ab, b, d});
     m.triangles.push_back({ab, d, ad});
-    if (!m.groups.empty()) m.groups.push_back(group), m.groups.push_back(group);
+    if (!m.groups.empty()) m.groups.push_back(m.groups[t]), m.groups.push_back(m.groups[t]);
   }
 }
 
-// Step 2: the source's items in their parts: head, the representative element, tail. Items
-// are triangles (by centroid) for a mesh, points for a cloud.
-enum Part : std::uint8_t { kHead, kElement, kTail, kDropped };
-
-std::vector<Part> classify(const geometry::Mesh& source, const ElementSplit& split, const Frame& f, const Layout& l) {
-  const double e0 = split.start + l.representative * l.element, e1 = e0 + l.element;
-  auto part = [&](double u) { return u < split.start ? kHead : u >= split.end ? kTail : (u >= e0 && u < e1) ? kElement : kDropped; };
-  std::vector<Part> out;
-  if (source.triangles.empty()) {
-    out.reserve(source.positions.size());
-    for (const Vec3& p : source.positions) out.push_back(part(p[f.u]));
-  } else {
-    out.reserve(source.triangles.size());
-    for (const Tri& t : source.triangles)
-      out.push_back(part((source.positions[t[0]][f.u] + source.positions[t[1]][f.u] + source.positions[t[2]][f.u]) / 3.0));
-  }
-  return out;
-}
-
-// One part as its own mesh (vertices compacted, colors and normals kept).
-geometry::Mesh extractPart(const geometry::Mesh& source, const std::vector<Part>& parts, Part which) {
-  geometry::Mesh out;
-  auto copyVertex = [&](std::size_t i) {
-    out.positions.push_back(source.positions[i]);
-    if (!source.colors.empty()) out.colors.push_back(source.colors[i]);
-    if (!source.normals.empty()) out.normals.push_back(source.normals[i]);
-  };
-  if (source.triangles.empty()) {
-    for (std::size_t i = 0; i < parts.size(); ++i)
-      if (parts[i] == which) copyVertex(i);
-    return out;
-  }
-  std::vector<std::uint32_t> remap(source.positions.size(), UINT32_MAX);
-  for (std::size_t t = 0; t < parts.size(); ++t) {
-    if (parts[t] != which) continue;
-    Tri tri = source.triangles[t];
-    for (auto& v : tri) {
-      if (remap[v] == UINT32_MAX) remap[v] = std::uint32_t(out.positions.size()), copyVertex(v);
-      v = remap[v];
-    }
-    out.triangles.push_back(tri);
-  }
-  return out;
-}
-
-// Step 3: the undeformed geometry in layout coordinates (u from 0, v above 0, w), unscaled.
-geometry::Mesh layOut(const geometry::Mesh& original, const ElementSplit& split, const Frame& f, const Layout& l, double vLo) {
-  const double e0 = split.start + l.representative * l.element, ratio = l.pasted / l.element;
-  geometry::Mesh cut;
-  if (!original.triangles.empty()) {
-    cut = original;
-    for (double c : {split.start, split.end, e0, e0 + l.element}) cutAt(cut, f, c);
-  }
-  const geometry::Mesh& source = original.triangles.empty() ? original : cut;
-  const std::vector<Part> parts = classify(source, split, f, l);
-  geometry::Mesh out;
-  auto place = [&](const geometry::Mesh& part, auto&& uOf) {
-    geometry::Mesh copy = part;
-    for (Vec3& p : copy.positions) {
-      const Vec3 q = f.local(p);
-      p = Vec3(uOf(q.x()), q.y() - vLo, q.z());
-    }
-    out.append(copy);
-  };
-  place(extractPart(source, parts, kHead), [&](double u) { return u - l.base; });
-  const geometry::Mesh element = extractPart(source, parts, kElement);
-  for (int j = 0; j < l.repetitions; ++j) place(element, [&](double u) { return l.head + j * l.pasted + (u - e0) * ratio; });
-  place(extractPart(source, parts, kTail), [&](double u) { return l.head + l.repetitions * l.pasted + (u - split.end); });
-  return out;
-}
-
-// Step 4: the bottom face of the scaled layout's box as a grid of (cellsU + 1) x rowsW
-// vertices (rowsW odd: its middle row is the center line, w = center), and the path the
-// center line is pinned to, in the ground plane's 2D basis.
+// The bottom face of the scaled layout's box: a grid of (cellsU + 1) x rowsW vertices (rowsW
+// odd: its middle row is the center line), two triangles a cell.
 struct Ground {
   Vec3 origin, e1, e2, up;
   Vec2 to2d(const Vec3& p) const { return Vec2((p - origin).dot(e1), (p - origin).dot(e2)); }
@@ -298,79 +222,123 @@ struct PathSampler {
   }
 };
 
-// Step 5: every layout point carried by its bottom-face triangle (affine beyond the face).
-void relocate(geometry::Mesh& m, const BottomFace& b, const std::vector<Vec2>& deformed, const PathSampler& path, const Ground& g, double scale) {
-  const bool normals = !m.normals.empty() && m.triangles.empty();
-  parallelFor(m.positions.size(), [&](std::size_t k) {
-    const Vec3 p = m.positions[k] * scale;  // (u, v, w) scaled
-    const double fu = p.x() / b.cellU, fw = (p.z() - b.w0) / b.cellW;
-    const int i = std::clamp(int(std::floor(fu)), 0, b.cellsU - 1), j = std::clamp(int(std::floor(fw)), 0, b.rowsW - 2);
-    const double x = fu - i, y = fw - j;  // in the cell, beyond [0, 1] outside the face
-    const Vec2 &a = deformed[std::size_t(b.vertex(i, j))], &c = deformed[std::size_t(b.vertex(i + 1, j + 1))];
-    Vec2 q, du, dw;
-    if (x >= y) {  // triangle (i,j) (i+1,j) (i+1,j+1)
-      const Vec2& r = deformed[std::size_t(b.vertex(i + 1, j))];
-      du = r - a, dw = c - r;
-    } else {  // triangle (i,j) (i+1,j+1) (i,j+1)
-      const Vec2& r = deformed[std::size_t(b.vertex(i, j + 1))];
-      du = c - r, dw = r - a;
-    }
-    q = a + x * du + y * dw;
-    const double height = path.at(path.heights, std::clamp(p.x(), 0.0, path.arc.back())) + p.y();
-    m.positions[k] = g.origin + q.x() * g.e1 + q.y() * g.e2 + height * g.up;
-    if (normals) {  // the inverse transpose of the cell's linear map, in the ground plane
-      Eigen::Matrix2d J;
-      J.col(0) = du / b.cellU;
-      J.col(1) = dw / b.cellW;
-      const Vec3f& n = m.normals[k];  // (u, v, w) components
-      const Vec2 nt = J.inverse().transpose() * Vec2(n.x(), n.z());
-      Vec3 world = nt.x() * g.e1 + nt.y() * g.e2 + double(n.y()) * g.up;
-      if (world.norm() > 0) world.normalize();
-      m.normals[k] = world.cast<float>();
-    }
-  }, 4096);
-}
+// The deformed bottom face, ready to carry points: per cell triangle its deformed corner and
+// edge vectors (the affine map) and the inverse transpose of its linear part (for normals);
+// per grid column the path's height.
+struct FaceMap {
+  const BottomFace* face = nullptr;
+  struct Cell {
+    Vec2 origin, du, dw;  // deformed (i, j) and the deformed images of the unit cell edges
+    Eigen::Matrix2d normalMap;
+  };
+  std::vector<Cell> lower, upper;  // per cell: the triangle below and above its diagonal
+  std::vector<double> columnHeight;
+
+  FaceMap(const BottomFace& f, const std::vector<Vec2>& deformed, const PathSampler& path) : face(&f) {
+    lower.resize(std::size_t(f.cellsU) * std::size_t(f.rowsW - 1));
+    upper.resize(lower.size());
+    for (int j = 0; j + 1 < f.rowsW; ++j)
+      for (int i = 0; i < f.cellsU; ++i) {
+        const Vec2 &a = deformed[std::size_t(f.vertex(i, j))], &b = deformed[std::size_t(f.vertex(i + 1, j))];
+        const Vec2 &c = deformed[std::size_t(f.vertex(i + 1, j + 1))], &d = deformed[std::size_t(f.vertex(i, j + 1))];
+        const std::size_t k = std::size_t(j) * std::size_t(f.cellsU) + std::size_t(i);
+        lower[k] = cell(a, b - a, c - b, f);
+        upper[k] = cell(a, c - d, d - a, f);
+      }
+    for (int i = 0; i <= f.cellsU; ++i) columnHeight.push_back(path.at(path.heights, std::min(i * f.cellU, path.arc.back())));
+  }
+  static Cell cell(const Vec2& origin, const Vec2& du, const Vec2& dw, const BottomFace& f) {
+    Eigen::Matrix2d J;
+    J.col(0) = du / f.cellU;
+    J.col(1) = dw / f.cellW;
+    const double det = J.determinant();
+    return Cell{origin, du, dw, std::abs(det) > 1e-300 ? Eigen::Matrix2d(J.inverse().transpose()) : Eigen::Matrix2d::Identity()};
+  }
+  // A scaled layout point (u, v, w): where it lands, and the cell that carried it.
+  Vec3 carry(const Vec3& p, const Ground& g, const Cell** used) const {
+    const BottomFace& f = *face;
+    const double fu = p.x() / f.cellU, fw = (p.z() - f.w0) / f.cellW;
+    const int i = std::clamp(int(std::floor(fu)), 0, f.cellsU - 1), j = std::clamp(int(std::floor(fw)), 0, f.rowsW - 2);
+    const double x = fu - i, y = fw - j;  // in the cell (beyond [0, 1] outside the face: affine)
+    const std::size_t k = std::size_t(j) * std::size_t(f.cellsU) + std::size_t(i);
+    const Cell& c = x >= y ? lower[k] : upper[k];
+    *used = &c;
+    const Vec2 q = c.origin + x * c.du + y * c.dw;
+    const double t = std::clamp(fu - i, 0.0, 1.0);
+    const double height = columnHeight[std::size_t(i)] + t * (columnHeight[std::size_t(i) + 1] - columnHeight[std::size_t(i)]) + p.y();
+    return g.origin + q.x() * g.e1 + q.y() * g.e2 + height * g.up;
+  }
+};
 
 }  // namespace
 
-PasteResult paste(const geometry::Mesh& source, const ElementSplit& split, const Handles& handles, const PasteOptions& options) {
+// ---------------------------------------------------------------- Paster
+
+Paster::Paster(const geometry::Mesh& source, const ElementSplit& split) : mSource(source), mSplit(split) {
+  if (mSource.positions.empty()) throw Error(ErrorCode::InvalidArgument, "nothing to paste: the source is empty");
+  if (!(split.elementLength() > 0) || split.elements < 1) throw Error(ErrorCode::InvalidArgument, "the split has no element length");
+  const Frame f(split.axis);
+  mVLo = mWLo = 1e300, mVHi = mWHi = -1e300;
+  for (const Vec3& p : mSource.positions) {
+    const Vec3 q = f.local(p);
+    mVLo = std::min(mVLo, q.y()), mVHi = std::max(mVHi, q.y());
+    mWLo = std::min(mWLo, q.z()), mWHi = std::max(mWHi, q.z());
+  }
+  if (!(mVHi > mVLo)) throw Error(ErrorCode::InvalidArgument, "the source has no height to scale to the vertical handle");
+  // The representative element (the middle one) is what every repetition copies.
+  mElementStart = split.start + (split.elements / 2) * split.elementLength();
+  const double elementEnd = mElementStart + split.elementLength();
+  if (!mSource.triangles.empty())
+    for (double c : {split.start, split.end, mElementStart, elementEnd}) cutAt(mSource, f, c);
+  auto partOf = [&](double u) -> Part* {
+    if (u < split.start) return &mHead;
+    if (u >= split.end) return &mTail;
+    return u >= mElementStart && u < elementEnd ? &mElement : nullptr;
+  };
+  if (mSource.triangles.empty()) {
+    for (std::uint32_t i = 0; i < mSource.positions.size(); ++i)
+      if (Part* part = partOf(f.local(mSource.positions[i]).x())) part->vertices.push_back(i);
+    return;
+  }
+  std::vector<std::uint32_t> remap(mSource.positions.size());
+  std::vector<Part*> owner(mSource.positions.size(), nullptr);
+  for (const Tri& t : mSource.triangles) {
+    Part* part = partOf((f.local(mSource.positions[t[0]]).x() + f.local(mSource.positions[t[1]]).x() + f.local(mSource.positions[t[2]]).x()) / 3.0);
+    if (!part) continue;
+    Tri local;
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t v = t[std::size_t(k)];
+      if (owner[v] != part) owner[v] = part, remap[v] = std::uint32_t(part->vertices.size()), part->vertices.push_back(v);
+      local[std::size_t(k)] = remap[v];
+    }
+    part->triangles.push_back(local);
+  }
+}
+
+void Paster::paste(const Handles& handles, const PasteOptions& options, PasteResult& out) const {
   const auto start = Clock::now();
   handles.validate();
-  if (source.positions.empty()) throw Error(ErrorCode::InvalidArgument, "nothing to paste: the source is empty");
   if (options.cellsAlong < 4 || options.cellsAlong > 4096)
     throw Error(ErrorCode::InvalidArgument, "the paste mesh needs 4 to 4096 cells along the path, got " + std::to_string(options.cellsAlong));
   if (options.repetitions < 0) throw Error(ErrorCode::InvalidArgument, "repetitions must be 0 (as many as fit) or more");
-  if (!(split.elementLength() > 0)) throw Error(ErrorCode::InvalidArgument, "the split has no element length");
-  const Frame frame(split.axis);
-  double vLo = 1e300, vHi = -1e300, wLo = 1e300, wHi = -1e300;
-  for (const Vec3& p : source.positions) {
-    const Vec3 q = frame.local(p);
-    vLo = std::min(vLo, q.y()), vHi = std::max(vHi, q.y());
-    wLo = std::min(wLo, q.z()), wHi = std::max(wHi, q.z());
-  }
-  if (!(vHi > vLo)) throw Error(ErrorCode::InvalidArgument, "the source has no height to scale to the vertical handle");
-
-  const Layout layout = fitLayout(split, vHi - vLo, handles, options.repetitions);
-  reportProgress(options.progress, 0.1, "laying out the elements");
-  PasteResult out;
+  const Frame frame(mSplit.axis);
+  const Layout layout = fitLayout(mSplit, mVHi - mVLo, handles, options.repetitions);
   out.repetitions = layout.repetitions;
   out.scale = layout.scale;
   out.stretch = layout.pasted / layout.element - 1;
-  out.mesh = layOut(source, split, frame, layout, vLo);
 
-  reportProgress(options.progress, 0.4, "bending the bottom face along the path");
+  // The bottom face pinned along the path by its center line (the middle of the source's
+  // depth), each pin at its arc length.
+  reportProgress(options.progress, 0.1, "bending the bottom face along the path");
   Ground g;
   g.up = handles.up.normalized();
   g.origin = handles.path.front();
   g.e1 = acrossUp(handles.path.back() - handles.path.front(), g.up);
-  if (g.e1.norm() < 1e-12 * handles.pathLength()) g.e1 = acrossUp(handles.path[1] - handles.path[0], g.up);
+  if (g.e1.norm() < 1e-9 * handles.pathLength()) g.e1 = acrossUp(handles.path[1] - handles.path[0], g.up);
   g.e1.normalize();
   g.e2 = g.e1.cross(g.up);
   const PathSampler path(handles, g);
-  const double length = handles.pathLength();
-  const BottomFace face = bottomFace(length, layout.scale * wLo, layout.scale * wHi, options.cellsAlong);
-  // The center line's vertices (the middle of the source's depth) pinned to the path at their
-  // arc length.
+  const BottomFace face = bottomFace(handles.pathLength(), layout.scale * mWLo, layout.scale * mWHi, options.cellsAlong);
   const int center = face.rowsW / 2;
   std::vector<int> pins;
   std::vector<Vec2> targets;
@@ -380,12 +348,66 @@ PasteResult paste(const geometry::Mesh& source, const ElementSplit& split, const
   }
   deform::ArapOptions arap;
   arap.scaleAdjustment = options.scaleAdjustment;
-  const std::vector<Vec2> deformed = deform::arapDeform(face.mesh, pins, targets, arap);
+  const FaceMap map(face, deform::arapDeform(face.mesh, pins, targets, arap), path);
 
-  reportProgress(options.progress, 0.6, "carrying the points");
-  relocate(out.mesh, face, deformed, path, g, layout.scale);
-  if (!out.mesh.triangles.empty()) out.mesh.computeNormals();
+  // The copies: head, the element `repetitions` times, tail; each vertex laid out along u,
+  // scaled and carried in one pass.
+  reportProgress(options.progress, 0.3, "carrying the points");
+  struct Copy {
+    const Part* part;
+    double offset, ratio, from;  // u' = offset + (u - from) * ratio
+    std::size_t firstVertex = 0, firstTriangle = 0;
+  };
+  std::vector<Copy> copies{{&mHead, 0.0, 1.0, layout.base}};
+  const double ratio = layout.pasted / layout.element;
+  for (int j = 0; j < layout.repetitions; ++j) copies.push_back({&mElement, layout.head + j * layout.pasted, ratio, mElementStart});
+  copies.push_back({&mTail, layout.head + layout.repetitions * layout.pasted, 1.0, mSplit.end});
+  std::size_t vertices = 0, triangles = 0;
+  for (Copy& c : copies) {
+    c.firstVertex = vertices, c.firstTriangle = triangles;
+    vertices += c.part->vertices.size(), triangles += c.part->triangles.size();
+  }
+  geometry::Mesh& m = out.mesh;
+  m.positions.resize(vertices);
+  m.triangles.resize(triangles);
+  const bool colors = !mSource.colors.empty(), normals = !mSource.normals.empty() && mSource.triangles.empty();
+  m.colors.resize(colors ? vertices : 0);
+  m.normals.resize(normals ? vertices : 0);
+  m.uvs.clear();
+  m.groups.clear();
+  m.groupNames.clear();
+  const double s = layout.scale, vLo = mVLo;
+  for (const Copy& c : copies) {
+    const Part& part = *c.part;
+    parallelFor(part.vertices.size(), [&](std::size_t k) {
+      const std::uint32_t v = part.vertices[k];
+      const Vec3 q = frame.local(mSource.positions[v]);
+      const Vec3 scaled(s * (c.offset + (q.x() - c.from) * c.ratio), s * (q.y() - vLo), s * q.z());
+      const FaceMap::Cell* cell = nullptr;
+      m.positions[c.firstVertex + k] = map.carry(scaled, g, &cell);
+      if (colors) m.colors[c.firstVertex + k] = mSource.colors[v];
+      if (normals) {  // (u, v, w) components through the cell's inverse transpose
+        const Vec3f& n = mSource.normals[v];
+        const Vec3 local = frame.local(n.cast<double>());
+        const Vec2 across = cell->normalMap * Vec2(local.x(), local.z());
+        Vec3 world = across.x() * g.e1 + across.y() * g.e2 + local.y() * g.up;
+        const double len = world.norm();
+        m.normals[c.firstVertex + k] = (len > 0 ? world / len : g.up).cast<float>();
+      }
+    }, 8192);
+    for (std::size_t t = 0; t < part.triangles.size(); ++t) {
+      const Tri& tri = part.triangles[t];
+      const auto base = std::uint32_t(c.firstVertex);
+      m.triangles[c.firstTriangle + t] = {tri[0] + base, tri[1] + base, tri[2] + base};
+    }
+  }
+  if (!m.triangles.empty()) m.computeNormals();
   out.ms = msSince(start);
+}
+
+PasteResult paste(const geometry::Mesh& source, const ElementSplit& split, const Handles& handles, const PasteOptions& options) {
+  PasteResult out;
+  Paster(source, split).paste(handles, options, out);
   return out;
 }
 

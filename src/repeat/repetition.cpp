@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <cstring>
 #include <numbers>
 
 #include "cutaway/error.h"
@@ -13,6 +14,15 @@
 namespace cutaway::repeat {
 
 namespace {
+
+// The kernels below are plain loops that GCC vectorizes; on x86-64 they are also compiled for
+// AVX2 and picked at run time (target_clones), since a portable build targets SSE2 only (no
+// FMA: fused rounding would make the sums differ between machines).
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__)
+#define CUTAWAY_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define CUTAWAY_CLONES
+#endif
 
 // The stroke's rasters as rows of `w` mean-free samples (rasters that see nothing dropped).
 struct Rasters {
@@ -90,25 +100,49 @@ struct RootTables {
   }
 };
 
-// One raster's magnitudes at every whole wavelength, added to `out`: the raster folded modulo l
-// (fold[p] = sum of z(x) over x = p mod l), then the l-point correlation of the fold.
-void foldedSpectrum(const double* z, int w, const RootTables& roots, std::vector<double>& fold, std::vector<double>& out) {
-  const int maxL = w / 2;
-  for (int l = 2; l <= maxL; ++l) {
-    double* f = fold.data();
-    std::copy(z, z + l, f);
-    int x = l;
-    for (; x + l <= w; x += l)
-      for (int p = 0; p < l; ++p) f[p] += z[x + p];
-    for (int p = 0; x + p < w; ++p) f[p] += z[x + p];
+// fold[p] = sum of z(x) over x = p mod l, for p < l.
+CUTAWAY_CLONES void foldRaster(const double* z, int w, int l, double* fold) {
+  std::copy(z, z + l, fold);
+  int x = l;
+  for (; x + l <= w; x += l)
+    for (int p = 0; p < l; ++p) fold[p] += z[x + p];
+  for (int p = 0; x + p < w; ++p) fold[p] += z[x + p];
+}
+
+// |sum_p fold[p] e^(-2 pi i p / l)| from the tables, in four interleaved partial sums (one
+// vector of 4 lanes; a fixed order: the same result on every machine and thread count).
+CUTAWAY_CLONES double foldMagnitude(const double* fold, const double* cs, const double* sn, int l) {
+  typedef double Lanes __attribute__((vector_size(32)));
+  Lanes c = {0, 0, 0, 0}, s = {0, 0, 0, 0};
+  int p = 0;
+  for (; p + 4 <= l; p += 4) {
+    Lanes f, a, b;
+    std::memcpy(&f, fold + p, sizeof f);
+    std::memcpy(&a, cs + p, sizeof a);
+    std::memcpy(&b, sn + p, sizeof b);
+    c += f * a;
+    s += f * b;
+  }
+  for (int k = 0; p < l; ++p, ++k) {
+    c[k] += fold[p] * cs[p];
+    s[k] += fold[p] * sn[p];
+  }
+  const double C = (c[0] + c[1]) + (c[2] + c[3]), S = (s[0] + s[1]) + (s[2] + s[3]);
+  return std::sqrt(C * C + S * S);
+}
+
+// The magnitudes of rasters [first, last) at every whole wavelength, added to `out` raster by
+// raster: each raster folded modulo l, then the l-point correlation of the fold. Wavelength
+// by wavelength over the block, so that l's tables stay in cache while the block's rasters
+// pass (the tables of every l together are megabytes).
+void blockSpectrum(const Rasters& r, std::size_t first, std::size_t last, const RootTables& roots, std::vector<double>& fold, std::vector<double>& out) {
+  for (int l = 2; l <= r.w / 2; ++l) {
     const double* cs = roots.cosine.data() + roots.offset[std::size_t(l)];
     const double* sn = roots.sine.data() + roots.offset[std::size_t(l)];
-    double c = 0, s = 0;
-    for (int p = 0; p < l; ++p) {
-      c += f[p] * cs[p];
-      s += f[p] * sn[p];
+    for (std::size_t k = first; k < last; ++k) {
+      foldRaster(r.row(k), r.w, l, fold.data());
+      out[std::size_t(l)] += foldMagnitude(fold.data(), cs, sn, l);
     }
-    out[std::size_t(l)] += std::sqrt(c * c + s * s);
   }
 }
 
@@ -140,6 +174,27 @@ int pickWavelength(const std::vector<double>& spectrum, double harmonicFraction)
   return best;
 }
 
+// sum over x < n of (z[x] - ((1 - t) z[x + whole] + t z[x + whole + 1]))^2, in four lanes.
+CUTAWAY_CLONES double squaredShiftDifference(const double* z, int n, int whole, double t) {
+  typedef double Lanes __attribute__((vector_size(32)));
+  Lanes sum = {0, 0, 0, 0};
+  const double u = 1 - t;
+  int x = 0;
+  for (; x + 4 <= n; x += 4) {
+    Lanes a, b, c;
+    std::memcpy(&a, z + x, sizeof a);
+    std::memcpy(&b, z + x + whole, sizeof b);
+    std::memcpy(&c, z + x + whole + 1, sizeof c);
+    const Lanes d = a - (u * b + t * c);
+    sum += d * d;
+  }
+  for (int k = 0; x < n; ++x, ++k) {
+    const double d = z[x] - (u * z[x + whole] + t * z[x + whole + 1]);
+    sum[k] += d * d;
+  }
+  return (sum[0] + sum[1]) + (sum[2] + sum[3]);
+}
+
 // The mean squared difference between the rasters and themselves shifted by `shift` pixels
 // (linear interpolation between pixels): zero at the period of an exactly periodic raster.
 double shiftedDifference(const Rasters& r, double shift) {
@@ -148,15 +203,7 @@ double shiftedDifference(const Rasters& r, double shift) {
   const int n = r.w - whole - 1;
   if (n < 1) return 1e300;
   std::vector<double> perRow(r.rows());
-  parallelFor(r.rows(), [&](std::size_t k) {
-    const double* z = r.row(k);
-    double sum = 0;
-    for (int x = 0; x < n; ++x) {
-      const double d = z[x] - ((1 - t) * z[x + whole] + t * z[x + whole + 1]);
-      sum += d * d;
-    }
-    perRow[k] = sum;
-  }, 8);
+  parallelFor(r.rows(), [&](std::size_t k) { perRow[k] = squaredShiftDifference(r.row(k), n, whole, t); }, 8);
   double sum = 0;
   for (double v : perRow) sum += v;
   return sum / n;
@@ -187,7 +234,7 @@ double goldenMinimum(F&& f, double a, double b, double tolerance) {
 double refineWavelength(const Rasters& r, int peak) {
   const double lo = std::max(2.0, 0.88 * peak), hi = std::min(double(r.w) / 1.5, 1.12 * peak);
   if (!(hi > lo)) return double(peak);
-  const int steps = 24;
+  const int steps = 16;
   const double step = (hi - lo) / steps;
   int best = 0;
   double bestValue = 1e300;
@@ -213,8 +260,9 @@ std::vector<double> elementBoundaries(const Rasters& r, double l, double lo, dou
 
 }  // namespace
 
-std::vector<double> repetitionSpectrum(const DepthImage& image, const RepetitionSpan& span) {
-  const Rasters r = gatherRasters(image, span);
+namespace {
+
+std::vector<double> spectrumOf(const Rasters& r) {
   const int maxL = r.w / 2;
   const RootTables roots(maxL);
   // Rasters in fixed chunks, each summed on its own and the chunks added in order: the same
@@ -224,13 +272,17 @@ std::vector<double> repetitionSpectrum(const DepthImage& image, const Repetition
   std::vector<std::vector<double>> partial(chunks, std::vector<double>(std::size_t(maxL) + 1, 0.0));
   parallelFor(chunks, [&](std::size_t c) {
     std::vector<double> fold(std::size_t(maxL) + 1);
-    for (std::size_t k = c * kChunk; k < std::min(r.rows(), (c + 1) * kChunk); ++k) foldedSpectrum(r.row(k), r.w, roots, fold, partial[c]);
+    blockSpectrum(r, c * kChunk, std::min(r.rows(), (c + 1) * kChunk), roots, fold, partial[c]);
   });
   std::vector<double> out(std::size_t(maxL) + 1, 0.0);
   for (const auto& p : partial)
     for (std::size_t l = 0; l < out.size(); ++l) out[l] += p[l];
   return out;
 }
+
+}  // namespace
+
+std::vector<double> repetitionSpectrum(const DepthImage& image, const RepetitionSpan& span) { return spectrumOf(gatherRasters(image, span)); }
 
 std::vector<double> repetitionSpectrumReference(const DepthImage& image, const RepetitionSpan& span) {
   const Rasters r = gatherRasters(image, span);
@@ -252,7 +304,8 @@ Repetition analyzeRepetition(const DepthImage& image, const RepetitionSpan& span
     throw Error(ErrorCode::InvalidArgument,
                 "repetition options out of range: minProminence must be > 1, harmonicFraction in (0, 1], minCorrelation in (-1, 1)");
   Repetition out;
-  out.spectrum = repetitionSpectrum(image, span);
+  const Rasters r = gatherRasters(image, span);
+  out.spectrum = spectrumOf(r);
   const int maxL = int(out.spectrum.size()) - 1;
   if (maxL < 3) throw Error(ErrorCode::InvalidArgument, "no repetition found: the stroke is too short to hold 2 elements");
   const int peak = pickWavelength(out.spectrum, options.harmonicFraction);
@@ -267,7 +320,6 @@ Repetition analyzeRepetition(const DepthImage& image, const RepetitionSpan& span
     throw Error(ErrorCode::InvalidArgument, "no repetition found: the strongest wavelength (" + std::to_string(peak) + " pixels) stands only " +
                                                 std::to_string(out.prominence) + " times above the spectrum's mean (needs " +
                                                 std::to_string(options.minProminence) + ")");
-  const Rasters r = gatherRasters(image, span);
   out.wavelength = options.refine ? refineWavelength(r, peak) : double(peak);
   // A repetition looks like itself one element along: the rasters' correlation with
   // themselves shifted by the wavelength, 1 - D / (2 variance).

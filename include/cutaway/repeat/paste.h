@@ -61,6 +61,29 @@ struct PasteResult {
   double ms = 0;
 };
 
+/// The interactive case (a handle being edited): the source's head, representative element and
+/// tail found once (a mesh cut at the element boundaries), then each paste() writes the result
+/// into a caller-kept PasteResult, reusing its arrays. Not thread-safe.
+class Paster {
+ public:
+  /// Throws Error(InvalidArgument) for an empty source, one of zero height or a split without
+  /// element length.
+  Paster(const geometry::Mesh& source, const ElementSplit& split);
+  /// Throws as the one-off paste() below; `out` is then unspecified.
+  void paste(const Handles& handles, const PasteOptions& options, PasteResult& out) const;
+
+ private:
+  struct Part {
+    std::vector<std::uint32_t> vertices;  ///< source vertex of each part vertex
+    std::vector<Tri> triangles;           ///< in part vertex indices
+  };
+  geometry::Mesh mSource;  ///< aligned; a mesh is cut at the element boundaries
+  ElementSplit mSplit;
+  Part mHead, mElement, mTail;
+  double mElementStart = 0;  ///< where the representative element begins along u
+  double mVLo = 0, mVHi = 0, mWLo = 0, mWHi = 0;
+};
+
 /// Pastes `source` (aligned as `split` was made) along `handles`. A mesh stays a mesh: each
 /// triangle goes with the part its centroid lies in, copied with its vertices for each
 /// repetition (joins between copies are not welded). Throws Error(InvalidArgument) from
