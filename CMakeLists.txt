@@ -73,7 +73,8 @@ endfunction()
 
 # Errors, progress, the thread pool and the digest: what every module uses.
 cutaway_module(base SOURCES src/error.cpp src/parallel.cpp src/memory.cpp
-  PUBLIC Eigen3::Eigen Threads::Threads)
+  PUBLIC Eigen3::Eigen Threads::Threads
+  PRIVATE nlohmann_json::nlohmann_json)  # the modules' precompiled header has it
 cutaway_module(geometry
   SOURCES src/geometry/stroke.cpp src/geometry/camera.cpp src/geometry/mesh.cpp src/geometry/mesh_topology.cpp
           src/geometry/primitives.cpp src/geometry/triangulate.cpp src/geometry/closest_point.cpp src/geometry/plane.cpp
@@ -113,10 +114,11 @@ cutaway_module(deform SOURCES src/deform/arap_2d.cpp src/deform/barycentric.cpp 
   PUBLIC cutaway::paint cutaway::section cutaway::model)
 # Copy-paste along stroke handles (the copy-paste paper): the ARAP solver and the mesh files.
 cutaway_module(repeat SOURCES src/repeat/depth_image.cpp src/repeat/repetition.cpp src/repeat/source.cpp src/repeat/paste.cpp
-  PUBLIC cutaway::deform cutaway::io cutaway::geometry)
+          src/repeat/handle_strokes.cpp src/repeat/repeat_operations.cpp
+  PUBLIC cutaway::deform cutaway::model cutaway::io cutaway::geometry)
 # The one file above all modules: composes their Document operations.
 cutaway_module(operations SOURCES src/operations.cpp
-  PUBLIC cutaway::deform cutaway::paint cutaway::section cutaway::sketch cutaway::cut cutaway::model)
+  PUBLIC cutaway::repeat cutaway::deform cutaway::paint cutaway::section cutaway::sketch cutaway::cut cutaway::model)
 
 # The umbrella: every module of the core (no OpenGL).
 add_library(cutaway_core INTERFACE)
@@ -220,6 +222,7 @@ if(CUTAWAY_BUILD_TESTS)
     tests/deform/model_deform_test.cpp
     tests/repeat/repetition_test.cpp
     tests/repeat/paste_test.cpp
+    tests/repeat/repeat_operations_test.cpp
     tests/examples_replay_test.cpp
   )
   # One GoogleTest environment registers the built-in operations for every suite that replays.
@@ -278,7 +281,7 @@ if(CUTAWAY_BUILD_TESTS)
   if(TARGET cutaway_studio_lib)
     add_executable(cutaway-studio-tests tests/studio/studio_app_test.cpp tests/studio/view_navigation_test.cpp
                                         tests/studio/sketch_tool_test.cpp tests/studio/cut_explorer_tool_test.cpp tests/studio/section_tool_test.cpp tests/studio/paint_tool_test.cpp
-                                        tests/studio/deform_tool_test.cpp tests/studio/tool_interface_test.cpp)
+                                        tests/studio/deform_tool_test.cpp tests/studio/copy_paste_tool_test.cpp tests/studio/tool_interface_test.cpp)
     target_include_directories(cutaway-studio-tests PRIVATE tests)
     target_link_libraries(cutaway-studio-tests PRIVATE cutaway_test_environment cutaway_studio_lib GTest::gtest GTest::gtest_main)
     cutaway_test_flags(cutaway-studio-tests)

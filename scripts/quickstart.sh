@@ -54,7 +54,7 @@ if [ "$mode" = run ]; then
 else
   echo "== running every test (release)"
   ctest --preset release -j "$(nproc)"
-  echo "== building and running every test again under AddressSanitizer + UBSan (debug preset)"
+  echo "== building and running the tests again under AddressSanitizer + UBSan (debug preset; the Studio window test runs in release only)"
   cmake --preset debug >/dev/null
   cmake --build --preset debug -j "$(nproc)"
   ctest --preset debug -j "$(nproc)"

@@ -6,6 +6,7 @@
 #include "cutaway/deform/model_deform.h"
 #include "cutaway/model/region_operations.h"
 #include "cutaway/paint/paint_operations.h"
+#include "cutaway/repeat/repeat_operations.h"
 #include "cutaway/section/section_operations.h"
 #include "cutaway/sketch/sketch_operations.h"
 
@@ -20,6 +21,7 @@ void registerBuiltinOperations() {
     section::registerSectionOperations();
     paint::registerPaintOperations();
     deform::registerDeformOperations();
+    repeat::registerRepeatOperations();
   });
 }
 

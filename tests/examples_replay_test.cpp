@@ -32,19 +32,23 @@ std::string digestOf(const model::Model& m) {
 
 std::string replayedDigest(const fs::path& path) { return digestOf(model::replay(model::Document::load(path))); }
 
-// What the operations' reports say the document's divides were taken as and which boundaries
-// guided its multiplied regions, beside what its metadata expects.
+// What the operations' reports say the document's divides were taken as, which boundaries
+// guided its multiplied regions and how many elements its pastes hold, beside what its
+// metadata expects.
 void expectTheTextsReading(const model::Document& doc, const nlohmann::json& reports) {
   std::vector<std::string> kinds;
   std::vector<std::vector<std::string>> guides;
+  std::vector<int> repetitions;
   for (const auto& r : reports) {
     if (r["op"] == "divide") kinds.push_back(r["report"]["kind"].get<std::string>());
+    if (r["op"] == "repeat_paste") repetitions.push_back(r["report"]["repetitions"].get<int>());
     if (r["op"] == "multiply")
       for (const auto& region : r["report"]["regions"]) guides.push_back(region["guide"].get<std::vector<std::string>>());
   }
   if (doc.metadata.contains("expected_kinds")) EXPECT_EQ(kinds, doc.metadata["expected_kinds"].get<std::vector<std::string>>());
   if (doc.metadata.contains("expected_guides"))
     EXPECT_EQ(guides, doc.metadata["expected_guides"].get<std::vector<std::vector<std::string>>>());
+  if (doc.metadata.contains("expected_repetitions")) EXPECT_EQ(repetitions, doc.metadata["expected_repetitions"].get<std::vector<int>>());
 }
 
 // Documents saved by release 0.1 (copies of its examples, with their data): they keep opening,
@@ -79,6 +83,10 @@ TEST(ExamplesReplay, EveryExampleReplaysToItsRecordedDigest) {
       EXPECT_TRUE(doc.metadata.contains("expected_kinds")) << "say in metadata.expected_kinds what each divide is";
       expectTheTextsReading(doc, reports);
       ++owada2008;
+    }
+    if (file.rfind("copy-paste-", 0) == 0) {
+      EXPECT_TRUE(doc.metadata.contains("expected_repetitions")) << "say in metadata.expected_repetitions how many elements each paste holds";
+      expectTheTextsReading(doc, reports);
     }
   }
   EXPECT_EQ(seen.size(), digests.size()) << "a recorded example is missing from examples/";

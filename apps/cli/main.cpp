@@ -75,10 +75,10 @@ int main(int argc, char** argv) {
   pasteCmd->add_option("SOURCE", pasteArgs.source, "mesh or point cloud (the file the analysis was made of)")->required();
   pasteCmd->add_option("--handles", pasteArgs.handles, "handles file (.json, format cutaway-repeat-handles)")->required();
   pasteCmd->add_option("--analysis", pasteArgs.analysis, "analysis file from `repeat analyze --out` (without it the whole source stretches)");
-  pasteCmd->add_option("--axis", pasteArgs.axis, "x|y without --analysis: the source's axis to lay along the path")->capture_default_str();
+  pasteCmd->add_option("--axis", pasteArgs.axis, "x|y without --analysis (the analysis's own axis wins): the source's axis to lay along the path")->capture_default_str();
   pasteCmd->add_option("--repetitions", pasteArgs.repetitions, "how many elements to paste (0: as many as fit)")->capture_default_str();
   pasteCmd->add_flag("--step1-only", pasteArgs.step1Only, "ARAP step 1 only: parts may scale as they bend");
-  pasteCmd->add_option("--out", pasteArgs.out, "output file (.ply .obj .glb; .stl for meshes)")->required();
+  pasteCmd->add_option("--out", pasteArgs.out, "output file: .ply .obj .glb .stl for a mesh source, .ply for a point cloud")->required();
   pasteCmd->add_flag("--json", pasteArgs.json, "print one JSON object on stdout");
 
   try {

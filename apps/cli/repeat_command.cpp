@@ -53,7 +53,11 @@ int runRepeatAnalyze(const RepeatAnalyzeArgs& args) {
   repeat::applyAlignment(source, analysis.alignment);
   // The region of interest, in pixels of the window that frames the aligned source; the item
   // window then frames the ROI, and the stroke covers it along the axis.
-  if (!args.roi.empty()) source = repeat::selectRegion(source, repeat::itemCamera(source.bounds(), args.pixels), parseRoi(args.roi));
+  if (!args.roi.empty()) {
+    analysis.roi = parseRoi(args.roi);
+    analysis.roiPixels = args.pixels;
+    source = repeat::selectRegion(source, repeat::itemCamera(source.bounds(), args.pixels), *analysis.roi);
+  }
   const geometry::Box3 box = source.bounds();
   const geometry::Camera camera = repeat::itemCamera(box, args.pixels);
   const auto tDepth = Clock::now();
@@ -108,12 +112,15 @@ int runRepeatPaste(const RepeatPasteArgs& args) {
     analysis.alignment = repeat::pcaAlignment(source, axis);
   }
   repeat::applyAlignment(source, analysis.alignment);
+  // The analysis's region of interest, chosen in the window that frames the aligned source.
+  if (analysis.roi) source = repeat::selectRegion(source, repeat::itemCamera(source.bounds(), analysis.roiPixels), *analysis.roi);
   if (args.analysis.empty()) analysis.split = repeat::wholeSource(source, parseAxis(args.axis));
+  if (source.triangles.empty() && ext != ".ply")
+    throw Error(ErrorCode::InvalidArgument, "--out '" + args.out + "': the source is a point cloud; write it as .ply (points, colors, normals)");
   repeat::PasteOptions o;
   o.repetitions = args.repetitions;
   o.scaleAdjustment = !args.step1Only;
   const repeat::PasteResult r = repeat::paste(source, analysis.split, handles, o);
-  if (r.mesh.triangles.empty() && ext == ".stl") throw Error(ErrorCode::InvalidArgument, "--out: STL holds triangles only; the pasted source is a point cloud (use .ply)");
   io::saveMesh(args.out, {io::MeshPart{"pasted", &r.mesh, Color{0.75f, 0.62f, 0.45f, 1}}});
   if (args.json) {
     std::cout << nlohmann::json{{"repetitions", r.repetitions},

@@ -256,9 +256,14 @@ void savePly(const std::filesystem::path& path, const std::vector<MeshPart>& par
     nv += p.mesh->positions.size();
     nt += p.mesh->triangles.size();
   }
+  // A point cloud (no triangles) keeps its normals: splat renderers and surface reconstruction
+  // need them. Meshes are written without (readers recompute them from the faces).
+  bool normals = nt == 0 && nv > 0;
+  for (const auto& p : parts) normals = normals && p.mesh->normals.size() == p.mesh->positions.size();
   std::ostringstream out;
   out << "ply\nformat " << (binary ? "binary_little_endian" : "ascii") << " 1.0\ncomment written by Cutaway\n"
       << "element vertex " << nv << "\nproperty double x\nproperty double y\nproperty double z\n"
+      << (normals ? "property float nx\nproperty float ny\nproperty float nz\n" : "")
       << "property uchar red\nproperty uchar green\nproperty uchar blue\nproperty uchar alpha\n"
       << "element face " << nt << "\nproperty list uchar uint vertex_indices\nend_header\n";
   auto byte = [](float c) { return static_cast<unsigned char>(std::lround(std::clamp(c, 0.f, 1.f) * 255.f)); };
@@ -274,10 +279,16 @@ void savePly(const std::filesystem::path& path, const std::vector<MeshPart>& par
       const unsigned char rgba[4] = {byte(c.r), byte(c.g), byte(c.b), byte(c.a)};
       if (binary) {
         put(m.positions[i].x()); put(m.positions[i].y()); put(m.positions[i].z());
+        if (normals) { put(m.normals[i].x()); put(m.normals[i].y()); put(m.normals[i].z()); }
         out.write(reinterpret_cast<const char*>(rgba), 4);
       } else {
-        std::snprintf(buf, sizeof buf, "%.17g %.17g %.17g %u %u %u %u\n", m.positions[i].x(), m.positions[i].y(),
-                      m.positions[i].z(), rgba[0], rgba[1], rgba[2], rgba[3]);
+        std::snprintf(buf, sizeof buf, "%.17g %.17g %.17g ", m.positions[i].x(), m.positions[i].y(), m.positions[i].z());
+        out << buf;
+        if (normals) {
+          std::snprintf(buf, sizeof buf, "%.9g %.9g %.9g ", m.normals[i].x(), m.normals[i].y(), m.normals[i].z());
+          out << buf;
+        }
+        std::snprintf(buf, sizeof buf, "%u %u %u %u\n", rgba[0], rgba[1], rgba[2], rgba[3]);
         out << buf;
       }
     }

@@ -29,7 +29,9 @@ void Handles::validate() const {
   for (std::size_t i = 0; i < path.size(); ++i)
     if (!path[i].allFinite()) throw Error(ErrorCode::InvalidArgument, "point " + std::to_string(i) + " of the horizontal handle is not finite");
   if (!verticalFrom.allFinite() || !verticalTo.allFinite()) throw Error(ErrorCode::InvalidArgument, "the vertical handle is not finite");
-  if (!up.allFinite() || !(up.norm() > 0.5 && up.norm() < 2)) throw Error(ErrorCode::InvalidArgument, "the handles' 'up' must be a unit vector");
+  if (!up.allFinite() || !(up.norm() > 0.5 && up.norm() < 2))
+    throw Error(ErrorCode::InvalidArgument, "the handles' 'up' must be a unit vector, got (" + std::to_string(up.x()) + ", " + std::to_string(up.y()) +
+                                                ", " + std::to_string(up.z()) + ")");
   if (!(pathLength() > 0)) throw Error(ErrorCode::InvalidArgument, "the horizontal handle has no length along the ground");
   if (!(verticalLength() > 0)) throw Error(ErrorCode::InvalidArgument, "the vertical handle has no length");
 }
@@ -51,7 +53,21 @@ nlohmann::json handlesToJson(const Handles& h) {
           {"vertical", nlohmann::json::array({vec(h.verticalFrom), vec(h.verticalTo)})}};
 }
 
+namespace {
+Handles handlesFields(const nlohmann::json& j, const std::string& source);
+}  // namespace
+
 Handles handlesFromJson(const nlohmann::json& j, const std::string& source) {
+  try {
+    return handlesFields(j, source);
+  } catch (const nlohmann::json::exception& e) {  // a field of the wrong type
+    throw Error(ErrorCode::FileFormat, source + ": " + e.what());
+  }
+}
+
+namespace {
+
+Handles handlesFields(const nlohmann::json& j, const std::string& source) {
   auto fail = [&](const std::string& what) { throw Error(ErrorCode::FileFormat, source + ": " + what); };
   if (!j.is_object() || j.value("format", std::string()) != "cutaway-repeat-handles") fail("not a handles file (\"format\": \"cutaway-repeat-handles\" expected)");
   if (j.value("version", 0) != 1) fail("unsupported version (1 expected)");
@@ -74,6 +90,8 @@ Handles handlesFromJson(const nlohmann::json& j, const std::string& source) {
   }
   return h;
 }
+
+}  // namespace
 
 void saveHandles(const std::filesystem::path& path, const Handles& handles) {
   handles.validate();
@@ -186,7 +204,7 @@ BottomFace bottomFace(double length, double wLo, double wHi, int cellsAlong) {
   b.cellsU = cellsAlong;
   b.cellU = length / cellsAlong;
   const double width = std::max(wHi - wLo, b.cellU) * 1.2;
-  b.rowsW = std::max(3, 2 * int(std::lround(width / (2 * b.cellU))) + 1);
+  b.rowsW = std::clamp(2 * int(std::lround(width / (2 * b.cellU))) + 1, 3, 257);  // a deep source on a short path: wider rows
   b.cellW = width / (b.rowsW - 1);
   b.w0 = 0.5 * (wLo + wHi) - 0.5 * width;
   for (int j = 0; j < b.rowsW; ++j)
@@ -228,8 +246,7 @@ struct PathSampler {
 struct FaceMap {
   const BottomFace* face = nullptr;
   struct Cell {
-    Vec2 origin, du, dw;  // deformed (i, j) and the deformed images of the unit cell edges
-    Eigen::Matrix2d normalMap;
+    Vec2 origin, du, dw;  // deformed (i, j) and the deformed images of the cell's edges
   };
   std::vector<Cell> lower, upper;  // per cell: the triangle below and above its diagonal
   std::vector<double> columnHeight;
@@ -247,12 +264,11 @@ struct FaceMap {
       }
     for (int i = 0; i <= f.cellsU; ++i) columnHeight.push_back(path.at(path.heights, std::min(i * f.cellU, path.arc.back())));
   }
-  static Cell cell(const Vec2& origin, const Vec2& du, const Vec2& dw, const BottomFace& f) {
-    Eigen::Matrix2d J;
-    J.col(0) = du / f.cellU;
-    J.col(1) = dw / f.cellW;
-    const double det = J.determinant();
-    return Cell{origin, du, dw, std::abs(det) > 1e-300 ? Eigen::Matrix2d(J.inverse().transpose()) : Eigen::Matrix2d::Identity()};
+  static Cell cell(const Vec2& origin, const Vec2& du, const Vec2& dw, const BottomFace&) { return Cell{origin, du, dw}; }
+  // d(height of the path)/du at the scaled layout position u.
+  double slope(double u) const {
+    const int i = std::clamp(int(std::floor(u / face->cellU)), 0, face->cellsU - 1);
+    return (columnHeight[std::size_t(i) + 1] - columnHeight[std::size_t(i)]) / face->cellU;
   }
   // A scaled layout point (u, v, w): where it lands, and the cell that carried it.
   Vec3 carry(const Vec3& p, const Ground& g, const Cell** used) const {
@@ -290,26 +306,29 @@ Paster::Paster(const geometry::Mesh& source, const ElementSplit& split) : mSourc
   const double elementEnd = mElementStart + split.elementLength();
   if (!mSource.triangles.empty())
     for (double c : {split.start, split.end, mElementStart, elementEnd}) cutAt(mSource, f, c);
+  // A point exactly on the last cut (a whole source's far end) is the element's, not the tail's.
   auto partOf = [&](double u) -> Part* {
     if (u < split.start) return &mHead;
-    if (u >= split.end) return &mTail;
-    return u >= mElementStart && u < elementEnd ? &mElement : nullptr;
+    if (u > split.end) return &mTail;
+    return u >= mElementStart && u <= elementEnd ? &mElement : nullptr;
   };
   if (mSource.triangles.empty()) {
     for (std::uint32_t i = 0; i < mSource.positions.size(); ++i)
       if (Part* part = partOf(f.local(mSource.positions[i]).x())) part->vertices.push_back(i);
     return;
   }
-  std::vector<std::uint32_t> remap(mSource.positions.size());
-  std::vector<Part*> owner(mSource.positions.size(), nullptr);
+  // One vertex map per part: a vertex on a cut belongs to the parts on both sides.
+  std::vector<std::uint32_t> remap[3];
+  for (auto& r : remap) r.assign(mSource.positions.size(), UINT32_MAX);
   for (const Tri& t : mSource.triangles) {
     Part* part = partOf((f.local(mSource.positions[t[0]]).x() + f.local(mSource.positions[t[1]]).x() + f.local(mSource.positions[t[2]]).x()) / 3.0);
     if (!part) continue;
+    std::vector<std::uint32_t>& map = remap[part == &mHead ? 0 : part == &mElement ? 1 : 2];
     Tri local;
     for (int k = 0; k < 3; ++k) {
       const std::uint32_t v = t[std::size_t(k)];
-      if (owner[v] != part) owner[v] = part, remap[v] = std::uint32_t(part->vertices.size()), part->vertices.push_back(v);
-      local[std::size_t(k)] = remap[v];
+      if (map[v] == UINT32_MAX) map[v] = std::uint32_t(part->vertices.size()), part->vertices.push_back(v);
+      local[std::size_t(k)] = map[v];
     }
     part->triangles.push_back(local);
   }
@@ -333,8 +352,11 @@ void Paster::paste(const Handles& handles, const PasteOptions& options, PasteRes
   Ground g;
   g.up = handles.up.normalized();
   g.origin = handles.path.front();
+  // The ground's first axis: from the path's start to its end, or (a closed path) along its
+  // first segment that has length on the ground.
   g.e1 = acrossUp(handles.path.back() - handles.path.front(), g.up);
-  if (g.e1.norm() < 1e-9 * handles.pathLength()) g.e1 = acrossUp(handles.path[1] - handles.path[0], g.up);
+  for (std::size_t i = 1; i < handles.path.size() && g.e1.norm() < 1e-9 * handles.pathLength(); ++i)
+    g.e1 = acrossUp(handles.path[i] - handles.path[i - 1], g.up);
   g.e1.normalize();
   g.e2 = g.e1.cross(g.up);
   const PathSampler path(handles, g);
@@ -386,11 +408,14 @@ void Paster::paste(const Handles& handles, const PasteOptions& options, PasteRes
       const FaceMap::Cell* cell = nullptr;
       m.positions[c.firstVertex + k] = map.carry(scaled, g, &cell);
       if (colors) m.colors[c.firstVertex + k] = mSource.colors[v];
-      if (normals) {  // (u, v, w) components through the cell's inverse transpose
-        const Vec3f& n = mSource.normals[v];
-        const Vec3 local = frame.local(n.cast<double>());
-        const Vec2 across = cell->normalMap * Vec2(local.x(), local.z());
-        Vec3 world = across.x() * g.e1 + across.y() * g.e2 + local.y() * g.up;
+      if (normals) {  // through the inverse transpose of the whole map's Jacobian
+        const Vec3 local = frame.local(mSource.normals[v].cast<double>());
+        Mat3 J;  // columns: d(world)/d(u, v, w) of the source, in the basis (e1, e2, up)
+        J.col(0) << s * c.ratio * cell->du / face.cellU, s * c.ratio * map.slope(scaled.x());
+        J.col(1) << 0, 0, s;
+        J.col(2) << s * cell->dw / face.cellW, 0;
+        const Vec3 n = J.inverse().transpose() * local;
+        const Vec3 world = n.x() * g.e1 + n.y() * g.e2 + n.z() * g.up;
         const double len = world.norm();
         m.normals[c.firstVertex + k] = (len > 0 ? world / len : g.up).cast<float>();
       }

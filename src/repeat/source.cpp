@@ -109,7 +109,15 @@ Alignment pcaAlignment(const geometry::Mesh& source, Axis axis) {
   Eigen::SelfAdjointEigenSolver<Mat3> eig(covariance);
   // Eigenvalues ascending: columns 2, 1, 0 are the largest, middle and smallest axes.
   Mat3 axes;  // rows: the world directions that become x, y, z
-  const Vec3 largest = eig.eigenvectors().col(2), middle = eig.eigenvectors().col(1);
+  // Eigenvectors have no sign: each is turned to point along the world axis it is nearest
+  // (mostly), so an upright source stays upright and facing the same way.
+  auto signed_ = [](Vec3 v) {
+    int k = 0;
+    for (int a = 1; a < 3; ++a)
+      if (std::abs(v[a]) > std::abs(v[k])) k = a;
+    return v[k] < 0 ? Vec3(-v) : v;
+  };
+  const Vec3 largest = signed_(eig.eigenvectors().col(2)), middle = signed_(eig.eigenvectors().col(1));
   if (axis == Axis::X) axes.row(0) = largest, axes.row(1) = middle;
   else axes.row(0) = middle, axes.row(1) = largest;
   axes.row(2) = axes.row(0).cross(axes.row(1));
@@ -199,7 +207,7 @@ nlohmann::json analysisToJson(const SourceAnalysis& a) {
   nlohmann::json rotation = nlohmann::json::array();
   for (int r = 0; r < 3; ++r) rotation.push_back({a.alignment.rotation(r, 0), a.alignment.rotation(r, 1), a.alignment.rotation(r, 2)});
   const ElementSplit& s = a.split;
-  return {{"format", "cutaway-repeat-analysis"},
+  nlohmann::json out = {{"format", "cutaway-repeat-analysis"},
           {"version", 1},
           {"rotation", rotation},
           {"translation", {a.alignment.translation.x(), a.alignment.translation.y(), a.alignment.translation.z()}},
@@ -210,9 +218,30 @@ nlohmann::json analysisToJson(const SourceAnalysis& a) {
           {"end", s.end},
           {"elements", s.elements},
           {"wavelength_px", s.wavelengthPixels}};
+  if (a.roi) {
+    out["roi"] = {a.roi->lo.x(), a.roi->lo.y(), a.roi->hi.x(), a.roi->hi.y()};
+    out["roi_pixels"] = a.roiPixels;
+  }
+  return out;
 }
 
+namespace {
+
+SourceAnalysis analysisFields(const nlohmann::json& j, const std::string& source);
+
+}  // namespace
+
 SourceAnalysis analysisFromJson(const nlohmann::json& j, const std::string& source) {
+  try {
+    return analysisFields(j, source);
+  } catch (const nlohmann::json::exception& e) {  // a field of the wrong type
+    throw Error(ErrorCode::FileFormat, source + ": " + e.what());
+  }
+}
+
+namespace {
+
+SourceAnalysis analysisFields(const nlohmann::json& j, const std::string& source) {
   auto fail = [&](const std::string& what) -> void { throw Error(ErrorCode::FileFormat, source + ": " + what); };
   if (!j.is_object() || j.value("format", std::string()) != "cutaway-repeat-analysis") fail("not an analysis file (\"format\": \"cutaway-repeat-analysis\" expected)");
   if (j.value("version", 0) != 1) fail("unsupported version (1 expected)");
@@ -246,8 +275,23 @@ SourceAnalysis analysisFromJson(const nlohmann::json& j, const std::string& sour
   if (!j.contains("elements") || !j["elements"].is_number_integer() || j["elements"].get<int>() < 1) fail("'elements' must be a whole number >= 1");
   s.elements = j["elements"].get<int>();
   if (!(s.end > s.start) || !(s.hi > s.lo)) fail("the split's ranges are empty ('start' < 'end' and 'lo' < 'hi' expected)");
+  if (j.contains("roi")) {
+    const auto& r = j["roi"];
+    if (!r.is_array() || r.size() != 4) fail("'roi' must be [x0, y0, x1, y1] (pixels)");
+    geometry::Box2 box;
+    for (int k = 0; k < 4; k += 2) {
+      if (!r[std::size_t(k)].is_number() || !r[std::size_t(k) + 1].is_number()) fail("'roi' must be [x0, y0, x1, y1] (pixels)");
+      box.extend(Vec2(r[std::size_t(k)].get<double>(), r[std::size_t(k) + 1].get<double>()));
+    }
+    a.roi = box;
+    if (!j.contains("roi_pixels") || !j["roi_pixels"].is_number_integer()) fail("'roi_pixels' must be the window size the ROI was drawn in");
+    a.roiPixels = j["roi_pixels"].get<int>();
+    if (a.roiPixels < 16 || a.roiPixels > 8192) fail("'roi_pixels' must be in [16, 8192]");
+  }
   return a;
 }
+
+}  // namespace
 
 void saveAnalysis(const std::filesystem::path& path, const SourceAnalysis& analysis) {
   io::writeFileAtomic(path, analysisToJson(analysis).dump(1) + "\n");

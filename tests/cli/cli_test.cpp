@@ -15,6 +15,7 @@
 #include "cutaway/geometry/mesh_topology.h"
 #include "cutaway/geometry/primitives.h"
 #include "fixtures/mesh_fixtures.h"
+#include "fixtures/repeat_fixtures.h"
 
 using namespace cutaway;
 
@@ -237,4 +238,60 @@ TEST(Cli, RunExportsThePaintedParticles) {
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.out.find("multiply"), std::string::npos) << bad.out;
   EXPECT_FALSE(std::filesystem::exists(dir / "out2" / "plain.png"));
+}
+
+// cutaway repeat: analyze a fence (with and without a region of interest), paste it along
+// handles; a part that does not repeat, bad handles and a point cloud written as glb exit 2
+// and write nothing.
+TEST(Cli, RepeatAnalyzesAndPastesAFence) {
+  fixtures::TempDir dir;
+  fixtures::FenceSpec spec;
+  spec.pickets = 8;
+  const geometry::Mesh fence = fixtures::makeFence(spec);
+  io::saveMesh(dir.path() / "fence.ply", {io::MeshPart{"fence", &fence}});
+  auto a = runCli("repeat analyze " + q(dir.path() / "fence.ply") + " --out " + q(dir.path() / "analysis.json") + " --json");
+  ASSERT_EQ(a.code, 0) << a.out;
+  const auto j = nlohmann::json::parse(a.out);
+  EXPECT_EQ(j["elements"].get<int>(), 8);
+  EXPECT_NEAR(j["wavelength"].get<double>(), 1.0, 0.005);
+  io::writeFileAtomic(dir.path() / "handles.json", R"({"format": "cutaway-repeat-handles", "version": 1, "up": [0, 1, 0],
+    "path": [[0, 0, 0], [6, 0, 2], [12, 0, 0]], "vertical": [[0, 0, 0], [0, 3.0, 0]]})");
+  auto p = runCli("repeat paste " + q(dir.path() / "fence.ply") + " --handles " + q(dir.path() / "handles.json") + " --analysis " +
+                  q(dir.path() / "analysis.json") + " --out " + q(dir.path() / "pasted.glb") + " --json");
+  ASSERT_EQ(p.code, 0) << p.out;
+  const auto pj = nlohmann::json::parse(p.out);
+  EXPECT_GE(pj["repetitions"].get<int>(), 11);
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "pasted.glb"));
+
+  // A region of interest: the left half of the fence in the window framing it (1024 pixels
+  // wide); paste keeps only that half's points.
+  auto roi = runCli("repeat analyze " + q(dir.path() / "fence.ply") + " --roi 0,0,512,2000 --out " + q(dir.path() / "half.json") + " --json");
+  ASSERT_EQ(roi.code, 0) << roi.out;
+  const auto rj = nlohmann::json::parse(roi.out);
+  EXPECT_LT(rj["points"].get<int>(), int(fence.positions.size()));
+  EXPECT_LE(rj["elements"].get<int>(), 5);
+  auto half = runCli("repeat paste " + q(dir.path() / "fence.ply") + " --handles " + q(dir.path() / "handles.json") + " --analysis " +
+                     q(dir.path() / "half.json") + " --out " + q(dir.path() / "half.ply") + " --json");
+  ASSERT_EQ(half.code, 0) << half.out;
+  const geometry::Mesh halfMesh = io::loadMesh(dir.path() / "half.ply");
+  const geometry::Box3 b = halfMesh.bounds();
+  EXPECT_GT(b.lo.x(), -0.5) << "nothing pasted before the path's start (points outside the ROI were kept)";
+
+  // A ball does not repeat; a handle of one point; a point cloud as glb.
+  const geometry::Mesh ball = geometry::makeUvSphere(1, 32, 16);
+  io::saveMesh(dir.path() / "ball.ply", {io::MeshPart{"ball", &ball}});
+  auto none = runCli("repeat analyze " + q(dir.path() / "ball.ply") + " --out " + q(dir.path() / "none.json"));
+  EXPECT_EQ(none.code, 2);
+  EXPECT_NE(none.out.find("no repetition found"), std::string::npos) << none.out;
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "none.json"));
+  io::writeFileAtomic(dir.path() / "bad.json", R"({"format": "cutaway-repeat-handles", "version": "1", "path": [[0, 0, 0]]})");
+  auto bad = runCli("repeat paste " + q(dir.path() / "fence.ply") + " --handles " + q(dir.path() / "bad.json") + " --out " + q(dir.path() / "bad.ply"));
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "bad.ply"));
+  geometry::Mesh cloud;
+  cloud.positions = {Vec3(0, 0, 0), Vec3(1, 1, 0), Vec3(2, 0.5, 0.1)};
+  io::saveMesh(dir.path() / "cloud.ply", {io::MeshPart{"cloud", &cloud}});
+  auto glb = runCli("repeat paste " + q(dir.path() / "cloud.ply") + " --handles " + q(dir.path() / "handles.json") + " --out " + q(dir.path() / "cloud.glb"));
+  EXPECT_EQ(glb.code, 2) << glb.out;
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "cloud.glb"));
 }

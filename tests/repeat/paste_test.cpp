@@ -169,3 +169,31 @@ TEST(Paste, APointCloudWithoutAnalysisStretchesAsOnePiece) {
   EXPECT_NEAR(r.mesh.bounds().size().x(), 9.0, 1e-6);
   EXPECT_NEAR(r.stretch, 9.0 / cloud.bounds().size().x() - 1, 1e-9);
 }
+
+// Along either axis nothing is mirrored: a closed source pasted whole keeps a positive volume.
+TEST(Paste, NeitherAxisMirrorsTheSource) {
+  for (Axis axis : {Axis::X, Axis::Y}) {
+    geometry::Mesh source = geometry::makeTorus(1.0, 0.3, 48, 24);
+    source.transform(Vec3(axis == Axis::X ? 3 : 1, axis == Axis::X ? 1 : 3, 0.5).asDiagonal(), Vec3::Zero());
+    const PasteResult r = paste(source, wholeSource(source, axis), straight(8.0, 2.0));
+    EXPECT_GT(geometry::signedVolume(r.mesh), 0.0) << (axis == Axis::X ? "x" : "y");
+  }
+}
+
+// A point cloud's normals follow the whole map: stretched twice along the path, the plane
+// v = u (normal (-1, 1, 0) / sqrt 2) becomes v = u / 2 (normal (-1, 2, 0) / sqrt 5).
+TEST(Paste, PointCloudNormalsFollowTheStretch) {
+  geometry::Mesh cloud;
+  for (int i = 0; i <= 20; ++i)
+    for (int k = 0; k <= 4; ++k) {
+      cloud.positions.emplace_back(0.1 * i, 0.1 * i, 0.05 * k);
+      cloud.normals.push_back(Vec3f(-1, 1, 0).normalized());
+    }
+  const ElementSplit whole = wholeSource(cloud, Axis::X);
+  Handles h = straight(4.0, 2.0);  // the source is 2 long and 2 high: scale 1, stretch 2
+  const PasteResult r = paste(cloud, whole, h);
+  EXPECT_NEAR(r.stretch, 1.0, 1e-9);
+  const Vec3 expected = Vec3(-1, 2, 0).normalized();
+  ASSERT_EQ(r.mesh.normals.size(), r.mesh.positions.size());
+  for (const Vec3f& n : r.mesh.normals) ASSERT_NEAR((n.cast<double>() - expected).norm(), 0.0, 1e-6) << n.transpose();
+}

@@ -179,3 +179,15 @@ TEST(RepeatSource, PcaTurnsTheMainAxisOntoTheScreenAxis) {
   away.extend(Vec2(-90, -90));
   EXPECT_THROW(selectRegion(plain, cam, away), Error);
 }
+
+// An upright fence facing +z stays upright and facing +z after the alignment (eigenvectors
+// have no sign of their own).
+TEST(RepeatSource, PcaKeepsAnUprightSourceUpright) {
+  fixtures::FenceSpec spec;
+  spec.pickets = 6;
+  const geometry::Mesh fence = fixtures::makeFence(spec);
+  const Alignment a = pcaAlignment(fence, Axis::X);
+  EXPECT_GT(a.rotation(0, 0), 0.99);
+  EXPECT_GT(a.rotation(1, 1), 0.99);
+  EXPECT_GT(a.rotation(2, 2), 0.99);
+}

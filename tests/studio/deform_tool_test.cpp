@@ -65,6 +65,29 @@ TEST_F(DeformToolTest, DraggingAnAnchorPreviewsThenDeformsOnRelease) {
   expectReplays();
   app.undo();
   EXPECT_EQ(app.model().digest(), before);
+  EXPECT_EQ(anchors(), 0u) << "after undo the anchors held parts of a model that is gone";
+}
+
+// Keys pressed in the middle of a drag (undo, C) end it without a deformation or a crash.
+TEST_F(DeformToolTest, UndoOrClearDuringADragEndsIt) {
+  const Vec2 c = center();
+  click(c + Vec2(-100, 0));
+  click(c + Vec2(0, -100));
+  const auto before = app.model().digest();
+  const std::size_t ops = app.document().operations.size();
+  for (const char* key : {"undo", "clear_anchors"}) {
+    click(c + Vec2(-100, 0));
+    click(c + Vec2(0, -100));
+    app.mouseDown(MouseButton::Left, c.x() + 100, c.y());
+    app.mouseMove(c.x() + 130, c.y());
+    ASSERT_TRUE(app.command(key));
+    app.mouseMove(c.x() + 160, c.y());
+    app.mouseUp(MouseButton::Left, c.x() + 160, c.y());
+    app.waitForJob();
+    EXPECT_EQ(&app.displayModel(), &app.model()) << key;
+    if (std::string(key) == "clear_anchors") EXPECT_EQ(app.document().operations.size(), ops - 1) << "no deform recorded after " << key;
+  }
+  (void)before;
 }
 
 TEST_F(DeformToolTest, AnchorsAreRemovedClearedAndDroppedWithTheView) {

@@ -32,7 +32,7 @@ class DeformTool final : public Tool {
 
   std::string hint(const StudioApp& app) const override {
     if (app.model().empty()) return "Deform: make or open a model first";
-    if (mAnchors.empty()) return "Deform: click to place anchors (red squares) around the part to hold, then drag one to bend the model";
+    if (mAnchors.empty() || app.viewVersion() != mAnchorView) return "Deform: click to place anchors (red squares) around the part to hold, then drag one to bend the model";
     if (mAnchors.size() == 1) return "Deform: place at least one more anchor; then drag one (the others hold still)";
     return "Deform: drag an anchor to bend the model (the others hold); click to add one, Shift+click removes one, C clears";
   }
@@ -60,16 +60,25 @@ class DeformTool final : public Tool {
         app.note("Nothing to deform: make or open a model first");
         return true;
       }
+      // Two anchors on one screen-mesh vertex would pin nothing more and refuse every drag.
+      for (const Vec2& a : mAnchors)
+        if ((a - p).norm() < 1.5 * mCellPixels) {
+          app.note("Too close to another anchor (an anchor needs " + std::to_string(int(1.5 * mCellPixels)) +
+                   " pixels of its own): drag that one, or place this one farther away");
+          return true;
+        }
       mAnchors.push_back(p);
     }
     mDragged = hit ? *hit : mAnchors.size() - 1;
     mPressAt = mDragAt = p;
     mMoved = false;
+    mDragCamera = app.camera();
+    mDragView = app.viewVersion();
     return true;
   }
 
   void pointerDrag(StudioApp& app, const Vec2& p) override {
-    if (!mDragged) return;
+    if (!mDragged || !dragStillValid(app)) return;
     mDragAt = p;
     if (!mMoved && (p - mPressAt).norm() < kDragPixels) return;
     if (mAnchors.size() < 2) {
@@ -77,7 +86,7 @@ class DeformTool final : public Tool {
       mMoved = true;
       return;
     }
-    if (!mMoved && !preparePreview(app)) {
+    if (!mPreview && !preparePreview(app)) {
       mDragged.reset();
       return;
     }
@@ -92,7 +101,7 @@ class DeformTool final : public Tool {
   }
 
   void pointerUp(StudioApp& app, const Vec2& p) override {
-    if (!mDragged) return;
+    if (!mDragged || !dragStillValid(app)) return;
     mDragAt = p;
     const std::vector<Vec2> moved = targets();
     mDragged.reset();
@@ -101,7 +110,11 @@ class DeformTool final : public Tool {
       else if (mAnchors.size() == 1) app.note("Anchor placed: place another, then drag one");
       return;
     }
-    model::Operation op{"deform", {}, app.camera(), {{"anchors", pixels(mAnchors)}, {"targets", pixels(moved)}}};
+    if (moved == mAnchors) {  // dragged back to where it started: nothing to rebuild
+      dropPreview(app);
+      return;
+    }
+    model::Operation op{"deform", {}, mDragCamera, {{"anchors", pixels(mAnchors)}, {"targets", pixels(moved)}}};
     if (mStep1Only) op.params["step1_only"] = true;
     if (mCellPixels != 16) op.params["cell_px"] = mCellPixels;
     // The anchors stay where the drag left them (back where they were if the deformation fails).
@@ -135,9 +148,15 @@ class DeformTool final : public Tool {
     return true;
   }
 
+  // Undo, redo, open or new: the anchors held parts of the model that is gone, and a drag in
+  // progress was of it.
   void documentChanged(StudioApp& app) override {
     mPreview.reset();
-    if (!mWaiting) dropPreview(app);
+    mDragged.reset();
+    mMoved = false;
+    if (mWaiting) return;
+    mAnchors.clear();
+    dropPreview(app);
   }
   void deactivated(StudioApp& app) override {
     mDragged.reset();
@@ -146,8 +165,12 @@ class DeformTool final : public Tool {
 
   CommandTable commands(StudioApp& app) override {
     CommandTable out;
-    out.push_back({"clear_anchors", "Clear anchors", "C", "Remove every anchor (key C; Esc too)", !mAnchors.empty(), [this, &app] {
+    out.push_back({"clear_anchors", "Clear anchors", "C", "Remove every anchor (key C; Esc too)", !mAnchors.empty() && !mWaiting, [this, &app] {
+                     if (mWaiting) return app.note("Wait for the deformation in progress");
+                     mDragged.reset();
+                     mMoved = false;
                      mAnchors.clear();
+                     dropPreview(app);
                      app.note("Anchors cleared");
                    }});
     out.push_back(app.appCommand("undo"));
@@ -174,6 +197,7 @@ class DeformTool final : public Tool {
       for (const auto& t : mesh.triangles)
         out.lines.push_back({{moved[std::size_t(t[0])], moved[std::size_t(t[1])], moved[std::size_t(t[2])]}, Color{0.2f, 0.25f, 0.4f, 0.25f}, 1.0f, true});
     }
+    if (app.viewVersion() != mAnchorView && !mWaiting) return;  // screen points of a view no longer shown
     const std::vector<Vec2> at = mDragged && mMoved ? targets() : mAnchors;
     for (std::size_t i = 0; i < at.size(); ++i) {
       const bool grabbed = mDragged && *mDragged == i;
@@ -195,8 +219,18 @@ class DeformTool final : public Tool {
   // The anchors with the dragged one moved by the drag so far.
   std::vector<Vec2> targets() const {
     std::vector<Vec2> t = mAnchors;
-    if (mDragged) t[*mDragged] += mDragAt - mPressAt;
+    if (mDragged && *mDragged < t.size()) t[*mDragged] += mDragAt - mPressAt;
     return t;
+  }
+
+  // A drag is of the view it began in: moving the view (wheel, F, an animation) ends it.
+  bool dragStillValid(StudioApp& app) {
+    if (app.viewVersion() == mDragView && mDragged && *mDragged < mAnchors.size()) return true;
+    mDragged.reset();
+    mMoved = false;
+    dropPreview(app);
+    app.note("The view moved during the drag: nothing was deformed");
+    return false;
   }
 
   static nlohmann::json pixels(const std::vector<Vec2>& points) {
@@ -238,6 +272,8 @@ class DeformTool final : public Tool {
   std::uint64_t mAnchorView = 0;
   std::optional<std::size_t> mDragged;
   Vec2 mPressAt = Vec2::Zero(), mDragAt = Vec2::Zero();
+  geometry::Camera mDragCamera;  // the view the drag began in
+  std::uint64_t mDragView = 0;
   bool mMoved = false;
   bool mWaiting = false;  // a deform job runs: its preview stays until it ends
 

@@ -43,7 +43,8 @@ struct MeshPart {
 /// Writes OBJ with one object and material per part, plus a .mtl beside it.
 void saveObj(const std::filesystem::path& path, const std::vector<MeshPart>& parts);
 /// Writes PLY, binary little-endian by default, with per-vertex colors (the part color where
-/// the mesh has none).
+/// the mesh has none); a point cloud (no part has triangles) whose every part has normals
+/// keeps them (nx, ny, nz).
 void savePly(const std::filesystem::path& path, const std::vector<MeshPart>& parts, bool binary = true);
 /// Writes STL, binary by default (all parts in one solid; STL has no colors or parts).
 void saveStl(const std::filesystem::path& path, const std::vector<MeshPart>& parts, bool binary = true);

@@ -30,9 +30,10 @@ class Params {
   Vec3 vec3(const char* key) const;
   /// [r, g, b] or [r, g, b, a], each in [0, 1], or "#rrggbb".
   Color color(const char* key, const Color& fallback) const;
+  /// Throws Error(InvalidArgument) "parameter 'KEY' WHAT", for checks beyond the readers above.
+  [[noreturn]] void fail(const char* key, const std::string& what) const;
 
  private:
-  [[noreturn]] void fail(const char* key, const std::string& what) const;
   const nlohmann::json& mJson;
 };
 

@@ -9,7 +9,8 @@
 /// coordinates of its triangle, its height scaled above the path.
 ///
 /// Coordinates of the (aligned) source: u along the split's axis, v the other screen axis (the
-/// height), w = z (the depth). The handles are world coordinates of the target with `up`.
+/// height), w the depth (z for Axis::X, -z for Axis::Y, so (u, v, w) stays right-handed and
+/// nothing is mirrored). The handles are world coordinates of the target with `up`.
 
 #include <filesystem>
 #include <vector>
@@ -46,7 +47,7 @@ struct PasteOptions {
   /// ARAP step 2 (parts keep their size as they bend); false: step 1 only.
   bool scaleAdjustment = true;
   /// Cells of the bottom-face mesh along the path, in [4, 4096]; across it, the nearest odd
-  /// count that keeps cells square (at least 3), so its center line is a row of vertices.
+  /// count that keeps cells square (3 to 257), so its center line is a row of vertices.
   int cellsAlong = 96;
   /// Repetitions to paste; 0: as many as fit (round((path / scale - head - tail) / element)).
   int repetitions = 0;

@@ -6,6 +6,7 @@
 /// split along the axis into a head, whole repeated elements and a tail.
 
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include <nlohmann/json_fwd.hpp>
@@ -38,7 +39,8 @@ struct Alignment {
 /// The rotation about the centroid (area-weighted over triangles for a mesh, over points for a
 /// cloud) that puts the largest principal axis on x (axis X) or y (axis Y), the second on the
 /// other screen axis and the smallest on z (the view direction of the item window), with the
-/// centroid at the origin; a right-handed rotation. Throws Error(InvalidArgument) for an empty
+/// centroid at the origin; a right-handed rotation. Each axis keeps the sense of the world axis
+/// it is nearest, so a source already upright and facing +z stays so. Throws Error(InvalidArgument) for an empty
 /// source.
 Alignment pcaAlignment(const geometry::Mesh& source, Axis axis);
 
@@ -82,6 +84,10 @@ ElementSplit splitFromRepetition(const geometry::Mesh& source, const geometry::C
 struct SourceAnalysis {
   Alignment alignment;
   ElementSplit split;
+  /// The region of interest, when one was chosen: a rectangle of pixels of
+  /// itemCamera(aligned source's bounds, roiPixels); paste keeps only what it holds.
+  std::optional<geometry::Box2> roi;
+  int roiPixels = 1024;
 };
 /// JSON (format "cutaway-repeat-analysis", version 1); reading throws Error(FileFormat) naming
 /// the field. Save is atomic; load throws Error(FileNotFound) or Error(FileFormat) naming the file.

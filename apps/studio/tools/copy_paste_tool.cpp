@@ -1,0 +1,333 @@
+// The Copy-paste tool (the copy-paste paper, sections 3.2 and 3.3): a stroke over the repeated
+// part of a region (a fence's pickets) finds its elements, shown in alternating colors; a
+// stroke on the ground is the path and a stroke up from one of its ends the height; the
+// pasted copy (as many whole elements as fit the path) shows at once, its height follows a
+// drag of the red square on top of the vertical handle, and Enter adds it as a region (one
+// `repeat_paste` operation). The handles stay for the next source (Figure 9) and can be saved
+// and loaded as a small file.
+
+#include <algorithm>
+#include <memory>
+#include <optional>
+
+#include <nlohmann/json.hpp>
+
+#include "../studio_app.h"
+#include "../tool.h"
+#include "cutaway/error.h"
+#include "cutaway/repeat/handle_strokes.h"
+#include "cutaway/repeat/paste.h"
+
+namespace cutaway::studio {
+
+namespace {
+
+enum class Step { RepeatedPart, Path, Height, Ready };
+
+class CopyPasteTool final : public Tool {
+ public:
+  std::string name() const override { return "Copy-paste"; }
+
+  std::string hint(const StudioApp& app) const override {
+    if (!sourceRegion(app)) return "Copy-paste: import a mesh to copy (File > Import), e.g. a fence";
+    switch (mStep) {
+      case Step::RepeatedPart:
+        return "Copy-paste '" + *sourceRegion(app) + "': stroke along its repeated part (N: no repetition, the whole part stretches)";
+      case Step::Path: return "Draw the path on the ground where the copy goes";
+      case Step::Height: return "Draw the height: a stroke straight up from one end of the path";
+      case Step::Ready: return "Enter adds the copy; drag the red square to change its height; H draws new handles, Esc starts over";
+    }
+    return {};
+  }
+
+  void stroke(StudioApp& app, const geometry::Stroke& s) override {
+    const auto source = sourceRegion(app);
+    if (!source) return app.note("Nothing to copy: import a mesh first");
+    try {
+      switch (mStep) {
+        case Step::RepeatedPart: return analyze(app, *source, s);
+        case Step::Path:
+          s.validate(2);
+          mPathStroke = s;
+          mStep = Step::Height;
+          return app.note("Path drawn; now draw the height: a stroke straight up from one end of it");
+        case Step::Height:
+          mHandles = repeat::handlesFromStrokes(app.camera(), *mPathStroke, s, app.model().bounds().lo.y());
+          mStep = Step::Ready;
+          return updatePreview(app);
+        case Step::Ready: return app.note("Press Enter to add the copy, H to draw new handles, or Esc to start over");
+      }
+    } catch (const Error& e) {
+      app.error(std::string(e.what()) + "\n\nNothing was changed.");
+    }
+  }
+
+  // The square on top of the vertical handle is a handle of the tool.
+  bool pointerDown(StudioApp& app, const Vec2& p) override {
+    if (mStep != Step::Ready || !mHandles) return false;
+    const Vec3 top = app.camera().project(mHandles->verticalTo);
+    if ((top.head<2>() - p).norm() > 10) return false;
+    mDraggingHeight = true;
+    return true;
+  }
+  void pointerDrag(StudioApp& app, const Vec2& p) override {
+    if (!mDraggingHeight || !mHandles) return;
+    // The height under the pointer, on the vertical plane through the handle's foot facing the view.
+    const Vec3 up = mHandles->up;
+    Vec3 facing = app.camera().forward() - app.camera().forward().dot(up) * up;
+    if (facing.norm() < 1e-9) return;
+    facing.normalize();
+    const geometry::Ray ray = app.camera().ray(p.x(), p.y());
+    const double den = ray.direction.dot(facing);
+    if (std::abs(den) < 1e-9) return;
+    const Vec3 hit = ray.origin + ((mHandles->verticalFrom - ray.origin).dot(facing) / den) * ray.direction;
+    const double rise = (hit - mHandles->verticalFrom).dot(up);
+    if (!(rise > 1e-6)) return;
+    mHandles->verticalTo = mHandles->verticalFrom + rise * up;
+    updatePreview(app);
+  }
+  void pointerUp(StudioApp&, const Vec2&) override { mDraggingHeight = false; }
+
+  bool cancel(StudioApp& app) override {
+    if (mStep == Step::RepeatedPart && !mHandles && !mRepeated) return false;
+    reset(app, false);
+    app.note("Copy-paste started over");
+    return true;
+  }
+  void documentChanged(StudioApp& app) override { reset(app, true); }
+  void deactivated(StudioApp& app) override { dropPreview(app); }
+
+  CommandTable commands(StudioApp& app) override {
+    CommandTable out;
+    out.push_back({"no_repetition", "No repetition", "N", "Paste the whole part stretched along the path, without finding repeated elements (key N)",
+                   mStep == Step::RepeatedPart && sourceRegion(app).has_value(), [this, &app] {
+                     mRepeated.reset();
+                     mSplit.reset();
+                     afterRepeatedPart(app, "No repetition: the whole part stretches along the path");
+                   }});
+    out.push_back({"new_handles", "New handles", "H", "Draw the path and the height again (key H)", mHandles.has_value(), [this, &app] {
+                     mHandles.reset();
+                     dropPreview(app);
+                     mStep = Step::Path;
+                     app.note("Draw the path on the ground where the copy goes");
+                   }});
+    out.push_back({"apply_paste", "Add copy", "Enter", "Add the pasted copy as a region (undo removes it)", mStep == Step::Ready && mPasted.has_value(),
+                   [this, &app] { apply(app); }});
+    out.push_back(app.appCommand("undo"));
+    out.push_back(app.appCommand("redo"));
+    return out;
+  }
+
+  ToolControls controls(StudioApp& app) override {
+    ToolControls c;
+    std::vector<std::string> names = surfaceRegions(app);
+    if (!names.empty()) {
+      c.push_back({"Source", ToolControl::Choice{names,
+                                                 [this, &app, names] {
+                                                   const auto s = sourceRegion(app);
+                                                   return int(std::find(names.begin(), names.end(), s.value_or("")) - names.begin());
+                                                 },
+                                                 [this, &app, names](int i) {
+                                                   mSource = names[std::size_t(i)];
+                                                   reset(app, false);
+                                                 }},
+                   "The region to copy"});
+    }
+    c.push_back({"Repeats along y", ToolControl::Checkbox{[this] { return mAxis == repeat::Axis::Y; },
+                                                          [this, &app](bool v) {
+                                                            mAxis = v ? repeat::Axis::Y : repeat::Axis::X;
+                                                            reset(app, false);
+                                                          }},
+                 "The part repeats along its height (a column of drums) rather than its length"});
+    if (mSplit)
+      c.push_back({std::to_string(mSplit->elements) + " elements of " + std::to_string(mSplit->elementLength()).substr(0, 6), ToolControl::Text{}});
+    if (mPasted)
+      c.push_back({std::to_string(mPasted->repetitions) + " repetitions, stretched " + std::to_string(int(std::lround(100 * mPasted->stretch))) + "%",
+                   ToolControl::Text{}});
+    c.push_back({"Save handles", ToolControl::FilePath{"Save the handles", {".json"}, [] { return std::filesystem::path(); },
+                                                        [this, &app](const std::filesystem::path& p) { saveHandles(app, p); }},
+                 "Write the path and the height as a small file, to dress another source later"});
+    c.push_back({"Load handles", ToolControl::FilePath{"Load handles", {".json"}, [] { return std::filesystem::path(); },
+                                                        [this, &app](const std::filesystem::path& p) { loadHandles(app, p); }},
+                 "Read handles saved before: the current source is pasted along them"});
+    return c;
+  }
+
+  void overlay(const StudioApp& app, Overlay& out) const override {
+    const geometry::Camera& cam = app.camera();
+    auto screen = [&](const Vec3& x) { return cam.project(x).head<2>(); };
+    if (mSplit && mAlignment) {  // the elements in alternating colors, on the source's mid-depth plane
+      const Mat3 back = mAlignment->rotation.transpose();
+      auto world = [&](double u, double v) {
+        Vec3 a = Vec3::Zero();
+        a[mAxis == repeat::Axis::X ? 0 : 1] = u;
+        a[mAxis == repeat::Axis::X ? 1 : 0] = v;
+        a.z() = mMidDepth;
+        return Vec3(back * (a - mAlignment->translation));
+      };
+      for (int j = 0; j < mSplit->elements; ++j) {
+        const double u0 = mSplit->start + j * mSplit->elementLength(), u1 = u0 + mSplit->elementLength();
+        const Color color = j % 2 ? Color{0.95f, 0.55f, 0.15f, 0.9f} : Color{0.2f, 0.45f, 0.9f, 0.9f};
+        out.lines.push_back({{screen(world(u0, mVLo)), screen(world(u1, mVLo)), screen(world(u1, mVHi)), screen(world(u0, mVHi))}, color, 2.5f, true});
+      }
+    }
+    if (mPathStroke && !mHandles) out.lines.push_back({mPathStroke->points(), Color{0.1f, 0.5f, 0.2f, 1}, 2.5f});
+    if (mHandles) {
+      std::vector<Vec2> path;
+      for (const Vec3& p : mHandles->path) path.push_back(screen(p));
+      out.lines.push_back({path, Color{0.1f, 0.5f, 0.2f, 1}, 2.5f});
+      out.lines.push_back({{screen(mHandles->verticalFrom), screen(mHandles->verticalTo)}, Color{0.1f, 0.5f, 0.2f, 1}, 2.5f});
+      out.squares.push_back({screen(mHandles->verticalTo), mDraggingHeight ? 6.5f : 5.0f, Color{0.9f, 0.1f, 0.1f, 1}, true});
+    }
+  }
+
+  const model::Model* preview(const StudioApp&) const override { return mPreviewModel ? &*mPreviewModel : nullptr; }
+
+ private:
+  static std::vector<std::string> surfaceRegions(const StudioApp& app) {
+    std::vector<std::string> out;
+    for (const auto& r : app.model().regions())
+      if (r.surface && !r.surface->empty() && r.visible) out.push_back(r.name);
+    return out;
+  }
+  std::optional<std::string> sourceRegion(const StudioApp& app) const {
+    if (!mSource.empty() && app.model().find(mSource)) return mSource;
+    const auto names = surfaceRegions(app);
+    if (names.empty()) return std::nullopt;
+    return names.front();
+  }
+
+  // The source aligned as the operation will align it, and its depth image's analysis.
+  void analyze(StudioApp& app, const std::string& source, const geometry::Stroke& s) {
+    geometry::Mesh aligned = *app.model().region(source).surface;
+    const repeat::Alignment alignment = repeat::pcaAlignment(aligned, mAxis);
+    repeat::applyAlignment(aligned, alignment);
+    const auto [lo, hi] = repeat::strokeAxisSpan(alignment, mAxis, app.camera(), s);
+    const geometry::Camera item = repeat::itemCamera(aligned.bounds(), 1024);
+    const repeat::Repetition rep = repeat::analyzeRepetition(repeat::rasterizeDepth(aligned, item), repeat::spanInItemWindow(item, mAxis, lo, hi));
+    mSplit = repeat::splitFromRepetition(aligned, item, rep, mAxis);
+    mRepeated = s;
+    mRepeatedCamera = app.camera();
+    afterRepeatedPart(app, std::to_string(mSplit->elements) + " repeated elements found");
+  }
+
+  void afterRepeatedPart(StudioApp& app, const std::string& found) {
+    const auto source = sourceRegion(app);
+    geometry::Mesh aligned = *app.model().region(*source).surface;
+    mAlignment = repeat::pcaAlignment(aligned, mAxis);
+    repeat::applyAlignment(aligned, *mAlignment);
+    const geometry::Box3 b = aligned.bounds();
+    const int v = mAxis == repeat::Axis::X ? 1 : 0;
+    mVLo = b.lo[v], mVHi = b.hi[v], mMidDepth = b.center().z();
+    mPaster = std::make_unique<repeat::Paster>(aligned, mSplit ? *mSplit : repeat::wholeSource(aligned, mAxis));
+    if (mHandles) {
+      mStep = Step::Ready;
+      updatePreview(app);
+      return app.note(found + "; pasted along the handles you drew: Enter adds it");
+    }
+    mStep = Step::Path;
+    app.note(found + "; now draw the path on the ground where the copy goes");
+  }
+
+  void updatePreview(StudioApp& app) {
+    if (!mPaster || !mHandles) return;
+    try {
+      repeat::PasteResult r;
+      mPaster->paste(*mHandles, {}, r);
+      mPreviewModel = app.model();
+      model::Region region;
+      region.name = mPreviewModel->uniqueName(*sourceRegion(app) + "-pasted");
+      region.material.color = app.model().region(*sourceRegion(app)).material.color;
+      region.surface = std::make_shared<const geometry::Mesh>(r.mesh);
+      mPreviewModel->add(std::move(region));
+      mPasted = std::move(r);
+      app.touchDisplay();
+      app.note(std::to_string(mPasted->repetitions) + " repetitions (stretched " + std::to_string(int(std::lround(100 * mPasted->stretch))) +
+               "%): Enter adds the copy");
+    } catch (const Error& e) {
+      mPasted.reset();
+      dropPreview(app);
+      app.error(std::string(e.what()) + "\n\nNothing was changed.");
+    }
+  }
+
+  void apply(StudioApp& app) {
+    if (!mHandles || !mPasted) return;
+    const auto source = sourceRegion(app);
+    model::Operation op{"repeat_paste", {}, std::nullopt, {{"region", *source}, {"handles", repeat::handlesToJson(*mHandles)}}};
+    if (mAxis == repeat::Axis::Y) op.params["axis"] = "y";
+    if (mRepeated) {
+      op.strokes.push_back(*mRepeated);
+      op.camera = mRepeatedCamera;
+    }
+    nlohmann::json report;
+    dropPreview(app);
+    if (!app.apply(std::move(op), &report)) return;
+    app.note("Added '" + report.value("region", std::string()) + "': " + std::to_string(report.value("repetitions", 0)) +
+             " repetitions; the handles stay for the next source");
+  }
+
+  void saveHandles(StudioApp& app, const std::filesystem::path& path) {
+    if (!mHandles) return app.error("No handles to save yet: draw the path and the height first.");
+    try {
+      repeat::saveHandles(path, *mHandles);
+      app.note("Saved the handles to " + path.string());
+    } catch (const Error& e) {
+      app.error(std::string(e.what()) + "\n\nNothing was written.");
+    }
+  }
+
+  void loadHandles(StudioApp& app, const std::filesystem::path& path) {
+    try {
+      mHandles = repeat::loadHandles(path);
+    } catch (const Error& e) {
+      return app.error(std::string(e.what()) + "\n\nThe handles were not changed.");
+    }
+    if (mStep == Step::Path || mStep == Step::Height || mStep == Step::Ready) {
+      mStep = Step::Ready;
+      updatePreview(app);
+    } else {
+      app.note("Handles loaded: stroke along the repeated part (or press N) to paste along them");
+    }
+  }
+
+  void dropPreview(StudioApp& app) {
+    if (!mPreviewModel) return;
+    mPreviewModel.reset();
+    app.touchDisplay();
+  }
+
+  // Back to the first step; `all` also forgets the handles.
+  void reset(StudioApp& app, bool all) {
+    mStep = Step::RepeatedPart;
+    mRepeated.reset();
+    mSplit.reset();
+    mAlignment.reset();
+    mPaster.reset();
+    mPathStroke.reset();
+    mPasted.reset();
+    mDraggingHeight = false;
+    if (all) mHandles.reset();
+    dropPreview(app);
+  }
+
+  Step mStep = Step::RepeatedPart;
+  std::string mSource;
+  repeat::Axis mAxis = repeat::Axis::X;
+  std::optional<geometry::Stroke> mRepeated, mPathStroke;
+  geometry::Camera mRepeatedCamera;
+  std::optional<repeat::ElementSplit> mSplit;
+  std::optional<repeat::Alignment> mAlignment;
+  double mVLo = 0, mVHi = 0, mMidDepth = 0;
+  std::unique_ptr<repeat::Paster> mPaster;
+  std::optional<repeat::Handles> mHandles;
+  std::optional<repeat::PasteResult> mPasted;
+  std::optional<model::Model> mPreviewModel;
+  bool mDraggingHeight = false;
+};
+
+}  // namespace
+
+std::unique_ptr<Tool> makeCopyPasteTool() { return std::make_unique<CopyPasteTool>(); }
+
+}  // namespace cutaway::studio

@@ -1,0 +1,78 @@
+// The `repeat_paste` Document operation (see repeat_operations.h).
+
+#include "cutaway/repeat/repeat_operations.h"
+
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "cutaway/error.h"
+#include "cutaway/model/operation.h"
+#include "cutaway/model/params.h"
+#include "cutaway/repeat/depth_image.h"
+#include "cutaway/repeat/handle_strokes.h"
+#include "cutaway/repeat/paste.h"
+#include "cutaway/repeat/source.h"
+#include "cutaway/timing.h"
+
+namespace cutaway::repeat {
+
+namespace {
+
+Axis axisParameter(const model::Params& p) {
+  const std::string a = p.string("axis", "x");
+  if (a == "x") return Axis::X;
+  if (a == "y") return Axis::Y;
+  p.fail("axis", "must be \"x\" or \"y\", got \"" + a + "\"");
+}
+
+void repeatPaste(model::Model& model, const model::Operation& op, const model::OperationContext& ctx) {
+  const auto start = Clock::now();
+  model::Params p(op.params);
+  const model::Region& from = model.region(p.string("region"));
+  if (!from.surface || from.surface->empty()) p.fail("region", "'" + from.name + "' has no surface to copy");
+  if (!op.params.contains("handles")) throw Error(ErrorCode::InvalidArgument, "repeat_paste needs 'handles' (a path and a vertical handle)");
+  const Handles handles = handlesFromJson(op.params.at("handles"), "parameter 'handles'");
+  const Axis axis = axisParameter(p);
+
+  geometry::Mesh source = *from.surface;
+  Alignment alignment;
+  if (p.boolean("align", true)) alignment = pcaAlignment(source, axis);
+  applyAlignment(source, alignment);
+  ElementSplit split = wholeSource(source, axis);
+  if (!op.strokes.empty()) {  // the stroke over the repeated part, analyzed in the item window
+    const geometry::Camera& camera = model::requireCamera(op);
+    const auto [lo, hi] = strokeAxisSpan(alignment, axis, camera, op.strokes.front());
+    const geometry::Camera item = itemCamera(source.bounds(), p.integer("pixels", 1024, 64, 8192));
+    split = splitFromRepetition(source, item, analyzeRepetition(rasterizeDepth(source, item), spanInItemWindow(item, axis, lo, hi)), axis);
+  }
+  PasteOptions o;
+  o.repetitions = p.integer("repetitions", 0, 0, 100000);
+  o.scaleAdjustment = !p.boolean("step1_only", false);
+  o.progress = ctx.progress;
+  PasteResult pasted = paste(source, split, handles, o);
+
+  model::Region r;
+  r.name = p.string("name", model.uniqueName(from.name + "-pasted"));
+  r.material.color = p.color("color", from.material.color);
+  r.surface = std::make_shared<const geometry::Mesh>(std::move(pasted.mesh));
+  const std::string sourceName = from.name, pastedName = r.name;  // `from` dangles once a region is added
+  const std::size_t triangles = r.surface->triangleCount();
+  model.add(std::move(r));
+  if (!p.boolean("keep_source", true)) model.remove(sourceName);
+  if (ctx.report)
+    *ctx.report = {{"region", pastedName},
+                   {"repetitions", pasted.repetitions},
+                   {"stretch", pasted.stretch},
+                   {"scale", pasted.scale},
+                   {"elements", split.elements},
+                   {"element_length", split.elementLength()},
+                   {"triangles", triangles},
+                   {"ms", msSince(start)}};
+}
+
+}  // namespace
+
+void registerRepeatOperations() { model::registerOperation("repeat_paste", repeatPaste); }
+
+}  // namespace cutaway::repeat

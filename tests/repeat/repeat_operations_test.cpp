@@ -1,0 +1,154 @@
+// The repeat_paste operation and the strokes that feed it: a stroke over a fence's pickets in
+// a view finds its elements, the handles drawn as strokes land on the ground and stand up from
+// the path's end, the pasted region replays, undoes and refuses bad input with the model
+// unchanged.
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "cutaway/error.h"
+#include "cutaway/io/mesh_io.h"
+#include "cutaway/model/document.h"
+#include "cutaway/model/history.h"
+#include "cutaway/operations.h"
+#include "cutaway/repeat/handle_strokes.h"
+#include "fixtures/mesh_fixtures.h"
+#include "fixtures/repeat_fixtures.h"
+
+using namespace cutaway;
+using namespace cutaway::repeat;
+
+namespace {
+
+// A fence of 7 pickets (pitch 1) as a region, seen from the front and a little above.
+struct FenceScene {
+  model::Model model;
+  geometry::Camera camera;
+  FenceScene() {
+    registerBuiltinOperations();
+    fixtures::FenceSpec spec;
+    spec.pickets = 7;
+    model::Region r;
+    r.name = "fence";
+    r.surface = std::make_shared<const geometry::Mesh>(fixtures::makeFence(spec));
+    model.add(std::move(r));
+    camera.eye = Vec3(3.25, 4, 14);
+    camera.target = Vec3(3.25, 1.5, 0);
+    camera.width = 800;
+    camera.height = 600;
+  }
+  Vec2 pixel(const Vec3& x) const { return camera.project(x).head<2>(); }
+  // The stroke over the pickets, a little wobbly.
+  geometry::Stroke overPickets() const {
+    std::vector<Vec2> pts;
+    for (int i = 0; i <= 30; ++i) pts.push_back(pixel(Vec3(6.5 * i / 30.0, 1.5 + 0.05 * std::sin(i), 0)));
+    return geometry::Stroke(pts);
+  }
+};
+
+Handles straightHandles(double length, double height) {
+  Handles h;
+  h.path = {Vec3(0, 0, 4), Vec3(length, 0, 4)};
+  h.verticalFrom = h.path.front();
+  h.verticalTo = h.path.front() + Vec3(0, height, 0);
+  return h;
+}
+
+model::Operation pasteOp(const FenceScene& s, const Handles& h, bool withStroke = true) {
+  model::Operation op;
+  op.type = "repeat_paste";
+  op.params = {{"region", "fence"}, {"handles", handlesToJson(h)}, {"name", "long-fence"}};
+  if (withStroke) {
+    op.strokes.push_back(s.overPickets());
+    op.camera = s.camera;
+  }
+  return op;
+}
+
+}  // namespace
+
+TEST(RepeatStrokes, TheStrokeOverThePicketsSpansThemAlongTheAxis) {
+  const FenceScene s;
+  const auto [lo, hi] = strokeAxisSpan(Alignment{}, Axis::X, s.camera, s.overPickets());
+  EXPECT_NEAR(lo, 0.0, 0.05);
+  EXPECT_NEAR(hi, 6.5, 0.05);
+  EXPECT_THROW(strokeAxisSpan(Alignment{}, Axis::X, s.camera, geometry::Stroke({Vec2(1, 1)})), Error);
+}
+
+TEST(RepeatStrokes, HandleStrokesLandOnTheGroundAndStandUpFromThePathsEnd) {
+  geometry::Camera cam;
+  cam.eye = Vec3(0, 6, 10);
+  cam.target = Vec3(0, 0, 0);
+  cam.width = 800;
+  cam.height = 600;
+  std::vector<Vec2> path, up;
+  for (int i = 0; i <= 20; ++i) path.push_back(cam.project(Vec3(-3 + 0.3 * i, 0, std::sin(0.3 * i))).head<2>());
+  const Vec3 end(3, 0, std::sin(6.0));
+  for (int i = 0; i <= 10; ++i) up.push_back(cam.project(end + Vec3(0, 0.2 * i, 0)).head<2>() + Vec2(0.3 * std::sin(i), 0));
+  const Handles h = handlesFromStrokes(cam, geometry::Stroke(path), geometry::Stroke(up), 0.0);
+  ASSERT_EQ(h.path.size(), path.size());
+  for (const Vec3& p : h.path) EXPECT_NEAR(p.y(), 0.0, 1e-9);
+  EXPECT_NEAR((h.path.front() - Vec3(-3, 0, 0)).norm(), 0.0, 1e-6);
+  EXPECT_NEAR((h.verticalFrom - h.path.back()).norm(), 0.0, 1e-12) << "the vertical stroke starts at the path's far end";
+  EXPECT_NEAR(h.verticalLength(), 2.0, 0.05);
+  // Drawn downward from the end: no rise.
+  EXPECT_THROW(handlesFromStrokes(cam, geometry::Stroke(path), geometry::Stroke({up.front(), up.front() + Vec2(0, 150)}), 0.0), Error);
+  std::vector<Vec2> sky{Vec2(10, 2), Vec2(700, 3)};  // above the horizon: misses the ground
+  EXPECT_THROW(handlesFromStrokes(cam, geometry::Stroke(sky), geometry::Stroke(up), 0.0), Error);
+}
+
+TEST(RepeatPasteOperation, AddsTheFenceAlongThePathAndReplaysAndUndoes) {
+  FenceScene s;
+  model::Model m = s.model;
+  nlohmann::json report;
+  model::OperationContext ctx;
+  ctx.report = &report;
+  model::applyOperation(m, pasteOp(s, straightHandles(10.2, 3.0)), ctx);
+  ASSERT_TRUE(m.find("long-fence"));
+  EXPECT_EQ(report["elements"].get<int>(), 7);
+  EXPECT_NEAR(report["element_length"].get<double>(), 1.0, 0.005);
+  EXPECT_EQ(report["repetitions"].get<int>(), 10);
+  const geometry::Box3 b = m.region("long-fence").surface->bounds();
+  EXPECT_NEAR(b.lo.z(), 4 - 0.2, 0.05) << "the fence stands on the path, its depth centered";
+  EXPECT_NEAR(b.size().y(), 3.0, 0.05);
+  EXPECT_TRUE(m.find("fence")) << "the source stays";
+
+  // Without the stroke the whole fence stretches as one piece.
+  model::Model whole = s.model;
+  model::applyOperation(whole, pasteOp(s, straightHandles(10.2, 3.0), false), ctx);
+  EXPECT_EQ(report["repetitions"].get<int>(), 1);
+
+  // In a Document: the fence imported from a file, pasted, replayed, undone.
+  fixtures::TempDir dir;
+  io::saveMesh(dir.path() / "fence.ply", {io::MeshPart{"fence", s.model.region("fence").surface.get()}});
+  model::Document doc;
+  doc.operations.push_back(model::Operation{"import_mesh", {}, std::nullopt, {{"path", (dir.path() / "fence.ply").string()}, {"name", "fence"}}});
+  model::History history(doc);
+  const auto before = history.model().digest();
+  history.apply(pasteOp(s, straightHandles(10.2, 3.0)));
+  EXPECT_TRUE(history.model().find("long-fence"));
+  EXPECT_EQ(model::replay(history.document()).digest(), history.model().digest());
+  history.undo();
+  EXPECT_EQ(history.model().digest(), before);
+}
+
+TEST(RepeatPasteOperation, RefusesBadInputAndLeavesTheModelAsItWas) {
+  FenceScene s;
+  const auto digest = s.model.digest();
+  model::Operation noHandles = pasteOp(s, straightHandles(10, 3));
+  noHandles.params.erase("handles");
+  model::Operation noCamera = pasteOp(s, straightHandles(10, 3));
+  noCamera.camera.reset();
+  model::Operation shortPath = pasteOp(s, straightHandles(0.2, 3));
+  model::Operation badAxis = pasteOp(s, straightHandles(10, 3));
+  badAxis.params["axis"] = "z";
+  model::Operation noRegion = pasteOp(s, straightHandles(10, 3));
+  noRegion.params["region"] = "gate";
+  model::Operation brokenHandles = pasteOp(s, straightHandles(10, 3));
+  brokenHandles.params["handles"]["path"] = nlohmann::json::array({{0, 0, 0}});
+  for (const auto* op : {&noHandles, &noCamera, &shortPath, &badAxis, &noRegion, &brokenHandles}) {
+    EXPECT_THROW(model::applyOperation(s.model, *op), Error) << op->params.dump();
+    EXPECT_EQ(s.model.digest(), digest);
+  }
+}

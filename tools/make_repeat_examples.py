@@ -1,0 +1,121 @@
+#!/usr/bin/env python3
+"""Writes the copy-paste examples: examples/data/fence-boards.ply and fence-slats.ply (two
+fences with the same pitch, 1.0, and other pickets) and the documents
+examples/copy-paste-fig6-fence-along-a-path.json and copy-paste-fig9-one-handle-set-two-fences.json.
+Run from the repository root: python3 tools/make_repeat_examples.py"""
+
+import json
+import math
+import os
+
+
+def box(v, f, lo, hi):
+    b = len(v)
+    for i in range(8):
+        v.append([(hi if i & 1 else lo)[0], (hi if i & 2 else lo)[1], (hi if i & 4 else lo)[2]])
+    for q in [(0, 2, 3, 1), (4, 5, 7, 6), (0, 1, 5, 4), (2, 6, 7, 3), (0, 4, 6, 2), (1, 3, 7, 5)]:
+        f.append([b + q[0], b + q[1], b + q[2]])
+        f.append([b + q[0], b + q[2], b + q[3]])
+
+
+def fence(pickets, width, height, top):
+    """Pickets j at x in [j, j + width], two rails behind, a post 2.6 high at each end."""
+    v, f = [], []
+    for j in range(pickets):
+        box(v, f, (j, 0, 0), (j + width, height, 0.12))
+        if top:  # a pointed cap: a thin box above, narrower
+            box(v, f, (j + 0.3 * width, height, 0.02), (j + 0.7 * width, height + 0.15, 0.1))
+    x0, x1 = -0.5, pickets - 1 + width + 0.5
+    for y in (0.6, 1.6):
+        box(v, f, (x0, y, -0.1), (x1, y + 0.15, 0))
+    box(v, f, (x0 - 0.2, 0, -0.15), (x0, 2.6, 0.15))  # posts of one height: both fences scale alike
+    box(v, f, (x1, 0, -0.15), (x1 + 0.2, 2.6, 0.15))
+    return v, f
+
+
+def save_ply(path, v, f):
+    with open(path, "w") as o:
+        o.write("ply\nformat ascii 1.0\ncomment a fence for the copy-paste examples (tools/make_repeat_examples.py)\n")
+        o.write("element vertex %d\nproperty float x\nproperty float y\nproperty float z\n" % len(v))
+        o.write("element face %d\nproperty list uchar int vertex_indices\nend_header\n" % len(f))
+        for p in v:
+            o.write("%g %g %g\n" % tuple(p))
+        for t in f:
+            o.write("3 %d %d %d\n" % tuple(t))
+
+
+class Camera:
+    def __init__(self, eye, target, width=960, height=640, fov=35.0):
+        self.eye, self.target, self.w, self.h, self.fov = eye, target, width, height, fov
+
+    def to_json(self):
+        return {"projection": "perspective", "eye": self.eye, "target": self.target, "up": [0, 1, 0],
+                "fov_y_deg": self.fov, "width": self.w, "height": self.h}
+
+    def project(self, p):
+        sub = lambda a, b: [a[i] - b[i] for i in range(3)]
+        dot = lambda a, b: sum(a[i] * b[i] for i in range(3))
+        cross = lambda a, b: [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+        norm = lambda a: [x / math.sqrt(dot(a, a)) for x in a]
+        fwd = norm(sub(self.target, self.eye))
+        right = norm(cross(fwd, [0, 1, 0]))
+        up = cross(right, fwd)
+        d = sub(p, self.eye)
+        x, y, z = dot(d, right), dot(d, up), dot(d, fwd)
+        t = math.tan(math.radians(self.fov) / 2)
+        aspect = self.w / self.h
+        return [round((x / (z * t * aspect) + 1) / 2 * self.w, 2), round((1 - y / (z * t)) / 2 * self.h, 2)]
+
+
+def handles(path, height):
+    return {"format": "cutaway-repeat-handles", "version": 1, "up": [0, 1, 0],
+            "path": [[round(c, 6) for c in p] for p in path],
+            "vertical": [[round(c, 6) for c in path[0]], [round(path[0][0], 6), round(height, 6), round(path[0][2], 6)]]}
+
+
+def paste_op(region, cam, a, b, h, name, color):
+    stroke = [cam.project([a[0] + (b[0] - a[0]) * i / 30, a[1] + 0.03 * math.sin(i), a[2]]) for i in range(31)]
+    return {"op": "repeat_paste", "camera": cam.to_json(), "strokes": [{"points": stroke}],
+            "params": {"region": region, "handles": h, "name": name, "color": color}}
+
+
+def main():
+    os.makedirs("examples/data", exist_ok=True)
+    save_ply("examples/data/fence-boards.ply", *fence(7, 0.55, 2.0, False))
+    save_ply("examples/data/fence-slats.ply", *fence(9, 0.3, 2.2, True))
+    cam = Camera([3.5, 3.0, 13.0], [3.5, 1.1, 0.0])
+    view = Camera([4.5, 11.0, 23.0], [4.5, 0.0, 3.5]).to_json()
+    # Figure 6: the path winds over the ground in front, the vertical handle 1.4 times the fence.
+    path = [[-2 + 0.5 * i, 0.0, 5 + 1.6 * math.sin(0.35 * i)] for i in range(26)]
+    h = handles(path, 2.8)
+    doc = {"format": "cutaway-document", "version": 1,
+           "metadata": {"title": "Copy-paste Figure 6: a fence pasted along a path",
+                        "description": "A 7-board fence (examples/data/fence-boards.ply) is stroked along its boards: 7 elements of 1.0 are found. "
+                                       "The handles: a path winding 12.5 over the ground in front and a vertical stroke 1.4 times the fence's height. "
+                                       "The copy holds as many whole boards as fit the path at that scale (14), bent along it.",
+                        "expected_repetitions": [14]},
+           "view": view,
+           "operations": [{"op": "import_mesh", "params": {"path": "data/fence-boards.ply", "name": "fence", "color": [0.62, 0.45, 0.3]}},
+                          paste_op("fence", cam, [0, 1.0, 0], [6.55, 1.0, 0], h, "fence-along-the-path", [0.72, 0.52, 0.33])]}
+    json.dump(doc, open("examples/copy-paste-fig6-fence-along-a-path.json", "w"), indent=1)
+    # Figure 9: one handle set, two sources of the same pitch.
+    path9 = [[8 * math.cos(math.radians(200 - 4 * i)), 0.0, 6 + 8 * math.sin(math.radians(200 - 4 * i))] for i in range(36)]
+    h9 = handles(path9, 2.4)
+    doc9 = {"format": "cutaway-document", "version": 1,
+            "metadata": {"title": "Copy-paste Figure 9: one handle set dresses two fences",
+                         "description": "Two fences with the same pitch and other boards (fence-boards.ply, fence-slats.ply with pointed caps) "
+                                        "are pasted along the same handles: an arc on the ground and a vertical stroke. Both hold the same number of whole elements (the second copy is moved aside to show both).",
+                         "expected_repetitions": [20, 20]},
+            "view": Camera([4.0, 25.0, 40.0], [4.0, 0.0, 4.0]).to_json(),
+            "operations": [{"op": "import_mesh", "params": {"path": "data/fence-boards.ply", "name": "boards", "color": [0.62, 0.45, 0.3]}},
+                           {"op": "import_mesh", "params": {"path": "data/fence-slats.ply", "name": "slats", "color": [0.85, 0.85, 0.8]}},
+                           {"op": "transform_region", "params": {"region": "slats", "translate": [0, 0, -4]}},
+                           paste_op("boards", cam, [0, 1.0, 0], [6.55, 1.0, 0], h9, "boards-on-the-arc", [0.72, 0.52, 0.33]),
+                           paste_op("slats", cam, [0, 1.0, -4], [8.3, 1.0, -4], h9, "slats-on-the-arc", [0.92, 0.92, 0.88]),
+                           # shown beside the first (the handles are the same)
+                           {"op": "transform_region", "params": {"region": "slats-on-the-arc", "translate": [13, 0, 0]}}]}
+    json.dump(doc9, open("examples/copy-paste-fig9-one-handle-set-two-fences.json", "w"), indent=1)
+
+
+if __name__ == "__main__":
+    main()
