@@ -263,8 +263,9 @@ class CopyPasteTool final : public Tool {
     nlohmann::json report;
     dropPreview(app);
     if (!app.apply(std::move(op), &report)) return;
+    reset(app, false);  // the next source starts at its repeated part; the handles stay
     app.note("Added '" + report.value("region", std::string()) + "': " + std::to_string(report.value("repetitions", 0)) +
-             " repetitions; the handles stay for the next source");
+             " repetitions; the handles stay: stroke along the next source's repeated part (or N) to paste it along them");
   }
 
   void saveHandles(StudioApp& app, const std::filesystem::path& path) {
