@@ -3,9 +3,13 @@
 // any bit of a replayed model, or stops an old document from opening, fails here. The owada2008
 // examples also say what the paper's text makes of them, checked on the same replay: the kind
 // each divide is taken as (metadata.expected_kinds) and the boundaries that guide each
-// multiplied region (metadata.expected_guides).
+// multiplied region (metadata.expected_guides); the copy-paste ones how many elements each paste
+// holds (metadata.expected_repetitions).
 
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cctype>
 
 #include <filesystem>
 #include <fstream>
@@ -64,34 +68,54 @@ TEST(ExamplesReplay, GoldenDocumentsReplayToTheirRecordedDigests) {
   }
 }
 
-// The examples as they are now; a deliberate change to one records its new digest here.
-// (One replay each: under the sanitizers they are the slowest test there is.)
-TEST(ExamplesReplay, EveryExampleReplaysToItsRecordedDigest) {
+// The example documents, by file name (sorted), for the parameterized test below.
+std::vector<std::string> exampleFiles() {
+  std::vector<std::string> out;
+  for (const auto& entry : fs::directory_iterator(kSource / "examples"))
+    if (entry.path().extension() == ".json") out.push_back(entry.path().filename().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// Every example has a recorded digest and every recorded digest an example.
+TEST(ExamplesReplay, EveryExampleHasARecordedDigest) {
   const auto digests = recordedDigests()["examples"];
-  std::set<std::string> seen;
+  const std::vector<std::string> files = exampleFiles();
   std::size_t owada2008 = 0;
-  for (const auto& entry : fs::directory_iterator(kSource / "examples")) {
-    if (entry.path().extension() != ".json") continue;
-    const std::string file = entry.path().filename().string();
-    SCOPED_TRACE(file);
-    seen.insert(file);
-    ASSERT_TRUE(digests.contains(file)) << "record the digest of the new example in tests/data/golden/digests.json";
-    const model::Document doc = model::Document::load(entry.path());
-    nlohmann::json reports;
-    EXPECT_EQ(digestOf(model::replay(doc, {}, &reports)), digests[file].get<std::string>());
-    if (file.rfind("owada2008-", 0) == 0) {
-      EXPECT_TRUE(doc.metadata.contains("expected_kinds")) << "say in metadata.expected_kinds what each divide is";
-      expectTheTextsReading(doc, reports);
-      ++owada2008;
-    }
-    if (file.rfind("copy-paste-", 0) == 0) {
-      EXPECT_TRUE(doc.metadata.contains("expected_repetitions")) << "say in metadata.expected_repetitions how many elements each paste holds";
-      expectTheTextsReading(doc, reports);
-    }
+  for (const std::string& file : files) {
+    EXPECT_TRUE(digests.contains(file)) << file << ": record the digest of the new example in tests/data/golden/digests.json";
+    owada2008 += file.rfind("owada2008-", 0) == 0;
   }
-  EXPECT_EQ(seen.size(), digests.size()) << "a recorded example is missing from examples/";
+  EXPECT_EQ(files.size(), digests.size()) << "a recorded example is missing from examples/";
   EXPECT_GE(owada2008, 14u);
 }
+
+// The examples as they are now, one test each (they balance over the test runner's jobs: under
+// the sanitizers they are the slowest tests there are); a deliberate change to one records its
+// new digest in digests.json.
+class ExampleReplay : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ExampleReplay, ReplaysToItsRecordedDigest) {
+  const std::string& file = GetParam();
+  const auto digests = recordedDigests()["examples"];
+  ASSERT_TRUE(digests.contains(file)) << "record the digest of the new example in tests/data/golden/digests.json";
+  const model::Document doc = model::Document::load(kSource / "examples" / file);
+  nlohmann::json reports;
+  EXPECT_EQ(digestOf(model::replay(doc, {}, &reports)), digests[file].get<std::string>());
+  if (file.rfind("owada2008-", 0) == 0) EXPECT_TRUE(doc.metadata.contains("expected_kinds")) << "say in metadata.expected_kinds what each divide is";
+  if (file.rfind("copy-paste-", 0) == 0)
+    EXPECT_TRUE(doc.metadata.contains("expected_repetitions")) << "say in metadata.expected_repetitions how many elements each paste holds";
+  expectTheTextsReading(doc, reports);
+}
+
+std::string testName(const ::testing::TestParamInfo<std::string>& info) {
+  std::string name = fs::path(info.param).stem().string();
+  for (char& c : name)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  return name;
+}
+
+INSTANTIATE_TEST_SUITE_P(Examples, ExampleReplay, ::testing::ValuesIn(exampleFiles()), testName);
 
 }  // namespace
 }  // namespace cutaway

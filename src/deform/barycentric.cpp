@@ -34,42 +34,6 @@ std::string str(const Vec3& p) {
   return s.str();
 }
 
-// What Camera::validate() requires, without building its messages.
-bool plausible(const geometry::Camera& c) {
-  const Vec3 f = c.target - c.eye;
-  return c.eye.allFinite() && c.target.allFinite() && c.up.allFinite() && f.norm() > 1e-12 && f.normalized().cross(c.up).norm() > 1e-9 &&
-         std::isfinite(c.fovYDeg) && c.fovYDeg > 0 && c.fovYDeg < 180 && std::isfinite(c.orthoHeight) && c.orthoHeight > 0 &&
-         std::isfinite(c.zNear) && c.zNear > 0 && std::isfinite(c.zFar) && c.zFar > c.zNear && c.width >= 1 && c.width <= 16384 &&
-         c.height >= 1 && c.height <= 16384;
-}
-
-// The camera's world-to-pixel map and its inverse, each a 4 x 4 matrix computed once.
-struct ScreenMap {
-  Mat4 forward, inverse;
-  double width, height;
-  explicit ScreenMap(const geometry::Camera& camera) {
-    // Camera::validate() formats its messages eagerly; call it only to report a failure, so
-    // that a drag's deformOnScreen() allocates nothing.
-    if (!plausible(camera)) camera.validate();
-    forward = camera.projectionMatrix() * camera.viewMatrix();
-    inverse = forward.inverse();
-    width = camera.width;
-    height = camera.height;
-  }
-  // Pixel x, y and normalized depth; w is the clip w (> 0 in front of the eye).
-  Vec3 project(const Vec3& p, double& w) const {
-    const Eigen::Vector4d c = forward * p.homogeneous();
-    w = c.w();
-    const Vec3 ndc = c.head<3>() / c.w();
-    return Vec3((ndc.x() + 1.0) * 0.5 * width, (1.0 - ndc.y()) * 0.5 * height, (ndc.z() + 1.0) * 0.5);
-  }
-  Vec3 unproject(const Vec3& s) const {
-    const Eigen::Vector4d ndc(2.0 * s.x() / width - 1.0, 1.0 - 2.0 * s.y() / height, 2.0 * s.z() - 1.0, 1.0);
-    const Eigen::Vector4d w = inverse * ndc;
-    return w.head<3>() / w.w();
-  }
-};
-
 }  // namespace
 
 Vec3 barycentric(const Vec2& p, const Vec2& a, const Vec2& b, const Vec2& c) {
@@ -193,14 +157,14 @@ Vec2 MeshLocator::map(const PointLocation& location, const Vec2& rest, std::span
 }
 
 void bindToScreen(const geometry::Camera& camera, const MeshLocator& locator, std::span<const Vec3> points, std::vector<ScreenPoint>& out) {
-  const ScreenMap screen(camera);
+  const geometry::CameraProjector screen(camera);
   for (std::size_t i = 0; i < points.size(); ++i)
     if (!points[i].allFinite()) throw Error(ErrorCode::InvalidArgument, "deform: point " + std::to_string(i) + " is not finite: " + str(points[i]));
   out.resize(points.size());
   std::atomic<std::size_t> behind{points.size()};
   parallelFor(points.size(), [&](std::size_t i) {
     double w = 0;
-    out[i].screen = screen.project(points[i], w);
+    out[i].screen = screen.project(points[i], &w);
     if (!(w > 0)) {
       std::size_t expected = behind.load();
       while (i < expected && !behind.compare_exchange_weak(expected, i)) {
@@ -221,7 +185,7 @@ void deformOnScreen(const geometry::Camera& camera, const MeshLocator& locator, 
   if (deformed.size() != locator.mesh().vertices.size())
     throw Error(ErrorCode::InvalidArgument, "deform: " + std::to_string(deformed.size()) + " deformed vertices for a mesh of " +
                                                 std::to_string(locator.mesh().vertices.size()));
-  const ScreenMap screen(camera);
+  const geometry::CameraProjector screen(camera);
   out.resize(bound.size());
   parallelFor(bound.size(), [&](std::size_t i) {
     const ScreenPoint& b = bound[i];

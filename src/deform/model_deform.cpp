@@ -98,7 +98,7 @@ std::vector<Vec2> deformScreen(const Mesh2& mesh, const std::vector<Vec2>& ancho
 }
 
 // Where the deformed world point x came from (same depth along the view).
-Vec3 preimage(const ScreenDeformation& d, const geometry::Camera& camera, const Vec3& x) {
+Vec3 preimage(const ScreenDeformation& d, const geometry::CameraProjector& camera, const Vec3& x) {
   const Vec3 s = camera.project(x);
   const Vec2 p = s.head<2>();
   const Vec2 q = d.backward.map(d.backward.locate(p), p, d.rest.vertices);
@@ -132,10 +132,11 @@ void resampleGroup(Model& model, const std::vector<std::string>& names, const Sc
   for (int a = 0; a < 3; ++a) dense.dims[a] = std::min(volume::kMaxGridResolution, int(std::ceil((box.hi[a] - box.lo[a]) / dense.transform.voxelSize)) + 7);
   const std::size_t count = std::size_t(dense.dims.prod());
   std::vector<Vec3> from(count);
+  const geometry::CameraProjector projector(camera);
   parallelFor(std::size_t(dense.dims.z()), [&](std::size_t k) {
     for (int j = 0; j < dense.dims.y(); ++j)
       for (int i = 0; i < dense.dims.x(); ++i)
-        from[dense.index(i, j, int(k))] = preimage(d, camera, dense.transform.toWorld(Vec3(i, j, double(k))));
+        from[dense.index(i, j, int(k))] = preimage(d, projector, dense.transform.toWorld(Vec3(i, j, double(k))));
   }, 2);
   for (const auto& n : names) {
     Region& r = model.region(n);

@@ -88,6 +88,40 @@ Vec3 Camera::unproject(const Vec3& screen) const {
   return w.head<3>() / w.w();
 }
 
+namespace {
+
+// What Camera::validate() requires, without building its messages.
+bool plausible(const Camera& c) {
+  const Vec3 f = c.target - c.eye;
+  return c.eye.allFinite() && c.target.allFinite() && c.up.allFinite() && f.norm() > 1e-12 && f.normalized().cross(c.up).norm() > 1e-9 &&
+         std::isfinite(c.fovYDeg) && c.fovYDeg > 0 && c.fovYDeg < 180 && std::isfinite(c.orthoHeight) && c.orthoHeight > 0 &&
+         std::isfinite(c.zNear) && c.zNear > 0 && std::isfinite(c.zFar) && c.zFar > c.zNear && c.width >= 1 && c.width <= 16384 &&
+         c.height >= 1 && c.height <= 16384;
+}
+
+}  // namespace
+
+CameraProjector::CameraProjector(const Camera& camera) {
+  if (!plausible(camera)) camera.validate();
+  mForward = camera.projectionMatrix() * camera.viewMatrix();
+  mInverse = mForward.inverse();
+  mWidth = camera.width;
+  mHeight = camera.height;
+}
+
+Vec3 CameraProjector::project(const Vec3& world, double* clipW) const {
+  const Eigen::Vector4d c = mForward * world.homogeneous();
+  if (clipW) *clipW = c.w();
+  const Vec3 ndc = c.head<3>() / c.w();
+  return Vec3((ndc.x() + 1.0) * 0.5 * mWidth, (1.0 - ndc.y()) * 0.5 * mHeight, (ndc.z() + 1.0) * 0.5);
+}
+
+Vec3 CameraProjector::unproject(const Vec3& screen) const {
+  const Eigen::Vector4d ndc(2.0 * screen.x() / mWidth - 1.0, 1.0 - 2.0 * screen.y() / mHeight, 2.0 * screen.z() - 1.0, 1.0);
+  const Eigen::Vector4d w = mInverse * ndc;
+  return w.head<3>() / w.w();
+}
+
 Ray Camera::ray(double x, double y) const {
   Vec3 a = unproject(Vec3(x, y, 0.0));
   Vec3 b = unproject(Vec3(x, y, 1.0));

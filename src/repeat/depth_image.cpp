@@ -19,19 +19,22 @@ struct ScreenVertex {
   bool visible = false;
 };
 
-ScreenVertex toScreen(const geometry::Camera& camera, const Vec3& forward, const Vec3& p) {
+ScreenVertex toScreen(const geometry::Camera& camera, const geometry::CameraProjector& projector, const Vec3& forward, const Vec3& p) {
   ScreenVertex v;
   v.depth = (p - camera.eye).dot(forward);
   if (!(v.depth >= camera.zNear && v.depth <= camera.zFar)) return v;
-  const Vec3 s = camera.project(p);
+  const Vec3 s = projector.project(p);
   v.x = s.x();
   v.y = s.y();
   v.visible = std::isfinite(v.x) && std::isfinite(v.y);
   return v;
 }
 
+// A pixel index from a coordinate, clamped in double first (a far-off point would overflow int).
+int pixelIndex(double x, int lo, int hi) { return int(std::clamp(std::floor(x), double(lo), double(hi))); }
+
 void splatPoint(DepthImage& image, const ScreenVertex& v, int side) {
-  const int x0 = int(std::floor(v.x - 0.5 * side + 0.5)), y0 = int(std::floor(v.y - 0.5 * side + 0.5));
+  const int x0 = pixelIndex(v.x - 0.5 * side + 0.5, -side, image.width), y0 = pixelIndex(v.y - 0.5 * side + 0.5, -side, image.height);
   const float d = float(v.depth);
   for (int y = std::max(0, y0); y < std::min(image.height, y0 + side); ++y)
     for (int x = std::max(0, x0); x < std::min(image.width, x0 + side); ++x) image.at(x, y) = std::min(image.at(x, y), d);
@@ -41,8 +44,8 @@ void splatPoint(DepthImage& image, const ScreenVertex& v, int side) {
 void scanTriangle(DepthImage& image, const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c) {
   const double area = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
   if (!(std::abs(area) > 1e-12)) return;
-  const int x0 = std::max(0, int(std::floor(std::min({a.x, b.x, c.x}) - 0.5))), x1 = std::min(image.width - 1, int(std::ceil(std::max({a.x, b.x, c.x}))));
-  const int y0 = std::max(0, int(std::floor(std::min({a.y, b.y, c.y}) - 0.5))), y1 = std::min(image.height - 1, int(std::ceil(std::max({a.y, b.y, c.y}))));
+  const int x0 = pixelIndex(std::min({a.x, b.x, c.x}) - 0.5, 0, image.width), x1 = pixelIndex(std::ceil(std::max({a.x, b.x, c.x})), -1, image.width - 1);
+  const int y0 = pixelIndex(std::min({a.y, b.y, c.y}) - 0.5, 0, image.height), y1 = pixelIndex(std::ceil(std::max({a.y, b.y, c.y})), -1, image.height - 1);
   const double inv = 1.0 / area;
   for (int y = y0; y <= y1; ++y) {
     const double py = y + 0.5;
@@ -70,8 +73,9 @@ DepthImage rasterizeDepth(const geometry::Mesh& source, const geometry::Camera& 
   image.height = camera.height;
   image.depth.assign(std::size_t(image.width) * std::size_t(image.height), DepthImage::kEmpty);
   const Vec3 forward = camera.forward();
+  const geometry::CameraProjector projector(camera);
   std::vector<ScreenVertex> screen(source.positions.size());
-  for (std::size_t i = 0; i < screen.size(); ++i) screen[i] = toScreen(camera, forward, source.positions[i]);
+  for (std::size_t i = 0; i < screen.size(); ++i) screen[i] = toScreen(camera, projector, forward, source.positions[i]);
   if (source.triangles.empty()) {
     for (const ScreenVertex& v : screen)
       if (v.visible) splatPoint(image, v, options.pointPixels);

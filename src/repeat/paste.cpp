@@ -304,8 +304,16 @@ Paster::Paster(const geometry::Mesh& source, const ElementSplit& split) : mSourc
   // The representative element (the middle one) is what every repetition copies.
   mElementStart = split.start + (split.elements / 2) * split.elementLength();
   const double elementEnd = mElementStart + split.elementLength();
-  if (!mSource.triangles.empty())
+  if (!mSource.triangles.empty()) {
     for (double c : {split.start, split.end, mElementStart, elementEnd}) cutAt(mSource, f, c);
+    // Long triangles (a rail running through every element) are cut every eighth of an
+    // element in the parts that are kept, so they bend with the path instead of only at the
+    // cuts between copies.
+    const double step = split.elementLength() / 8;
+    for (int k = 1; k < 8; ++k) cutAt(mSource, f, mElementStart + k * step);
+    for (double c = split.start - step; c > split.lo; c -= step) cutAt(mSource, f, c);
+    for (double c = split.end + step; c < split.hi; c += step) cutAt(mSource, f, c);
+  }
   // A point exactly on the last cut (a whole source's far end) is the element's, not the tail's.
   auto partOf = [&](double u) -> Part* {
     if (u < split.start) return &mHead;
@@ -389,6 +397,9 @@ void Paster::paste(const Handles& handles, const PasteOptions& options, PasteRes
     c.firstVertex = vertices, c.firstTriangle = triangles;
     vertices += c.part->vertices.size(), triangles += c.part->triangles.size();
   }
+  if (vertices >= std::size_t(UINT32_MAX))
+    throw Error(ErrorCode::InvalidArgument, std::to_string(layout.repetitions) + " repetitions would make " + std::to_string(vertices) +
+                                                " vertices, more than a mesh holds (2^32)");
   geometry::Mesh& m = out.mesh;
   m.positions.resize(vertices);
   m.triangles.resize(triangles);
@@ -408,14 +419,16 @@ void Paster::paste(const Handles& handles, const PasteOptions& options, PasteRes
       const FaceMap::Cell* cell = nullptr;
       m.positions[c.firstVertex + k] = map.carry(scaled, g, &cell);
       if (colors) m.colors[c.firstVertex + k] = mSource.colors[v];
-      if (normals) {  // through the inverse transpose of the whole map's Jacobian
-        const Vec3 local = frame.local(mSource.normals[v].cast<double>());
-        Mat3 J;  // columns: d(world)/d(u, v, w) of the source, in the basis (e1, e2, up)
-        J.col(0) << s * c.ratio * cell->du / face.cellU, s * c.ratio * map.slope(scaled.x());
-        J.col(1) << 0, 0, s;
-        J.col(2) << s * cell->dw / face.cellW, 0;
-        const Vec3 n = J.inverse().transpose() * local;
-        const Vec3 world = n.x() * g.e1 + n.y() * g.e2 + n.z() * g.up;
+      if (normals) {
+        // Through the inverse transpose of the map's Jacobian J (columns d(world)/d(u, v, w) in
+        // the basis (e1, e2, up)): J = [a 0 b; c s 0] with a = s r du, b = s dw (the cell's
+        // edges per unit), c = s r slope. J^T n' = n solved in closed form.
+        const Vec3 n = frame.local(mSource.normals[v].cast<double>());
+        const Vec2 a = (s * c.ratio / face.cellU) * cell->du, b = (s / face.cellW) * cell->dw;
+        const double up = n.y() / s, rhs = n.x() - s * c.ratio * map.slope(scaled.x()) * up;
+        const double det = a.x() * b.y() - a.y() * b.x();
+        const Vec2 across = std::abs(det) > 1e-300 ? Vec2((rhs * b.y() - a.y() * n.z()) / det, (a.x() * n.z() - b.x() * rhs) / det) : Vec2::Zero();
+        const Vec3 world = across.x() * g.e1 + across.y() * g.e2 + up * g.up;
         const double len = world.norm();
         m.normals[c.firstVertex + k] = (len > 0 ? world / len : g.up).cast<float>();
       }

@@ -34,6 +34,9 @@ struct Rasters {
 };
 
 Rasters gatherRasters(const DepthImage& image, const RepetitionSpan& span) {
+  if (image.width < 1 || image.height < 1 || image.depth.size() != std::size_t(image.width) * std::size_t(image.height))
+    throw Error(ErrorCode::InvalidArgument, "the depth image is " + std::to_string(image.width) + " x " + std::to_string(image.height) + " but holds " +
+                                                std::to_string(image.depth.size()) + " values");
   const bool alongX = span.axis == Axis::X;
   const int length = alongX ? image.width : image.height, across = alongX ? image.height : image.width;
   if (!std::isfinite(span.from) || !std::isfinite(span.to)) throw Error(ErrorCode::InvalidArgument, "the repetition stroke's ends are not finite");
@@ -43,8 +46,9 @@ Rasters gatherRasters(const DepthImage& image, const RepetitionSpan& span) {
   r.first = i0;
   r.w = i1 - i0 + 1;
   if (r.w < 4)
-    throw Error(ErrorCode::InvalidArgument, "the repetition stroke covers " + std::to_string(std::max(0, r.w)) +
-                                                " pixels of the image along its axis; it needs at least 4");
+    throw Error(ErrorCode::InvalidArgument, "the repetition stroke from " + std::to_string(span.from) + " to " + std::to_string(span.to) + " covers " +
+                                                std::to_string(std::max(0, r.w)) + " pixels of the " + std::to_string(image.width) + " x " +
+                                                std::to_string(image.height) + " image along its axis; it needs at least 4");
   int b0 = 0, b1 = across - 1;
   if (span.bandTo >= span.bandFrom) b0 = std::max(0, span.bandFrom), b1 = std::min(across - 1, span.bandTo);
   auto depth = [&](int along, int band) { return alongX ? image.at(along, band) : image.at(band, along); };

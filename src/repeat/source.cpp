@@ -189,6 +189,8 @@ ElementSplit wholeSource(const geometry::Mesh& source, Axis axis) {
 ElementSplit splitFromRepetition(const geometry::Mesh& source, const geometry::Camera& camera, const Repetition& repetition, Axis axis) {
   ElementSplit s = wholeSource(source, axis);
   if (repetition.boundaries.size() < 2) throw Error(ErrorCode::InvalidArgument, "the repetition has no element");
+  if (camera.projection != geometry::Projection::Orthographic)
+    throw Error(ErrorCode::InvalidArgument, "the repetition must come from an orthographic item window (itemCamera)");
   const int a = axis == Axis::X ? 0 : 1;
   // Pixels along the axis to world: pixel x grows with world x, pixel y against world y.
   auto world = [&](double px) {

@@ -155,7 +155,7 @@ class CopyPasteTool final : public Tool {
 
   void overlay(const StudioApp& app, Overlay& out) const override {
     const geometry::Camera& cam = app.camera();
-    auto screen = [&](const Vec3& x) { return cam.project(x).head<2>(); };
+    auto screen = [&](const Vec3& x) -> Vec2 { return cam.project(x).head<2>(); };  // a Vec2, not a view of a temporary
     if (mSplit && mAlignment) {  // the elements in alternating colors, on the source's mid-depth plane
       const Mat3 back = mAlignment->rotation.transpose();
       auto world = [&](double u, double v) {

@@ -55,6 +55,24 @@ class Camera {
   bool operator==(const Camera&) const = default;
 };
 
+/// A camera's world-to-pixel map with its 4 x 4 matrices computed once (Camera::project() and
+/// unproject() build them on every call), for loops over many points: the same results bit
+/// for bit. Allocates nothing once built.
+class CameraProjector {
+ public:
+  /// Throws as Camera::validate() (which it calls only when the camera looks invalid, so that
+  /// building one for a valid camera allocates nothing).
+  explicit CameraProjector(const Camera& camera);
+  /// As Camera::project(); `clipW`, when given, receives the clip w (> 0 in front of the eye).
+  Vec3 project(const Vec3& world, double* clipW = nullptr) const;
+  /// As Camera::unproject().
+  Vec3 unproject(const Vec3& screen) const;
+
+ private:
+  Mat4 mForward, mInverse;
+  double mWidth = 1, mHeight = 1;
+};
+
 /// Writes every field (the Document format's camera object).
 void to_json(nlohmann::json& j, const Camera& camera);
 /// Reads a camera; throws Error(FileFormat) naming the missing or invalid field.

@@ -1,8 +1,9 @@
 #pragma once
 /// A depth image of a point cloud or a mesh, made on the CPU (the copy-paste paper reads the
-/// Z-buffer of its item window; the repeat module makes its own so it needs no renderer, and
-/// Studio may pass the GPU's depth buffer instead): points are splatted as small squares,
-/// triangles scan-converted at pixel centers, the nearest surface kept.
+/// Z-buffer of its item window; the repeat module makes its own so it needs no renderer; a
+/// GPU depth buffer would first need converting to this form: distances, +infinity where
+/// empty): points are splatted as small squares, triangles scan-converted at pixel centers,
+/// the nearest surface kept.
 
 #include <limits>
 #include <vector>
@@ -31,8 +32,8 @@ struct RasterizeOptions {
 };
 
 /// Renders `source` (a mesh, or a point cloud: a Mesh without triangles) through `camera` at
-/// its width x height. Points and triangle parts behind the eye or outside [zNear, zFar] are
-/// not drawn. Throws Error(InvalidArgument) for an invalid camera (Camera::validate) or a
+/// its width x height. Points, and triangles with a vertex, behind the eye or outside
+/// [zNear, zFar] are not drawn (the item window frames its source, so none is). Throws Error(InvalidArgument) for an invalid camera (Camera::validate) or a
 /// pointPixels out of range.
 DepthImage rasterizeDepth(const geometry::Mesh& source, const geometry::Camera& camera, const RasterizeOptions& options = {});
 
