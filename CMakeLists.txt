@@ -85,7 +85,7 @@ cutaway_module(volume SOURCES src/volume/surface_extraction.cpp src/volume/dista
   PUBLIC cutaway::geometry)
 cutaway_module(io
   SOURCES src/io/atomic_file.cpp src/io/mesh_io.cpp src/io/obj.cpp src/io/ply.cpp src/io/stl.cpp src/io/gltf.cpp
-          src/io/image.cpp src/io/volume_file.cpp
+          src/io/image.cpp src/io/volume_file.cpp src/io/json_file.cpp
   PUBLIC cutaway::volume cutaway::geometry nlohmann_json::nlohmann_json
   PRIVATE ${TINYOBJ_LIBRARY} ${TINYGLTF_LIBRARY} ${STB_LIBRARY})
 target_include_directories(cutaway_io SYSTEM PRIVATE ${STB_INCLUDE_DIR} ${TINYOBJ_INCLUDE_DIR} ${TINYGLTF_INCLUDE_DIR})

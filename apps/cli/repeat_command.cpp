@@ -59,17 +59,12 @@ int runRepeatAnalyze(const RepeatAnalyzeArgs& args) {
     source = repeat::selectRegion(source, repeat::itemCamera(source.bounds(), args.pixels), *analysis.roi);
   }
   const geometry::Box3 box = source.bounds();
-  const geometry::Camera camera = repeat::itemCamera(box, args.pixels);
-  const auto tDepth = Clock::now();
-  const repeat::DepthImage depth = repeat::rasterizeDepth(source, camera);
-  const double depthMs = msSince(tDepth);
   const int a = axis == repeat::Axis::X ? 0 : 1;
-  const Vec3 lo = camera.project(box.lo), hi = camera.project(box.hi);
-  const repeat::RepetitionSpan span{axis, lo[a], hi[a]};
-  const auto tAnalysis = Clock::now();
-  const repeat::Repetition rep = repeat::analyzeRepetition(depth, span);
-  const double analysisMs = msSince(tAnalysis);
-  analysis.split = repeat::splitFromRepetition(source, camera, rep, axis);
+  const repeat::SourceRepetition found = repeat::analyzeSource(source, axis, box.lo[a], box.hi[a], args.pixels);
+  const geometry::Camera& camera = found.itemCamera;
+  const repeat::Repetition& rep = found.repetition;
+  const double depthMs = found.depthMs, analysisMs = found.analysisMs;
+  analysis.split = found.split;
   if (!args.out.empty()) repeat::saveAnalysis(args.out, analysis);
 
   const repeat::ElementSplit& s = analysis.split;

@@ -4,6 +4,7 @@
 
 #include "cutaway/error.h"
 #include "cutaway/io/atomic_file.h"
+#include "cutaway/io/json_file.h"
 #include "cutaway/model/operation.h"
 
 namespace cutaway::model {
@@ -118,14 +119,7 @@ Document Document::fromJson(const json& input, const std::string& source) {
 }
 
 Document Document::load(const std::filesystem::path& path) {
-  std::string text = io::readFile(path);
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw Error(ErrorCode::FileFormat, path.string() + ": not valid JSON (" + e.what() + ")");
-  }
-  Document d = fromJson(j, path.string());
+  Document d = fromJson(io::readJsonFile(path), path.string());
   d.baseDir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
   return d;
 }

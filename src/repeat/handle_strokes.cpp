@@ -58,14 +58,6 @@ std::pair<double, double> strokeAxisSpan(const Alignment& alignment, Axis axis, 
   return {std::min(ends[0], ends[1]), std::max(ends[0], ends[1])};
 }
 
-RepetitionSpan spanInItemWindow(const geometry::Camera& itemCamera, Axis axis, double from, double to) {
-  const int a = axis == Axis::X ? 0 : 1;
-  Vec3 p = itemCamera.target, q = itemCamera.target;
-  p[a] = from;
-  q[a] = to;
-  return RepetitionSpan{axis, itemCamera.project(p)[a], itemCamera.project(q)[a]};
-}
-
 Handles handlesFromStrokes(const geometry::Camera& camera, const geometry::Stroke& path, const geometry::Stroke& vertical, double groundHeight,
                            const Vec3& upIn) {
   camera.validate();

@@ -11,6 +11,7 @@
 #include "cutaway/deform/arap_2d.h"
 #include "cutaway/error.h"
 #include "cutaway/io/atomic_file.h"
+#include "cutaway/io/json_file.h"
 #include "cutaway/parallel.h"
 #include "cutaway/timing.h"
 
@@ -98,16 +99,7 @@ void saveHandles(const std::filesystem::path& path, const Handles& handles) {
   io::writeFileAtomic(path, handlesToJson(handles).dump(1) + "\n");
 }
 
-Handles loadHandles(const std::filesystem::path& path) {
-  const std::string text = io::readFile(path);
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(ErrorCode::FileFormat, path.string() + ": not JSON (" + e.what() + ")");
-  }
-  return handlesFromJson(j, path.string());
-}
+Handles loadHandles(const std::filesystem::path& path) { return handlesFromJson(io::readJsonFile(path), path.string()); }
 
 // ---------------------------------------------------------------- paste
 

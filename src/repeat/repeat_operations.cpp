@@ -9,7 +9,6 @@
 #include "cutaway/error.h"
 #include "cutaway/model/operation.h"
 #include "cutaway/model/params.h"
-#include "cutaway/repeat/depth_image.h"
 #include "cutaway/repeat/handle_strokes.h"
 #include "cutaway/repeat/paste.h"
 #include "cutaway/repeat/source.h"
@@ -43,8 +42,7 @@ void repeatPaste(model::Model& model, const model::Operation& op, const model::O
   if (!op.strokes.empty()) {  // the stroke over the repeated part, analyzed in the item window
     const geometry::Camera& camera = model::requireCamera(op);
     const auto [lo, hi] = strokeAxisSpan(alignment, axis, camera, op.strokes.front());
-    const geometry::Camera item = itemCamera(source.bounds(), p.integer("pixels", 1024, 64, 8192));
-    split = splitFromRepetition(source, item, analyzeRepetition(rasterizeDepth(source, item), spanInItemWindow(item, axis, lo, hi)), axis);
+    split = analyzeSource(source, axis, lo, hi, p.integer("pixels", 1024, 64, 8192)).split;
   }
   PasteOptions o;
   o.repetitions = p.integer("repetitions", 0, 0, 100000);

@@ -10,7 +10,10 @@
 
 #include "cutaway/error.h"
 #include "cutaway/io/atomic_file.h"
+#include "cutaway/io/json_file.h"
 #include "cutaway/io/mesh_io.h"
+#include "cutaway/repeat/depth_image.h"
+#include "cutaway/timing.h"
 #include <nlohmann/json.hpp>
 
 namespace cutaway::repeat {
@@ -205,6 +208,27 @@ ElementSplit splitFromRepetition(const geometry::Mesh& source, const geometry::C
   return s;
 }
 
+RepetitionSpan spanInItemWindow(const geometry::Camera& itemCamera, Axis axis, double from, double to) {
+  const int a = axis == Axis::X ? 0 : 1;
+  Vec3 p = itemCamera.target, q = itemCamera.target;
+  p[a] = from;
+  q[a] = to;
+  return RepetitionSpan{axis, itemCamera.project(p)[a], itemCamera.project(q)[a]};
+}
+
+SourceRepetition analyzeSource(const geometry::Mesh& aligned, Axis axis, double from, double to, int pixels, const RepetitionOptions& options) {
+  SourceRepetition out;
+  out.itemCamera = itemCamera(aligned.bounds(), pixels);
+  auto t = Clock::now();
+  const DepthImage depth = rasterizeDepth(aligned, out.itemCamera);
+  out.depthMs = msSince(t);
+  t = Clock::now();
+  out.repetition = analyzeRepetition(depth, spanInItemWindow(out.itemCamera, axis, from, to), options);
+  out.analysisMs = msSince(t);
+  out.split = splitFromRepetition(aligned, out.itemCamera, out.repetition, axis);
+  return out;
+}
+
 nlohmann::json analysisToJson(const SourceAnalysis& a) {
   nlohmann::json rotation = nlohmann::json::array();
   for (int r = 0; r < 3; ++r) rotation.push_back({a.alignment.rotation(r, 0), a.alignment.rotation(r, 1), a.alignment.rotation(r, 2)});
@@ -299,14 +323,6 @@ void saveAnalysis(const std::filesystem::path& path, const SourceAnalysis& analy
   io::writeFileAtomic(path, analysisToJson(analysis).dump(1) + "\n");
 }
 
-SourceAnalysis loadAnalysis(const std::filesystem::path& path) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(io::readFile(path));
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(ErrorCode::FileFormat, path.string() + ": not JSON (" + e.what() + ")");
-  }
-  return analysisFromJson(j, path.string());
-}
+SourceAnalysis loadAnalysis(const std::filesystem::path& path) { return analysisFromJson(io::readJsonFile(path), path.string()); }
 
 }  // namespace cutaway::repeat

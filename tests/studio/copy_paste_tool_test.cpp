@@ -19,8 +19,7 @@ struct CopyPasteToolTest : fixtures::StudioToolTest {
     fixtures::FenceSpec spec;
     spec.pickets = 6;
     const geometry::Mesh fence = fixtures::makeFence(spec);
-    io::saveMesh(home / "fence.ply", {io::MeshPart{"fence", &fence}});
-    ASSERT_TRUE(app.importMesh(home / "fence.ply"));
+    ASSERT_TRUE(importSaved(fence, "fence"));
     settle();
     // Look at the fence from the front, a little above, so the ground in front of it shows.
     geometry::Camera& c = app.camera();

@@ -15,8 +15,7 @@ namespace {
 struct DeformToolTest : fixtures::StudioToolTest {
   void SetUp() override {
     const geometry::Mesh ball = geometry::makeUvSphere(1.0, 48, 24);
-    io::saveMesh(home / "ball.ply", {io::MeshPart{"ball", &ball}});
-    ASSERT_TRUE(app.importMesh(home / "ball.ply"));
+    ASSERT_TRUE(importSaved(ball, "ball"));
     settle();
     selectTool("Deform");
   }

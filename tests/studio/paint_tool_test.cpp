@@ -45,8 +45,7 @@ struct PaintToolTest : fixtures::StudioToolTest {
   void SetUp() override {
     // A ball, voxelized, split and divided by a circle on the section, as the Section tool does it.
     const geometry::Mesh ball = geometry::makeUvSphere(1.0, 64, 32);
-    io::saveMesh(home / "ball.ply", {io::MeshPart{"ball", &ball}});
-    ASSERT_TRUE(app.importMesh(home / "ball.ply"));
+    ASSERT_TRUE(importSaved(ball, "ball"));
     settle();
     selectTool("Section");
     auto controls = app.tool().controls(app);

@@ -23,8 +23,7 @@ struct SectionToolTest : fixtures::StudioToolTest {
   void selectSection() { selectTool("Section"); }
   void importBall() {
     const geometry::Mesh ball = geometry::makeUvSphere(1.0, 64, 32);
-    io::saveMesh(home / "ball.ply", {io::MeshPart{"ball", &ball}});
-    ASSERT_TRUE(app.importMesh(home / "ball.ply"));
+    ASSERT_TRUE(importSaved(ball, "ball"));
     settle();
     app.frame();
     settle();

@@ -24,6 +24,11 @@ struct StudioToolTest : ::testing::Test {
   studio::StudioApp app{studio::StudioOptions{home.path(), 640, 400, 96}};
   /// Lets every camera animation finish.
   void settle() { app.update(app.now() + 10.0); }
+  /// Saves `mesh` as home/NAME.ply and imports it as Studio does; false when the import fails.
+  bool importSaved(const geometry::Mesh& mesh, const std::string& name) {
+    io::saveMesh(home / (name + ".ply"), {io::MeshPart{name, &mesh}});
+    return app.importMesh(home / (name + ".ply"));
+  }
   /// Makes the tool named `name` the current one.
   void selectTool(const std::string& name) {
     for (std::size_t i = 0; i < app.tools().size(); ++i)

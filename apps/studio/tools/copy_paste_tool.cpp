@@ -103,7 +103,7 @@ class CopyPasteTool final : public Tool {
                    mStep == Step::RepeatedPart && sourceRegion(app).has_value(), [this, &app] {
                      mRepeated.reset();
                      mSplit.reset();
-                     afterRepeatedPart(app, "No repetition: the whole part stretches along the path");
+                     afterRepeatedPart(app, alignedSource(app, *sourceRegion(app)), "No repetition: the whole part stretches along the path");
                    }});
     out.push_back({"new_handles", "New handles", "H", "Draw the path and the height again (key H)", mHandles.has_value(), [this, &app] {
                      mHandles.reset();
@@ -197,25 +197,25 @@ class CopyPasteTool final : public Tool {
     return names.front();
   }
 
-  // The source aligned as the operation will align it, and its depth image's analysis.
-  void analyze(StudioApp& app, const std::string& source, const geometry::Stroke& s) {
+  // The source aligned as the operation will align it (its alignment kept for the overlay).
+  geometry::Mesh alignedSource(const StudioApp& app, const std::string& source) {
     geometry::Mesh aligned = *app.model().region(source).surface;
-    const repeat::Alignment alignment = repeat::pcaAlignment(aligned, mAxis);
-    repeat::applyAlignment(aligned, alignment);
-    const auto [lo, hi] = repeat::strokeAxisSpan(alignment, mAxis, app.camera(), s);
-    const geometry::Camera item = repeat::itemCamera(aligned.bounds(), 1024);
-    const repeat::Repetition rep = repeat::analyzeRepetition(repeat::rasterizeDepth(aligned, item), repeat::spanInItemWindow(item, mAxis, lo, hi));
-    mSplit = repeat::splitFromRepetition(aligned, item, rep, mAxis);
-    mRepeated = s;
-    mRepeatedCamera = app.camera();
-    afterRepeatedPart(app, std::to_string(mSplit->elements) + " repeated elements found");
-  }
-
-  void afterRepeatedPart(StudioApp& app, const std::string& found) {
-    const auto source = sourceRegion(app);
-    geometry::Mesh aligned = *app.model().region(*source).surface;
     mAlignment = repeat::pcaAlignment(aligned, mAxis);
     repeat::applyAlignment(aligned, *mAlignment);
+    return aligned;
+  }
+
+  // The stroke over the repeated part, analyzed in the source's item window.
+  void analyze(StudioApp& app, const std::string& source, const geometry::Stroke& s) {
+    const geometry::Mesh aligned = alignedSource(app, source);
+    const auto [lo, hi] = repeat::strokeAxisSpan(*mAlignment, mAxis, app.camera(), s);
+    mSplit = repeat::analyzeSource(aligned, mAxis, lo, hi).split;
+    mRepeated = s;
+    mRepeatedCamera = app.camera();
+    afterRepeatedPart(app, aligned, std::to_string(mSplit->elements) + " repeated elements found");
+  }
+
+  void afterRepeatedPart(StudioApp& app, const geometry::Mesh& aligned, const std::string& found) {
     const geometry::Box3 b = aligned.bounds();
     const int v = mAxis == repeat::Axis::X ? 1 : 0;
     mVLo = b.lo[v], mVHi = b.hi[v], mMidDepth = b.center().z();

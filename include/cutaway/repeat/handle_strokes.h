@@ -22,10 +22,6 @@ namespace cutaway::repeat {
 /// Error(InvalidArgument) when a ray runs along the axis.
 std::pair<double, double> strokeAxisSpan(const Alignment& alignment, Axis axis, const geometry::Camera& camera, const geometry::Stroke& stroke);
 
-/// The pixel positions of an aligned-frame axis span in the item window `itemCamera` (for
-/// analyzeRepetition's RepetitionSpan).
-RepetitionSpan spanInItemWindow(const geometry::Camera& itemCamera, Axis axis, double from, double to);
-
 /// The handles drawn as two strokes in `camera`: `path` projected onto the ground plane (each
 /// pixel's ray met with it; pixels whose rays miss it, looking up or along it, are dropped),
 /// `vertical` measured on the vertical plane through the path's end nearer its first point:

@@ -79,6 +79,23 @@ ElementSplit wholeSource(const geometry::Mesh& source, Axis axis);
 /// The analysis's cuts (pixels of the orthographic `camera` it was made in) in world units.
 ElementSplit splitFromRepetition(const geometry::Mesh& source, const geometry::Camera& camera, const Repetition& repetition, Axis axis);
 
+/// The pixel positions of an aligned-frame axis span in the item window `itemCamera` (for
+/// analyzeRepetition's RepetitionSpan).
+RepetitionSpan spanInItemWindow(const geometry::Camera& itemCamera, Axis axis, double from, double to);
+
+/// The item window's analysis of an aligned source, as the CLI, the `repeat_paste` operation
+/// and Studio's Copy-paste tool run it: the depth image in itemCamera(bounds, pixels), the
+/// repetition along the aligned-frame axis span [from, to], the split in world units.
+struct SourceRepetition {
+  geometry::Camera itemCamera;
+  Repetition repetition;
+  ElementSplit split;
+  double depthMs = 0, analysisMs = 0;
+};
+/// Throws as itemCamera(), analyzeRepetition() and splitFromRepetition().
+SourceRepetition analyzeSource(const geometry::Mesh& aligned, Axis axis, double from, double to, int pixels = 1024,
+                               const RepetitionOptions& options = {});
+
 /// What `cutaway repeat analyze` finds and `paste` reads: the alignment applied to the source
 /// file's points, and the split of the aligned source.
 struct SourceAnalysis {
