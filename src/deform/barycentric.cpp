@@ -143,6 +143,15 @@ PointLocation MeshLocator::locate(const Vec2& p) const {
   return out;
 }
 
+PointLocation MeshLocator::locate(const Vec2& p, int hint) const {
+  if (hint >= 0 && hint < int(mMesh.triangles.size()) && std::isfinite(p.x()) && std::isfinite(p.y())) {
+    const auto& tri = mMesh.triangles[std::size_t(hint)];
+    const Vec3 w = barycentric(p, mMesh.vertices[tri[0]], mMesh.vertices[tri[1]], mMesh.vertices[tri[2]]);
+    if (w.minCoeff() > 1e-9) return PointLocation{hint, w, true};
+  }
+  return locate(p);
+}
+
 void MeshLocator::locate(std::span<const Vec2> points, std::vector<PointLocation>& out) const {
   out.resize(points.size());
   parallelFor(points.size(), [&](std::size_t i) { out[i] = locate(points[i]); }, 256);

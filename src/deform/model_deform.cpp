@@ -3,8 +3,11 @@
 #include "cutaway/deform/model_deform.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <map>
+#include <mutex>
+#include <thread>
 
 #include "cutaway/deform/barycentric.h"
 #include "cutaway/deform/tessellate.h"
@@ -98,10 +101,13 @@ std::vector<Vec2> deformScreen(const Mesh2& mesh, const std::vector<Vec2>& ancho
 }
 
 // Where the deformed world point x came from (same depth along the view).
-Vec3 preimage(const ScreenDeformation& d, const geometry::CameraProjector& camera, const Vec3& x) {
+// `hint`: the triangle of the previous query (updated).
+Vec3 preimage(const ScreenDeformation& d, const geometry::CameraProjector& camera, const Vec3& x, int& hint) {
   const Vec3 s = camera.project(x);
   const Vec2 p = s.head<2>();
-  const Vec2 q = d.backward.map(d.backward.locate(p), p, d.rest.vertices);
+  const PointLocation at = d.backward.locate(p, hint);
+  hint = at.triangle;
+  const Vec2 q = d.backward.map(at, p, d.rest.vertices);
   return camera.unproject(Vec3(q.x(), q.y(), s.z()));
 }
 
@@ -130,20 +136,29 @@ void resampleGroup(Model& model, const std::vector<std::string>& names, const Sc
   dense.transform.voxelSize = std::max(vs, (box.hi - box.lo).maxCoeff() / (volume::kMaxGridResolution - 8));
   dense.transform.origin = box.lo - Vec3::Constant(3 * dense.transform.voxelSize);
   for (int a = 0; a < 3; ++a) dense.dims[a] = std::min(volume::kMaxGridResolution, int(std::ceil((box.hi[a] - box.lo[a]) / dense.transform.voxelSize)) + 7);
+  // The preimage of every new voxel, each old grid sampled there (one pass, nothing stored
+  // per voxel beyond the new values).
   const std::size_t count = std::size_t(dense.dims.prod());
-  std::vector<Vec3> from(count);
+  std::vector<volume::ScalarGrid> kept;  // copies share the bricks: the regions get new grids below
+  for (const auto& n : names) kept.push_back(*model.region(n).volume);
+  std::vector<const volume::ScalarGrid*> old;
+  for (const auto& g : kept) old.push_back(&g);
+  std::vector<std::vector<float>> values(names.size());
+  for (auto& v : values) v.resize(count);
   const geometry::CameraProjector projector(camera);
   parallelFor(std::size_t(dense.dims.z()), [&](std::size_t k) {
+    int hint = -1;
     for (int j = 0; j < dense.dims.y(); ++j)
-      for (int i = 0; i < dense.dims.x(); ++i)
-        from[dense.index(i, j, int(k))] = preimage(d, projector, dense.transform.toWorld(Vec3(i, j, double(k))));
+      for (int i = 0; i < dense.dims.x(); ++i) {
+        const std::size_t v = dense.index(i, j, int(k));
+        const Vec3 from = preimage(d, projector, dense.transform.toWorld(Vec3(i, j, double(k))), hint);
+        for (std::size_t g = 0; g < old.size(); ++g) values[g][v] = float(old[g]->sample(from));
+      }
   }, 2);
-  for (const auto& n : names) {
-    Region& r = model.region(n);
-    const volume::ScalarGrid old = *r.volume;
-    dense.values.assign(count, 0.f);
-    parallelFor(count, [&](std::size_t v) { dense.values[v] = float(old.sample(from[v])); }, 4096);
-    const float clamp = old.background() > 0 ? old.background() : float(3 * vs);
+  for (std::size_t g = 0; g < names.size(); ++g) {
+    Region& r = model.region(names[g]);
+    const float clamp = old[g]->background() > 0 ? old[g]->background() : float(3 * vs);
+    dense.values = std::move(values[g]);
     r.volume = volume::fromDense(dense, clamp);
     r.derived = {};  // the extraction caches were of the old grid
     r.groupTextures.clear();
@@ -158,6 +173,48 @@ void moveSurface(Region& r, const ScreenDeformation& d, const geometry::Camera& 
   r.surface = std::move(mesh);
   r.groupTextures.clear();
   r.derived = {};
+}
+
+// Step 5's synthesis: the regions multiplied again from their (carried) examples, two at a
+// time (each is deterministic and reads the model only; much of a region's preparation runs on
+// one thread, so two regions fill both cores). Progress is the mean over the regions.
+std::vector<paint::MultiplyResult> resynthesize(const Model& model, const std::vector<std::string>& names, const ProgressFn& progress) {
+  std::vector<paint::MultiplyResult> out(names.size());
+  std::vector<double> done(names.size(), 0.0);
+  std::mutex reportMutex;
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> failed{false};
+  std::exception_ptr error;
+  auto work = [&] {
+    for (std::size_t i = next++; i < names.size() && !failed; i = next++) {
+      try {
+        const Region& r = model.region(names[i]);
+        paint::MultiplyOptions mo;
+        mo.resolution = r.paint.resolution;
+        mo.textureResolution = r.paint.textureResolution;
+        mo.synthesis.seed = r.paint.seed;
+        mo.synthesis.progress = [&, i](double f, std::string_view stage) {
+          std::lock_guard<std::mutex> lock(reportMutex);
+          if (failed) return false;
+          done[i] = f;
+          double mean = 0;
+          for (double x : done) mean += x / double(done.size());
+          return !progress || progress(0.6 + 0.4 * mean, stage);
+        };
+        out[i] = paint::multiplyRegion(model, names[i], mo);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(reportMutex);
+        if (!error) error = std::current_exception();
+        failed = true;
+      }
+    }
+  };
+  std::thread helper;
+  if (names.size() > 1 && workerCount() > 1) helper = std::thread(work);
+  work();
+  if (helper.joinable()) helper.join();
+  if (error) std::rethrow_exception(error);
+  return out;
 }
 
 }  // namespace
@@ -230,17 +287,14 @@ void deformModel(Model& model, const geometry::Camera& camera, const std::vector
     region.paint.resolution = scaled(region.paint.resolution);
     region.paint.textureResolution = scaled(region.paint.textureResolution);
   }
-  for (const auto& r : model.regions()) {
-    if (!r.paint.multiplied || r.paint.examples.empty()) continue;
-    paint::MultiplyOptions mo;
-    mo.resolution = r.paint.resolution;
-    mo.textureResolution = r.paint.textureResolution;
-    mo.synthesis.seed = r.paint.seed;
-    mo.synthesis.progress = [&](double f, std::string_view stage) { return !options.progress || options.progress(0.6 + 0.4 * f, stage); };
-    const paint::MultiplyResult m = paint::multiplyRegion(model, r.name, mo);
-    Region& region = model.region(r.name);
-    region.derived.set(m.particles);
-    region.derived.set(m.texture);
+  std::vector<std::string> multiplied;
+  for (const auto& r : model.regions())
+    if (r.paint.multiplied && !r.paint.examples.empty()) multiplied.push_back(r.name);
+  const std::vector<paint::MultiplyResult> results = resynthesize(model, multiplied, options.progress);
+  for (std::size_t i = 0; i < multiplied.size(); ++i) {
+    Region& region = model.region(multiplied[i]);
+    region.derived.set(results[i].particles);
+    region.derived.set(results[i].texture);
     ++rep.regionsResynthesized;
   }
   rep.paintMs = msSince(t);

@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "cutaway/error.h"
 #include "cutaway/parallel.h"
@@ -43,6 +44,112 @@ volume::DenseField boundaryDistance(const SynthesisLattice& lattice, const std::
   }
   depth = deepest;
   return d;
+}
+
+VoxelBox VoxelBox::around(const SynthesisLattice& lattice, const std::vector<std::uint8_t>& marked, int margin) {
+  VoxelBox b{lattice.dims, volume::Index3::Zero()};
+  for (int k = 0; k < lattice.dims.z(); ++k)
+    for (int j = 0; j < lattice.dims.y(); ++j) {
+      const std::uint8_t* row = marked.data() + lattice.index(0, j, k);
+      for (int i = 0; i < lattice.dims.x(); ++i)
+        if (row[i]) {
+          b.lo = b.lo.cwiseMin(volume::Index3(i, j, k));
+          b.hi = b.hi.cwiseMax(volume::Index3(i + 1, j + 1, k + 1));
+        }
+    }
+  if (b.empty()) return b;
+  b.lo = (b.lo.array() - margin).max(0);
+  b.hi = (b.hi.array() + margin).min(lattice.dims.array());
+  return b;
+}
+
+namespace {
+
+// The values of a lattice array inside `box`, x fastest.
+template <class T>
+std::vector<T> crop(const SynthesisLattice& l, const std::vector<T>& values, const VoxelBox& box) {
+  const volume::Index3 n = box.size();
+  std::vector<T> out(std::size_t(n.prod()));
+  for (int k = 0; k < n.z(); ++k)
+    for (int j = 0; j < n.y(); ++j) {
+      const T* from = values.data() + l.index(box.lo.x(), box.lo.y() + j, box.lo.z() + k);
+      std::copy(from, from + n.x(), out.begin() + std::ptrdiff_t(std::size_t(n.x()) * (std::size_t(j) + std::size_t(n.y()) * std::size_t(k))));
+    }
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> dilateBox(const std::vector<std::uint8_t>& mask, const volume::Index3& dims, int reach) {
+  std::vector<std::uint8_t> out = mask, line;
+  for (int a = 0; a < 3; ++a) {
+    const int n = dims[a];
+    const std::size_t stride = a == 0 ? 1 : a == 1 ? std::size_t(dims.x()) : std::size_t(dims.x()) * std::size_t(dims.y());
+    const int u = a == 0 ? 1 : 0, w = a == 2 ? 1 : 2;  // the other two axes
+    line.resize(std::size_t(n));
+    for (int q = 0; q < dims[w]; ++q)
+      for (int p = 0; p < dims[u]; ++p) {
+        volume::Index3 c = volume::Index3::Zero();
+        c[u] = p;
+        c[w] = q;
+        const std::size_t start = std::size_t(c.x()) + std::size_t(dims.x()) * (std::size_t(c.y()) + std::size_t(dims.y()) * std::size_t(c.z()));
+        for (int t = 0; t < n; ++t) line[std::size_t(t)] = out[start + stride * std::size_t(t)];
+        int last = -1 - reach;  // the last marked voxel seen going up
+        for (int t = 0; t < n; ++t) {
+          if (line[std::size_t(t)]) last = t;
+          if (t - last <= reach) out[start + stride * std::size_t(t)] = 1;
+        }
+        last = n + reach;
+        for (int t = n - 1; t >= 0; --t) {
+          if (line[std::size_t(t)]) last = t;
+          if (last - t <= reach) out[start + stride * std::size_t(t)] = 1;
+        }
+      }
+  }
+  return out;
+}
+
+bool croppedBoundaryDistance(const SynthesisLattice& lattice, const VoxelBox& box, const std::vector<std::uint8_t>& zone,
+                             const std::vector<std::uint8_t>& far, const std::vector<std::uint8_t>& inside, volume::DenseField& out,
+                             double& depth, double& nearest) {
+  const volume::Index3 n = box.size();
+  const std::vector<std::uint8_t> f = crop(lattice, far, box);
+  if (zone.size() != f.size()) throw Error(ErrorCode::InvalidArgument, "croppedBoundaryDistance: the zone must cover the box");
+  std::vector<float> d(f.size());
+  volume::DistanceTransform dt;
+  const double h = lattice.transform.voxelSize;
+  dt.signedDistance(n, f.data(), h, d.data());
+  // A feature the crop cannot see lies outside the box or on its layer of voxels along a face
+  // that cuts the lattice (its other-kind neighbour is outside): at least `safe` voxels away.
+  // Where every distance in the zone is within that, the crop's distances are the whole
+  // lattice's, bit for bit (squared distances are integers).
+  out.dims = lattice.dims;
+  out.transform = lattice.transform;
+  out.values.assign(lattice.count(), volume::kNoFeature);
+  float deepest = 0, closest = volume::kNoFeature;
+  bool exact = true;
+  for (int k = 0; k < n.z(); ++k)
+    for (int j = 0; j < n.y(); ++j)
+      for (int i = 0; i < n.x(); ++i) {
+        const volume::Index3 c = box.lo + volume::Index3(i, j, k);
+        const std::size_t v = lattice.index(c.x(), c.y(), c.z());
+        const float x = std::max(d[std::size_t(i) + std::size_t(n.x()) * (std::size_t(j) + std::size_t(n.y()) * std::size_t(k))], 0.f);
+        out.values[v] = x;
+        if (inside[v]) {
+          deepest = std::max(deepest, x);
+          closest = std::min(closest, x);
+        }
+        if (!exact || x == 0.f || !zone[std::size_t(i) + std::size_t(n.x()) * (std::size_t(j) + std::size_t(n.y()) * std::size_t(k))]) continue;
+        int safe = std::numeric_limits<int>::max();
+        for (int a = 0; a < 3; ++a) {
+          if (box.lo[a] > 0) safe = std::min(safe, c[a] - box.lo[a]);
+          if (box.hi[a] < lattice.dims[a]) safe = std::min(safe, box.hi[a] - 1 - c[a]);
+        }
+        exact = x < volume::kNoFeature && double(x) / h - 0.5 <= double(safe) - 1e-3;
+      }
+  depth = deepest;
+  nearest = closest;
+  return exact;
 }
 
 std::vector<std::size_t> chooseCombination(const std::vector<std::vector<double>>& values, double& variance) {
@@ -133,6 +240,26 @@ bool nearRegion(const SynthesisLattice& l, const std::vector<std::uint8_t>& insi
   return false;
 }
 
+// The voxels of `box` where the boundary fields are read: the region's voxels and `smoothing`
+// voxels around them (the synthesis reads D_f there, after that many smoothing passes), and
+// `smoothing` + 3 around each example's center (trilinear samples and the gradient's).
+std::vector<std::uint8_t> readZone(const SynthesisLattice& l, const VoxelBox& box, const std::vector<std::uint8_t>& inside,
+                                   const std::vector<Vec3>& centers, int smoothing) {
+  smoothing = std::max(smoothing, 0);
+  const volume::Index3 n = box.size();
+  std::vector<std::uint8_t> zone = dilateBox(crop(l, inside, box), n, smoothing);
+  std::vector<std::uint8_t> near(zone.size(), 0);
+  for (const Vec3& c : centers) {
+    const Vec3 v = l.transform.toVoxel(c);
+    const volume::Index3 q = volume::Index3(int(std::lround(v.x())), int(std::lround(v.y())), int(std::lround(v.z()))) - box.lo;
+    if ((q.array() >= 0).all() && (q.array() < n.array()).all())
+      near[std::size_t(q.x()) + std::size_t(n.x()) * (std::size_t(q.y()) + std::size_t(n.y()) * std::size_t(q.z()))] = 1;
+  }
+  near = dilateBox(near, n, smoothing + 3);
+  for (std::size_t v = 0; v < zone.size(); ++v) zone[v] |= near[v];
+  return zone;
+}
+
 // Step 4: the examples' centers, axes, densities, field values, angles and layer widths.
 std::vector<ExampleAnalysis> exampleProperties(const std::vector<model::ParticleExample>& examples, const volume::DenseField& field,
                                                double voxelSize, double maxDepth, const GuideOptions& o) {
@@ -179,17 +306,38 @@ GuideAnalysis analyzeExamples(const SynthesisLattice& lattice, const std::vector
     if (!(e.width > 0) || !std::isfinite(e.width))
       throw Error(ErrorCode::InvalidArgument, "example particle " + std::to_string(i) + ": width must be > 0, got " + std::to_string(e.width));
   }
+  std::vector<Vec3> centers;
+  for (std::size_t i = 0; i < examples.size(); ++i) {
+    Vec3 c = Vec3::Zero();
+    for (const Vec3& p : examples[i].points) c += p;
+    c /= double(examples[i].points.size());
+    if (!nearRegion(lattice, inside, c))
+      throw Error(ErrorCode::InvalidArgument, "example particle " + std::to_string(i) + " lies outside the region it paints");
+    centers.push_back(c);
+  }
   GuideAnalysis a;
   // Step 1: each boundary's distance field and its deepest value in the region.
   std::size_t n = std::min<std::size_t>(boundaries.size(), std::size_t(std::max(1, options.maxBoundaries)));
   std::vector<volume::DenseField> fields;
   std::vector<std::size_t> source;  // the boundaries kept: those that touch the region
+  // A small region's distances come from a box around it where that gives the whole lattice's
+  // values where they are read (checked), so a stone inside a peach costs its own box.
+  const int touchMargin = int(std::ceil(options.touchVoxels)) + 1;
+  const VoxelBox box = VoxelBox::around(lattice, inside, std::max(options.smoothing + 3, touchMargin) + 8);
+  const bool tryCrop = double(box.size().prod()) < 0.6 * double(lattice.count());
+  const std::vector<std::uint8_t> zone = tryCrop ? readZone(lattice, box, inside, centers, options.smoothing) : std::vector<std::uint8_t>{};
   for (std::size_t k = 0; k < boundaries.size() && source.size() < n; ++k) {
-    double depth = 0;
-    volume::DenseField f = boundaryDistance(lattice, boundaries[k].far, inside, depth);
-    float nearest = 1e30f;
-    for (std::size_t v = 0; v < f.values.size(); ++v)
-      if (inside[v]) nearest = std::min(nearest, f.values[v]);
+    double depth = 0, nearest = 0;
+    volume::DenseField f;
+    const bool exact = tryCrop && croppedBoundaryDistance(lattice, box, zone, boundaries[k].far, inside, f, depth, nearest);
+    if (!exact) {
+      // Not touching is decided in the box too: what it cannot see is beyond the touch margin.
+      if (tryCrop && nearest > options.touchVoxels * lattice.transform.voxelSize) continue;
+      f = boundaryDistance(lattice, boundaries[k].far, inside, depth);
+      nearest = 1e30;
+      for (std::size_t v = 0; v < f.values.size(); ++v)
+        if (inside[v]) nearest = std::min(nearest, double(f.values[v]));
+    }
     // A boundary that the region does not touch (the outside beyond a skin) is farther than
     // one that it does, in every direction: it would only echo the nearer one's shape.
     if (nearest > options.touchVoxels * lattice.transform.voxelSize) continue;
@@ -201,15 +349,6 @@ GuideAnalysis analyzeExamples(const SynthesisLattice& lattice, const std::vector
   if (fields.empty()) throw Error(ErrorCode::InvalidArgument, "no boundary surface touches the region to fill");
   n = fields.size();
   // Step 2: normalized distances at the examples' centers, and the combination that varies least.
-  std::vector<Vec3> centers;
-  for (std::size_t i = 0; i < examples.size(); ++i) {
-    Vec3 c = Vec3::Zero();
-    for (const Vec3& p : examples[i].points) c += p;
-    c /= double(examples[i].points.size());
-    if (!nearRegion(lattice, inside, c))
-      throw Error(ErrorCode::InvalidArgument, "example particle " + std::to_string(i) + " lies outside the region it paints");
-    centers.push_back(c);
-  }
   std::vector<std::vector<double>> values(n, std::vector<double>(examples.size()));
   for (std::size_t k = 0; k < n; ++k)
     for (std::size_t i = 0; i < examples.size(); ++i) values[k][i] = fields[k].sample(centers[i]) / std::max(a.depths[k], 1e-300);

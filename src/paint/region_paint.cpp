@@ -3,6 +3,8 @@
 #include "cutaway/paint/region_paint.h"
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 
 #include "cutaway/error.h"
 #include "cutaway/parallel.h"
@@ -26,15 +28,51 @@ std::vector<std::uint8_t> regionMask(const SynthesisLattice& l, const volume::Sc
   std::vector<std::uint8_t> mask(l.count(), 0);
   const geometry::Box3 box = gridBox(g);
   const double tolerance = 0.5 * g.transform().voxelSize;
+  // The lattice is axis-aligned with the grid: each axis's cells and fractions once (the same
+  // doubles as g.sample(l.transform.toWorld(i, j, k)) computes per point).
+  struct Axis {
+    std::vector<int> cell;
+    std::vector<double> t;
+    std::vector<char> in;  // within the grid's box
+  };
+  std::array<Axis, 3> axes;
+  for (int a = 0; a < 3; ++a) {
+    Axis& ax = axes[std::size_t(a)];
+    for (int n = 0; n < l.dims[a]; ++n) {
+      const double x = l.transform.origin[a] + l.transform.voxelSize * double(n);
+      const double v = (x - g.transform().origin[a]) / g.transform().voxelSize;
+      const double f = std::floor(v);
+      ax.cell.push_back(int(f));
+      ax.t.push_back(v - f);
+      ax.in.push_back(!(x < box.lo[a]) && !(x > box.hi[a]));
+    }
+  }
   parallelFor(std::size_t(l.dims.z()), [&](std::size_t kk) {
     const int k = int(kk);
-    for (int j = 0; j < l.dims.y(); ++j)
+    if (!axes[2].in[kk]) return;
+    for (int j = 0; j < l.dims.y(); ++j) {
+      if (!axes[1].in[std::size_t(j)]) continue;
       for (int i = 0; i < l.dims.x(); ++i) {
-        const Vec3 x = l.transform.toWorld(Vec3(i, j, k));
-        if ((x.array() < box.lo.array()).any() || (x.array() > box.hi.array()).any()) continue;
-        const double value = g.sample(x);
-        mask[l.index(i, j, k)] = std::uint8_t((value < 0 ? 1 : 0) | (value < tolerance ? nearBit : 0));
+        if (!axes[0].in[std::size_t(i)]) continue;
+        const volume::Index3 cell(axes[0].cell[std::size_t(i)], axes[1].cell[std::size_t(j)], axes[2].cell[kk]);
+        std::uint8_t& bits = mask[l.index(i, j, k)];
+        // A cell inside one uniform brick interpolates its value u (weights >= 0 summing to 1
+        // within rounding): the bits are u's unless u is within rounding of the tolerance.
+        constexpr int m = volume::ScalarGrid::kBrickSize - 1;
+        if ((cell.array() >= 0).all() && ((cell.array() + 1) < g.dims().array()).all() && (cell.x() & m) < m && (cell.y() & m) < m &&
+            (cell.z() & m) < m) {
+          const std::size_t b = g.brickIndex(cell.x() >> volume::ScalarGrid::kBrickLog2, cell.y() >> volume::ScalarGrid::kBrickLog2,
+                                             cell.z() >> volume::ScalarGrid::kBrickLog2);
+          const double u = g.brickValue(b);
+          if (g.brickUniform(b) && (u < 0 || u > tolerance * (1 + 1e-9))) {
+            bits = std::uint8_t(u < 0 ? 1 | nearBit : 0);
+            continue;
+          }
+        }
+        const double value = g.interpolate(cell, Vec3(axes[0].t[std::size_t(i)], axes[1].t[std::size_t(j)], axes[2].t[kk]));
+        bits = std::uint8_t((value < 0 ? 1 : 0) | (value < tolerance ? nearBit : 0));
       }
+    }
   }, 2);
   return mask;
 }

@@ -587,6 +587,34 @@ TEST(BarycentricLocate, FindsTheContainingOrNearestTriangle) {
   EXPECT_EQ(fixed.map(far, Vec2(100, 100), m.vertices), Vec2(100, 100));
 }
 
+// A hint (the previous point's triangle, or any other) changes nothing: the same triangle and
+// the same weights, bit for bit, for points along a walk and for random hints.
+TEST(BarycentricLocate, AHintGivesTheSameAnswer) {
+  std::mt19937 rng(22);
+  std::uniform_real_distribution<double> u(-14.0, 14.0);
+  const Mesh2 m = randomMesh(rng, 400);
+  const MeshLocator locator(m);
+  int hint = -1, reused = 0;
+  Vec2 p(u(rng), u(rng));
+  for (int k = 0; k < 4000; ++k) {
+    p += Vec2(u(rng), u(rng)) * 0.02;  // a walk: the hint is often right
+    if (k % 500 == 0) p = Vec2(u(rng), u(rng));
+    const PointLocation plain = locator.locate(p), hinted = locator.locate(p, hint);
+    ASSERT_EQ(hinted.triangle, plain.triangle) << k;
+    ASSERT_EQ(hinted.weights, plain.weights) << k;
+    ASSERT_EQ(hinted.inside, plain.inside) << k;
+    reused += hint == plain.triangle;
+    hint = plain.triangle;
+    const int random = int(u(rng) + 14.0) * int(m.triangles.size()) / 28;
+    const PointLocation other = locator.locate(p, random);
+    ASSERT_EQ(other.triangle, plain.triangle) << k;
+    ASSERT_EQ(other.weights, plain.weights) << k;
+  }
+  EXPECT_GT(reused, 1000);
+  EXPECT_EQ(locator.locate(Vec2(NAN, 0), 0).triangle, -1);
+  EXPECT_EQ(locator.locate(p, int(m.triangles.size()) + 5).triangle, locator.locate(p).triangle);
+}
+
 TEST(BarycentricMap, PointInsideATriangleKeepsItsCoordinates) {
   std::mt19937 rng(8);
   std::uniform_real_distribution<double> u(0.0, 1.0);

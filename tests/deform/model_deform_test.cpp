@@ -10,6 +10,7 @@
 #include "cutaway/error.h"
 #include "cutaway/geometry/mesh_topology.h"
 #include "cutaway/model/history.h"
+#include "cutaway/paint/region_paint.h"
 #include "paint/paint_test_util.h"
 #include "section/section_test_util.h"
 
@@ -234,4 +235,51 @@ TEST(DeformPreview, RefusesWhatTheDeformationRefuses) {
   deform::ModelDeformOptions tiny;
   tiny.cellPixels = 1;
   EXPECT_THROW(deform::DeformPreview(m, cam, tiny), Error);
+}
+
+// Two painted regions are synthesized again side by side (two at a time): each gets what a
+// synthesis of it alone on the deformed model gives, and Cancel during it throws.
+TEST(ModelDeform, ResynthesizesSeveralRegionsAsEachAlone) {
+  model::Model m;
+  for (const auto& [name, x] : {std::pair<std::string, double>{"left", -1.2}, {"right", 1.2}}) {
+    geometry::Mesh ball = geometry::makeUvSphere(1.0, 32);
+    for (Vec3& p : ball.positions) p.x() += x;
+    fixtures::addSolid(m, name, ball, 48);
+    for (int i = 0; i < 3; ++i)
+      model::applyOperation(m, sectionOp("paint", {{"region", name}, {"points", {{x - 0.5, 0.1 * i, 0.0}}}, {"width", 0.05}}));
+    model::applyOperation(m, sectionOp("multiply", {{"region", name}, {"resolution", 48}, {"texture_resolution", 32}}));
+  }
+  geometry::Camera cam = frontCamera();
+  cam.eye = Vec3(0, 0, 8);
+  std::vector<Vec2> anchors, targets;
+  for (double x : {-2.3, 0.0, 2.3}) {
+    anchors.push_back(cam.project(Vec3(x, 0, 0)).head<2>());
+    targets.push_back(anchors.back() + Vec2(x > 1 ? 40.0 : 0.0, 0.0));
+  }
+  anchors.push_back(cam.project(Vec3(0, 1.2, 0)).head<2>());
+  targets.push_back(anchors.back());
+  {
+    model::Model cancelled = m;
+    int calls = 0;
+    deform::ModelDeformOptions o;
+    o.progress = [&](double f, std::string_view) { return f < 0.7 || ++calls < 3; };
+    EXPECT_THROW(deform::deformModel(cancelled, cam, anchors, targets, o), Error);
+  }
+  deform::ModelDeformReport rep;
+  deform::deformModel(m, cam, anchors, targets, {}, &rep);
+  EXPECT_EQ(rep.regionsResynthesized, 2u);
+  for (const char* name : {"left", "right"}) {
+    const model::Region& r = m.region(name);
+    paint::MultiplyOptions mo;
+    mo.resolution = r.paint.resolution;
+    mo.textureResolution = r.paint.textureResolution;
+    mo.synthesis.seed = r.paint.seed;
+    const paint::MultiplyResult alone = paint::multiplyRegion(m, name, mo);
+    const auto together = r.derived.get<model::ParticleSet>();
+    ASSERT_TRUE(together);
+    ASSERT_EQ(together->particles.size(), alone.particles->particles.size()) << name;
+    ASSERT_GT(together->particles.size(), 3u);
+    for (std::size_t i = 0; i < together->particles.size(); ++i)
+      ASSERT_EQ(together->particles[i].position, alone.particles->particles[i].position) << name << " particle " << i;
+  }
 }

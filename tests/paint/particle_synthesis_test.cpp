@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <set>
 
 #include "cutaway/error.h"
@@ -108,6 +109,95 @@ TEST(GuideField, ExamplesNearTheCoreChooseTheCoresDistance) {
   std::vector<model::ParticleExample> skin;
   for (const Vec3& dir : {Vec3(-1, 0, 0), Vec3(-0.5, 1, 0), Vec3(-0.6, -1, 0.2), Vec3(-0.3, 0.3, 1)}) skin.push_back(fixtures::dab(0.9 * dir.normalized()));
   EXPECT_EQ(analyzeExamples(d.lattice, d.inside, d.boundaries, skin).chosen, std::vector<std::size_t>({0}));
+}
+
+TEST(GuideField, DilateBoxMarksEveryVoxelWithinReachPerAxis) {
+  const volume::Index3 dims(9, 7, 5);
+  std::vector<std::uint8_t> mask(std::size_t(dims.prod()), 0);
+  std::mt19937 rng(3);
+  for (auto& b : mask) b = (rng() % 23) == 0;
+  for (int reach : {0, 1, 2}) {
+    const std::vector<std::uint8_t> out = dilateBox(mask, dims, reach);
+    for (int k = 0; k < dims.z(); ++k)
+      for (int j = 0; j < dims.y(); ++j)
+        for (int i = 0; i < dims.x(); ++i) {
+          bool any = false;  // brute force: a marked voxel within the L-infinity ball
+          for (int c = std::max(0, k - reach); c <= std::min(dims.z() - 1, k + reach); ++c)
+            for (int b = std::max(0, j - reach); b <= std::min(dims.y() - 1, j + reach); ++b)
+              for (int a = std::max(0, i - reach); a <= std::min(dims.x() - 1, i + reach); ++a)
+                any = any || mask[std::size_t(a + dims.x() * (b + dims.y() * c))];
+          ASSERT_EQ(bool(out[std::size_t(i + dims.x() * (j + dims.y() * k))]), any) << i << " " << j << " " << k << " reach " << reach;
+        }
+  }
+}
+
+// A small region's boundary distances from a box around it: where the crop reports them
+// exact they are the whole lattice's bit for bit; a boundary beyond the box is reported
+// inexact (or, seen farther than the touch margin, not touching).
+TEST(GuideField, CroppedDistancesAreTheWholeLatticesWhereReportedExact) {
+  geometry::Box3 cube;
+  cube.extend(Vec3::Constant(-1));
+  cube.extend(Vec3::Constant(1));
+  const SynthesisLattice l = SynthesisLattice::over(cube, 64);
+  const Vec3 stone(0.3, 0, 0);
+  std::vector<std::uint8_t> inside(l.count()), flesh(l.count()), outside(l.count()), slab(l.count());
+  for (std::size_t v = 0; v < l.count(); ++v) {
+    const Vec3 c = l.center(v);
+    inside[v] = (c - stone).norm() < 0.2;
+    outside[v] = c.norm() >= 0.95;
+    flesh[v] = !inside[v] && !outside[v];
+    slab[v] = !inside[v] && c.x() > 0.42;  // touches the stone on one side only
+  }
+  const VoxelBox box = VoxelBox::around(l, inside, 12);
+  ASSERT_FALSE(box.empty());
+  ASSERT_LT(box.size().prod(), volume::Index3(l.dims).prod() / 4);
+  std::vector<std::uint8_t> zone;
+  {
+    std::vector<std::uint8_t> cropped(std::size_t(box.size().prod()));
+    for (int k = 0; k < box.size().z(); ++k)
+      for (int j = 0; j < box.size().y(); ++j)
+        for (int i = 0; i < box.size().x(); ++i)
+          cropped[std::size_t(i + box.size().x() * (j + box.size().y() * k))] = inside[l.index(box.lo.x() + i, box.lo.y() + j, box.lo.z() + k)];
+    zone = dilateBox(cropped, box.size(), 4);
+  }
+  int exactCount = 0;
+  for (const auto* far : {&flesh, &outside, &slab}) {
+    volume::DenseField crop;
+    double depth = 0, nearest = 0;
+    const bool exact = croppedBoundaryDistance(l, box, zone, *far, inside, crop, depth, nearest);
+    double fullDepth = 0;
+    const volume::DenseField full = boundaryDistance(l, *far, inside, fullDepth);
+    double fullNearest = 1e300;
+    for (std::size_t v = 0; v < l.count(); ++v)
+      if (inside[v]) fullNearest = std::min(fullNearest, double(full.values[v]));
+    if (exact) {
+      ++exactCount;
+      EXPECT_EQ(depth, fullDepth);
+      EXPECT_EQ(nearest, fullNearest);
+      for (int k = 0; k < box.size().z(); ++k)
+        for (int j = 0; j < box.size().y(); ++j)
+          for (int i = 0; i < box.size().x(); ++i)
+            if (zone[std::size_t(i + box.size().x() * (j + box.size().y() * k))]) {
+              const std::size_t v = l.index(box.lo.x() + i, box.lo.y() + j, box.lo.z() + k);
+              ASSERT_EQ(crop.values[v], full.values[v]) << i << " " << j << " " << k;
+            }
+    } else {
+      // What the crop decides about touching holds on the whole lattice.
+      const double touch = 1.5 * l.transform.voxelSize;
+      if (nearest > touch) EXPECT_GT(fullNearest, touch);
+      EXPECT_GE(nearest, fullNearest);
+    }
+    if (far == &flesh) EXPECT_TRUE(exact);            // it encloses the stone
+    if (far == &outside) EXPECT_GT(nearest, 10 * l.transform.voxelSize);  // far beyond the flesh
+    if (far == &slab) EXPECT_FALSE(exact);            // deep stone voxels are nearer the box's faces
+  }
+  EXPECT_EQ(exactCount, 1);
+  // A stone region analysed as a whole: the flesh guides it (the outside does not touch it).
+  GuideBoundary fleshBoundary{"flesh", flesh}, outsideBoundary{"outside", outside};
+  const GuideAnalysis a = analyzeExamples(l, inside, {outsideBoundary, fleshBoundary}, {fixtures::dab(stone + Vec3(0.1, 0, 0)), fixtures::dab(stone - Vec3(0, 0.1, 0))});
+  EXPECT_EQ(a.boundaryNames, std::vector<std::string>({"flesh"}));
+  EXPECT_NEAR(a.depths[0], 0.2, 1.5 * l.transform.voxelSize);
+  EXPECT_NEAR(a.examples[0].field, 0.5, 0.1);
 }
 
 TEST(ParticleSynthesis, FastEqualsTheLiteralAlgorithm) {

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
+
 using namespace cutaway;
 using namespace cutaway::volume;
 
@@ -81,4 +83,37 @@ TEST(Grid, RejectsBadResolution) {
   EXPECT_THROW(ScalarGrid(Index3(513, 4, 4), 0.0f), Error);
   EXPECT_THROW(ScalarGrid(Index3(0, 4, 4), 0.0f), Error);
   EXPECT_THROW(ScalarGrid(Index3(4, 4, 4), 0.0f, GridTransform{Vec3::Zero(), 0.0}), Error);
+}
+
+// sample() reads a cell inside one brick through one slot; it must give the literal sum of
+// the eight corners' get() (same order, same skips) bit for bit, across brick borders, at the
+// grid's edge and outside, with uniform and allocated bricks.
+TEST(Grid, SampleEqualsTheLiteralTrilinearSum) {
+  GridTransform t{Vec3(-0.3, 0.2, -1.1), 0.07};
+  ScalarGrid g(Index3(21, 17, 12), 0.25f, t);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> value(-1.f, 1.f);
+  for (int k = 0; k < 12; ++k)
+    for (int j = 0; j < 17; ++j)
+      for (int i = 0; i < 21; ++i)
+        if (i >= 8 && i < 16) g.set(i, j, k, value(rng));  // bricks along x: uniform, allocated, uniform
+  g.compact();
+  ASSERT_GT(g.allocatedBricks(), 0u);
+  ASSERT_LT(g.allocatedBricks(), g.brickCount());
+  std::uniform_real_distribution<double> u(-2.0, 24.0);
+  for (int n = 0; n < 20000; ++n) {
+    const Vec3 voxel(u(rng), u(rng) * 0.8, u(rng) * 0.6);
+    const Vec3 world = t.toWorld(voxel);
+    const Vec3 v = t.toVoxel(world);
+    const Vec3 f = v.array().floor();
+    const Vec3 w = v - f;
+    double literal = 0;
+    for (int c = 0; c < 8; ++c) {
+      const int dx = c & 1, dy = (c >> 1) & 1, dz = (c >> 2) & 1;
+      const double weight = (dx ? w.x() : 1 - w.x()) * (dy ? w.y() : 1 - w.y()) * (dz ? w.z() : 1 - w.z());
+      if (weight != 0) literal += weight * double(g.get(int(f.x()) + dx, int(f.y()) + dy, int(f.z()) + dz));
+    }
+    ASSERT_EQ(g.sample(world), literal) << "at voxel " << voxel.transpose();
+    ASSERT_EQ(g.interpolate(f.cast<int>(), w), literal);
+  }
 }

@@ -41,6 +41,10 @@ class MeshLocator {
   /// Locates one point; where triangles share an edge the one the point is deepest in wins.
   /// A point that is not finite stays where it is (triangle -1).
   PointLocation locate(const Vec2& p) const;
+  /// locate(p), trying triangle `hint` first (for coherent queries, the previous point's
+  /// triangle; -1 for none): where p lies well inside it (every weight > 1e-9) no other
+  /// triangle can hold p and the answer is the same as locate(p)'s.
+  PointLocation locate(const Vec2& p, int hint) const;
   /// Locates many; `out` is resized to points.size().
   void locate(std::span<const Vec2> points, std::vector<PointLocation>& out) const;
 

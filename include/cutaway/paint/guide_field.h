@@ -77,7 +77,10 @@ struct GuideAnalysis {
   std::vector<double> depths;         ///< deepest distance (world) of each boundary in the region
   std::vector<std::size_t> chosen;    ///< the combination D_f is made of (indices into boundaryNames)
   double variance = 0;                ///< variance of the examples' field values under it
-  volume::DenseField field;           ///< D_f on the lattice, normalized (0 on the boundary, about 1 deepest)
+  /// D_f on the lattice, normalized (0 on the boundary, about 1 deepest); exact within
+  /// `smoothing` + 3 voxels of the region's box, and possibly a large value (about
+  /// volume::kNoFeature) farther out, where a small region's distances came from its own box.
+  volume::DenseField field;
   std::vector<ExampleAnalysis> examples;
 };
 
@@ -85,6 +88,32 @@ struct GuideAnalysis {
 /// within half a voxel; its deepest value over the voxels marked in `inside` goes to `depth`.
 volume::DenseField boundaryDistance(const SynthesisLattice& lattice, const std::vector<std::uint8_t>& far,
                                     const std::vector<std::uint8_t>& inside, double& depth);
+
+/// A box of lattice voxels, [lo, hi) along each axis.
+struct VoxelBox {
+  volume::Index3 lo = volume::Index3::Zero(), hi = volume::Index3::Zero();
+  volume::Index3 size() const { return (hi - lo).cwiseMax(0); }
+  bool empty() const { return (hi.array() <= lo.array()).any(); }
+  bool contains(const volume::Index3& c) const { return (c.array() >= lo.array()).all() && (c.array() < hi.array()).all(); }
+  /// The box of the voxels marked non-zero, grown by `margin` voxels and clipped to the lattice
+  /// (empty when none is marked).
+  static VoxelBox around(const SynthesisLattice& lattice, const std::vector<std::uint8_t>& marked, int margin);
+};
+
+/// `mask` (dims voxels, x fastest) grown by `reach` voxels along each axis in turn (an L-infinity
+/// ball: every voxel within `reach` of a marked one along each axis).
+std::vector<std::uint8_t> dilateBox(const std::vector<std::uint8_t>& mask, const volume::Index3& dims, int reach);
+
+/// boundaryDistance() computed in `box` only. Returns true when its values are the whole
+/// lattice's at every voxel of `box` marked in `zone` (box.size() voxels, x fastest): every
+/// distance there is shorter than the way to a face of `box` that cuts the lattice, so nothing
+/// the box leaves out can be nearer. Values outside `box` are volume::kNoFeature. Always writes
+/// `depth` and `nearest` (the least distance over `inside`) as seen in the box; when it returns
+/// false, a boundary the box sees farther from `inside` than the margin from `inside` to the
+/// box's cut faces is at least that far on the whole lattice too.
+bool croppedBoundaryDistance(const SynthesisLattice& lattice, const VoxelBox& box, const std::vector<std::uint8_t>& zone,
+                             const std::vector<std::uint8_t>& far, const std::vector<std::uint8_t>& inside, volume::DenseField& out,
+                             double& depth, double& nearest);
 
 /// The combination of boundaries (non-empty subset of [0, values.size())) whose combined values
 /// min_k values[k][i] have the smallest variance over the examples i; fewer boundaries, then the

@@ -156,9 +156,25 @@ class Grid {
   double sample(const Vec3& world) const {
     Vec3 v = mTransform.toVoxel(world);
     Eigen::Vector3d f = v.array().floor();
-    Index3 i0 = f.cast<int>();
-    Vec3 t = v - f;
+    return interpolate(f.cast<int>(), v - f);
+  }
+  /// Trilinear interpolation in the cell whose lowest corner is voxel i0, at fractions t in
+  /// [0, 1) (background outside); what sample() computes, for callers that know the cell.
+  double interpolate(const Index3& i0, const Vec3& t) const {
     double r = 0;
+    constexpr int m = kBrickSize - 1;
+    if (((i0.x() & m) < m) && ((i0.y() & m) < m) && ((i0.z() & m) < m) && inside(i0.x(), i0.y(), i0.z()) &&
+        inside(i0.x() + 1, i0.y() + 1, i0.z() + 1)) {
+      // The eight corners lie in one brick (7 of 8 cells): one slot lookup, the same sums.
+      const Slot& s = mSlots[brickIndex(i0.x() >> kBrickLog2, i0.y() >> kBrickLog2, i0.z() >> kBrickLog2)];
+      const int base = voxelOffset(i0.x(), i0.y(), i0.z());
+      for (int c = 0; c < 8; ++c) {
+        int dx = c & 1, dy = (c >> 1) & 1, dz = (c >> 2) & 1;
+        double w = (dx ? t.x() : 1 - t.x()) * (dy ? t.y() : 1 - t.y()) * (dz ? t.z() : 1 - t.z());
+        if (w != 0) r += w * double(s.data ? (*s.data)[base + dx + (dy << kBrickLog2) + (dz << (2 * kBrickLog2))] : s.uniform);
+      }
+      return r;
+    }
     for (int c = 0; c < 8; ++c) {
       int dx = c & 1, dy = (c >> 1) & 1, dz = (c >> 2) & 1;
       double w = (dx ? t.x() : 1 - t.x()) * (dy ? t.y() : 1 - t.y()) * (dz ? t.z() : 1 - t.z());
