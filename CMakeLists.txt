@@ -114,7 +114,7 @@ cutaway_module(deform SOURCES src/deform/arap_2d.cpp src/deform/barycentric.cpp 
   PUBLIC cutaway::paint cutaway::section cutaway::model)
 # Copy-paste along stroke handles (the copy-paste paper): the ARAP solver and the mesh files.
 cutaway_module(repeat SOURCES src/repeat/depth_image.cpp src/repeat/repetition.cpp src/repeat/source.cpp src/repeat/paste.cpp
-          src/repeat/handle_strokes.cpp src/repeat/repeat_operations.cpp
+          src/repeat/handle_strokes.cpp src/repeat/repeat_operations.cpp src/repeat/straighten.cpp
   PUBLIC cutaway::deform cutaway::model cutaway::io cutaway::geometry)
 # The one file above all modules: composes their Document operations.
 cutaway_module(operations SOURCES src/operations.cpp
@@ -223,6 +223,7 @@ if(CUTAWAY_BUILD_TESTS)
     tests/repeat/repetition_test.cpp
     tests/repeat/paste_test.cpp
     tests/repeat/repeat_operations_test.cpp
+    tests/repeat/straighten_test.cpp
     tests/examples_replay_test.cpp
   )
   # One GoogleTest environment registers the built-in operations for every suite that replays.
