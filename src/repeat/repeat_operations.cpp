@@ -12,6 +12,7 @@
 #include "cutaway/repeat/handle_strokes.h"
 #include "cutaway/repeat/paste.h"
 #include "cutaway/repeat/source.h"
+#include "cutaway/repeat/straighten.h"
 #include "cutaway/timing.h"
 
 namespace cutaway::repeat {
@@ -69,8 +70,39 @@ void repeatPaste(model::Model& model, const model::Operation& op, const model::O
                    {"ms", msSince(start)}};
 }
 
+// repeat_straighten: the region's surface straightened in place along the operation's one
+// stroke (its central axis, pixels of the operation's camera).
+void repeatStraighten(model::Model& model, const model::Operation& op, const model::OperationContext& ctx) {
+  const auto start = Clock::now();
+  model::Params p(op.params);
+  model::Region& region = model.region(p.string("region"));
+  if (!region.surface || region.surface->positions.empty()) p.fail("region", "'" + region.name + "' has no surface to straighten");
+  if (region.volume) p.fail("region", "'" + region.name + "' has a volume; repeat_straighten moves a surface only (the deform operation resamples volumes)");
+  if (op.strokes.size() != 1)
+    throw Error(ErrorCode::InvalidStroke, "repeat_straighten needs exactly 1 stroke along the source's axis, got " + std::to_string(op.strokes.size()));
+  const geometry::Camera& camera = model::requireCamera(op);
+  StraightenOptions o;
+  o.gridPixels = p.number("grid_pixels", o.gridPixels, 4, 400);
+  o.depthPixels = p.integer("depth_pixels", o.depthPixels, 16, 8192);
+  o.scaleAdjustment = p.boolean("scale_adjustment", o.scaleAdjustment);
+  StraightenResult r = straighten(*region.surface, camera, op.strokes.front(), o);
+  region.surface = std::make_shared<const geometry::Mesh>(std::move(r.source));
+  region.groupTextures.clear();  // mapped by planes of the old shape
+  region.derived = {};
+  if (ctx.report)
+    *ctx.report = {{"region", region.name},
+                   {"axis", r.axis == Axis::X ? "x" : "y"},
+                   {"stroke_length_px", r.strokeLength},
+                   {"constrained_vertices", r.constrainedVertices},
+                   {"mesh_vertices", r.meshVertices},
+                   {"ms", msSince(start)}};
+}
+
 }  // namespace
 
-void registerRepeatOperations() { model::registerOperation("repeat_paste", repeatPaste); }
+void registerRepeatOperations() {
+  model::registerOperation("repeat_paste", repeatPaste);
+  model::registerOperation("repeat_straighten", repeatStraighten);
+}
 
 }  // namespace cutaway::repeat

@@ -9,8 +9,14 @@
 #include <limits>
 
 #include "cutaway/error.h"
+#include "cutaway/io/mesh_io.h"
+#include "cutaway/model/document.h"
+#include "cutaway/model/history.h"
+#include "cutaway/model/operation.h"
+#include "cutaway/operations.h"
 #include "cutaway/repeat/source.h"
 #include "cutaway/repeat/straighten.h"
+#include "fixtures/mesh_fixtures.h"
 #include "fixtures/repeat_fixtures.h"
 
 using namespace cutaway;
@@ -184,4 +190,51 @@ TEST(Straighten, RefusesBadStrokesAndSources) {
   StraightenOptions o;
   o.gridPixels = 0;
   EXPECT_THROW(straighten(fence, camera, geometry::Stroke({mid, mid + Vec2(300, 0)}), o), Error);
+}
+
+// The repeat_straighten operation: a bent fence imported into a Document, straightened in
+// place by the operation's stroke and camera, analyzed afterwards; replay gives the same
+// model, undo the bent one; bad input is refused with the model unchanged.
+TEST(RepeatStraightenOperation, StraightensARegionInPlaceReplaysAndUndoes) {
+  registerBuiltinOperations();
+  const fixtures::FenceSpec spec = fenceSpec();
+  const double radius = 5.0;
+  const geometry::Mesh bent = bend(fixtures::makeFence(spec), spec, radius);
+  fixtures::TempDir dir;
+  io::saveMesh(dir.path() / "bent.ply", {io::MeshPart{"fence", &bent}});
+  model::Document doc;
+  doc.operations.push_back(model::Operation{"import_mesh", {}, std::nullopt, {{"path", (dir.path() / "bent.ply").string()}, {"name", "fence"}}});
+  model::History history(doc);
+  const auto before = history.model().digest();
+  const geometry::Camera camera = itemCamera(history.model().region("fence").surface->bounds());
+  model::Operation op{"repeat_straighten", {strokeAlongArc(camera, spec, radius)}, camera, {{"region", "fence"}}};
+  history.apply(op);
+  const geometry::Mesh& straight = *history.model().region("fence").surface;
+  EXPECT_EQ(straight.triangles.size(), bent.triangles.size());
+  EXPECT_EQ(analyzeAlongX(straight).split.elements, kPickets);
+  EXPECT_EQ(model::replay(history.document()).digest(), history.model().digest());
+  nlohmann::json report;
+  model::OperationContext ctx;
+  ctx.report = &report;
+  model::Model again = model::replay(doc);
+  model::applyOperation(again, op, ctx);
+  EXPECT_EQ(report["axis"], "x");
+  EXPECT_GT(report["constrained_vertices"].get<int>(), 10);
+  EXPECT_NEAR(report["stroke_length_px"].get<double>(), strokeAlongArc(camera, spec, radius).length(), 1e-9);
+  history.undo();
+  EXPECT_EQ(history.model().digest(), before);
+
+  model::Model m = history.model();
+  const auto digest = m.digest();
+  model::Operation noStroke = op, twoStrokes = op, noCamera = op, noRegion = op, badGrid = op, misses = op;
+  noStroke.strokes.clear();
+  twoStrokes.strokes.push_back(op.strokes.front());
+  noCamera.camera.reset();
+  noRegion.params["region"] = "gate";
+  badGrid.params["grid_pixels"] = 1;
+  misses.strokes = {geometry::Stroke({Vec2(2, 2), Vec2(2, camera.height - 2.0)})};
+  for (const auto* o : {&noStroke, &twoStrokes, &noCamera, &noRegion, &badGrid, &misses}) {
+    EXPECT_THROW(model::applyOperation(m, *o), Error) << o->params.dump() << " " << o->strokes.size();
+    EXPECT_EQ(m.digest(), digest);
+  }
 }
