@@ -52,25 +52,34 @@ Rasters gatherRasters(const DepthImage& image, const RepetitionSpan& span) {
   int b0 = 0, b1 = across - 1;
   if (span.bandTo >= span.bandFrom) b0 = std::max(0, span.bandFrom), b1 = std::min(across - 1, span.bandTo);
   auto depth = [&](int along, int band) { return alongX ? image.at(along, band) : image.at(band, along); };
-  float farthest = -DepthImage::kEmpty;
-  for (int b = b0; b <= b1; ++b)
+  // Each raster of the band on its own (the same values and sums as one after the other): the
+  // farthest depth seen and which rasters see anything, then the seen ones, mean-free.
+  const std::size_t bands = std::size_t(b1 - b0 + 1);
+  std::vector<float> farthestOf(bands, -DepthImage::kEmpty);
+  std::vector<char> seen(bands, 0);
+  parallelFor(bands, [&](std::size_t q) {
     for (int i = i0; i <= i1; ++i)
-      if (const float d = depth(i, b); d < DepthImage::kEmpty) farthest = std::max(farthest, d);
+      if (const float d = depth(i, b0 + int(q)); d < DepthImage::kEmpty) farthestOf[q] = std::max(farthestOf[q], d), seen[q] = 1;
+  }, 16);
+  const float farthest = *std::max_element(farthestOf.begin(), farthestOf.end());
   if (!(farthest > -DepthImage::kEmpty)) throw Error(ErrorCode::InvalidArgument, "nothing is seen under the repetition stroke");
-  for (int b = b0; b <= b1; ++b) {
-    bool seen = false;
-    for (int i = i0; i <= i1 && !seen; ++i) seen = depth(i, b) < DepthImage::kEmpty;
-    if (!seen) continue;
-    const std::size_t at = r.values.size();
+  std::vector<std::size_t> rowOf(bands, 0);  // where each seen raster goes
+  std::size_t rows = 0;
+  for (std::size_t q = 0; q < bands; ++q)
+    if (seen[q]) rowOf[q] = rows++;
+  r.values.resize(rows * std::size_t(r.w));
+  parallelFor(bands, [&](std::size_t q) {
+    if (!seen[q]) return;
+    double* row = r.values.data() + rowOf[q] * std::size_t(r.w);
     double mean = 0;
     for (int i = i0; i <= i1; ++i) {
-      const float d = depth(i, b);
-      r.values.push_back(d < DepthImage::kEmpty ? d : farthest);
-      mean += r.values.back();
+      const float d = depth(i, b0 + int(q));
+      row[i - i0] = d < DepthImage::kEmpty ? d : farthest;
+      mean += row[i - i0];
     }
     mean /= r.w;
-    for (std::size_t k = at; k < r.values.size(); ++k) r.values[k] -= mean;
-  }
+    for (int x = 0; x < r.w; ++x) row[x] -= mean;
+  }, 16);
   return r;
 }
 
@@ -85,75 +94,93 @@ std::complex<double> correlate(const double* z, int w, double l) {
   return {c, -s};
 }
 
-// cos and sin of 2 pi p / l for every whole l in [2, w/2] and p < l, packed by l.
+// cos and sin of 2 pi p / l for every whole l in [2, w/2] and p < l, packed by l, each l's
+// run padded with zeros to a multiple of 8 (in single precision: the spectrum's sums are of
+// magnitudes, all positive, and come out within about 1e-7 of the literal double sums, tested
+// to 1e-6).
 struct RootTables {
   std::vector<std::size_t> offset;  // offset[l]: where wavelength l's p = 0 is
-  std::vector<double> cosine, sine;
+  std::vector<float> cosine, sine;
   explicit RootTables(int maxWavelength) : offset(std::size_t(maxWavelength) + 2, 0) {
-    for (int l = 2; l <= maxWavelength; ++l) offset[std::size_t(l) + 1] = offset[std::size_t(l)] + std::size_t(l);
-    cosine.resize(offset.back());
-    sine.resize(offset.back());
+    for (int l = 2; l <= maxWavelength; ++l) offset[std::size_t(l) + 1] = offset[std::size_t(l)] + (std::size_t(l) + 7) / 8 * 8;
+    cosine.assign(offset.back(), 0.f);
+    sine.assign(offset.back(), 0.f);
     parallelFor(std::size_t(maxWavelength) + 1, [&](std::size_t l) {
       if (l < 2) return;
       for (std::size_t p = 0; p < l; ++p) {
         const double a = 2 * std::numbers::pi * double(p) / double(l);
-        cosine[offset[l] + p] = std::cos(a);
-        sine[offset[l] + p] = std::sin(a);
+        cosine[offset[l] + p] = float(std::cos(a));
+        sine[offset[l] + p] = float(std::sin(a));
       }
     }, 16);
   }
 };
 
-// fold[p] = sum of z(x) over x = p mod l, for p < l.
-CUTAWAY_CLONES void foldRaster(const double* z, int w, int l, double* fold) {
-  std::copy(z, z + l, fold);
-  int x = l;
-  for (; x + l <= w; x += l)
-    for (int p = 0; p < l; ++p) fold[p] += z[x + p];
-  for (int p = 0; x + p < w; ++p) fold[p] += z[x + p];
-}
+// Readable floats a raster of w samples needs for foldedMagnitude() at every l <= w / 2: zeros
+// after the samples up to a whole number of periods and one vector more.
+int paddedLength(int w) { return w + w / 2 + 8; }
 
-// |sum_p fold[p] e^(-2 pi i p / l)| from the tables, in four interleaved partial sums (one
-// vector of 4 lanes; a fixed order: the same result on every machine and thread count).
-CUTAWAY_CLONES double foldMagnitude(const double* fold, const double* cs, const double* sn, int l) {
-  typedef double Lanes __attribute__((vector_size(32)));
-  Lanes c = {0, 0, 0, 0}, s = {0, 0, 0, 0};
-  int p = 0;
-  for (; p + 4 <= l; p += 4) {
-    Lanes f, a, b;
-    std::memcpy(&f, fold + p, sizeof f);
+// |sum_x z(x) e^(-2 pi i x / l)|, folded: z summed modulo l (fold[p] = z(p) + z(p + l) + ...,
+// in that order), eight bins at a time, each group correlated with l's tables as soon as it is
+// complete (no fold stored). z must be readable and zero from w to paddedLength(w); lanes past
+// l meet the tables' zeros. Eight interleaved partial sums in a fixed order: the same result
+// on every machine and thread count.
+CUTAWAY_CLONES double foldedMagnitude(const float* __restrict z, int w, int l, const float* __restrict cs, const float* __restrict sn) {
+  typedef float Lanes __attribute__((vector_size(32)));
+  const int periods = (w + l - 1) / l;
+  Lanes c = {0, 0, 0, 0, 0, 0, 0, 0}, s = {0, 0, 0, 0, 0, 0, 0, 0};
+  for (int p = 0; p < l; p += 8) {
+    Lanes bin, a, b;
+    std::memcpy(&bin, z + p, sizeof bin);
+    for (int k = 1; k < periods; ++k) {
+      Lanes v;
+      std::memcpy(&v, z + std::size_t(k) * std::size_t(l) + std::size_t(p), sizeof v);
+      bin += v;
+    }
     std::memcpy(&a, cs + p, sizeof a);
     std::memcpy(&b, sn + p, sizeof b);
-    c += f * a;
-    s += f * b;
+    c += bin * a;
+    s += bin * b;
   }
-  for (int k = 0; p < l; ++p, ++k) {
-    c[k] += fold[p] * cs[p];
-    s[k] += fold[p] * sn[p];
-  }
-  const double C = (c[0] + c[1]) + (c[2] + c[3]), S = (s[0] + s[1]) + (s[2] + s[3]);
+  double C = 0, S = 0;
+  for (int k = 0; k < 8; ++k) C += double(c[k]), S += double(s[k]);
   return std::sqrt(C * C + S * S);
 }
 
 // The magnitudes of rasters [first, last) at every whole wavelength, added to `out` raster by
-// raster: each raster folded modulo l, then the l-point correlation of the fold. Wavelength
-// by wavelength over the block, so that l's tables stay in cache while the block's rasters
-// pass (the tables of every l together are megabytes).
-void blockSpectrum(const Rasters& r, std::size_t first, std::size_t last, const RootTables& roots, std::vector<double>& fold, std::vector<double>& out) {
+// raster. Wavelength by wavelength over the block, so that l's tables stay in cache while the
+// block's rasters pass (the tables of every l together are megabytes).
+void blockSpectrum(const Rasters& r, std::size_t first, std::size_t last, const RootTables& roots, std::vector<float>& rows, std::vector<double>& out) {
+  const std::size_t stride = std::size_t(paddedLength(r.w));
+  rows.assign((last - first) * stride, 0.f);
+  for (std::size_t k = first; k < last; ++k)
+    std::transform(r.row(k), r.row(k) + r.w, rows.begin() + std::ptrdiff_t((k - first) * stride), [](double v) { return float(v); });
   for (int l = 2; l <= r.w / 2; ++l) {
-    const double* cs = roots.cosine.data() + roots.offset[std::size_t(l)];
-    const double* sn = roots.sine.data() + roots.offset[std::size_t(l)];
-    for (std::size_t k = first; k < last; ++k) {
-      foldRaster(r.row(k), r.w, l, fold.data());
-      out[std::size_t(l)] += foldMagnitude(fold.data(), cs, sn, l);
-    }
+    const float* cs = roots.cosine.data() + roots.offset[std::size_t(l)];
+    const float* sn = roots.sine.data() + roots.offset[std::size_t(l)];
+    for (std::size_t k = first; k < last; ++k) out[std::size_t(l)] += foldedMagnitude(rows.data() + (k - first) * stride, r.w, l, cs, sn);
   }
 }
 
 // The complex sum over rasters at wavelength l (its argument is the fundamental's phase).
 std::complex<double> summedCorrelation(const Rasters& r, double l) {
+  // correlate()'s cosines and sines, once for all rasters (the same values, the same sums).
+  std::vector<double> cs(std::size_t(r.w)), sn(std::size_t(r.w));
+  for (int x = 0; x < r.w; ++x) {
+    const double a = 2 * std::numbers::pi * x / l;
+    cs[std::size_t(x)] = std::cos(a);
+    sn[std::size_t(x)] = std::sin(a);
+  }
   std::complex<double> sum = 0;
-  for (std::size_t k = 0; k < r.rows(); ++k) sum += correlate(r.row(k), r.w, l);
+  for (std::size_t k = 0; k < r.rows(); ++k) {
+    const double* z = r.row(k);
+    double c = 0, s = 0;
+    for (int x = 0; x < r.w; ++x) {
+      c += z[x] * cs[std::size_t(x)];
+      s += z[x] * sn[std::size_t(x)];
+    }
+    sum += std::complex<double>(c, -s);
+  }
   return sum;
 }
 
@@ -275,8 +302,8 @@ std::vector<double> spectrumOf(const Rasters& r) {
   const std::size_t chunks = (r.rows() + kChunk - 1) / kChunk;
   std::vector<std::vector<double>> partial(chunks, std::vector<double>(std::size_t(maxL) + 1, 0.0));
   parallelFor(chunks, [&](std::size_t c) {
-    std::vector<double> fold(std::size_t(maxL) + 1);
-    blockSpectrum(r, c * kChunk, std::min(r.rows(), (c + 1) * kChunk), roots, fold, partial[c]);
+    std::vector<float> rows;
+    blockSpectrum(r, c * kChunk, std::min(r.rows(), (c + 1) * kChunk), roots, rows, partial[c]);
   });
   std::vector<double> out(std::size_t(maxL) + 1, 0.0);
   for (const auto& p : partial)
