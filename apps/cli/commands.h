@@ -65,9 +65,20 @@ struct RepeatPasteArgs {
   bool json = false;
 };
 
+struct RepeatStraightenArgs {
+  std::string source;
+  std::string stroke;  ///< x0,y0,x1,y1,...: pixels of the item window framing the aligned source
+  std::string axis = "x";
+  int pixels = 1024;
+  bool noAlign = false;
+  std::string out;
+  bool json = false;
+};
+
 int runInfo(const InfoArgs& args);
 int runRepeatAnalyze(const RepeatAnalyzeArgs& args);
 int runRepeatPaste(const RepeatPasteArgs& args);
+int runRepeatStraighten(const RepeatStraightenArgs& args);
 int runCut(const CutArgs& args);
 int runRun(const RunArgs& args);
 int runRender(const RenderArgs& args);

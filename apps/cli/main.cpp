@@ -80,6 +80,15 @@ int main(int argc, char** argv) {
   pasteCmd->add_flag("--step1-only", pasteArgs.step1Only, "ARAP step 1 only: parts may scale as they bend");
   pasteCmd->add_option("--out", pasteArgs.out, "output file: .ply .obj .glb .stl for a mesh source, .ply for a point cloud")->required();
   pasteCmd->add_flag("--json", pasteArgs.json, "print one JSON object on stdout");
+  cli::RepeatStraightenArgs straightenArgs;
+  auto* straightenCmd = repeatCmd->add_subcommand("straighten", "Straighten a bent source along a stroke on its central axis (the paper's Figure 2)");
+  straightenCmd->add_option("SOURCE", straightenArgs.source, "mesh (.obj .ply .stl .glb .gltf) or point cloud (.ply)")->required();
+  straightenCmd->add_option("--stroke", straightenArgs.stroke, "x0,y0,x1,y1,...: the stroke, pixels of the item window framing the aligned source")->required();
+  straightenCmd->add_option("--axis", straightenArgs.axis, "x|y: the source's main axis after alignment (the window it is seen in)")->capture_default_str();
+  straightenCmd->add_option("--pixels", straightenArgs.pixels, "item window size along its longer side")->capture_default_str();
+  straightenCmd->add_flag("--no-align", straightenArgs.noAlign, "keep the source as it is (no PCA alignment)");
+  straightenCmd->add_option("--out", straightenArgs.out, "output file: .ply .obj .glb .stl for a mesh source, .ply for a point cloud")->required();
+  straightenCmd->add_flag("--json", straightenArgs.json, "print one JSON object on stdout");
 
   try {
     app.parse(argc, argv);
@@ -97,6 +106,7 @@ int main(int argc, char** argv) {
     if (*cutCmd) return cli::runCut(cut);
     if (*analyzeCmd) return cli::runRepeatAnalyze(analyze);
     if (*pasteCmd) return cli::runRepeatPaste(pasteArgs);
+    if (*straightenCmd) return cli::runRepeatStraighten(straightenArgs);
   } catch (const Error& e) {
     std::fprintf(stderr, "cutaway: error: %s\n", e.what());
     return exitCodeFor(e.code());

@@ -1,8 +1,10 @@
-// cutaway repeat analyze / paste: copy-paste of geometry with repetitive patterns (the
-// copy-paste paper). analyze finds the repeated elements of a source in its item window;
-// paste lays the source along two handles with as many whole elements as fit.
+// cutaway repeat analyze / paste / straighten: copy-paste of geometry with repetitive patterns
+// (the copy-paste paper). analyze finds the repeated elements of a source in its item window;
+// paste lays the source along two handles with as many whole elements as fit; straighten
+// unbends a source along a stroke on its central axis.
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -12,6 +14,7 @@
 #include "cutaway/io/mesh_io.h"
 #include "cutaway/repeat/paste.h"
 #include "cutaway/repeat/source.h"
+#include "cutaway/repeat/straighten.h"
 #include "cutaway/timing.h"
 
 namespace cutaway::cli {
@@ -33,6 +36,25 @@ geometry::Box2 parseRoi(const std::string& s) {
   b.extend(Vec2(v[2], v[3]));
   if (!(b.hi.x() > b.lo.x() && b.hi.y() > b.lo.y())) throw Error(ErrorCode::InvalidArgument, "--roi '" + s + "' is an empty rectangle");
   return b;
+}
+
+// x0,y0,x1,y1,...: pairs of numbers (NaN is read as such and refused by straighten()).
+geometry::Stroke parseStroke(const std::string& s) {
+  std::vector<double> v;
+  const char* p = s.c_str();
+  while (*p) {
+    char* end = nullptr;
+    const double x = std::strtod(p, &end);
+    if (end == p) throw Error(ErrorCode::InvalidStroke, "--stroke must be x0,y0,x1,y1,... (pixels), got '" + s + "'");
+    v.push_back(x);
+    p = end;
+    if (*p == ',') ++p;
+    else if (*p) throw Error(ErrorCode::InvalidStroke, "--stroke must be x0,y0,x1,y1,... (pixels), got '" + s + "'");
+  }
+  if (v.size() % 2 != 0) throw Error(ErrorCode::InvalidStroke, "--stroke has an odd count of numbers (" + std::to_string(v.size()) + "): pairs x,y expected");
+  std::vector<Vec2> points;
+  for (std::size_t i = 0; i + 1 < v.size(); i += 2) points.emplace_back(v[i], v[i + 1]);
+  return geometry::Stroke(std::move(points));
 }
 
 std::string lowerExtension(const std::string& path) {
@@ -130,6 +152,43 @@ int runRepeatPaste(const RepeatPasteArgs& args) {
   } else {
     std::printf("pasted %s: %d repetitions (stretched %+.1f%%), scale %.4g, %zu points, %zu triangles, %.1f ms\nwrote %s\n", args.source.c_str(),
                 r.repetitions, 100 * r.stretch, r.scale, r.mesh.positions.size(), r.mesh.triangles.size(), r.ms, args.out.c_str());
+  }
+  return 0;
+}
+
+int runRepeatStraighten(const RepeatStraightenArgs& args) {
+  const auto t0 = Clock::now();
+  const std::string ext = lowerExtension(args.out);
+  if (ext != ".ply" && ext != ".obj" && ext != ".glb" && ext != ".stl")
+    throw Error(ErrorCode::InvalidArgument, "--out must end in .ply, .obj, .glb or .stl, got '" + args.out + "'");
+  const repeat::Axis axis = parseAxis(args.axis);
+  if (args.pixels < 64 || args.pixels > 8192) throw Error(ErrorCode::InvalidArgument, "--pixels must be in [64, 8192], got " + std::to_string(args.pixels));
+  const geometry::Stroke stroke = parseStroke(args.stroke);
+  geometry::Mesh source = repeat::loadSource(args.source);
+  if (source.triangles.empty() && ext != ".ply")
+    throw Error(ErrorCode::InvalidArgument, "--out '" + args.out + "': the source is a point cloud; write it as .ply (points, colors, normals)");
+  // The window the stroke was drawn in: the item window framing the aligned source, as analyze's.
+  if (!args.noAlign) repeat::applyAlignment(source, repeat::pcaAlignment(source, axis));
+  const geometry::Camera camera = repeat::itemCamera(source.bounds(), args.pixels);
+  const auto t1 = Clock::now();
+  const repeat::StraightenResult r = repeat::straighten(source, camera, stroke);
+  const double straightenMs = msSince(t1);
+  io::saveMesh(args.out, {io::MeshPart{"straightened", &r.source, Color{0.75f, 0.62f, 0.45f, 1}}});
+  const char* axisName = r.axis == repeat::Axis::X ? "x" : "y";
+  if (args.json) {
+    std::cout << nlohmann::json{{"axis", axisName},
+                                {"stroke_length_px", r.strokeLength},
+                                {"constrained_vertices", r.constrainedVertices},
+                                {"mesh_vertices", r.meshVertices},
+                                {"points", r.source.positions.size()},
+                                {"image", {camera.width, camera.height}},
+                                {"outputs", {args.out}},
+                                {"ms", {{"straighten", straightenMs}, {"total", msSince(t0)}}}}
+                     .dump()
+              << "\n";
+  } else {
+    std::printf("straightened %s along %s: a %.1f-pixel stroke, %d of %zu mesh vertices pinned, %.1f ms\nwrote %s\n", args.source.c_str(), axisName,
+                r.strokeLength, r.constrainedVertices, r.meshVertices, straightenMs, args.out.c_str());
   }
   return 0;
 }

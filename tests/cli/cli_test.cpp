@@ -240,6 +240,48 @@ TEST(Cli, RunExportsThePaintedParticles) {
   EXPECT_FALSE(std::filesystem::exists(dir / "out2" / "plain.png"));
 }
 
+// cutaway repeat straighten: a bent fence straightened by a stroke along its arc (pixels of the
+// item window framing the aligned fence) is found to repeat 8 times; a stroke that misses it, a
+// stroke of one point and a stroke with NaN exit 2 and write nothing.
+TEST(Cli, RepeatStraightensABentFence) {
+  fixtures::TempDir dir;
+  fixtures::FenceSpec spec;
+  spec.pickets = 8;
+  const double radius = 5.0;
+  const geometry::Mesh bent = fixtures::bendFence(fixtures::makeFence(spec), spec, radius);
+  io::saveMesh(dir.path() / "bent.ply", {io::MeshPart{"fence", &bent}});
+  // The stroke in the item window of the fence as it is (--no-align: the window is easy to
+  // predict here): its bounds, 1024 pixels along x.
+  const geometry::Box3 b = bent.bounds();
+  const double scale = 1024 / (1.1 * b.size().x());
+  std::string stroke;
+  for (int i = 0; i <= 30; ++i) {
+    const Vec3 p = fixtures::bendFencePoint(Vec3(-0.2 + 7.9 * i / 30, 0.5 * spec.height, 0), spec, radius);
+    const double x = 512 + scale * (p.x() - b.center().x()), y = 0.5 * std::round(1024 * b.size().y() / b.size().x()) - scale * (p.y() - b.center().y());
+    stroke += (i ? "," : "") + std::to_string(x) + "," + std::to_string(y);
+  }
+  auto r = runCli("repeat straighten " + q(dir.path() / "bent.ply") + " --no-align --stroke " + stroke + " --out " + q(dir.path() / "straight.ply") + " --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["axis"], "x");
+  EXPECT_GT(j["constrained_vertices"].get<int>(), 10);
+  EXPECT_GT(j["mesh_vertices"].get<int>(), j["constrained_vertices"].get<int>());
+  EXPECT_NEAR(j["stroke_length_px"].get<double>(), 829, 10);  // 7.9 units along the arc at 105 pixels a unit
+  EXPECT_TRUE(j["ms"].contains("straighten"));
+  auto a = runCli("repeat analyze " + q(dir.path() / "straight.ply") + " --json");
+  ASSERT_EQ(a.code, 0) << a.out;
+  EXPECT_EQ(nlohmann::json::parse(a.out)["elements"].get<int>(), 8);
+  auto bentAnalysis = runCli("repeat analyze " + q(dir.path() / "bent.ply") + " --json");
+  EXPECT_EQ(bentAnalysis.code, 2) << "the bent fence does not repeat along x: " << bentAnalysis.out;
+
+  for (const std::string& bad : {std::string("3,3,3,400"), std::string("500,200"), std::string("500,nan,600,200"), std::string("1,2,3")}) {
+    auto e = runCli("repeat straighten " + q(dir.path() / "bent.ply") + " --no-align --stroke " + bad + " --out " + q(dir.path() / "bad.ply"));
+    EXPECT_EQ(e.code, 2) << bad << ": " << e.out;
+    EXPECT_NE(e.out.find("stroke"), std::string::npos) << e.out;
+    EXPECT_FALSE(std::filesystem::exists(dir.path() / "bad.ply"));
+  }
+}
+
 // cutaway repeat: analyze a fence (with and without a region of interest), paste it along
 // handles; a part that does not repeat, bad handles and a point cloud written as glb exit 2
 // and write nothing.

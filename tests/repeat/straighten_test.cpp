@@ -32,21 +32,8 @@ fixtures::FenceSpec fenceSpec() {
   return s;
 }
 
-// The fence's middle: x along it, y at half height.
-double fenceMidX(const fixtures::FenceSpec& s) { return 0.5 * ((s.pickets - 1) * s.pitch + s.picketWidth); }
-
-// Bends the fence in its own plane (the item window's screen plane) along an arc of `radius`:
-// the line y = height / 2 becomes the arc, x its arc length, y - height / 2 the distance
-// outward from the arc's center (below the fence).
-Vec3 bendPoint(const Vec3& p, const fixtures::FenceSpec& s, double radius) {
-  const double u = p.x() - fenceMidX(s), v = p.y() - 0.5 * s.height, a = u / radius;
-  return Vec3(fenceMidX(s) + (radius + v) * std::sin(a), 0.5 * s.height - radius + (radius + v) * std::cos(a), p.z());
-}
-
-geometry::Mesh bend(geometry::Mesh m, const fixtures::FenceSpec& s, double radius) {
-  for (Vec3& p : m.positions) p = bendPoint(p, s, radius);
-  return m;
-}
+Vec3 bendPoint(const Vec3& p, const fixtures::FenceSpec& s, double radius) { return fixtures::bendFencePoint(p, s, radius); }
+geometry::Mesh bend(const geometry::Mesh& m, const fixtures::FenceSpec& s, double radius) { return fixtures::bendFence(m, s, radius); }
 
 // The stroke along the bent fence's middle arc, in pixels of `camera`, from one end to the other.
 geometry::Stroke strokeAlongArc(const geometry::Camera& camera, const fixtures::FenceSpec& s, double radius, int points = 40) {
