@@ -377,6 +377,15 @@ void StudioApp::setViewSize(int width, int height) {
   ++mViewVersion;
 }
 
+void StudioApp::setCamera(const geometry::Camera& camera) {
+  mAnimation.stop();
+  const int width = mCamera.width, height = mCamera.height;
+  mCamera = camera;
+  mCamera.width = width;
+  mCamera.height = height;
+  ++mViewVersion;
+}
+
 void StudioApp::frame() {
   mAnimation.stop();
   const geometry::Box3 box = displayModel().bounds();

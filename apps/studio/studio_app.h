@@ -135,6 +135,9 @@ class StudioApp {
   geometry::Camera& camera() { return mCamera; }
   const geometry::Camera& camera() const { return mCamera; }
   void setViewSize(int width, int height);
+  /// Sets the view at once (stopping any animation), as a tool's own view does (the Copy-paste
+  /// tool's item view); the view size stays the window's. Counts as a view move (viewVersion()).
+  void setCamera(const geometry::Camera& camera);
   /// Fits the shown model in the view (key F).
   void frame();
   /// The automatic rotation: animates the view to `to` over `seconds` (eased).

@@ -3,6 +3,7 @@
 #include "cutaway/repeat/repeat_operations.h"
 
 #include <memory>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -26,6 +27,44 @@ Axis axisParameter(const model::Params& p) {
   p.fail("axis", "must be \"x\" or \"y\", got \"" + a + "\"");
 }
 
+// The source's region of interest: the whole surface, or what `roi_polygon` (pixels of
+// `roi_camera`, else of the operation's camera) lassoes (selectRegion()).
+geometry::Mesh roiOf(const geometry::Mesh& surface, const model::Operation& op, const model::Params& p) {
+  if (!op.params.contains("roi_polygon")) {
+    if (op.params.contains("roi_camera")) p.fail("roi_camera", "is given without 'roi_polygon'");
+    return surface;
+  }
+  const nlohmann::json& poly = op.params.at("roi_polygon");
+  if (!poly.is_array() || poly.size() < 3) p.fail("roi_polygon", "must be at least 3 points [[x, y], ...] (pixels), got " + poly.dump().substr(0, 80));
+  std::vector<Vec2> polygon;
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const nlohmann::json& q = poly[i];
+    if (!q.is_array() || q.size() != 2 || !q[0].is_number() || !q[1].is_number())
+      p.fail("roi_polygon", "point " + std::to_string(i) + " must be [x, y] (pixels), got " + q.dump().substr(0, 40));
+    polygon.emplace_back(q[0].get<double>(), q[1].get<double>());
+  }
+  geometry::Camera camera;
+  if (op.params.contains("roi_camera")) {
+    try {
+      camera = op.params.at("roi_camera").get<geometry::Camera>();
+      camera.validate();
+    } catch (const Error& e) {
+      p.fail("roi_camera", std::string("is not a camera: ") + e.what());
+    } catch (const nlohmann::json::exception& e) {
+      p.fail("roi_camera", std::string("is not a camera: ") + e.what());
+    }
+  } else if (op.camera) {
+    camera = *op.camera;
+  } else {
+    p.fail("roi_polygon", "needs a camera: 'roi_camera' or the operation's camera");
+  }
+  try {
+    return selectRegion(surface, camera, polygon);
+  } catch (const Error& e) {
+    p.fail("roi_polygon", std::string("is refused: ") + e.what());
+  }
+}
+
 void repeatPaste(model::Model& model, const model::Operation& op, const model::OperationContext& ctx) {
   const auto start = Clock::now();
   model::Params p(op.params);
@@ -35,7 +74,7 @@ void repeatPaste(model::Model& model, const model::Operation& op, const model::O
   const Handles handles = handlesFromJson(op.params.at("handles"), "parameter 'handles'");
   const Axis axis = axisParameter(p);
 
-  geometry::Mesh source = *from.surface;
+  geometry::Mesh source = roiOf(*from.surface, op, p);
   Alignment alignment;
   if (p.boolean("align", true)) alignment = pcaAlignment(source, axis);
   applyAlignment(source, alignment);

@@ -153,20 +153,23 @@ geometry::Camera itemCamera(const geometry::Box3& bounds, int pixels) {
   return c;
 }
 
-geometry::Mesh selectRegion(const geometry::Mesh& source, const geometry::Camera& camera, const geometry::Box2& pixels) {
-  if (pixels.empty() || !(pixels.hi - pixels.lo).allFinite()) throw Error(ErrorCode::InvalidArgument, "the region of interest is an empty rectangle");
+namespace {
+
+// The points of `source` that `inside` keeps (by index), and the triangles all of whose
+// vertices it keeps; `empty` is the message when it keeps none.
+template <class Inside>
+geometry::Mesh keepPoints(const geometry::Mesh& source, Inside inside, const std::string& empty) {
   std::vector<std::uint32_t> remap(source.positions.size(), UINT32_MAX);
   geometry::Mesh out;
   for (std::size_t i = 0; i < source.positions.size(); ++i) {
-    const Vec3 s = camera.project(source.positions[i]);
-    if (!(s.x() >= pixels.lo.x() && s.x() <= pixels.hi.x() && s.y() >= pixels.lo.y() && s.y() <= pixels.hi.y())) continue;
+    if (!inside(source.positions[i])) continue;
     remap[i] = std::uint32_t(out.positions.size());
     out.positions.push_back(source.positions[i]);
     if (!source.normals.empty()) out.normals.push_back(source.normals[i]);
     if (!source.colors.empty()) out.colors.push_back(source.colors[i]);
     if (!source.uvs.empty()) out.uvs.push_back(source.uvs[i]);
   }
-  if (out.positions.empty()) throw Error(ErrorCode::InvalidArgument, "the region of interest holds no point of the source");
+  if (out.positions.empty()) throw Error(ErrorCode::InvalidArgument, empty);
   for (std::size_t t = 0; t < source.triangles.size(); ++t) {
     const Tri& tri = source.triangles[t];
     if (remap[tri[0]] == UINT32_MAX || remap[tri[1]] == UINT32_MAX || remap[tri[2]] == UINT32_MAX) continue;
@@ -175,6 +178,50 @@ geometry::Mesh selectRegion(const geometry::Mesh& source, const geometry::Camera
   }
   if (!source.groups.empty()) out.groupNames = source.groupNames;
   return out;
+}
+
+}  // namespace
+
+geometry::Mesh selectRegion(const geometry::Mesh& source, const geometry::Camera& camera, const geometry::Box2& pixels) {
+  if (pixels.empty() || !(pixels.hi - pixels.lo).allFinite()) throw Error(ErrorCode::InvalidArgument, "the region of interest is an empty rectangle");
+  return keepPoints(
+      source,
+      [&](const Vec3& x) {
+        const Vec3 s = camera.project(x);
+        return s.x() >= pixels.lo.x() && s.x() <= pixels.hi.x() && s.y() >= pixels.lo.y() && s.y() <= pixels.hi.y();
+      },
+      "the region of interest holds no point of the source");
+}
+
+geometry::Mesh selectRegion(const geometry::Mesh& source, const geometry::Camera& camera, const std::vector<Vec2>& polygon) {
+  const std::size_t n = polygon.size();
+  if (n < 3) throw Error(ErrorCode::InvalidArgument, "the region of interest polygon needs at least 3 points, got " + std::to_string(n));
+  double area2 = 0;
+  geometry::Box2 box;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!polygon[i].allFinite()) throw Error(ErrorCode::InvalidArgument, "the region of interest polygon's point " + std::to_string(i) + " is not finite");
+    const Vec2 &a = polygon[i], &b = polygon[(i + 1) % n];
+    area2 += a.x() * b.y() - b.x() * a.y();
+    box.extend(a);
+  }
+  if (!(std::abs(area2) > 1e-9)) throw Error(ErrorCode::InvalidArgument, "the region of interest polygon (" + std::to_string(n) + " points) encloses no area");
+  const geometry::CameraProjector projector(camera);
+  return keepPoints(
+      source,
+      [&](const Vec3& x) {
+        double w = 0;
+        const Vec3 s = projector.project(x, &w);
+        if (!(w > 0)) return false;  // behind the eye: not rendered
+        const double px = s.x(), py = s.y();
+        if (!(px >= box.lo.x() && px <= box.hi.x() && py >= box.lo.y() && py <= box.hi.y())) return false;
+        bool in = false;  // even-odd: a ray toward +x crosses the edges an odd number of times
+        for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
+          const Vec2 &a = polygon[i], &b = polygon[j];
+          if ((a.y() > py) != (b.y() > py) && px < a.x() + (py - a.y()) * (b.x() - a.x()) / (b.y() - a.y())) in = !in;
+        }
+        return in;
+      },
+      "the region of interest (a lasso of " + std::to_string(n) + " points) holds no point of the source: draw it around the part to copy");
 }
 
 ElementSplit wholeSource(const geometry::Mesh& source, Axis axis) {

@@ -152,3 +152,85 @@ TEST(RepeatPasteOperation, RefusesBadInputAndLeavesTheModelAsItWas) {
     EXPECT_EQ(s.model.digest(), digest);
   }
 }
+
+// The ROI lassoed in the main view (`roi_polygon`, pixels of `roi_camera` or of the operation's
+// camera): only the lassoed pickets are aligned, analyzed and pasted; the Document keeps the
+// lasso, so replay gives the same region; bad polygons and cameras are refused.
+TEST(RepeatPasteOperation, PastesOnlyTheLassoedPart) {
+  FenceScene s;
+  // A loop around the first four pickets (x in [0, 3.5]); the rails reach beyond it.
+  nlohmann::json polygon = nlohmann::json::array();
+  for (int i = 0; i < 40; ++i) {
+    const double t = 2 * 3.14159265358979 * i / 40;
+    const Vec2 q = s.pixel(Vec3(1.75 + 2.5 * std::cos(t), 1.5 + 2.6 * std::sin(t), 0));
+    polygon.push_back({q.x(), q.y()});
+  }
+  model::Operation op = pasteOp(s, straightHandles(8.1, 3.0), false);
+  op.params["roi_polygon"] = polygon;
+  op.camera = s.camera;  // no stroke: the lasso's camera is the operation's
+  model::Model m = s.model;
+  nlohmann::json report;
+  model::OperationContext ctx;
+  ctx.report = &report;
+  model::applyOperation(m, op, ctx);
+  EXPECT_EQ(report["repetitions"].get<int>(), 1);
+  EXPECT_NEAR(report["scale"].get<double>(), 1.0, 0.02) << "the pickets' height: nothing taller was lassoed";
+  const geometry::Box3 b = m.region("long-fence").surface->bounds();
+  EXPECT_NEAR(b.size().x(), 8.1, 0.1) << "the four pickets stretched along the path";
+
+  // With the stroke over the four pickets, drawn in another view: roi_camera keeps the lasso's.
+  geometry::Camera side = s.camera;
+  side.eye = Vec3(1.75, 2, 12);
+  side.target = Vec3(1.75, 1.5, 0);
+  std::vector<Vec2> over;
+  for (int i = 0; i <= 30; ++i) over.push_back(side.project(Vec3(-0.2 + 3.9 * i / 30.0, 1.5 + 0.05 * std::sin(i), 0)).head<2>());
+  model::Operation analyzed = pasteOp(s, straightHandles(8.1, 3.0), false);
+  analyzed.params["roi_polygon"] = polygon;
+  analyzed.params["roi_camera"] = s.camera;
+  analyzed.strokes.push_back(geometry::Stroke(over));
+  analyzed.camera = side;
+  model::Model m2 = s.model;
+  model::applyOperation(m2, analyzed, ctx);
+  EXPECT_EQ(report["elements"].get<int>(), 4) << report.dump();
+  EXPECT_NEAR(report["element_length"].get<double>(), 1.0, 0.02) << report.dump();
+  EXPECT_EQ(report["repetitions"].get<int>(), 8);
+
+  // In a Document: saved, loaded, replayed to the same region.
+  fixtures::TempDir dir;
+  io::saveMesh(dir.path() / "fence.ply", {io::MeshPart{"fence", s.model.region("fence").surface.get()}});
+  model::Document doc;
+  doc.operations.push_back(model::Operation{"import_mesh", {}, std::nullopt, {{"path", (dir.path() / "fence.ply").string()}, {"name", "fence"}}});
+  model::History history(doc);
+  history.apply(analyzed);
+  const model::Document back = model::Document::fromJson(history.document().toJson());
+  EXPECT_EQ(model::replay(back).digest(), history.model().digest());
+
+  // Refused, the model unchanged.
+  const auto digest = s.model.digest();
+  auto with = [&](const nlohmann::json& roi, bool camera = true) {
+    model::Operation bad = pasteOp(s, straightHandles(8.1, 3.0), false);
+    bad.params["roi_polygon"] = roi;
+    if (camera) bad.camera = s.camera;
+    return bad;
+  };
+  model::Operation cameraAlone = pasteOp(s, straightHandles(8.1, 3.0), false);
+  cameraAlone.params["roi_camera"] = s.camera;
+  model::Operation badCamera = with(polygon);
+  badCamera.params["roi_camera"] = {{"width", -3}};
+  const std::vector<model::Operation> bad{
+      with(nlohmann::json::array({{1, 1}, {20, 1}})),                        // too few points
+      with(nlohmann::json::array({{1, 1}, {20, 1}, {20, 20}, {1, 20}})),     // around nothing
+      with(nlohmann::json::array({{1, 1}, {"x", 1}, {20, 20}})),             // not a number
+      with(polygon, false),                                                  // no camera
+      cameraAlone, badCamera};
+  for (const model::Operation& o : bad) {
+    try {
+      model::applyOperation(s.model, o);
+      ADD_FAILURE() << "accepted " << o.params.dump().substr(0, 200);
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ErrorCode::InvalidArgument);
+      EXPECT_NE(std::string(e.what()).find("roi_"), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(s.model.digest(), digest);
+  }
+}

@@ -191,3 +191,54 @@ TEST(RepeatSource, PcaKeepsAnUprightSourceUpright) {
   EXPECT_GT(a.rotation(1, 1), 0.99);
   EXPECT_GT(a.rotation(2, 2), 0.99);
 }
+
+// The lasso (the paper's selection tool, Figure 3): what is rendered inside a free-form closed
+// stroke, concave or wobbly, is the region of interest; triangles only with all three vertices
+// inside; a lasso around nothing, too few points or no area is refused.
+TEST(RepeatSource, ALassoKeepsWhatIsRenderedInsideIt) {
+  fixtures::FenceSpec spec;
+  spec.pickets = 6;
+  const geometry::Mesh fence = fixtures::makeFence(spec);
+  geometry::Camera cam;  // the main view: perspective, from the front and a little above
+  cam.eye = Vec3(2.75, 5, 14);
+  cam.target = Vec3(2.75, 1.5, 0);
+  cam.width = 800;
+  cam.height = 600;
+  auto pixel = [&](double x, double y) { return Vec2(cam.project(Vec3(x, y, 0)).head<2>()); };
+  const std::size_t perBox = geometry::makeBox(Vec3::Ones()).triangles.size();
+  // A wobbly loop around the first three pickets (x in [0, 2.5]), not the rails' far ends.
+  std::vector<Vec2> lasso;
+  for (int i = 0; i < 48; ++i) {
+    const double t = 2 * 3.14159265358979 * i / 48;
+    lasso.push_back(pixel(1.25 + 2.0 * std::cos(t) + 0.05 * std::sin(7 * t), 1.5 + 2.6 * std::sin(t)));
+  }
+  const geometry::Mesh three = selectRegion(fence, cam, lasso);
+  // Three whole pickets and the rails' end faces on the lasso's side (their far ends are out).
+  EXPECT_EQ(three.triangles.size(), 3 * perBox + 4);
+  for (const Vec3& p : three.positions) EXPECT_LT(p.x(), 3.0 - 0.2);
+  for (const Tri& t : three.triangles)
+    for (std::uint32_t v : t) EXPECT_LT(v, three.positions.size());
+
+  // Concave: an arch over pickets 0 and 2 whose notch from below leaves picket 1 out.
+  const std::vector<Vec2> arch{pixel(-0.3, -0.3), pixel(0.75, -0.3), pixel(0.75, 3.2), pixel(1.75, 3.2),
+                               pixel(1.75, -0.3), pixel(2.8, -0.3), pixel(2.8, 3.4), pixel(-0.3, 3.4)};
+  const geometry::Mesh two = selectRegion(fence, cam, arch);
+  EXPECT_EQ(two.triangles.size(), 2 * perBox + 4);
+  for (const Vec3& p : two.positions) EXPECT_FALSE(p.x() > 0.9 && p.x() < 1.6) << "picket 1 lies in the notch";
+
+  // Refused: around nothing, too few points, no area, not finite, everything behind the eye.
+  EXPECT_THROW(selectRegion(fence, cam, std::vector<Vec2>{Vec2(1, 1), Vec2(20, 1), Vec2(20, 20), Vec2(1, 20)}), Error);
+  EXPECT_THROW(selectRegion(fence, cam, std::vector<Vec2>{Vec2(1, 1), Vec2(20, 1)}), Error);
+  EXPECT_THROW(selectRegion(fence, cam, std::vector<Vec2>{Vec2(1, 1), Vec2(20, 1), Vec2(40, 1)}), Error);
+  EXPECT_THROW(selectRegion(fence, cam, std::vector<Vec2>{Vec2(1, 1), Vec2(NAN, 1), Vec2(40, 30)}), Error);
+  geometry::Camera away = cam;
+  away.target = Vec3(2.75, 5, 30);
+  const std::vector<Vec2> screen{Vec2(0, 0), Vec2(800, 0), Vec2(800, 600), Vec2(0, 600)};
+  EXPECT_THROW(selectRegion(fence, away, screen), Error) << "nothing rendered: the fence is behind the eye";
+  try {
+    selectRegion(fence, cam, std::vector<Vec2>{Vec2(1, 1), Vec2(20, 1), Vec2(20, 20), Vec2(1, 20)});
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::InvalidArgument);
+    EXPECT_NE(std::string(e.what()).find("holds no point"), std::string::npos) << e.what();
+  }
+}

@@ -37,6 +37,15 @@ struct CopyPasteToolTest : fixtures::StudioToolTest {
     }
     fixtures::drawStroke(app, pts);
   }
+  // A wobbly loop (the lasso) around the world rectangle's ellipse on the fence's plane z = 0.
+  void lassoAround(Vec2 center, Vec2 radii, int n = 60) {
+    std::vector<Vec2> pts;
+    for (int i = 0; i <= n + 3; ++i) {  // a little past the start, as a hand closes a loop
+      const double t = 2 * 3.14159265358979 * i / n;
+      pts.push_back(pixel(Vec3(center.x() + radii.x() * std::cos(t) + 0.04 * std::sin(9 * t), center.y() + radii.y() * std::sin(t), 0)));
+    }
+    fixtures::drawStroke(app, pts);
+  }
   std::size_t lines() {
     Overlay o;
     app.tool().overlay(app, o);
@@ -97,6 +106,90 @@ TEST_F(CopyPasteToolTest, APathInTheSkyIsRefusedAndChangesNothing) {
   EXPECT_FALSE(app.errorMessage().empty());
   EXPECT_EQ(app.model().digest(), digest);
   EXPECT_EQ(&app.displayModel(), &app.model());
+}
+
+// The paper's flow (Figures 3 to 5): a lasso around four of the six pickets keeps only them;
+// the item view shows them alone, framed by their own camera; a stroke there finds their four
+// elements; Backspace brings the scene's camera back bit for bit; the path, the height and
+// Enter add one repeat_paste holding the lasso, which replays (also after a save and a load).
+TEST_F(CopyPasteToolTest, ALassoChoosesThePartTheItemViewShowsItAndThePasteKeepsIt) {
+  const geometry::Camera scene = app.camera();
+  lassoAround(Vec2(1.75, 1.5), Vec2(2.5, 2.6));
+  ASSERT_TRUE(app.errorMessage().empty()) << app.errorMessage();
+  // The item view: the lassoed part alone, another camera (orthographic, facing the part).
+  ASSERT_NE(&app.displayModel(), &app.model());
+  ASSERT_EQ(app.displayModel().size(), 1u);
+  const geometry::Mesh& part = *app.displayModel().regions()[0].surface;
+  const std::size_t perPicket = fixtures::boxAt(Vec3::Zero(), Vec3::Ones()).triangles.size();
+  EXPECT_EQ(part.triangleCount(), 4 * perPicket + 4) << "four whole pickets and the rails' two end faces at the lasso's side";
+  for (const Vec3& p : part.positions) EXPECT_LT(p.x(), 3.9) << "nothing beyond the fourth picket";
+  EXPECT_FALSE(app.camera() == scene);
+  EXPECT_EQ(app.camera().projection, geometry::Projection::Orthographic);
+  EXPECT_EQ(app.camera().width, scene.width);
+  for (const Vec3& p : part.positions) {  // framed: the whole part inside the view
+    const Vec3 q = app.camera().project(p);
+    EXPECT_TRUE(q.x() > 0 && q.x() < scene.width && q.y() > 0 && q.y() < scene.height);
+  }
+  EXPECT_NE(app.statusLine().find("repeated part"), std::string::npos) << app.statusLine();
+
+  // The stroke over the repeated part, in the item view: the four elements.
+  strokeThrough(Vec3(-0.2, 1.5, 0), Vec3(3.7, 1.5, 0));
+  ASSERT_TRUE(app.errorMessage().empty()) << app.errorMessage();
+  EXPECT_EQ(lines(), 4u) << "four elements in alternating colors";
+  // Backspace: the scene again, its camera exactly as it was.
+  ASSERT_TRUE(app.command("scene_view"));
+  EXPECT_TRUE(app.camera() == scene) << "the scene's camera comes back bit for bit";
+  EXPECT_EQ(&app.displayModel(), &app.model());
+
+  strokeThrough(Vec3(-1, 0, 4), Vec3(9, 0, 3), 0.0);
+  strokeThrough(Vec3(-1, 0, 4), Vec3(-1, 3.0, 4), 0.0);
+  ASSERT_TRUE(app.errorMessage().empty()) << app.errorMessage();
+  ASSERT_EQ(app.displayModel().size(), 2u) << "the copy is previewed";
+  const std::size_t pastedTriangles = app.displayModel().regions()[1].surface->triangleCount();
+  ASSERT_TRUE(app.command("apply_paste"));
+  ASSERT_TRUE(app.errorMessage().empty()) << app.errorMessage();
+  const model::Operation& op = app.document().operations.back();
+  EXPECT_EQ(op.type, "repeat_paste");
+  EXPECT_TRUE(op.params.contains("roi_polygon"));
+  EXPECT_TRUE(op.params.contains("roi_camera"));
+  ASSERT_EQ(op.strokes.size(), 1u);
+  ASSERT_EQ(app.model().size(), 2u);
+  EXPECT_EQ(app.model().regions()[1].surface->triangleCount(), pastedTriangles) << "the region is the preview";
+  expectReplays();
+  const model::Document back = model::Document::fromJson(app.document().toJson());
+  EXPECT_EQ(model::replay(back).digest(), app.model().digest()) << "the Document round trip replays to the same region";
+  EXPECT_TRUE(app.camera() == scene);
+}
+
+// Backspace before any stroke in the item view drops the lasso; Esc in the item view starts
+// over; both bring the scene's camera back. A whole region (A) shows in the item view too.
+TEST_F(CopyPasteToolTest, LeavingTheItemViewRestoresTheSceneCamera) {
+  const geometry::Camera scene = app.camera();
+  lassoAround(Vec2(1.75, 1.5), Vec2(2.5, 2.6));
+  ASSERT_FALSE(app.camera() == scene);
+  app.cancel();
+  EXPECT_TRUE(app.camera() == scene);
+  EXPECT_EQ(&app.displayModel(), &app.model());
+  ASSERT_TRUE(app.command("whole_region"));
+  ASSERT_EQ(app.displayModel().size(), 1u);
+  EXPECT_EQ(app.displayModel().regions()[0].surface->triangleCount(), app.model().regions()[0].surface->triangleCount());
+  ASSERT_TRUE(app.command("scene_view"));
+  EXPECT_TRUE(app.camera() == scene);
+  EXPECT_NE(app.statusLine().find("lasso"), std::string::npos) << app.statusLine();
+  EXPECT_EQ(app.document().operations.size(), 1u) << "only the import";
+}
+
+TEST_F(CopyPasteToolTest, ALassoAroundNothingGivesAMessageAndChangesNothing) {
+  const geometry::Camera scene = app.camera();
+  const auto digest = app.model().digest();
+  std::vector<Vec2> loop;
+  for (int i = 0; i <= 40; ++i) loop.push_back(Vec2(60 + 30 * std::cos(i * 0.16), 40 + 25 * std::sin(i * 0.16)));  // in the sky
+  fixtures::drawStroke(app, loop);
+  EXPECT_NE(app.errorMessage().find("holds no point"), std::string::npos) << app.errorMessage();
+  EXPECT_EQ(app.model().digest(), digest);
+  EXPECT_TRUE(app.camera() == scene);
+  EXPECT_EQ(&app.displayModel(), &app.model());
+  EXPECT_EQ(app.document().operations.size(), 1u);
 }
 
 }  // namespace

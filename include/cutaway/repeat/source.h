@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json_fwd.hpp>
 
@@ -56,6 +57,15 @@ geometry::Camera itemCamera(const geometry::Box3& bounds, int pixels = 1024);
 /// rectangle, and the triangles whose three vertices do (vertices compacted, attributes kept).
 /// Throws Error(InvalidArgument) when the rectangle is empty or holds no point.
 geometry::Mesh selectRegion(const geometry::Mesh& source, const geometry::Camera& camera, const geometry::Box2& pixels);
+
+/// The region of interest lassoed on the screen (the paper's selection tool, Figure 3): the
+/// points of `source` rendered inside the closed `polygon` (pixels of `camera`, its last point
+/// joined to its first; the even-odd rule, so a self-crossing lasso keeps what it encloses an
+/// odd number of times), in front of the camera, and the triangles whose three vertices are
+/// (vertices compacted, attributes kept). Throws Error(InvalidArgument) when the polygon has
+/// fewer than 3 points, a point that is not finite or no area, and when it holds no point of
+/// the source.
+geometry::Mesh selectRegion(const geometry::Mesh& source, const geometry::Camera& camera, const std::vector<Vec2>& polygon);
 
 /// How a source splits along its axis (world coordinate x for Axis::X, y for Axis::Y): the
 /// head [lo, start], `elements` elements of equal length from start to end, the tail [end, hi].
