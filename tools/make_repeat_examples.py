@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Writes the copy-paste examples: examples/data/fence-boards.ply and fence-slats.ply (two
-fences with the same pitch, 1.0, and other pickets) and the documents
-examples/copy-paste-fig6-fence-along-a-path.json and copy-paste-fig9-one-handle-set-two-fences.json.
+fences with the same pitch, 1.0, and other pickets), fence-bent.ply (the boards bent along an
+arc, to straighten) and the documents examples/copy-paste-fig6-fence-along-a-path.json,
+copy-paste-fig9-one-handle-set-two-fences.json and copy-paste-fig2-straighten.json.
 Run from the repository root: python3 tools/make_repeat_examples.py"""
 
 import json
@@ -31,6 +32,33 @@ def fence(pickets, width, height, top):
     box(v, f, (x0 - 0.2, 0, -0.15), (x0, 2.6, 0.15))  # posts of one height: both fences scale alike
     box(v, f, (x1, 0, -0.15), (x1 + 0.2, 2.6, 0.15))
     return v, f
+
+
+def bent_fence(radius):
+    """The 7-board fence with its rails in boxes 0.25 long (so they bend), bent in its plane
+    along an arc of `radius`: the line y = 1 (half the boards' height) becomes the arc, x its arc
+    length from the middle, y - 1 the distance outward from the arc's center below."""
+    v, f = [], []
+    width, height, pickets = 0.55, 2.0, 7
+    for j in range(pickets):
+        box(v, f, (j, 0, 0), (j + width, height, 0.12))
+    x0, x1 = -0.5, pickets - 1 + width + 0.5
+    n = int(round((x1 - x0) / 0.25))
+    for y in (0.6, 1.6):
+        for i in range(n):
+            box(v, f, (x0 + (x1 - x0) * i / n, y, -0.1), (x0 + (x1 - x0) * (i + 1) / n, y + 0.15, 0))
+    box(v, f, (x0 - 0.2, 0, -0.15), (x0, 2.6, 0.15))
+    box(v, f, (x1, 0, -0.15), (x1 + 0.2, 2.6, 0.15))
+    return [bend(p, radius) for p in v], f
+
+
+FIG2_MID, FIG2_AXIS_Y = 0.5 * (6 + 0.55), 1.0
+
+
+def bend(p, radius):
+    u, w = p[0] - FIG2_MID, p[1] - FIG2_AXIS_Y
+    a = u / radius
+    return [round(FIG2_MID + (radius + w) * math.sin(a), 6), round(FIG2_AXIS_Y - radius + (radius + w) * math.cos(a), 6), p[2]]
 
 
 def save_ply(path, v, f):
@@ -115,6 +143,37 @@ def main():
                            # shown beside the first (the handles are the same)
                            {"op": "transform_region", "params": {"region": "slats-on-the-arc", "translate": [13, 0, 0]}}]}
     json.dump(doc9, open("examples/copy-paste-fig9-one-handle-set-two-fences.json", "w"), indent=1)
+    # Figure 2: a bent fence straightened by a stroke along its middle (seen face on, orthographic),
+    # then stroked along its boards and pasted along the Figure 6 path; the bent one stays behind.
+    radius = 5.0
+    save_ply("examples/data/fence-bent.ply", *bent_fence(radius))
+    ortho = {"projection": "orthographic", "eye": [FIG2_MID, 0.7, 20.0], "target": [FIG2_MID, 0.7, 0.0], "up": [0, 1, 0],
+             "ortho_height": 6.0, "near": 0.1, "far": 100.0, "width": 1280, "height": 768}
+    ppu = 768 / 6.0  # pixels per unit
+
+    def ortho_pixel(p):
+        return [round(640 + (p[0] - FIG2_MID) * ppu, 2), round(384 - (p[1] - 0.7) * ppu, 2)]
+
+    axis = [bend([-0.5 + (7.55 - (-0.5)) * i / 40, FIG2_AXIS_Y + 0.02 * math.sin(1.7 * i), 0], radius) for i in range(41)]
+    # The straightened fence lies along the stroke's centroid (arc-length weighted): the pickets a pitch
+    # apart at that height, the board stroke there.
+    seg = [(math.dist(axis[i], axis[i + 1]), [(axis[i][k] + axis[i + 1][k]) / 2 for k in range(2)]) for i in range(40)]
+    cy = sum(l * c[1] for l, c in seg) / sum(l for l, c in seg)
+    doc2 = {"format": "cutaway-document", "version": 1,
+            "metadata": {"title": "Copy-paste Figure 2: a bent fence straightened by one stroke",
+                         "description": "A 7-board fence bent along an arc (examples/data/fence-bent.ply; a copy stays behind as it was) is straightened "
+                                        "by one stroke along its middle, drawn face on: a 40-pixel mesh over its depth image, the vertices near the stroke "
+                                        "pinned on a horizontal line at their arc length, ARAP step 1. Straight again, a stroke along its boards finds "
+                                        "its 7 elements and it is pasted along the Figure 6 path.",
+                         "expected_repetitions": [14]},
+            "view": view,
+            "operations": [{"op": "import_mesh", "params": {"path": "data/fence-bent.ply", "name": "bent", "color": [0.55, 0.4, 0.28]}},
+                           {"op": "transform_region", "params": {"region": "bent", "translate": [0, 0, -3]}},
+                           {"op": "import_mesh", "params": {"path": "data/fence-bent.ply", "name": "fence", "color": [0.62, 0.45, 0.3]}},
+                           {"op": "repeat_straighten", "camera": ortho, "strokes": [{"points": [ortho_pixel(p) for p in axis]}],
+                            "params": {"region": "fence"}},
+                           paste_op("fence", cam, [0, cy, 0], [6.55, cy, 0], h, "straightened-along-the-path", [0.72, 0.52, 0.33])]}
+    json.dump(doc2, open("examples/copy-paste-fig2-straighten.json", "w"), indent=1)
 
 
 if __name__ == "__main__":
