@@ -2,7 +2,9 @@
 // pickets (the elements found and drawn in alternating colors), a path on the ground and a
 // stroke up from its end (the copy previewed at once), a drag of the height handle (the preview
 // follows), Enter (one repeat_paste operation that replays); handles saved and loaded, a
-// path drawn in the sky refused, Esc starting over.
+// path drawn in the sky refused, Esc starting over. The paper's lasso (only the points inside
+// it), the item view (its own camera; the scene's back bit for bit), the lassoed paste that
+// replays, a lasso around nothing refused, and Shift + a stroke straightening a bent fence.
 
 #include <gtest/gtest.h>
 
@@ -190,6 +192,64 @@ TEST_F(CopyPasteToolTest, ALassoAroundNothingGivesAMessageAndChangesNothing) {
   EXPECT_TRUE(app.camera() == scene);
   EXPECT_EQ(&app.displayModel(), &app.model());
   EXPECT_EQ(app.document().operations.size(), 1u);
+}
+
+// Figure 2: Shift + a stroke along a bent fence's central axis straightens it, one
+// repeat_straighten operation (replays; undo brings the bend back); the next lasso works on
+// the straightened fence.
+TEST(CopyPasteToolStraighten, AShiftStrokeAlongTheAxisStraightensTheSourceAndUndoRestoresIt) {
+  struct Fixture : fixtures::StudioToolTest {
+    void TestBody() override {}
+  } t;
+  fixtures::FenceSpec spec;
+  spec.pickets = 6;
+  const double radius = 5.0;
+  ASSERT_TRUE(t.importSaved(fixtures::bendFence(fixtures::makeFence(spec), spec, radius), "bent"));
+  t.settle();
+  StudioApp& app = t.app;
+  app.camera().target = Vec3(2.75, 1.0, 0);
+  app.camera().eye = Vec3(2.75, 1.5, 15);
+  t.selectTool("Copy-paste");
+  const auto bent = app.model().digest();
+  // The first picket's lean (its vertices come first): how far its top stands aside of its
+  // foot, per unit of height; bent, it leans outward; straightened, it stands upright.
+  const std::size_t picketVertices = fixtures::boxAt(Vec3::Zero(), Vec3::Ones()).positions.size();
+  auto lean = [&] {
+    const geometry::Mesh& m = *app.model().regions()[0].surface;
+    Vec2 top = Vec2::Zero(), foot = Vec2::Zero();
+    std::vector<Vec3> picket(m.positions.begin(), m.positions.begin() + std::ptrdiff_t(picketVertices));
+    double midY = 0;
+    for (const Vec3& p : picket) midY += p.y() / double(picket.size());
+    int nt = 0, nf = 0;
+    for (const Vec3& p : picket) {
+      if (p.y() > midY) top += p.head<2>(), ++nt;
+      else foot += p.head<2>(), ++nf;
+    }
+    top /= nt, foot /= nf;
+    return std::abs((top - foot).x() / (top - foot).y());
+  };
+  const double bentLean = lean();
+  ASSERT_GT(bentLean, 0.3);
+  std::vector<Vec2> axis;
+  for (int i = 0; i <= 40; ++i)
+    axis.push_back(app.camera().project(fixtures::bendFencePoint(Vec3(-0.1 + 5.7 * i / 40.0, 0.5 * spec.height, 0.1), spec, radius)).head<2>());
+  app.shiftHeld = true;
+  fixtures::drawStroke(app, axis);
+  app.shiftHeld = false;
+  ASSERT_TRUE(app.errorMessage().empty()) << app.errorMessage();
+  ASSERT_EQ(app.document().operations.size(), 2u);
+  const model::Operation& op = app.document().operations.back();
+  EXPECT_EQ(op.type, "repeat_straighten");
+  EXPECT_EQ(op.strokes.size(), 1u);
+  EXPECT_TRUE(op.camera.has_value());
+  EXPECT_NE(app.model().digest(), bent);
+  EXPECT_LT(lean(), 0.3 * bentLean) << "the first picket stands up (it leant " << bentLean << ")";
+  EXPECT_NE(app.statusLine().find("Straightened"), std::string::npos) << app.statusLine();
+  t.expectReplays();
+  app.undo();
+  EXPECT_EQ(app.model().digest(), bent) << "undo brings the bend back";
+  app.redo();
+  EXPECT_NE(app.model().digest(), bent);
 }
 
 }  // namespace
