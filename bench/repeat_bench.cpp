@@ -9,6 +9,7 @@
 #include "cutaway/repeat/paste.h"
 #include "cutaway/repeat/repetition.h"
 #include "cutaway/repeat/source.h"
+#include "cutaway/repeat/straighten.h"
 #include "fixtures/repeat_fixtures.h"
 
 using namespace cutaway;
@@ -78,3 +79,24 @@ static void BM_Paste(benchmark::State& state) {
   state.counters["points_out"] = double(result.mesh.positions.size());
 }
 BENCHMARK(BM_Paste)->Arg(1000000)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
+// The straightening stroke (Figure 2): an 8-picket fence bent along an arc of radius 5,
+// straightened along the arc in its item window (1024 pixels wide): the depth image, the
+// coarse 40-pixel mesh, ARAP step 1 and every point carried. Arg 0: the fence mesh itself
+// (80 vertices: its boxes' corners); otherwise a cloud of that many points sampled on it.
+static void BM_Straighten(benchmark::State& state) {
+  fixtures::FenceSpec spec;
+  spec.pickets = 8;
+  const double radius = 5.0;
+  const geometry::Mesh fence = fixtures::makeFence(spec);
+  const geometry::Mesh source =
+      fixtures::bendFence(state.range(0) == 0 ? fence : sampleSurface(fence, std::size_t(state.range(0)), 1), spec, radius);
+  const geometry::Camera camera = itemCamera(source.bounds());
+  std::vector<Vec2> pts;
+  for (int i = 0; i <= 40; ++i)
+    pts.push_back(camera.project(fixtures::bendFencePoint(Vec3(-0.2 + 7.9 * i / 40, 0.5 * spec.height, 0), spec, radius)).head<2>());
+  const geometry::Stroke stroke(pts);
+  for (auto _ : state) benchmark::DoNotOptimize(straighten(source, camera, stroke));
+  state.counters["points"] = double(source.positions.size());
+}
+BENCHMARK(BM_Straighten)->Arg(0)->Arg(100000)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
