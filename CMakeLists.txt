@@ -114,8 +114,9 @@ cutaway_module(deform SOURCES src/deform/arap_2d.cpp src/deform/barycentric.cpp 
   PUBLIC cutaway::paint cutaway::section cutaway::model)
 # Copy-paste along stroke handles (the copy-paste paper): the ARAP solver and the mesh files.
 cutaway_module(repeat SOURCES src/repeat/depth_image.cpp src/repeat/repetition.cpp src/repeat/source.cpp src/repeat/paste.cpp
-          src/repeat/handle_strokes.cpp src/repeat/repeat_operations.cpp src/repeat/straighten.cpp
+          src/repeat/handle_strokes.cpp src/repeat/repeat_operations.cpp src/repeat/straighten.cpp src/repeat/reconstruct.cpp
   PUBLIC cutaway::deform cutaway::model cutaway::io cutaway::geometry)
+target_include_directories(cutaway_repeat SYSTEM PRIVATE ${CGAL_INCLUDE_DIR})  # Poisson reconstruction
 # The one file above all modules: composes their Document operations.
 cutaway_module(operations SOURCES src/operations.cpp
   PUBLIC cutaway::repeat cutaway::deform cutaway::paint cutaway::section cutaway::sketch cutaway::cut cutaway::model)
@@ -224,6 +225,7 @@ if(CUTAWAY_BUILD_TESTS)
     tests/repeat/paste_test.cpp
     tests/repeat/repeat_operations_test.cpp
     tests/repeat/straighten_test.cpp
+    tests/repeat/reconstruct_test.cpp
     tests/examples_replay_test.cpp
   )
   # One GoogleTest environment registers the built-in operations for every suite that replays.

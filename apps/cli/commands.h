@@ -61,6 +61,8 @@ struct RepeatPasteArgs {
   std::string axis = "x";
   int repetitions = 0;
   bool step1Only = false;
+  std::size_t sample = 0;    ///< > 0: a mesh source sampled into about this many points first
+  bool reconstruct = false;  ///< a point cloud with normals: write its Poisson surface instead
   std::string out;
   bool json = false;
 };

@@ -78,6 +78,9 @@ int main(int argc, char** argv) {
   pasteCmd->add_option("--axis", pasteArgs.axis, "x|y without --analysis (the analysis's own axis wins): the source's axis to lay along the path")->capture_default_str();
   pasteCmd->add_option("--repetitions", pasteArgs.repetitions, "how many elements to paste (0: as many as fit)")->capture_default_str();
   pasteCmd->add_flag("--step1-only", pasteArgs.step1Only, "ARAP step 1 only: parts may scale as they bend");
+  pasteCmd->add_option("--sample", pasteArgs.sample, "a mesh source: paste about N points sampled on its surface (stratified, with normals) instead");
+  pasteCmd->add_flag("--reconstruct", pasteArgs.reconstruct,
+                     "a point-cloud source with normals: write the pasted cloud's surface (CGAL's Poisson reconstruction) as a mesh");
   pasteCmd->add_option("--out", pasteArgs.out, "output file: .ply .obj .glb .stl for a mesh source, .ply for a point cloud")->required();
   pasteCmd->add_flag("--json", pasteArgs.json, "print one JSON object on stdout");
   cli::RepeatStraightenArgs straightenArgs;

@@ -13,6 +13,7 @@
 #include "cutaway/error.h"
 #include "cutaway/io/mesh_io.h"
 #include "cutaway/repeat/paste.h"
+#include "cutaway/repeat/reconstruct.h"
 #include "cutaway/repeat/source.h"
 #include "cutaway/repeat/straighten.h"
 #include "cutaway/timing.h"
@@ -132,26 +133,47 @@ int runRepeatPaste(const RepeatPasteArgs& args) {
   // The analysis's region of interest, chosen in the window that frames the aligned source.
   if (analysis.roi) source = repeat::selectRegion(source, repeat::itemCamera(source.bounds(), analysis.roiPixels), *analysis.roi);
   if (args.analysis.empty()) analysis.split = repeat::wholeSource(source, parseAxis(args.axis));
-  if (source.triangles.empty() && ext != ".ply")
-    throw Error(ErrorCode::InvalidArgument, "--out '" + args.out + "': the source is a point cloud; write it as .ply (points, colors, normals)");
+  if (args.sample > 0) {
+    if (source.triangles.empty()) throw Error(ErrorCode::InvalidArgument, "--sample: the source '" + args.source + "' is a point cloud already");
+    source = repeat::sampleSurface(source, args.sample, 1);
+  }
+  if (args.reconstruct && !source.triangles.empty())
+    throw Error(ErrorCode::InvalidArgument, "--reconstruct: the source '" + args.source + "' is a mesh already (it takes a point cloud with normals)");
+  if (args.reconstruct && source.normals.size() != source.positions.size())
+    throw Error(ErrorCode::InvalidArgument, "--reconstruct: the point cloud '" + args.source + "' has no normals (PLY nx, ny, nz)");
+  if (source.triangles.empty() && !args.reconstruct && ext != ".ply")
+    throw Error(ErrorCode::InvalidArgument, "--out '" + args.out + "': the source is a point cloud; write it as .ply (points, colors, normals), or add --reconstruct");
   repeat::PasteOptions o;
   o.repetitions = args.repetitions;
   o.scaleAdjustment = !args.step1Only;
-  const repeat::PasteResult r = repeat::paste(source, analysis.split, handles, o);
+  repeat::PasteResult r = repeat::paste(source, analysis.split, handles, o);
+  const std::size_t pastedPoints = r.mesh.positions.size();
+  double reconstructMs = 0;
+  repeat::ReconstructReport poisson;
+  if (args.reconstruct) {
+    const auto t1 = Clock::now();
+    r.mesh = repeat::reconstructSurface(r.mesh, {}, &poisson);
+    reconstructMs = msSince(t1);
+  }
   io::saveMesh(args.out, {io::MeshPart{"pasted", &r.mesh, Color{0.75f, 0.62f, 0.45f, 1}}});
   if (args.json) {
     std::cout << nlohmann::json{{"repetitions", r.repetitions},
                                 {"stretch", r.stretch},
                                 {"scale", r.scale},
-                                {"points", r.mesh.positions.size()},
+                                {"points", pastedPoints},
                                 {"triangles", r.mesh.triangles.size()},
                                 {"outputs", {args.out}},
-                                {"ms", {{"paste", r.ms}, {"total", msSince(t0)}}}}
+                                {"reconstructed", args.reconstruct},
+                                {"ms", {{"paste", r.ms}, {"reconstruct", reconstructMs}, {"total", msSince(t0)}}}}
                      .dump()
               << "\n";
   } else {
-    std::printf("pasted %s: %d repetitions (stretched %+.1f%%), scale %.4g, %zu points, %zu triangles, %.1f ms\nwrote %s\n", args.source.c_str(),
-                r.repetitions, 100 * r.stretch, r.scale, r.mesh.positions.size(), r.mesh.triangles.size(), r.ms, args.out.c_str());
+    std::printf("pasted %s: %d repetitions (stretched %+.1f%%), scale %.4g, %zu points, %zu triangles, %.1f ms\n", args.source.c_str(),
+                r.repetitions, 100 * r.stretch, r.scale, pastedPoints, args.reconstruct ? std::size_t(0) : r.mesh.triangles.size(), r.ms);
+    if (args.reconstruct)
+      std::printf("Poisson surface from %zu points (spacing %.4g, %zu clusters): %zu triangles, %.1f ms\n", poisson.points, poisson.spacing,
+                  poisson.clusters, poisson.triangles, reconstructMs);
+    std::printf("wrote %s\n", args.out.c_str());
   }
   return 0;
 }

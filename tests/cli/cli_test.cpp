@@ -336,4 +336,34 @@ TEST(Cli, RepeatAnalyzesAndPastesAFence) {
   auto glb = runCli("repeat paste " + q(dir.path() / "cloud.ply") + " --handles " + q(dir.path() / "handles.json") + " --out " + q(dir.path() / "cloud.glb"));
   EXPECT_EQ(glb.code, 2) << glb.out;
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "cloud.glb"));
+  // --reconstruct: a cloud without normals is refused; a sampled ball's pasted cloud becomes a
+  // closed mesh (one per copy).
+  auto bare = runCli("repeat paste " + q(dir.path() / "cloud.ply") + " --handles " + q(dir.path() / "handles.json") + " --reconstruct --out " +
+                     q(dir.path() / "bare.obj"));
+  EXPECT_EQ(bare.code, 2) << bare.out;
+  EXPECT_NE(bare.out.find("normals"), std::string::npos) << bare.out;
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "bare.obj"));
+  geometry::Mesh balls;
+  for (int i = 0; i < 2; ++i) {
+    const geometry::Mesh b = geometry::makeUvSphere(0.4, 32, 16);
+    const int base = int(balls.positions.size());
+    for (const Vec3& p : b.positions) balls.positions.push_back(p + Vec3(i + 0.5, 0.5, 0));
+    for (const auto& t : b.triangles) balls.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+  }
+  geometry::Mesh sampled = balls;  // points with the vertex normals of the spheres
+  sampled.triangles.clear();
+  sampled.normals.clear();
+  for (int i = 0; i < 2; ++i)
+    for (const Vec3& p : geometry::makeUvSphere(0.4, 32, 16).positions) sampled.normals.push_back(p.normalized().cast<float>());
+  io::saveMesh(dir.path() / "balls.ply", {io::MeshPart{"balls", &sampled}});
+  auto surface = runCli("repeat paste " + q(dir.path() / "balls.ply") + " --handles " + q(dir.path() / "handles.json") + " --reconstruct --out " +
+                        q(dir.path() / "balls.obj") + " --json");
+  ASSERT_EQ(surface.code, 0) << surface.out;
+  const auto sj = nlohmann::json::parse(surface.out);
+  EXPECT_TRUE(sj["reconstructed"].get<bool>());
+  const geometry::Mesh closed = io::loadMesh(dir.path() / "balls.obj");
+  const geometry::MeshTopology t = geometry::analyzeTopology(closed);
+  EXPECT_TRUE(t.watertight());
+  EXPECT_EQ(t.components, 2u * std::size_t(sj["repetitions"].get<int>()));  // the whole source (two balls) per repetition
+  EXPECT_GT(geometry::signedVolume(closed), 0.0);
 }
