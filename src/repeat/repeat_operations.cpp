@@ -75,8 +75,8 @@ void repeatPaste(model::Model& model, const model::Operation& op, const model::O
   const Axis axis = axisParameter(p);
 
   geometry::Mesh source = roiOf(*from.surface, op, p);
-  Alignment alignment;
-  if (p.boolean("align", true)) alignment = pcaAlignment(source, axis);
+  Alignment alignment;  // the whole region's axes, also for a lassoed part (a few pickets have no clear main axis)
+  if (p.boolean("align", true)) alignment = pcaAlignment(*from.surface, axis);
   applyAlignment(source, alignment);
   ElementSplit split = wholeSource(source, axis);
   if (!op.strokes.empty()) {  // the stroke over the repeated part, analyzed in the item window

@@ -261,10 +261,11 @@ class CopyPasteTool final : public Tool {
     return mRoi ? *mRoi : *app.model().region(source).surface;
   }
 
-  // The source aligned as the operation will align it (its alignment kept for the overlay).
+  // The part aligned as the operation will align it, by the whole region's axes (its alignment
+  // kept for the overlay).
   geometry::Mesh alignedSource(const StudioApp& app, const std::string& source) {
     geometry::Mesh aligned = sourceMesh(app, source);
-    mAlignment = repeat::pcaAlignment(aligned, mAxis);
+    mAlignment = repeat::pcaAlignment(*app.model().region(source).surface, mAxis);
     repeat::applyAlignment(aligned, *mAlignment);
     return aligned;
   }
