@@ -124,7 +124,7 @@ bool reconstructCluster(const std::vector<PointWithNormal>& points, double spaci
 }
 
 // Step: vertices in lexicographic order, each triangle from its least vertex, triangles
-// sorted: CGAL's output order follows memory addresses, this one only the surface.
+// sorted: CGAL's output order follows memory addresses, this one the surface alone.
 void canonicalOrder(geometry::Mesh& mesh) {
   std::vector<int> order(mesh.positions.size());
   std::iota(order.begin(), order.end(), 0);

@@ -32,9 +32,11 @@ struct ReconstructReport {
 /// A closed triangle surface through the points of `cloud` (a Mesh without triangles, with one
 /// unit normal per point pointing out of the solid), each component oriented outward, with
 /// vertex normals. Points more than 4 spacings from all others form separate clusters, each
-/// reconstructed on its own (a pasted row of separate elements gives one surface each). The
-/// same cloud and options give the same mesh, in a canonical order (CGAL's default random
-/// generator is reseeded for each cluster: not for use from two threads at once). Throws Error(InvalidArgument) when the
+/// reconstructed on its own (a pasted row of separate elements gives one surface each). Not
+/// bit-reproducible: CGAL's Delaunay refinement orders by memory address, so two runs may
+/// place a few vertices differently (the same surfaces, volumes within about 1%); the output
+/// is in a canonical order, and CGAL's default random generator is reseeded for each cluster
+/// (not for use from two threads at once). Not used by Document operations for that reason. Throws Error(InvalidArgument) when the
 /// cloud has triangles, fewer than 10 points, no normals (or not one per point), a point or
 /// normal that is not finite or a zero normal, options out of range, and when CGAL finds no
 /// surface (naming the point count and spacing).
