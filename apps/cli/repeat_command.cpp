@@ -152,7 +152,13 @@ int runRepeatPaste(const RepeatPasteArgs& args) {
   repeat::ReconstructReport poisson;
   if (args.reconstruct) {
     const auto t1 = Clock::now();
-    r.mesh = repeat::reconstructSurface(r.mesh, {}, &poisson);
+    repeat::ReconstructOptions ro;
+    if (!args.json)  // Poisson takes seconds: say what is happening (CGAL's solver reports nothing itself)
+      ro.progress = [&](double f, std::string_view stage) {
+        std::fprintf(stderr, "%.*s: %zu points, %3.0f%%\n", int(stage.size()), stage.data(), pastedPoints, 100 * f);
+        return true;
+      };
+    r.mesh = repeat::reconstructSurface(r.mesh, ro, &poisson);
     reconstructMs = msSince(t1);
   }
   io::saveMesh(args.out, {io::MeshPart{"pasted", &r.mesh, Color{0.75f, 0.62f, 0.45f, 1}}});
