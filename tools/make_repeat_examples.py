@@ -2,7 +2,8 @@
 """Writes the copy-paste examples: examples/data/fence-boards.ply and fence-slats.ply (two
 fences with the same pitch, 1.0, and other pickets), fence-bent.ply (the boards bent along an
 arc, to straighten) and the documents examples/copy-paste-fig6-fence-along-a-path.json,
-copy-paste-fig9-one-handle-set-two-fences.json and copy-paste-fig2-straighten.json.
+copy-paste-fig9-one-handle-set-two-fences.json, copy-paste-fig2-straighten.json and
+copy-paste-fig1-overview.json.
 Run from the repository root: python3 tools/make_repeat_examples.py"""
 
 import json
@@ -174,6 +175,24 @@ def main():
                             "params": {"region": "fence"}},
                            paste_op("fence", cam, [0, cy, 0], [6.55, cy, 0], h, "straightened-along-the-path", [0.72, 0.52, 0.33])]}
     json.dump(doc2, open("examples/copy-paste-fig2-straighten.json", "w"), indent=1)
+    # Figure 1: the overview. One fence, three handle sets: a short straight path (few boards),
+    # a long winding one (many), and an arc with a vertical handle twice as tall (bigger boards,
+    # so fewer fit): the handles set the shape, the scale and how often the element repeats.
+    short = [[1.0 + 0.5 * i, 0.0, 13.0] for i in range(9)]
+    winding = [[-2.5 + 0.5 * i, 0.0, 6.5 + 1.6 * math.sin(0.35 * i)] for i in range(26)]
+    arc = [[4 + 11 * math.cos(math.radians(235 + 2.5 * i)), 0.0, 2 + 11 * math.sin(math.radians(235 + 2.5 * i))] for i in range(29)]
+    doc1 = {"format": "cutaway-document", "version": 1,
+            "metadata": {"title": "Copy-paste Figure 1: handles deform the copy and set how often its element repeats",
+                         "description": "One 7-board fence (examples/data/fence-boards.ply), stroked along its boards (7 elements of 1.0), pasted three times: "
+                                        "along a short straight path at its own height (few boards), along a long winding path 1.4 times as tall (many, bent), "
+                                        "and along an arc with a vertical handle twice as tall (bigger boards, so fewer fit the longer path).",
+                         "expected_repetitions": [4, 14, 8]},
+            "view": Camera([4.0, 15.0, 36.0], [4.0, 0.0, 3.0]).to_json(),
+            "operations": [{"op": "import_mesh", "params": {"path": "data/fence-boards.ply", "name": "fence", "color": [0.62, 0.45, 0.3]}},
+                           paste_op("fence", cam, [0, 1.0, 0], [6.55, 1.0, 0], handles(short, 2.0), "short-and-straight", [0.72, 0.52, 0.33]),
+                           paste_op("fence", cam, [0, 1.0, 0], [6.55, 1.0, 0], handles(winding, 2.8), "long-and-winding", [0.66, 0.5, 0.36]),
+                           paste_op("fence", cam, [0, 1.0, 0], [6.55, 1.0, 0], handles(arc, 4.0), "tall-on-an-arc", [0.78, 0.6, 0.4])]}
+    json.dump(doc1, open("examples/copy-paste-fig1-overview.json", "w"), indent=1)
 
 
 if __name__ == "__main__":
