@@ -73,7 +73,7 @@ std::vector<T> crop(const SynthesisLattice& l, const std::vector<T>& values, con
   for (int k = 0; k < n.z(); ++k)
     for (int j = 0; j < n.y(); ++j) {
       const T* from = values.data() + l.index(box.lo.x(), box.lo.y() + j, box.lo.z() + k);
-      std::copy(from, from + n.x(), out.begin() + std::ptrdiff_t(std::size_t(n.x()) * (std::size_t(j) + std::size_t(n.y()) * std::size_t(k))));
+      std::copy(from, from + n.x(), out.begin() + std::ptrdiff_t(box.offset(volume::Index3(0, j, k))));
     }
   return out;
 }
@@ -133,13 +133,14 @@ bool croppedBoundaryDistance(const SynthesisLattice& lattice, const VoxelBox& bo
       for (int i = 0; i < n.x(); ++i) {
         const volume::Index3 c = box.lo + volume::Index3(i, j, k);
         const std::size_t v = lattice.index(c.x(), c.y(), c.z());
-        const float x = std::max(d[std::size_t(i) + std::size_t(n.x()) * (std::size_t(j) + std::size_t(n.y()) * std::size_t(k))], 0.f);
+        const std::size_t local = box.offset(volume::Index3(i, j, k));
+        const float x = std::max(d[local], 0.f);
         out.values[v] = x;
         if (inside[v]) {
           deepest = std::max(deepest, x);
           closest = std::min(closest, x);
         }
-        if (!exact || x == 0.f || !zone[std::size_t(i) + std::size_t(n.x()) * (std::size_t(j) + std::size_t(n.y()) * std::size_t(k))]) continue;
+        if (!exact || x == 0.f || !zone[local]) continue;
         int safe = std::numeric_limits<int>::max();
         for (int a = 0; a < 3; ++a) {
           if (box.lo[a] > 0) safe = std::min(safe, c[a] - box.lo[a]);
@@ -240,24 +241,21 @@ bool nearRegion(const SynthesisLattice& l, const std::vector<std::uint8_t>& insi
   return false;
 }
 
-// The voxels of `box` where the boundary fields are read: the region's voxels and `smoothing`
-// voxels around them (the synthesis reads D_f there, after that many smoothing passes), and
-// `smoothing` + 3 around each example's center (trilinear samples and the gradient's).
+// The voxels of `box` where the boundary fields are read: within `smoothing` + 3 voxels (per
+// axis) of the region's voxels and of each example's center. After `smoothing` passes of the
+// filter, D_f is read at the region's voxels (the synthesis: values, and the gradient of each
+// copy, whose samples reach 2 voxels out) and around the centers (trilinear samples and the
+// gradient's).
 std::vector<std::uint8_t> readZone(const SynthesisLattice& l, const VoxelBox& box, const std::vector<std::uint8_t>& inside,
                                    const std::vector<Vec3>& centers, int smoothing) {
-  smoothing = std::max(smoothing, 0);
   const volume::Index3 n = box.size();
-  std::vector<std::uint8_t> zone = dilateBox(crop(l, inside, box), n, smoothing);
-  std::vector<std::uint8_t> near(zone.size(), 0);
+  std::vector<std::uint8_t> seeds = crop(l, inside, box);
   for (const Vec3& c : centers) {
     const Vec3 v = l.transform.toVoxel(c);
     const volume::Index3 q = volume::Index3(int(std::lround(v.x())), int(std::lround(v.y())), int(std::lround(v.z()))) - box.lo;
-    if ((q.array() >= 0).all() && (q.array() < n.array()).all())
-      near[std::size_t(q.x()) + std::size_t(n.x()) * (std::size_t(q.y()) + std::size_t(n.y()) * std::size_t(q.z()))] = 1;
+    if (box.sizeContains(q)) seeds[box.offset(q)] = 1;
   }
-  near = dilateBox(near, n, smoothing + 3);
-  for (std::size_t v = 0; v < zone.size(); ++v) zone[v] |= near[v];
-  return zone;
+  return dilateBox(seeds, n, std::max(smoothing, 0) + 3);
 }
 
 // Step 4: the examples' centers, axes, densities, field values, angles and layer widths.

@@ -57,13 +57,13 @@ std::vector<PointWithNormal> orientedPoints(const geometry::Mesh& cloud) {
 // Step: the closed polyhedron as an indexed mesh (its facets are triangles).
 geometry::Mesh indexedMesh(const Polyhedron& surface) {
   geometry::Mesh out;
-  std::map<Polyhedron::Vertex_const_handle, int> index;
+  std::map<Polyhedron::Vertex_const_handle, unsigned> index;
   for (auto v = surface.vertices_begin(); v != surface.vertices_end(); ++v) {
-    index[v] = int(out.positions.size());
+    index[v] = unsigned(out.positions.size());
     out.positions.emplace_back(v->point().x(), v->point().y(), v->point().z());
   }
   for (auto f = surface.facets_begin(); f != surface.facets_end(); ++f) {
-    std::vector<int> corners;
+    std::vector<unsigned> corners;
     auto h = f->facet_begin();
     do corners.push_back(index.at(h->vertex()));
     while (++h != f->facet_begin());
@@ -75,6 +75,19 @@ geometry::Mesh indexedMesh(const Polyhedron& surface) {
 // Step: the points in clusters, a cluster being points joined by steps of at most `reach`
 // (CGAL's surface mesher starts from seeds and can miss a separate component: a pasted row of
 // separate elements is reconstructed cluster by cluster).
+// The points bucketed in cubes of side `cell`.
+struct PointGrid {
+  using Key = std::array<long long, 3>;
+  double cell = 1;
+  std::map<Key, std::vector<std::size_t>> cells;
+  PointGrid(const std::vector<PointWithNormal>& points, double side) : cell(side) {
+    for (std::size_t i = 0; i < points.size(); ++i) cells[keyOf(points[i].first.x(), points[i].first.y(), points[i].first.z())].push_back(i);
+  }
+  Key keyOf(double x, double y, double z) const {
+    return {(long long)std::floor(x / cell), (long long)std::floor(y / cell), (long long)std::floor(z / cell)};
+  }
+};
+
 std::vector<std::vector<std::size_t>> clusters(const std::vector<PointWithNormal>& points, double reach) {
   std::vector<std::size_t> parent(points.size());
   std::iota(parent.begin(), parent.end(), std::size_t(0));
@@ -82,21 +95,18 @@ std::vector<std::vector<std::size_t>> clusters(const std::vector<PointWithNormal
     while (parent[v] != v) v = parent[v] = parent[parent[v]];
     return v;
   };
-  std::map<std::array<long long, 3>, std::vector<std::size_t>> cells;
-  auto cellOf = [&](const Point& p) {
-    return std::array<long long, 3>{(long long)std::floor(p.x() / reach), (long long)std::floor(p.y() / reach), (long long)std::floor(p.z() / reach)};
-  };
-  for (std::size_t i = 0; i < points.size(); ++i) cells[cellOf(points[i].first)].push_back(i);
+  const PointGrid grid(points, reach);
   const double reach2 = reach * reach;
-  for (const auto& [cell, members] : cells)
+  for (const auto& [cell, members] : grid.cells)
     for (int dz = -1; dz <= 1; ++dz)
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {
-          const auto other = cells.find({cell[0] + dx, cell[1] + dy, cell[2] + dz});
-          if (other == cells.end() || other->first < cell) continue;  // each pair of cells once
+          const auto other = grid.cells.find({cell[0] + dx, cell[1] + dy, cell[2] + dz});
+          if (other == grid.cells.end() || other->first < cell) continue;  // each pair of cells once
+          const bool same = other->first == cell;
           for (std::size_t a : members)
             for (std::size_t b : other->second)
-              if (a < b && CGAL::squared_distance(points[a].first, points[b].first) <= reach2) parent[find(a)] = find(b);
+              if ((!same || a < b) && CGAL::squared_distance(points[a].first, points[b].first) <= reach2) parent[find(a)] = find(b);
         }
   std::map<std::size_t, std::vector<std::size_t>> byRoot;
   for (std::size_t i = 0; i < points.size(); ++i) byRoot[find(i)].push_back(i);
@@ -117,7 +127,7 @@ bool reconstructCluster(const std::vector<PointWithNormal>& points, double spaci
       surface.size_of_facets() == 0)
     return false;
   const geometry::Mesh part = indexedMesh(surface);
-  const int base = int(out.positions.size());
+  const unsigned base = unsigned(out.positions.size());
   out.positions.insert(out.positions.end(), part.positions.begin(), part.positions.end());
   for (const auto& t : part.triangles) out.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
   return true;
@@ -144,9 +154,10 @@ void canonicalOrder(geometry::Mesh& mesh) {
   std::sort(mesh.triangles.begin(), mesh.triangles.end());
 }
 
-// Step: each closed component turned to enclose positive volume (the mesher orients every
-// component consistently, but not every one outward).
-void orientOutward(geometry::Mesh& mesh) {
+// Step: each closed component turned to face where the input normals point (the mesher
+// orients every component consistently, but not every one outward; a cavity's shell faces in):
+// its vertex normals against the nearest input point's normal, summed.
+void orientByNormals(geometry::Mesh& mesh, const std::vector<PointWithNormal>& points, double spacing) {
   std::vector<int> parent(mesh.positions.size());
   std::iota(parent.begin(), parent.end(), 0);
   auto find = [&](int v) {
@@ -154,12 +165,30 @@ void orientOutward(geometry::Mesh& mesh) {
     return v;
   };
   for (const auto& t : mesh.triangles)
-    for (int k = 1; k < 3; ++k) parent[std::size_t(find(t[k]))] = find(t[0]);
-  std::map<int, double> volume;  // six times each component's signed volume
-  for (const auto& t : mesh.triangles)
-    volume[find(t[0])] += mesh.positions[std::size_t(t[0])].dot(mesh.positions[std::size_t(t[1])].cross(mesh.positions[std::size_t(t[2])]));
+    for (int k = 1; k < 3; ++k) parent[std::size_t(find(int(t[k])))] = find(int(t[0]));
+  mesh.computeNormals();
+  const PointGrid grid(points, 4 * spacing);
+  std::map<int, double> agreement;  // per component
+  for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+    const Vec3& x = mesh.positions[v];
+    const PointGrid::Key c = grid.keyOf(x.x(), x.y(), x.z());
+    double best = 1e300;
+    Vec3 normal = Vec3::Zero();
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const auto cell = grid.cells.find({c[0] + dx, c[1] + dy, c[2] + dz});
+          if (cell == grid.cells.end()) continue;
+          for (std::size_t i : cell->second) {
+            const Point& p = points[i].first;
+            const double d = (Vec3(p.x(), p.y(), p.z()) - x).squaredNorm();
+            if (d < best) best = d, normal = Vec3(points[i].second.x(), points[i].second.y(), points[i].second.z());
+          }
+        }
+    agreement[find(int(v))] += normal.dot(mesh.normals[v].cast<double>());
+  }
   for (auto& t : mesh.triangles)
-    if (volume[find(t[0])] < 0) std::swap(t[1], t[2]);
+    if (agreement[find(int(t[0]))] < 0) std::swap(t[1], t[2]);
 }
 
 }  // namespace
@@ -191,7 +220,7 @@ geometry::Mesh reconstructSurface(const geometry::Mesh& cloud, const Reconstruct
     throw Error(ErrorCode::InvalidArgument, "Poisson reconstruction found no surface through the " + std::to_string(points.size()) +
                                                 " points (spacing " + std::to_string(spacing) + "): are the normals consistent?");
   canonicalOrder(out);
-  orientOutward(out);
+  orientByNormals(out, points, spacing);
   out.computeNormals();
   reportProgress(options.progress, 1.0, "surface reconstructed");
   if (report) *report = ReconstructReport{spacing, points.size(), out.triangles.size(), groups.size(), missed};

@@ -95,9 +95,10 @@ std::complex<double> correlate(const double* z, int w, double l) {
 }
 
 // cos and sin of 2 pi p / l for every whole l in [2, w/2] and p < l, packed by l, each l's
-// run padded with zeros to a multiple of 8 (in single precision: the spectrum's sums are of
-// magnitudes, all positive, and come out within about 1e-7 of the literal double sums, tested
-// to 1e-6).
+// run padded with zeros to a multiple of 8, in single precision. The folds sum mean-free
+// samples (with cancellation) in float; each raster's magnitude and the sum over rasters are
+// in double. Tested against the literal double sums to 1e-6 relative on random images; the
+// peak is then chosen from the spectrum, the wavelength refined in double.
 struct RootTables {
   std::vector<std::size_t> offset;  // offset[l]: where wavelength l's p = 0 is
   std::vector<float> cosine, sine;

@@ -9,6 +9,7 @@
 #include <random>
 
 #include "cutaway/error.h"
+#include "cutaway/geometry/planar.h"
 #include "cutaway/io/atomic_file.h"
 #include "cutaway/io/json_file.h"
 #include "cutaway/io/mesh_io.h"
@@ -196,15 +197,20 @@ geometry::Mesh selectRegion(const geometry::Mesh& source, const geometry::Camera
 geometry::Mesh selectRegion(const geometry::Mesh& source, const geometry::Camera& camera, const std::vector<Vec2>& polygon) {
   const std::size_t n = polygon.size();
   if (n < 3) throw Error(ErrorCode::InvalidArgument, "the region of interest polygon needs at least 3 points, got " + std::to_string(n));
-  double area2 = 0;
   geometry::Box2 box;
   for (std::size_t i = 0; i < n; ++i) {
     if (!polygon[i].allFinite()) throw Error(ErrorCode::InvalidArgument, "the region of interest polygon's point " + std::to_string(i) + " is not finite");
-    const Vec2 &a = polygon[i], &b = polygon[(i + 1) % n];
-    area2 += a.x() * b.y() - b.x() * a.y();
-    box.extend(a);
+    box.extend(polygon[i]);
   }
-  if (!(std::abs(area2) > 1e-9)) throw Error(ErrorCode::InvalidArgument, "the region of interest polygon (" + std::to_string(n) + " points) encloses no area");
+  // No area: every point on one line (a figure eight, whose signed area may be zero, has some).
+  std::size_t far = 0;
+  for (std::size_t i = 1; i < n; ++i)
+    if ((polygon[i] - polygon[0]).squaredNorm() > (polygon[far] - polygon[0]).squaredNorm()) far = i;
+  const Vec2 along = polygon[far] - polygon[0];
+  double aside = 0;
+  for (const Vec2& q : polygon) aside = std::max(aside, std::abs(along.x() * (q - polygon[0]).y() - along.y() * (q - polygon[0]).x()));
+  if (!(aside > 1e-6 * std::max(1.0, along.squaredNorm())))
+    throw Error(ErrorCode::InvalidArgument, "the region of interest polygon (" + std::to_string(n) + " points) encloses no area");
   const geometry::CameraProjector projector(camera);
   return keepPoints(
       source,
@@ -214,12 +220,10 @@ geometry::Mesh selectRegion(const geometry::Mesh& source, const geometry::Camera
         if (!(w > 0)) return false;  // behind the eye: not rendered
         const double px = s.x(), py = s.y();
         if (!(px >= box.lo.x() && px <= box.hi.x() && py >= box.lo.y() && py <= box.hi.y())) return false;
-        bool in = false;  // even-odd: a ray toward +x crosses the edges an odd number of times
-        for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
-          const Vec2 &a = polygon[i], &b = polygon[j];
-          if ((a.y() > py) != (b.y() > py) && px < a.x() + (py - a.y()) * (b.x() - a.x()) / (b.y() - a.y())) in = !in;
-        }
-        return in;
+        thread_local std::vector<double> crossings;  // even-odd on the point's scanline
+        crossings.clear();
+        geometry::appendCrossings(polygon, py, crossings);
+        return geometry::insideEvenOdd(crossings, px);
       },
       "the region of interest (a lasso of " + std::to_string(n) + " points) holds no point of the source: draw it around the part to copy");
 }

@@ -153,7 +153,8 @@ std::optional<StrokeCoordinates> strokeCoordinates(const StrokeLine& l, const Ve
   Vec2 tangent = (l.p[bestK + 1] - l.p[bestK]).normalized();
   if (bestT <= 0) tangent += (l.p[bestK] - l.p[bestK - 1]).normalized();  // at an inner polyline vertex: the mean direction
   if (bestT >= 1) tangent += (l.p[bestK + 2] - l.p[bestK + 1]).normalized();
-  tangent.normalize();
+  // A stroke that turns straight back at the vertex: the segment's own direction.
+  tangent = tangent.norm() > 1e-9 ? Vec2(tangent.normalized()) : Vec2((l.p[bestK + 1] - l.p[bestK]).normalized());
   return StrokeCoordinates{l.s[bestK] + bestT * (l.s[bestK + 1] - l.s[bestK]), perp(tangent).dot(q - c)};
 }
 

@@ -263,8 +263,14 @@ TEST(ModelDeform, ResynthesizesSeveralRegionsAsEachAlone) {
     int calls = 0;
     deform::ModelDeformOptions o;
     o.progress = [&](double f, std::string_view) { return f < 0.7 || ++calls < 3; };
-    EXPECT_THROW(deform::deformModel(cancelled, cam, anchors, targets, o), Error);
+    try {
+      deform::deformModel(cancelled, cam, anchors, targets, o);
+      ADD_FAILURE() << "Cancel was not honoured";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ErrorCode::Cancelled) << e.what();
+    }
   }
+  // (On one core the regions go one after the other; the result must be the same.)
   deform::ModelDeformReport rep;
   deform::deformModel(m, cam, anchors, targets, {}, &rep);
   EXPECT_EQ(rep.regionsResynthesized, 2u);

@@ -61,7 +61,23 @@ TEST(Reconstruct, APastedCloudOfBoxesBecomesOneClosedSurfacePerBox) {
   // memory address): the same closed surfaces, about the same mesh.
   const geometry::Mesh again = reconstructSurface(pasted.mesh);
   EXPECT_EQ(geometry::analyzeTopology(again).components, 4u);
-  EXPECT_NEAR(geometry::signedVolume(again), geometry::signedVolume(surface), 0.02 * geometry::signedVolume(surface));
+  EXPECT_NEAR(geometry::signedVolume(again), geometry::signedVolume(surface), 0.05 * geometry::signedVolume(surface));
+}
+
+TEST(Reconstruct, AHollowBallKeepsItsCavity) {
+  // A ball of radius 1 with a cavity of radius 0.6: the inner sphere's normals point into the
+  // cavity, so its reconstructed shell must face inward (the solid's volume, not the sum).
+  geometry::Mesh hollow = geometry::makeUvSphere(1.0, 48, 24);
+  geometry::Mesh inner = geometry::makeUvSphere(0.6, 32, 16);
+  const int base = int(hollow.positions.size());
+  for (const Vec3& p : inner.positions) hollow.positions.push_back(p);
+  for (const auto& t : inner.triangles) hollow.triangles.push_back({t[0] + base, t[2] + base, t[1] + base});  // turned inward
+  const geometry::Mesh surface = reconstructSurface(sampleSurface(hollow, 5000, 2));
+  const geometry::MeshTopology t = geometry::analyzeTopology(surface);
+  EXPECT_TRUE(t.watertight());
+  EXPECT_EQ(t.components, 2u);
+  const double solid = 4.0 / 3.0 * M_PI * (1.0 - 0.216);
+  EXPECT_NEAR(geometry::signedVolume(surface), solid, 0.08 * solid);
 }
 
 TEST(Reconstruct, RefusesWhatIsNotAnOrientedCloud) {

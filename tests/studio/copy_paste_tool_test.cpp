@@ -250,6 +250,27 @@ TEST(CopyPasteToolStraighten, AShiftStrokeAlongTheAxisStraightensTheSourceAndUnd
   EXPECT_EQ(app.model().digest(), bent) << "undo brings the bend back";
   app.redo();
   EXPECT_NE(app.model().digest(), bent);
+  // A lasso (the item view opens), then a Shift-stroke there: the tool starts over on the new
+  // surface, back in the scene (no lasso, split or preview of the old one left).
+  const geometry::Camera scene = app.camera();
+  std::vector<Vec2> loop;
+  for (int i = 0; i <= 63; ++i) {
+    const double a = 2 * 3.14159265358979 * i / 60;
+    loop.push_back(app.camera().project(Vec3(2.75 + 4.5 * std::cos(a), 1.0 + 3.0 * std::sin(a), 0)).head<2>());
+  }
+  fixtures::drawStroke(app, loop);
+  ASSERT_TRUE(app.errorMessage().empty()) << app.errorMessage();
+  ASSERT_NE(app.camera().eye, scene.eye) << "the lasso opens the item view";
+  std::vector<Vec2> again;
+  for (int i = 0; i <= 40; ++i) again.push_back(app.camera().project(Vec3(-0.1 + 5.7 * i / 40.0, 0.5 * spec.height, 0.1)).head<2>());
+  app.shiftHeld = true;
+  fixtures::drawStroke(app, again);
+  app.shiftHeld = false;
+  ASSERT_TRUE(app.errorMessage().empty()) << app.errorMessage();
+  EXPECT_EQ(app.document().operations.back().type, "repeat_straighten");
+  EXPECT_NE(app.tool().hint(app).find("lasso the part"), std::string::npos) << app.tool().hint(app);
+  EXPECT_EQ(app.camera().eye, scene.eye) << "back in the scene";
+  EXPECT_EQ(app.camera().target, scene.target);
 }
 
 }  // namespace

@@ -386,6 +386,7 @@ class CopyPasteTool final : public Tool {
     leaveItemView(app);
     nlohmann::json report;
     if (!app.apply(std::move(op), &report)) return;
+    reset(app, false);  // the lasso, the split and the preview were of the bent surface; the handles stay
     app.note("Straightened '" + source + "' along the stroke (" + std::to_string(report.value("constrained_vertices", 0)) +
              " grid vertices on it); Ctrl+Z undoes it");
   }

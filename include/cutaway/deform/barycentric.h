@@ -42,8 +42,9 @@ class MeshLocator {
   /// A point that is not finite stays where it is (triangle -1).
   PointLocation locate(const Vec2& p) const;
   /// locate(p), trying triangle `hint` first (for coherent queries, the previous point's
-  /// triangle; -1 for none): where p lies well inside it (every weight > 1e-9) no other
-  /// triangle can hold p and the answer is the same as locate(p)'s.
+  /// triangle; -1 for none): where p lies well inside it (every weight > 1e-9) it is taken. On
+  /// a mesh whose triangles do not overlap (a tessellation, or one deformed without folding
+  /// onto itself) no other triangle can hold p and the answer is locate(p)'s.
   PointLocation locate(const Vec2& p, int hint) const;
   /// Locates many; `out` is resized to points.size().
   void locate(std::span<const Vec2> points, std::vector<PointLocation>& out) const;

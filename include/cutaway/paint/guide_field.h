@@ -77,9 +77,10 @@ struct GuideAnalysis {
   std::vector<double> depths;         ///< deepest distance (world) of each boundary in the region
   std::vector<std::size_t> chosen;    ///< the combination D_f is made of (indices into boundaryNames)
   double variance = 0;                ///< variance of the examples' field values under it
-  /// D_f on the lattice, normalized (0 on the boundary, about 1 deepest); exact within
-  /// `smoothing` + 3 voxels of the region's box, and possibly a large value (about
-  /// volume::kNoFeature) farther out, where a small region's distances came from its own box.
+  /// D_f on the lattice, normalized (0 on the boundary, about 1 deepest). Where a small
+  /// region's distances came from a box around it, the values are the whole lattice's within 3
+  /// voxels of the region's voxels and of the examples' centers (what the analysis and the
+  /// synthesis read), and may differ farther out (up to volume::kNoFeature / depth, smoothed).
   volume::DenseField field;
   std::vector<ExampleAnalysis> examples;
 };
@@ -95,6 +96,13 @@ struct VoxelBox {
   volume::Index3 size() const { return (hi - lo).cwiseMax(0); }
   bool empty() const { return (hi.array() <= lo.array()).any(); }
   bool contains(const volume::Index3& c) const { return (c.array() >= lo.array()).all() && (c.array() < hi.array()).all(); }
+  /// Whether `local` (relative to lo) lies in the box.
+  bool sizeContains(const volume::Index3& local) const { return (local.array() >= 0).all() && (local.array() < size().array()).all(); }
+  /// Index of `local` (relative to lo) in an array of size().prod() values, x fastest.
+  std::size_t offset(const volume::Index3& local) const {
+    const volume::Index3 n = size();
+    return std::size_t(local.x()) + std::size_t(n.x()) * (std::size_t(local.y()) + std::size_t(n.y()) * std::size_t(local.z()));
+  }
   /// The box of the voxels marked non-zero, grown by `margin` voxels and clipped to the lattice
   /// (empty when none is marked).
   static VoxelBox around(const SynthesisLattice& lattice, const std::vector<std::uint8_t>& marked, int margin);

@@ -18,7 +18,7 @@ struct ReconstructOptions {
   double angle = 20;
   double radius = 30;
   double distance = 0.375;
-  ProgressFn progress;  ///< reported before and after the solve; Cancel throws Error(Cancelled)
+  ProgressFn progress;  ///< reported before each cluster and at the end; Cancel throws Error(Cancelled)
 };
 
 struct ReconstructReport {
@@ -30,8 +30,8 @@ struct ReconstructReport {
 };
 
 /// A closed triangle surface through the points of `cloud` (a Mesh without triangles, with one
-/// unit normal per point pointing out of the solid), each component oriented outward, with
-/// vertex normals. Points more than 4 spacings from all others form separate clusters, each
+/// unit normal per point pointing out of the solid), each component facing the way the
+/// points' normals point (a cavity's shell faces into the cavity), with vertex normals. Points more than 4 spacings from all others form separate clusters, each
 /// reconstructed on its own (a pasted row of separate elements gives one surface each). Not
 /// bit-reproducible: CGAL's Delaunay refinement orders by memory address, so two runs may
 /// place a few vertices differently (the same surfaces, volumes within about 1%); the output
