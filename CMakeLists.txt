@@ -118,6 +118,12 @@ cutaway_module(repeat SOURCES src/repeat/depth_image.cpp src/repeat/repetition.c
           src/repeat/handle_strokes.cpp src/repeat/repeat_operations.cpp src/repeat/straighten.cpp src/repeat/reconstruct.cpp
   PUBLIC cutaway::deform cutaway::model cutaway::io cutaway::geometry)
 target_include_directories(cutaway_repeat SYSTEM PRIVATE ${CGAL_INCLUDE_DIR})  # Poisson reconstruction
+if(CUTAWAY_SANITIZE)
+  # UBSan flags a null reference inside CGAL's Poisson code (Poisson_reconstruction_function.h,
+  # Cell_hint::get, harmless): that file keeps AddressSanitizer only (and its own flags, so no
+  # shared precompiled header).
+  set_source_files_properties(src/repeat/reconstruct.cpp PROPERTIES COMPILE_OPTIONS "-fno-sanitize=undefined" SKIP_PRECOMPILE_HEADERS ON)
+endif()
 # The one file above all modules: composes their Document operations.
 cutaway_module(operations SOURCES src/operations.cpp
   PUBLIC cutaway::repeat cutaway::deform cutaway::paint cutaway::section cutaway::sketch cutaway::cut cutaway::model)
