@@ -375,9 +375,11 @@ endif()
 
 # ---------------------------------------------------------------- example data generator
 if(CUTAWAY_BUILD_TOOLS)
-  add_executable(cutaway-make-organ-example tools/make_organ_example.cpp)
+  # Built on request (cmake --build --preset release --target cutaway-make-owada-examples): the
+  # examples they write are committed, and the default build and the tests do not need them.
+  add_executable(cutaway-make-organ-example EXCLUDE_FROM_ALL tools/make_organ_example.cpp)
   target_include_directories(cutaway-make-organ-example PRIVATE tests)
   target_link_libraries(cutaway-make-organ-example PRIVATE cutaway::core)
-  add_executable(cutaway-make-owada-examples tools/make_owada_examples.cpp)
+  add_executable(cutaway-make-owada-examples EXCLUDE_FROM_ALL tools/make_owada_examples.cpp)
   target_link_libraries(cutaway-make-owada-examples PRIVATE cutaway::core)
 endif()

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cutaway/error.h"
+#include "cutaway/geometry/mesh_topology.h"
 #include "cutaway/io/mesh_io.h"
 #include "cutaway/model/document.h"
 #include "cutaway/model/history.h"
@@ -233,4 +234,31 @@ TEST(RepeatPasteOperation, PastesOnlyTheLassoedPart) {
     }
     EXPECT_EQ(s.model.digest(), digest);
   }
+}
+
+// A pasted fence merged into the Model as a solid (the issue: "voxelized and unioned, so it can
+// then be cut, divided and painted"): its copies, rails overlapping the boards, become one
+// closed surface, which a plane cut opens with caps.
+TEST(RepeatPasteOperation, APastedCopyVoxelizesIntoOneSolidThatCuts) {
+  FenceScene s;
+  model::Model m = s.model;
+  model::applyOperation(m, pasteOp(s, straightHandles(10.2, 3.0)));
+  const geometry::MeshTopology pasted = geometry::analyzeTopology(*m.region("long-fence").surface);
+  EXPECT_GT(pasted.components, 10u) << "boards and rails are separate boxes before";
+  nlohmann::json report;
+  model::OperationContext ctx;
+  ctx.report = &report;
+  model::applyOperation(m, model::Operation{"voxelize_region", {}, std::nullopt, {{"region", "long-fence"}, {"resolution", 160}}}, ctx);
+  const model::Region& solid = m.region("long-fence");
+  ASSERT_TRUE(solid.volume.has_value());
+  const geometry::MeshTopology merged = geometry::analyzeTopology(*solid.surface);
+  EXPECT_TRUE(merged.watertight());
+  EXPECT_EQ(merged.components, 1u) << "the rails join the boards: one solid";
+  EXPECT_GT(geometry::signedVolume(*solid.surface), 0.0);
+  // A cut across the boards, through the middle of the copy.
+  const double mid = 0.5 * (solid.surface->bounds().lo.x() + solid.surface->bounds().hi.x());
+  model::applyOperation(m, model::Operation{"plane_cut", {}, std::nullopt, {{"planes", {{1.0, 0.0, 0.0, -mid}}}, {"outer", "long-fence"}, {"inner", nlohmann::json::array()}}});
+  const geometry::Mesh& cut = *m.region("long-fence").surface;
+  EXPECT_TRUE(geometry::analyzeTopology(cut).watertight()) << "the cut solid is capped";
+  EXPECT_LE(cut.bounds().hi.x(), mid + 1e-6);
 }
