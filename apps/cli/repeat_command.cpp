@@ -115,11 +115,22 @@ int runRepeatAnalyze(const RepeatAnalyzeArgs& args) {
   return 0;
 }
 
+namespace {
+
+// The extension of a mesh output file (--out of paste and straighten), refused unless one
+// the mesh writers take.
+std::string meshOutputExtension(const std::string& out) {
+  const std::string ext = lowerExtension(out);
+  if (ext != ".ply" && ext != ".obj" && ext != ".glb" && ext != ".stl")
+    throw Error(ErrorCode::InvalidArgument, "--out must end in .ply, .obj, .glb or .stl, got '" + out + "'");
+  return ext;
+}
+
+}  // namespace
+
 int runRepeatPaste(const RepeatPasteArgs& args) {
   const auto t0 = Clock::now();
-  const std::string ext = lowerExtension(args.out);
-  if (ext != ".ply" && ext != ".obj" && ext != ".glb" && ext != ".stl")
-    throw Error(ErrorCode::InvalidArgument, "--out must end in .ply, .obj, .glb or .stl, got '" + args.out + "'");
+  const std::string ext = meshOutputExtension(args.out);
   const repeat::Handles handles = repeat::loadHandles(args.handles);
   geometry::Mesh source = repeat::loadSource(args.source);
   repeat::SourceAnalysis analysis;
@@ -186,9 +197,7 @@ int runRepeatPaste(const RepeatPasteArgs& args) {
 
 int runRepeatStraighten(const RepeatStraightenArgs& args) {
   const auto t0 = Clock::now();
-  const std::string ext = lowerExtension(args.out);
-  if (ext != ".ply" && ext != ".obj" && ext != ".glb" && ext != ".stl")
-    throw Error(ErrorCode::InvalidArgument, "--out must end in .ply, .obj, .glb or .stl, got '" + args.out + "'");
+  const std::string ext = meshOutputExtension(args.out);
   const repeat::Axis axis = parseAxis(args.axis);
   if (args.pixels < 64 || args.pixels > 8192) throw Error(ErrorCode::InvalidArgument, "--pixels must be in [64, 8192], got " + std::to_string(args.pixels));
   const geometry::Stroke stroke = parseStroke(args.stroke);
