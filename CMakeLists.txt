@@ -9,6 +9,7 @@ option(CUTAWAY_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 option(CUTAWAY_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(CUTAWAY_PCH "Precompile the common third-party headers (faster builds)" ON)
 option(CUTAWAY_BUILD_TOOLS "Build the example data generators (tools/)" ON)
+option(CUTAWAY_WITH_POISSON "Build the Poisson reconstruction of pasted point clouds (CGAL; minutes of compile time under the sanitizers)" ON)
 option(CUTAWAY_BUILD_STUDIO_WINDOW "Build Studio's window executable and its end-to-end test (the logic and its tests build without)" ON)
 
 set(CMAKE_CXX_STANDARD 20)
@@ -114,11 +115,16 @@ cutaway_module(paint
 cutaway_module(deform SOURCES src/deform/arap_2d.cpp src/deform/barycentric.cpp src/deform/tessellate.cpp src/deform/model_deform.cpp
   PUBLIC cutaway::paint cutaway::section cutaway::model)
 # Copy-paste along stroke handles (the copy-paste paper): the ARAP solver and the mesh files.
+if(CUTAWAY_WITH_POISSON)
+  set(CUTAWAY_POISSON_SOURCE src/repeat/reconstruct.cpp)
+else()
+  set(CUTAWAY_POISSON_SOURCE src/repeat/reconstruct_unavailable.cpp)  # throws Error(Unsupported)
+endif()
 cutaway_module(repeat SOURCES src/repeat/depth_image.cpp src/repeat/repetition.cpp src/repeat/source.cpp src/repeat/paste.cpp
-          src/repeat/handle_strokes.cpp src/repeat/repeat_operations.cpp src/repeat/straighten.cpp src/repeat/reconstruct.cpp
+          src/repeat/handle_strokes.cpp src/repeat/repeat_operations.cpp src/repeat/straighten.cpp ${CUTAWAY_POISSON_SOURCE}
   PUBLIC cutaway::deform cutaway::model cutaway::io cutaway::geometry)
 target_include_directories(cutaway_repeat SYSTEM PRIVATE ${CGAL_INCLUDE_DIR})  # Poisson reconstruction
-if(CUTAWAY_SANITIZE)
+if(CUTAWAY_SANITIZE AND CUTAWAY_WITH_POISSON)
   # UBSan flags a null reference inside CGAL's Poisson code (Poisson_reconstruction_function.h,
   # Cell_hint::get, harmless): that file keeps AddressSanitizer only (and its own flags, so no
   # shared precompiled header).

@@ -227,4 +227,6 @@ geometry::Mesh reconstructSurface(const geometry::Mesh& cloud, const Reconstruct
   return out;
 }
 
+bool poissonAvailable() { return true; }
+
 }  // namespace cutaway::repeat

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "cutaway/repeat/reconstruct.h"
 #include "cutaway/io/atomic_file.h"
 #include "cutaway/io/image.h"
 #include "cutaway/io/mesh_io.h"
@@ -338,6 +339,7 @@ TEST(Cli, RepeatAnalyzesAndPastesAFence) {
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "cloud.glb"));
   // --reconstruct: a cloud without normals is refused; a sampled ball's pasted cloud becomes a
   // closed mesh (one per copy).
+  if (!repeat::poissonAvailable()) return;  // built with CUTAWAY_WITH_POISSON=OFF (the sanitizer preset)
   auto bare = runCli("repeat paste " + q(dir.path() / "cloud.ply") + " --handles " + q(dir.path() / "handles.json") + " --reconstruct --out " +
                      q(dir.path() / "bare.obj"));
   EXPECT_EQ(bare.code, 2) << bare.out;

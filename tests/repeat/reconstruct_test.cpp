@@ -17,6 +17,7 @@ using namespace cutaway;
 using namespace cutaway::repeat;
 
 TEST(Reconstruct, ASampledBallComesBackClosedWithItsVolume) {
+  if (!poissonAvailable()) GTEST_SKIP() << "built with CUTAWAY_WITH_POISSON=OFF";
   const geometry::Mesh ball = geometry::makeUvSphere(1.0, 64, 32);
   const geometry::Mesh cloud = sampleSurface(ball, 3000, 3);
   ASSERT_EQ(cloud.normals.size(), cloud.positions.size());
@@ -34,6 +35,7 @@ TEST(Reconstruct, ASampledBallComesBackClosedWithItsVolume) {
 }
 
 TEST(Reconstruct, APastedCloudOfBoxesBecomesOneClosedSurfacePerBox) {
+  if (!poissonAvailable()) GTEST_SKIP() << "built with CUTAWAY_WITH_POISSON=OFF";
   // Two separate cubes of side 0.6, one a unit apart: a row of repeated elements.
   geometry::Mesh row;
   for (int i = 0; i < 2; ++i) {
@@ -65,6 +67,7 @@ TEST(Reconstruct, APastedCloudOfBoxesBecomesOneClosedSurfacePerBox) {
 }
 
 TEST(Reconstruct, AHollowBallKeepsItsCavity) {
+  if (!poissonAvailable()) GTEST_SKIP() << "built with CUTAWAY_WITH_POISSON=OFF";
   // A ball of radius 1 with a cavity of radius 0.6: the inner sphere's normals point into the
   // cavity, so its reconstructed shell must face inward (the solid's volume, not the sum).
   geometry::Mesh hollow = geometry::makeUvSphere(1.0, 48, 24);
@@ -81,6 +84,7 @@ TEST(Reconstruct, AHollowBallKeepsItsCavity) {
 }
 
 TEST(Reconstruct, RefusesWhatIsNotAnOrientedCloud) {
+  if (!poissonAvailable()) GTEST_SKIP() << "built with CUTAWAY_WITH_POISSON=OFF";
   const geometry::Mesh ball = geometry::makeUvSphere(1.0, 16, 8);
   EXPECT_THROW(reconstructSurface(ball), Error);  // triangles
   geometry::Mesh cloud = sampleSurface(ball, 500, 1);
@@ -105,4 +109,17 @@ TEST(Reconstruct, RefusesWhatIsNotAnOrientedCloud) {
   ReconstructOptions bad;
   bad.angle = 120;
   EXPECT_THROW(reconstructSurface(cloud, bad), Error);
+}
+
+TEST(Reconstruct, ABuildWithoutItSaysSo) {
+  if (poissonAvailable()) GTEST_SKIP() << "this build has the Poisson reconstruction";
+  geometry::Mesh cloud;
+  cloud.positions.assign(20, Vec3(0, 0, 0));
+  try {
+    reconstructSurface(cloud);
+    FAIL() << "reconstructSurface returned in a build without it";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::Unsupported);
+    EXPECT_NE(std::string(e.what()).find("CUTAWAY_WITH_POISSON"), std::string::npos) << e.what();
+  }
 }

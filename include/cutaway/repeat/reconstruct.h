@@ -40,6 +40,11 @@ struct ReconstructReport {
 /// cloud has triangles, fewer than 10 points, no normals (or not one per point), a point or
 /// normal that is not finite or a zero normal, options out of range, and when CGAL finds no
 /// surface (naming the point count and spacing).
+/// In a build configured with CUTAWAY_WITH_POISSON=OFF (the sanitizer preset leaves CGAL's
+/// Poisson code out: minutes of compile time) it throws Error(Unsupported) instead.
 geometry::Mesh reconstructSurface(const geometry::Mesh& cloud, const ReconstructOptions& options = {}, ReconstructReport* report = nullptr);
+
+/// Whether this build has reconstructSurface (CUTAWAY_WITH_POISSON, on by default).
+bool poissonAvailable();
 
 }  // namespace cutaway::repeat
