@@ -56,7 +56,8 @@ void expectTheTextsReading(const model::Document& doc, const nlohmann::json& rep
 }
 
 // Documents saved by release 0.1 (copies of its examples, with their data): they keep opening,
-// and to the same model, in every later release.
+// and to the same model, in every later release (or to the one docs/document-format.md's
+// change log says a fix moved it to).
 TEST(ExamplesReplay, GoldenDocumentsReplayToTheirRecordedDigests) {
   const auto digests = recordedDigests()["golden"];
   ASSERT_GE(digests.size(), 10u);

@@ -5,8 +5,10 @@
 #include <atomic>
 #include <memory>
 #include <numeric>
+#include <string>
 #include <unordered_map>
 
+#include "cutaway/error.h"
 #include "cutaway/memory.h"
 #include "cutaway/parallel.h"
 #include "cutaway/volume/brick_update.h"
@@ -63,6 +65,31 @@ int edgeBetween(int a, int b) {
   return -1;
 }
 
+// Whether cube edges a and b lie on a common face of the cube.
+bool shareFace(int a, int b) {
+  for (const auto& f : kFaces)
+    for (int k = 0; k < 4; ++k)
+      for (int m = 0; m < 4; ++m)
+        if (edgeBetween(f[k], f[(k + 1) & 3]) == a && edgeBetween(f[m], f[(m + 1) & 3]) == b) return true;
+  return false;
+}
+
+// The loop vertex to fan a loop's triangles from: the first whose diagonals join no two vertices
+// on one cube face. A loop that holds both segments of an ambiguous face (a tunnel through the
+// cell) would otherwise get a diagonal across that face, and when the neighbouring cell's loop
+// does the same the edge is in four triangles (seen at examples/owada2008-fig3 at resolution 96).
+// Every one of the table's loops has such a vertex (checked when the table is built, and the
+// first vertex is kept where it already is one).
+std::size_t fanApex(const std::vector<int>& loop) {
+  const std::size_t n = loop.size();
+  for (std::size_t s = 0; s < n; ++s) {
+    bool ok = true;
+    for (std::size_t k = 2; k + 1 < n && ok; ++k) ok = !shareFace(loop[s], loop[(s + k) % n]);
+    if (ok) return s;
+  }
+  throw Error(ErrorCode::Internal, "marching cubes table: a loop of " + std::to_string(n) + " vertices has no fan apex");
+}
+
 // For each of the 256 inside/outside patterns, the triangles (as cube edge indices). Built from
 // the faces: walking each face counter-clockwise, a segment starts where the boundary enters an
 // inside corner and ends where it next leaves one, so an ambiguous face separates its inside
@@ -98,6 +125,8 @@ struct CaseTable {
           used[x] = true;
           loop.push_back(x);
         }
+        const std::size_t apex = fanApex(loop);
+        std::rotate(loop.begin(), loop.begin() + std::ptrdiff_t(apex), loop.end());
         for (std::size_t k = 1; k + 1 < loop.size(); ++k)
           triangles[std::size_t(c)].push_back({std::uint8_t(loop[0]), std::uint8_t(loop[k]), std::uint8_t(loop[k + 1])});
       }

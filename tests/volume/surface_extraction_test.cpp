@@ -49,6 +49,28 @@ TEST(SurfaceExtraction, EveryCaseGivesAClosedManifold) {
   }
 }
 
+TEST(SurfaceExtraction, EveryPairOfCellsSharingAFaceMeetsInAManifold) {
+  // Two cells side by side, each of the 2^12 corner patterns: where both cells run a tunnel
+  // through their shared ambiguous face, their triangulations must not both cross that face on
+  // the same diagonal (that edge would be in four triangles).
+  for (int axis = 0; axis < 3; ++axis)
+    for (int c = 1; c < 4095; ++c) {
+      Index3 dims(2, 2, 2);
+      dims[axis] = 3;
+      ScalarGrid g(dims, 1.0f);
+      for (int q = 0; q < 12; ++q) {
+        Index3 at;  // q: two bits across the pair, then 0..2 along it
+        at[(axis + 1) % 3] = q & 1;
+        at[(axis + 2) % 3] = (q >> 1) & 1;
+        at[axis] = q >> 2;
+        g.set(at.x(), at.y(), at.z(), ((c >> q) & 1) ? -1.0f : 1.0f);
+      }
+      const geometry::MeshTopology t = geometry::analyzeTopology(extractSurface(g));
+      ASSERT_EQ(t.nonManifoldEdges, 0u) << "axis " << axis << " pattern " << c;
+      ASSERT_TRUE(t.watertight() && t.oriented()) << "axis " << axis << " pattern " << c;
+    }
+}
+
 TEST(SurfaceExtraction, SphereIsAccurateClosedGenus0) {
   const double r = 0.8;
   ScalarGrid g = sampled(64, 2.0, [&](const Vec3& p) { return p.norm() - r; });
