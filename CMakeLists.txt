@@ -104,7 +104,7 @@ cutaway_module(cut
   PUBLIC cutaway::model)
 cutaway_module(section
   SOURCES src/section/section_plane.cpp src/section/plane_raster.cpp src/section/division.cpp src/section/partition.cpp
-          src/section/section_operations.cpp src/section/section_query.cpp
+          src/section/section_operations.cpp src/section/section_query.cpp src/section/distance_cache.cpp
   PUBLIC cutaway::sketch cutaway::model)
 cutaway_module(paint
   SOURCES src/paint/guide_field.cpp src/paint/particle_synthesis.cpp src/paint/solid_texture.cpp src/paint/region_paint.cpp
@@ -230,6 +230,7 @@ if(CUTAWAY_BUILD_TESTS)
     tests/cut/cut_operations_test.cpp
     tests/cut/cut_settings_test.cpp
     tests/cut/plane_steps_test.cpp
+    tests/section/distance_cache_test.cpp
     tests/section/division_test.cpp
     tests/section/section_cut_test.cpp
     tests/paint/particle_synthesis_test.cpp

@@ -4,10 +4,15 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
+#include <string>
+#include <vector>
 
 #include "cutaway/geometry/primitives.h"
 #include "cutaway/model/operation.h"
+#include "cutaway/section/distance_cache.h"
 #include "cutaway/volume/distance_transform.h"
 
 using namespace cutaway;
@@ -56,7 +61,9 @@ static void BM_SignedDistanceTransform(benchmark::State& state) {
 }
 BENCHMARK(BM_SignedDistanceTransform)->Arg(256)->Arg(512)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// arg 0: offset (concentric circle), 1: sweep (off-center circle), 2: open (line across).
+// arg 0: offset (concentric circle), 1: sweep (off-center circle), 2: open (line across);
+// arg 1: 0 = the region's distance field computed (the first divide of a region), 1 = it comes
+// from section::cachedSignedDistance (the same region divided again: undo and redraw).
 static void BM_Divide256(benchmark::State& state) {
   const model::Model base = voxelizedBall(256);
   nlohmann::json params = {{"plane", {0, 1, 0, 0}}};
@@ -64,11 +71,28 @@ static void BM_Divide256(benchmark::State& state) {
   if (state.range(0) == 1) params["plane_points"] = circlePoints(0.3, 0.25);
   if (state.range(0) == 2) params["plane_points"] = {{0.2, -1.3}, {0.25, 0.0}, {0.2, 1.3}};
   const model::Operation op{"divide", {}, std::nullopt, params};
+  std::map<std::string, std::vector<double>> steps;  // the operation's own ms per step, per iteration
+  const bool warm = state.range(1) != 0;
+  section::clearDistanceCache();
+  if (warm) section::cachedSignedDistance(*base.region("ball").volume);
   for (auto _ : state) {
+    if (!warm) {
+      state.PauseTiming();
+      section::clearDistanceCache();
+      state.ResumeTiming();
+    }
     model::Model m = base;
-    model::applyOperation(m, op);
+    nlohmann::json report;
+    model::OperationContext ctx;
+    ctx.report = &report;
+    model::applyOperation(m, op, ctx);
     benchmark::DoNotOptimize(m.regions().data());
+    for (const auto& [step, ms] : report["ms"].items()) steps[step].push_back(ms.get<double>());
   }
-  state.SetLabel(state.range(0) == 0 ? "offset" : state.range(0) == 1 ? "sweep" : "open");
+  for (auto& [step, ms] : steps) {  // median of the iterations, in ms
+    std::sort(ms.begin(), ms.end());
+    state.counters[step] = ms[ms.size() / 2];
+  }
+  state.SetLabel(std::string(state.range(0) == 0 ? "offset" : state.range(0) == 1 ? "sweep" : "open") + (warm ? ", distance cached" : ""));
 }
-BENCHMARK(BM_Divide256)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK(BM_Divide256)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);

@@ -10,7 +10,8 @@
 namespace cutaway {
 
 /// Maps every page of [data, data + bytes) writable now (Linux MADV_POPULATE_WRITE, 5.14 and
-/// later). A no-op where the system lacks it; never fails.
+/// later), asking for transparent huge pages on its 2 MiB-aligned part first (MADV_HUGEPAGE).
+/// A no-op where the system lacks them; never fails.
 void prefault(void* data, std::size_t bytes);
 
 /// v.resize(n), mapping newly allocated storage in one call before it is first written.

@@ -29,9 +29,9 @@ std::pair<ScalarGrid, ScalarGrid> splitVolume(const ScalarGrid& v, const volume:
     // voxel center (a pinch); it counts as a hair outside the first part, inside the second.
     const float hair = float(1e-6 * h);
     auto part = [&](ScalarGrid& g, float sign) {
-      volume::rewriteBrick(g, brick, [&](const Vec3& x, float p) {
-        const Vec3 q = ((x - v.transform().origin) / h).array().round().cwiseMin(v.dims().cast<double>().array() - 1);
-        float d = field.at(int(q.x()), int(q.y()), int(q.z()));
+      volume::rewriteBrickAt(g, brick, [&](const Index3& voxel, float p) {
+        const Index3 q = voxel.cwiseMin(v.dims() - Index3::Ones());  // a border brick's voxels past the grid read its border
+        float d = field.at(q.x(), q.y(), q.z());
         if (d == 0) d = hair;
         return std::clamp(std::max(p, sign * d), -band, band);
       });
@@ -122,7 +122,7 @@ ScalarGrid withoutExactZeros(ScalarGrid g) {
   const float hair = float(1e-6 * g.transform().voxelSize);
   parallelFor(g.brickCount(), [&](std::size_t b) {
     if (g.brickUniform(b) && g.brickValue(b) != 0) return;
-    volume::rewriteBrick(g, b, [&](const Vec3&, float v) { return v == 0 ? hair : v; });
+    volume::rewriteBrickAt(g, b, [&](const Index3&, float v) { return v == 0 ? hair : v; });
   }, 64);
   return g;
 }

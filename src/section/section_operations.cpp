@@ -10,6 +10,7 @@
 #include "cutaway/geometry/mesh_topology.h"
 #include "cutaway/model/operation.h"
 #include "cutaway/model/params.h"
+#include "cutaway/section/distance_cache.h"
 #include "cutaway/section/division.h"
 #include "cutaway/section/partition.h"
 #include "cutaway/section/section_plane.h"
@@ -165,10 +166,11 @@ void divideOp(Model& model, const Operation& op, const OperationContext& ctx) {
   o.sweepOpen = p.boolean("sweep", false);
   o.offsetVariance = p.number("offset_variance", o.offsetVariance, 0.0, 1.0);
   const auto t0 = Clock::now();
-  const volume::DenseField distance = volume::signedDistanceField(*parent.volume);
+  bool distanceCached = false;
+  const std::shared_ptr<const volume::DenseField> distance = cachedSignedDistance(*parent.volume, &distanceCached);
   const double distanceMs = msSince(t0);
   const auto t1 = Clock::now();
-  const Division division = divide(distance, frame, pts, o);
+  const Division division = divide(*distance, frame, pts, o);
   const double fieldMs = msSince(t1);
   const auto t2 = Clock::now();
   auto [inner, outer] = splitVolume(*parent.volume, division.field);
@@ -210,6 +212,7 @@ void divideOp(Model& model, const Operation& op, const OperationContext& ctx) {
     j["parts"] = {innerName, outerName};
     if (division.kind == DivisionKind::Offset) j["depth"] = division.depth;
     if (division.kind == DivisionKind::Sweep) j["sweep_steps"] = {division.stepsBackward, division.stepsForward};
+    j["distance_cached"] = distanceCached;  // the region's distance field came from an earlier divide's
     j["ms"] = {{"distance", distanceMs}, {"field", fieldMs}, {"parts", partsMs}, {"surfaces", surfacesMs}, {"total", msSince(start)}};
   }
 }

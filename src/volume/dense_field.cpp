@@ -42,9 +42,25 @@ DenseField toDense(const ScalarGrid& grid) {
   f.dims = grid.dims();
   f.transform = grid.transform();
   resizePrefaulted(f.values, std::size_t(f.dims.prod()));
-  parallelFor(std::size_t(f.dims.z()), [&](std::size_t k) {
-    for (int j = 0; j < f.dims.y(); ++j)
-      for (int i = 0; i < f.dims.x(); ++i) f.values[f.index(i, j, int(k))] = grid.get(i, j, int(k));
+  // Row by row, a brick's 8 voxels of a row at a time (a uniform brick's as a fill): one slot
+  // lookup per 8 voxels instead of per voxel.
+  constexpr int n = ScalarGrid::kBrickSize;
+  const int nx = f.dims.x();
+  parallelFor(std::size_t(f.dims.z()), [&](std::size_t kk) {
+    const int k = int(kk);
+    for (int j = 0; j < f.dims.y(); ++j) {
+      float* row = f.values.data() + f.index(0, j, k);
+      for (int bi = 0; bi < grid.brickDims().x(); ++bi) {
+        const std::size_t b = grid.brickIndex(bi, j / n, k / n);
+        const int i0 = bi * n, w = std::min(n, nx - i0);
+        if (grid.brickUniform(b)) {
+          std::fill(row + i0, row + i0 + w, grid.brickValue(b));
+          continue;
+        }
+        const float* src = grid.brickData(b)->data() + ScalarGrid::voxelOffset(0, j, k);
+        std::copy(src, src + w, row + i0);  // x is fastest inside a brick too
+      }
+    }
   });
   return f;
 }

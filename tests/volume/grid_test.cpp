@@ -4,6 +4,8 @@
 
 #include <random>
 
+#include "cutaway/volume/dense_field.h"
+
 using namespace cutaway;
 using namespace cutaway::volume;
 
@@ -116,4 +118,22 @@ TEST(Grid, SampleEqualsTheLiteralTrilinearSum) {
     ASSERT_EQ(g.sample(world), literal) << "at voxel " << voxel.transpose();
     ASSERT_EQ(g.interpolate(f.cast<int>(), w), literal);
   }
+}
+
+TEST(Grid, ToDenseHoldsEveryVoxelsValue) {
+  // Dims not a multiple of the brick size; uniform bricks of two values and written ones.
+  ScalarGrid g(Index3(21, 13, 10), 2.0f);
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> x(0, 20), y(0, 12), z(0, 9);
+  for (int n = 0; n < 300; ++n) g.set(x(rng), y(rng), z(rng), float(n) - 150.0f);
+  for (int k = 0; k < 8; ++k)
+    for (int j = 0; j < 8; ++j)
+      for (int i = 8; i < 16; ++i) g.set(i, j, k, -1.0f);
+  g.compact();
+  ASSERT_LT(g.allocatedBricks(), g.brickCount());
+  const DenseField f = toDense(g);
+  ASSERT_EQ(f.values.size(), std::size_t(21 * 13 * 10));
+  for (int k = 0; k < 10; ++k)
+    for (int j = 0; j < 13; ++j)
+      for (int i = 0; i < 21; ++i) ASSERT_EQ(f.at(i, j, k), g.get(i, j, k)) << i << " " << j << " " << k;
 }

@@ -17,7 +17,12 @@ namespace cutaway::volume {
 /// storage with the new values. Returns how many voxels changed value (compared with !=, so a
 /// NaN counts as changed). Throws only what `value` throws, leaving the brick unchanged then.
 template <class T, class F>
-std::size_t rewriteBrick(Grid<T>& grid, std::size_t b, F&& value) {
+std::size_t rewriteBrick(Grid<T>& grid, std::size_t b, F&& value);
+
+/// rewriteBrick with value(voxel, old) -> T, voxel the voxel's integer coordinates (those of a
+/// border brick's voxels past dims() included): for rewrites that read other grids by index.
+template <class T, class F>
+std::size_t rewriteBrickAt(Grid<T>& grid, std::size_t b, F&& value) {
   constexpr int n = Grid<T>::kBrickSize;
   const Index3 base = grid.brickCoord(b) * n;
   const auto* data = grid.brickData(b);
@@ -30,8 +35,7 @@ std::size_t rewriteBrick(Grid<T>& grid, std::size_t b, F&& value) {
       for (int i = 0; i < n; ++i) {
         const int o = Grid<T>::voxelOffset(i, j, k);
         const T old = data ? (*data)[std::size_t(o)] : uniform;
-        const Vec3 x = grid.transform().toWorld(Vec3(base.x() + i, base.y() + j, base.z() + k));
-        const T v = value(x, old);
+        const T v = value(Index3(base.x() + i, base.y() + j, base.z() + k), old);
         next[std::size_t(o)] = v;
         if (v != old) ++changed;
         if (v != next[0]) same = false;
@@ -40,6 +44,12 @@ std::size_t rewriteBrick(Grid<T>& grid, std::size_t b, F&& value) {
   if (same) grid.setBrickUniform(b, next[0]);
   else std::copy(next.begin(), next.end(), grid.writableBrick(b).begin());
   return changed;
+}
+
+template <class T, class F>
+std::size_t rewriteBrick(Grid<T>& grid, std::size_t b, F&& value) {
+  const GridTransform t = grid.transform();
+  return rewriteBrickAt(grid, b, [&](const Index3& voxel, T old) { return value(t.toWorld(voxel.cast<double>()), old); });
 }
 
 /// Whether pred(b) holds for every brick b holding a voxel of the box from `lo` to `hi` (voxel
