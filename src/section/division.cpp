@@ -12,6 +12,7 @@
 #include "cutaway/geometry/stroke.h"
 #include "cutaway/memory.h"
 #include "cutaway/parallel.h"
+#include "cutaway/section/partition.h"
 #include "cutaway/section/plane_raster.h"
 
 namespace cutaway::section {
@@ -38,16 +39,31 @@ std::optional<DivisionKind> parseKind(const std::string& name) {
 
 namespace {
 
-// A field of the grid's shape, each voxel's value from value(world).
+// A field of the grid's shape, each voxel's value from value(world); with `region` (on the
+// same grid) only in the bricks splitVolume reads, 1e3 voxels elsewhere (about half of a
+// ball's grid is such corners).
 template <class F>
-DenseField fieldFrom(const DenseField& like, F&& value) {
+DenseField fieldFrom(const DenseField& like, const volume::ScalarGrid* region, F&& value) {
   DenseField f;
   f.dims = like.dims;
   f.transform = like.transform;
   resizePrefaulted(f.values, like.values.size());
-  parallelFor(std::size_t(f.dims.z()), [&](std::size_t k) {
-    for (int j = 0; j < f.dims.y(); ++j)
-      for (int i = 0; i < f.dims.x(); ++i) f.values[f.index(i, j, int(k))] = float(value(f.transform.toWorld(Vec3(i, j, double(k)))));
+  if (region && region->dims() != like.dims) region = nullptr;
+  constexpr int n = volume::ScalarGrid::kBrickSize;
+  const float far = float(1e3 * like.transform.voxelSize);
+  parallelFor(std::size_t(f.dims.z()), [&](std::size_t kk) {
+    const int k = int(kk);
+    for (int j = 0; j < f.dims.y(); ++j) {
+      float* row = f.values.data() + f.index(0, j, k);
+      for (int i0 = 0; i0 < f.dims.x(); i0 += n) {
+        const int i1 = std::min(i0 + n, f.dims.x());
+        if (region && outsideBrick(*region, region->brickIndex(i0 / n, j / n, k / n))) {
+          std::fill(row + i0, row + i1, far);
+          continue;
+        }
+        for (int i = i0; i < i1; ++i) row[i] = float(value(f.transform.toWorld(Vec3(i, j, double(k)))));
+      }
+    }
   });
   return f;
 }
@@ -194,13 +210,14 @@ class NegativeComponents {
 // Step 3b: the sweep's field from its steps in both directions.
 // `c0` is the drawn contour's center (its step at height 0), which every step's center and
 // scale are relative to.
-DenseField sweepField(const DenseField& d, const PlaneFrame& f, const std::vector<Vec2>& stroke, const std::vector<SweepStep>& steps, const Vec2& c0) {
+DenseField sweepField(const DenseField& d, const PlaneFrame& f, const std::vector<Vec2>& stroke, const std::vector<SweepStep>& steps, const Vec2& c0,
+                      const volume::ScalarGrid* region) {
   const double h = d.transform.voxelSize;
   geometry::Box2 box;
   for (const Vec2& p : stroke) box.extend(p);
   const PlaneRaster polygon = signedDistanceRaster(stroke, true, box.lo - Vec2::Constant(4 * h), box.hi + Vec2::Constant(4 * h), 0.5 * h);
   const double far = 1e3 * h;
-  return fieldFrom(d, [&](const Vec3& x) {
+  return fieldFrom(d, region, [&](const Vec3& x) {
     const double t = f.n.dot(x - f.origin);
     // The two steps around t (steps are sorted by height).
     auto it = std::lower_bound(steps.begin(), steps.end(), t, [](const SweepStep& s, double v) { return s.height < v; });
@@ -243,7 +260,7 @@ std::vector<Vec2> insidePart(const std::vector<Vec2>& stroke, const std::vector<
 // through the crossing points perpendicular to the section, the surface's offset from that
 // plane is the stroke's at the section and falls to 0 where the region ends along the normal,
 // with an elliptical profile: h(s, w) = h_stroke(s) sqrt(1 - (w / W(s))^2).
-DenseField extrusionField(const DenseField& d, const PlaneFrame& f, const std::vector<Vec2>& part) {
+DenseField extrusionField(const DenseField& d, const PlaneFrame& f, const std::vector<Vec2>& part, const volume::ScalarGrid* region) {
   const double hv = d.transform.voxelSize;
   const Vec2 a = part.front(), b = part.back();
   const double chord = (b - a).norm();
@@ -283,7 +300,7 @@ DenseField extrusionField(const DenseField& d, const PlaneFrame& f, const std::v
     const int k = int(x);
     return v[std::size_t(k)] + (x - k) * (v[std::size_t(k) + 1] - v[std::size_t(k)]);
   };
-  return fieldFrom(d, [&](const Vec3& x) {
+  return fieldFrom(d, region, [&](const Vec3& x) {
     const Vec2 y = f.to2d(x);
     const double s = (y - a).dot(e), hh = (y - a).dot(m), w = f.n.dot(x - f.origin);
     double surface = 0;
@@ -481,13 +498,13 @@ Division divide(const DenseField& distance, const PlaneFrame& f, const std::vect
     std::reverse(backward.begin(), backward.end());
     backward.pop_back();  // the drawn contour, first of forward too
     backward.insert(backward.end(), forward.begin(), forward.end());
-    out.field = sweepField(distance, f, stroke, backward, drawnCenter);
+    out.field = sweepField(distance, f, stroke, backward, drawnCenter, o.region);
   } else if (o.sweepOpen) {
     const geometry::Box2 box = planeFootprint(distance, f);
     const PlaneRaster r = signedDistanceRaster(stroke, false, box.lo, box.hi, h);
-    out.field = fieldFrom(distance, [&](const Vec3& x) { return r.sample(f.to2d(x), 1e3 * h); });
+    out.field = fieldFrom(distance, o.region, [&](const Vec3& x) { return r.sample(f.to2d(x), 1e3 * h); });
   } else {
-    out.field = extrusionField(distance, f, insidePart(stroke, dist));
+    out.field = extrusionField(distance, f, insidePart(stroke, dist), o.region);
   }
   reportProgress(progress, 1.0, "done");
   return out;

@@ -15,16 +15,22 @@ namespace cutaway::section {
 using volume::Index3;
 using volume::ScalarGrid;
 
+namespace {
+float partitionBand(const ScalarGrid& v) { return v.background() > 0 ? v.background() : float(3 * v.transform().voxelSize); }
+}  // namespace
+
+bool outsideBrick(const ScalarGrid& v, std::size_t b) { return v.brickUniform(b) && v.brickValue(b) >= partitionBand(v); }
+
 std::pair<ScalarGrid, ScalarGrid> splitVolume(const ScalarGrid& v, const volume::DenseField& field) {
   if (v.dims() != field.dims || !(v.transform() == field.transform))
     throw Error(ErrorCode::InvalidArgument, "the dividing field is not on the region's grid");
-  const float band = v.background() > 0 ? v.background() : float(3 * v.transform().voxelSize);
+  const float band = partitionBand(v);
   // Both parts start as copies of the region (bricks shared); a brick the field leaves as it
   // was stays shared, so the region's extraction cache still holds for it.
   ScalarGrid a = v, b = v;
   const double h = v.transform().voxelSize;
   parallelFor(v.brickCount(), [&](std::size_t brick) {
-    if (v.brickUniform(brick) && v.brickValue(brick) >= band) return;  // outside: outside in both
+    if (outsideBrick(v, brick)) return;  // outside: outside in both
     // A field value of exactly 0 would put marching-cubes vertices of several edges on one
     // voxel center (a pinch); it counts as a hair outside the first part, inside the second.
     const float hair = float(1e-6 * h);

@@ -165,6 +165,7 @@ void divideOp(Model& model, const Operation& op, const OperationContext& ctx) {
   o.kind = parseKind(p.string("kind", "auto"));
   o.sweepOpen = p.boolean("sweep", false);
   o.offsetVariance = p.number("offset_variance", o.offsetVariance, 0.0, 1.0);
+  o.region = &*parent.volume;  // the fields are evaluated where splitVolume reads them
   const auto t0 = Clock::now();
   bool distanceCached = false;
   const std::shared_ptr<const volume::DenseField> distance = cachedSignedDistance(*parent.volume, &distanceCached);

@@ -50,6 +50,9 @@ struct DivideOptions {
   double sweepMinScale = 0.12;      ///< stop below this scale of the drawn contour
   double sweepMaxScaleStep = 0.08;  ///< stop when one step shrinks by more (a jump)
   double sweepMaxCenterStep = 1.0;  ///< stop when the center moves more, in voxels per step
+  /// The region being divided (on the distance field's grid), or null: where given, the sweep
+  /// and open fields are evaluated only in the bricks splitVolume reads (not outsideBrick()).
+  const volume::ScalarGrid* region = nullptr;
 };
 
 /// One division's outcome.
@@ -63,6 +66,7 @@ struct Division {
   int stepsForward = 0, stepsBackward = 0;
   /// Approximate signed distance to the dividing surface on the region's grid: negative inside
   /// a closed stroke's surface, or on an open stroke's left (in the section frame's u, v).
+  /// With DivideOptions::region, 1e3 voxels in the bricks where the region is outside.
   volume::DenseField field;
 };
 

@@ -14,6 +14,10 @@
 
 namespace cutaway::section {
 
+/// Whether splitVolume leaves brick b of `volume` as it is and reads no field value in it: the
+/// brick is uniformly outside, at or beyond the volume's band.
+bool outsideBrick(const volume::ScalarGrid& volume, std::size_t b);
+
 /// The two parts of the region `volume` divided by `field` (on the same grid): first where
 /// field < 0, second where field >= 0, each max(volume, +-field) clamped to the volume's band
 /// (its background value). Parallel over bricks. Throws Error(InvalidArgument) when the grids
