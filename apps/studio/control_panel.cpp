@@ -43,6 +43,11 @@ struct Draw {
   }
   void operator()(const ToolControl::ColorEdit& e) const {
     const Color c0 = e.get();
+    if (e.onRelease) {
+      Color picked;
+      if (colorEditOnRelease(label, c0, picked)) e.set(picked);
+      return;
+    }
     float rgb[3] = {c0.r, c0.g, c0.b};
     if (ImGui::ColorEdit3(label, rgb, ImGuiColorEditFlags_NoInputs)) e.set(Color{rgb[0], rgb[1], rgb[2], c0.a});
   }
@@ -74,6 +79,18 @@ void drawControls(const ToolControls& controls) {
     if (!c.tooltip.empty() && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", c.tooltip.c_str());
     ImGui::PopID();
   }
+}
+
+bool colorEditOnRelease(const char* label, const Color& current, Color& out) {
+  static ImGuiID editing = 0;
+  static float edit[3];
+  const ImGuiID id = ImGui::GetID(label);
+  if (editing != id) edit[0] = current.r, edit[1] = current.g, edit[2] = current.b;
+  if (ImGui::ColorEdit3(label, edit, ImGuiColorEditFlags_NoInputs)) editing = id;
+  if (!(ImGui::IsItemDeactivatedAfterEdit() && editing == id)) return false;
+  editing = 0;
+  out = Color{edit[0], edit[1], edit[2], current.a};
+  return true;
 }
 
 }  // namespace cutaway::studio

@@ -8,4 +8,9 @@ namespace cutaway::studio {
 
 void drawControls(const ToolControls& controls);
 
+/// A color swatch whose picker edits a copy of `current`; true once, when the user lets go
+/// after changing it, with the new color in `out` (the alpha of `current` kept). One edit at a
+/// time is tracked, by the widget's ImGui id.
+bool colorEditOnRelease(const char* label, const Color& current, Color& out);
+
 }  // namespace cutaway::studio

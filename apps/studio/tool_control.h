@@ -46,9 +46,13 @@ struct ToolControl {
     std::function<int()> get;
     std::function<void(int)> set;
   };
+  /// A color swatch with a picker. `set` is called on every change, or, with `onRelease`, once
+  /// when the user lets go of the picker (for a color that records an undoable operation: one
+  /// set_material per edit, not one per drag step).
   struct ColorEdit {
     std::function<Color()> get;
     std::function<void(const Color&)> set;
+    bool onRelease = false;
   };
   /// 1 to 4 numbers in a row, set when the user presses Enter; an empty label fills the width.
   struct Numbers {

@@ -151,16 +151,12 @@ void regionsPanel(StudioApp& app) {
     const model::Region& r = regions[i];
     ImGui::PushID(int(i));
     // The color picker edits a local copy; one set_material operation when the edit ends.
-    static std::string editing;
-    static float edit[3];
-    if (editing != r.name) edit[0] = r.material.color.r, edit[1] = r.material.color.g, edit[2] = r.material.color.b;
-    if (ImGui::ColorEdit3("##color", edit, ImGuiColorEditFlags_NoInputs)) editing = r.name;
-    if (ImGui::IsItemDeactivatedAfterEdit() && editing == r.name) {
-      editing.clear();
+    Color picked;
+    if (colorEditOnRelease("##color", r.material.color, picked)) {
       model::Operation op;
       op.type = "set_material";
       op.params["region"] = r.name;
-      op.params["color"] = hex(Color{edit[0], edit[1], edit[2], 1});
+      op.params["color"] = hex(Color{picked.r, picked.g, picked.b, 1});
       app.apply(std::move(op));
     }
     ImGui::SameLine();

@@ -79,6 +79,17 @@ TEST_F(SectionToolTest, VoxelizeSplitAndDivideAPeach) {
   // Undo takes back the last division.
   app.undo();
   EXPECT_EQ(app.model().size(), 2u);
+  // A region's color is set when the picker is let go: one undoable step per edit.
+  auto regionControls = app.tool().controls(app);
+  ToolControl::ColorEdit* color = nullptr;
+  for (auto& c : regionControls)
+    if (auto* e = std::get_if<ToolControl::ColorEdit>(&c.kind)) color = e;
+  ASSERT_NE(color, nullptr);
+  EXPECT_TRUE(color->onRelease);
+  const std::size_t ops = app.document().operations.size();
+  color->set(Color{0.9f, 0.2f, 0.1f, 1});
+  EXPECT_EQ(app.document().operations.size(), ops + 1);
+  EXPECT_EQ(app.document().operations.back().type, "set_material");
 }
 
 TEST_F(SectionToolTest, ACurvedSplitStrokeOnlyExplains) {

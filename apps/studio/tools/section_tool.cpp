@@ -60,8 +60,9 @@ class SectionTool final : public Tool {
                                                  [&app, name](const Color& col) {
                                                    model::Operation op{"set_material", {}, std::nullopt, {{"region", name}, {"color", {col.r, col.g, col.b, col.a}}}};
                                                    app.apply(std::move(op));
-                                                 }},
-                   "The region's material color (undoable)"});
+                                                 },
+                                                 /*onRelease=*/true},
+                   "The region's material color (undoable: one step per edit)"});
     }
     return c;
   }
