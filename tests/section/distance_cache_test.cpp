@@ -71,3 +71,15 @@ TEST(DistanceCache, KeepsNoMoreThanItsBudget) {
   EXPECT_FALSE(hit) << "the oldest entry should have made room";
   section::clearDistanceCache();
 }
+
+TEST(DistanceCache, APreparedFieldIsFoundOrWaitedFor) {
+  section::clearDistanceCache();
+  const ScalarGrid g = ball(48, 0.5);
+  section::prepareSignedDistance(g);
+  section::prepareSignedDistance(g);  // already on its way: nothing more
+  bool hit = false;
+  const auto f = section::cachedSignedDistance(g, &hit);
+  EXPECT_TRUE(hit);  // computed by the cache's worker (waited for if it was still running)
+  EXPECT_EQ(f->values, volume::signedDistanceField(g).values);
+  section::clearDistanceCache();
+}

@@ -8,6 +8,7 @@
 
 #include "cutaway/geometry/mesh_topology.h"
 #include "cutaway/model/document.h"
+#include "cutaway/section/distance_cache.h"
 #include "fixtures/mesh_fixtures.h"
 #include "studio/studio_test_util.h"
 #include "studio_app.h"
@@ -48,6 +49,10 @@ TEST_F(SectionToolTest, VoxelizeSplitAndDivideAPeach) {
   EXPECT_EQ(app.document().operations.back().type, "split");
   EXPECT_TRUE(app.animating());
   settle();
+  // The split started the region's distance field in the background: the divide finds it.
+  bool prepared = false;
+  section::cachedSignedDistance(*app.model().region(name).volume, &prepared);
+  EXPECT_TRUE(prepared);
   // Now the view faces the section (the removed side is screen-left of the downward stroke).
   EXPECT_NEAR(std::abs(app.camera().forward().x()), 1.0, 1e-3);  // the line leaned a little
   // A circle in the middle of the section: an offset of the boundary.

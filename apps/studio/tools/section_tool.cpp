@@ -4,11 +4,16 @@
 // (with Shift, swept straight along the section's normal). The region list names and colors
 // the parts.
 
+#include <algorithm>
+#include <string>
+#include <vector>
+
 #include <nlohmann/json.hpp>
 
 #include "../studio_app.h"
 #include "../tool.h"
 #include "cutaway/error.h"
+#include "cutaway/section/distance_cache.h"
 #include "cutaway/section/section_plane.h"
 
 namespace cutaway::studio {
@@ -97,6 +102,7 @@ class SectionTool final : public Tool {
     model::Operation op{"split", {s}, before, {{"side", mSide > 0 ? "left" : "right"}}};
     if (!app.apply(std::move(op))) return;
     mSplitNext = false;
+    prepareDistances(app, {});
     app.animateTo(section::sectionCamera(before, plane));
     app.note("Split: draw on the cross-section to divide the inside");
   }
@@ -111,13 +117,24 @@ class SectionTool final : public Tool {
     else if (kind == "offset") kind = "an offset of the boundary";
     else if (kind == "sweep") kind = "a closed stroke, swept along the region";
     const auto parts = report.value("parts", nlohmann::json::array());
+    prepareDistances(app, parts.get<std::vector<std::string>>());
     app.note("Divided '" + report.value("region", std::string()) + "' as " + kind + (parts.size() == 2 ? ": '" + parts[0].get<std::string>() + "' and '" + parts[1].get<std::string>() + "'" : std::string()));
+  }
+
+  // While the user looks at the section and draws, the distance fields the next divide reads
+  // are computed in the background (section::prepareSignedDistance): those of `names`, or of
+  // every shown region with a volume.
+  static void prepareDistances(const StudioApp& app, const std::vector<std::string>& names) {
+    for (const auto& r : app.model().regions())
+      if (r.volume && r.visible && (names.empty() || std::find(names.begin(), names.end(), r.name) != names.end()))
+        section::prepareSignedDistance(*r.volume);
   }
 
   void voxelize(StudioApp& app) {
     for (const auto& r : app.model().regions()) {
       if (r.volume || !r.surface || !r.visible) continue;
       if (!app.apply(model::Operation{"voxelize_region", {}, std::nullopt, {{"region", r.name}, {"resolution", mResolution}}})) return;
+      prepareDistances(app, {r.name});
       return voxelize(app);  // the model changed: look again
     }
   }

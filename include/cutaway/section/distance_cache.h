@@ -8,7 +8,8 @@
 /// the same brick storage, brick by brick (bricks are copy-on-write, so an edited copy differs
 /// where it was edited). An entry keeps a copy of its grid, so its bricks stay alive and their
 /// addresses cannot be reused by another grid. The field is a pure function of the values, so
-/// a hit gives bit for bit what computing it would. Safe to call from several threads.
+/// a hit gives bit for bit what computing it would. Safe to call from several threads; one
+/// caller computes a field, others asking for the same grid wait for it.
 
 #include <cstddef>
 #include <memory>
@@ -18,14 +19,22 @@
 namespace cutaway::section {
 
 /// signedDistanceField(grid), from the cache when this grid (or an unedited copy) was asked
-/// for before (`hit`, when given, says whether it was). Grids above `kDistanceCacheVoxels`
+/// for or prepared before (`hit`, when given, says whether it was; it may wait for the field
+/// being computed). Rethrows what the transform threw (then nothing is kept). Grids above `kDistanceCacheVoxels`
 /// voxels are computed and not kept.
 std::shared_ptr<const volume::DenseField> cachedSignedDistance(const volume::ScalarGrid& grid, bool* hit = nullptr);
+
+/// Starts computing grid's field on the cache's own background thread, unless it is cached or
+/// being computed already, and returns at once: a later cachedSignedDistance of the grid then
+/// finds it, or waits for it, instead of computing it again. Studio calls it after a split or
+/// a division for the regions the user may divide next. Grids above the budget are ignored.
+void prepareSignedDistance(const volume::ScalarGrid& grid);
 
 /// Voxels the cache holds at most, over its entries (two fields of 256^3: 134 MB).
 inline constexpr std::size_t kDistanceCacheVoxels = std::size_t(2) << 24;
 
-/// Empties the cache (its memory goes back); for tests and memory pressure.
+/// Empties the cache (its memory goes back; a field being computed still reaches whoever waits
+/// for it); for tests and memory pressure.
 void clearDistanceCache();
 
 }  // namespace cutaway::section
