@@ -127,6 +127,25 @@ std::vector<Vec2> strokeInPlane(const Params& p, const Operation& op, const Plan
   return pts;
 }
 
+// unsplit: the hidden side of every split region comes back, the divisions stay. Whole
+// partitions are re-extracted and smoothed together, so the parts' interfaces stay shared
+// (sketch's reactivate rebuilds one region alone).
+void unsplit(Model& model, const Operation& op, const OperationContext&) {
+  Params p(op.params);
+  const int smooth = p.integer("smooth_iterations", 10, 0, 100);
+  std::vector<std::string> names;
+  for (const auto& r : model.regions())
+    if (r.volume && !r.deactivatedParts.empty()) names.push_back(r.name);
+  if (names.empty()) throw Error(ErrorCode::InvalidArgument, "unsplit: no region has a hidden side (nothing is split)");
+  std::vector<std::string> rebuild;
+  for (const auto& n : names) {
+    model.region(n).deactivatedParts.clear();
+    for (const auto& m : partitionOf(model, n))
+      if (std::find(rebuild.begin(), rebuild.end(), m) == rebuild.end()) rebuild.push_back(m);
+  }
+  rebuildPartition(model, rebuild, smooth);
+}
+
 std::pair<std::string, std::string> partNames(const Params& p, const Operation& op, const Model& model, const std::string& parent, DivisionKind kind) {
   if (p.has("names")) {
     const auto& j = op.params.at("names");
@@ -224,6 +243,7 @@ void registerSectionOperations() {
   model::registerOperation("voxelize_region", voxelizeRegion);
   model::registerOperation("split", split);
   model::registerOperation("divide", divideOp);
+  model::registerOperation("unsplit", unsplit);
 }
 
 }  // namespace cutaway::section

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <set>
 
 #include "cutaway/cut/plane_cut.h"
 #include "cutaway/error.h"
@@ -129,4 +131,28 @@ TEST(SectionPlane, SplitDeactivatesOneSideAndDivideDrawsOnTheSection) {
   model::Operation miss{"split", {geometry::Stroke({Vec2(5, 50), Vec2(5, 550)})}, cam, {}};
   EXPECT_THROW(model::applyOperation(m, miss), Error);
   EXPECT_EQ(m.digest(), before);
+  // unsplit: the whole divided model again, the pit's surface inside the ball still the
+  // flesh's cavity vertex for vertex, and the two solids together the ball.
+  model::applyOperation(m, fixtures::sectionOp("unsplit", nlohmann::json::object()));
+  const geometry::Mesh &pit = *m.region("pit").surface, &flesh = *m.region("flesh").surface;
+  EXPECT_TRUE(m.region("pit").deactivatedParts.empty() && m.region("flesh").deactivatedParts.empty());
+  double maxPit = -1e300;
+  for (const Vec3& x : pit.positions) maxPit = std::max(maxPit, x.x());
+  EXPECT_GT(maxPit, 0.3);  // the hidden half of the pit is back
+  std::set<std::array<double, 3>> fleshVertices;
+  for (const Vec3& x : flesh.positions) fleshVertices.insert({x.x(), x.y(), x.z()});
+  // (The swept pit reaches the ball's surface at both ends: there it borders the outside.)
+  std::size_t inner = 0;
+  for (const Vec3& x : pit.positions)
+    if (x.norm() < 0.9) {
+      ++inner;
+      ASSERT_TRUE(fleshVertices.count({x.x(), x.y(), x.z()})) << "a pit vertex off the flesh's cavity at " << x.transpose();
+    }
+  EXPECT_GT(inner, pit.positions.size() / 2);
+  for (const auto* mesh : {&pit, &flesh}) EXPECT_TRUE(geometry::analyzeTopology(*mesh).watertight());
+  EXPECT_NEAR(geometry::signedVolume(pit) + geometry::signedVolume(flesh), 4.0 / 3.0 * M_PI, 0.02 * 4.0 / 3.0 * M_PI);
+  // Nothing left to show: refused, unchanged.
+  const auto whole = m.digest();
+  EXPECT_THROW(model::applyOperation(m, fixtures::sectionOp("unsplit", nlohmann::json::object())), Error);
+  EXPECT_EQ(m.digest(), whole);
 }

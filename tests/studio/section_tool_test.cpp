@@ -95,6 +95,14 @@ TEST_F(SectionToolTest, VoxelizeSplitAndDivideAPeach) {
   color->set(Color{0.9f, 0.2f, 0.1f, 1});
   EXPECT_EQ(app.document().operations.size(), ops + 1);
   EXPECT_EQ(app.document().operations.back().type, "set_material");
+  // Whole model (W): the hidden side comes back, the divisions stay, the next line splits.
+  ASSERT_TRUE(app.command("whole"));
+  ASSERT_TRUE(app.errorMessage().empty()) << app.errorMessage();
+  EXPECT_EQ(app.document().operations.back().type, "unsplit");
+  EXPECT_EQ(app.model().size(), 2u);
+  for (const auto& r : app.model().regions()) EXPECT_TRUE(r.deactivatedParts.empty()) << r.name;
+  EXPECT_NE(app.tool().hint(app).find("straight line"), std::string::npos) << app.tool().hint(app);
+  expectReplays();
 }
 
 TEST_F(SectionToolTest, ACurvedSplitStrokeOnlyExplains) {

@@ -42,6 +42,9 @@ class SectionTool final : public Tool {
            mSplitNext = true;
            app.note("Draw a straight line across the model");
          }},
+        {"whole", "Whole model", "W", "Show the hidden side again (the divisions stay; a new split hides it again)", hasSection(app), [&app] {
+           if (app.apply(model::Operation{"unsplit", {}, std::nullopt, nlohmann::json::object()})) app.note("The whole model: draw a straight line to split it again");
+         }},
         {"voxelize", "Voxelize", "V", "Turn the imported meshes into volumes that can be split and divided", hasSurfaceOnly(app), [this, &app] { voxelize(app); }},
         app.appCommand("undo"),
         app.appCommand("redo"),
