@@ -78,61 +78,118 @@ bool shareFace(int a, int b) {
 // on one cube face. A loop that holds both segments of an ambiguous face (a tunnel through the
 // cell) would otherwise get a diagonal across that face, and when the neighbouring cell's loop
 // does the same the edge is in four triangles (seen at examples/owada2008-fig3 at resolution 96).
-// Every one of the table's loops has such a vertex (checked when the table is built, and the
-// first vertex is kept where it already is one).
+// The loop starts at its lowest edge, which is kept where it is an apex; npos when no vertex is
+// (a loop through several joined ambiguous faces): that loop is fanned from a vertex of its own
+// at its center.
 std::size_t fanApex(const std::vector<int>& loop) {
   const std::size_t n = loop.size();
+  std::size_t best = std::size_t(-1);
   for (std::size_t s = 0; s < n; ++s) {
     bool ok = true;
     for (std::size_t k = 2; k + 1 < n && ok; ++k) ok = !shareFace(loop[s], loop[(s + k) % n]);
-    if (ok) return s;
+    // The lowest edge index: the same vertex whichever way the loop runs (a negated field
+    // runs it the other way and must draw the same triangles).
+    if (ok && (best == std::size_t(-1) || loop[s] < loop[best])) best = s;
   }
-  throw Error(ErrorCode::Internal, "marching cubes table: a loop of " + std::to_string(n) + " vertices has no fan apex");
+  return best;
 }
 
-// For each of the 256 inside/outside patterns, the triangles (as cube edge indices). Built from
-// the faces: walking each face counter-clockwise, a segment starts where the boundary enters an
-// inside corner and ends where it next leaves one, so an ambiguous face separates its inside
-// corners and both cells sharing a face draw the same segments, in opposite directions.
+// For each of the 256 inside/outside patterns and each way of resolving its ambiguous faces
+// (those whose inside corners are diagonal), the triangles as cube edge indices. Built from the
+// faces: walking each face counter-clockwise, a segment starts where the boundary enters an
+// inside corner and ends where it next leaves one (the face separates its inside corners), or,
+// on an ambiguous face whose inside corners the surface connects, where it last left one. Both
+// cells sharing a face resolve it from the same four values (extractBlock's asymptotic
+// decider), so they draw the same segments, in opposite directions.
 struct CaseTable {
-  std::array<std::vector<std::array<std::uint8_t, 3>>, 256> triangles;
+  /// Corner indices 0-11 are cube edges; kCenter + j is the center of loop centers[j] (the
+  /// mean of its edge vertices), a vertex of the cell's own.
+  static constexpr std::uint8_t kCenter = 12;
+  struct Case {
+    std::vector<std::array<std::uint8_t, 3>> triangles;
+    std::vector<std::vector<std::uint8_t>> centers;
+  };
+  /// cases[pattern * 64 + connect]: bit f of `connect` set for each ambiguous face f (of
+  /// ambiguous[pattern]) whose inside corners the surface connects.
+  std::vector<Case> cases = std::vector<Case>(256 * 64);
+  std::array<std::uint8_t, 256> ambiguous{};
+
   CaseTable() {
     for (int c = 0; c < 256; ++c) {
-      int next[12];
-      std::fill(std::begin(next), std::end(next), -1);
-      for (const auto& f : kFaces) {
-        auto inside = [&](int k) { return (c >> f[k & 3]) & 1; };
-        int start = -1;
-        // Begin after an inside corner so no segment wraps around the loop's start.
-        int first = 0;
-        while (first < 4 && !(inside(first) && !inside(first + 1))) ++first;
-        if (first == 4) continue;  // the face is all inside or all outside
-        for (int s = 1; s <= 4; ++s) {
-          const int k = (first + s) & 3, kn = (k + 1) & 3;
-          const int e = edgeBetween(f[k], f[kn]);
-          if (!inside(k) && inside(kn)) start = e;
-          else if (inside(k) && !inside(kn) && start >= 0) {
+      for (int fi = 0; fi < 6; ++fi) {
+        const auto& f = kFaces[fi];
+        auto inside = [&](int k) { return (c >> f[k]) & 1; };
+        if (inside(0) == inside(2) && inside(1) == inside(3) && inside(0) != inside(1)) ambiguous[std::size_t(c)] |= std::uint8_t(1 << fi);
+      }
+      for (int connect = 0; connect < 64; ++connect)
+        if ((connect & ~ambiguous[std::size_t(c)]) == 0) cases[std::size_t(c * 64 + connect)] = build(c, connect);
+    }
+  }
+
+  static Case build(int c, int connect) {
+    int next[12];
+    std::fill(std::begin(next), std::end(next), -1);
+    for (int fi = 0; fi < 6; ++fi) {
+      const auto& f = kFaces[fi];
+      auto inside = [&](int k) { return (c >> f[k & 3]) & 1; };
+      // Begin after an inside corner so no segment wraps around the loop's start.
+      int first = 0;
+      while (first < 4 && !(inside(first) && !inside(first + 1))) ++first;
+      if (first == 4) continue;  // the face is all inside or all outside
+      int start = -1, lastExit = edgeBetween(f[first], f[(first + 1) & 3]);
+      const bool joined = (connect >> fi) & 1;
+      for (int s = 1; s <= 4; ++s) {
+        const int k = (first + s) & 3, kn = (k + 1) & 3;
+        const int e = edgeBetween(f[k], f[kn]);
+        if (!inside(k) && inside(kn)) {
+          if (joined) next[e] = lastExit;  // around the outside corner before it
+          else start = e;
+        } else if (inside(k) && !inside(kn)) {
+          lastExit = e;
+          if (!joined && start >= 0) {
             next[start] = e;
             start = -1;
           }
         }
       }
-      bool used[12] = {};
-      for (int e = 0; e < 12; ++e) {
-        if (next[e] < 0 || used[e]) continue;
-        std::vector<int> loop;
-        for (int x = e; !used[x]; x = next[x]) {
-          used[x] = true;
-          loop.push_back(x);
-        }
-        const std::size_t apex = fanApex(loop);
-        std::rotate(loop.begin(), loop.begin() + std::ptrdiff_t(apex), loop.end());
-        for (std::size_t k = 1; k + 1 < loop.size(); ++k)
-          triangles[std::size_t(c)].push_back({std::uint8_t(loop[0]), std::uint8_t(loop[k]), std::uint8_t(loop[k + 1])});
-      }
     }
+    Case out;
+    bool used[12] = {};
+    for (int e = 0; e < 12; ++e) {
+      if (next[e] < 0 || used[e]) continue;
+      std::vector<int> loop;
+      for (int x = e; !used[x]; x = next[x]) {
+        used[x] = true;
+        loop.push_back(x);
+      }
+      const std::size_t apex = fanApex(loop);
+      if (apex == std::size_t(-1)) {
+        const auto center = std::uint8_t(kCenter + out.centers.size());
+        out.centers.emplace_back(loop.begin(), loop.end());
+        std::sort(out.centers.back().begin(), out.centers.back().end());  // summed in one order whichever way the loop runs
+        for (std::size_t k = 0; k < loop.size(); ++k)
+          out.triangles.push_back({center, std::uint8_t(loop[k]), std::uint8_t(loop[(k + 1) % loop.size()])});
+        continue;
+      }
+      std::rotate(loop.begin(), loop.begin() + std::ptrdiff_t(apex), loop.end());
+      for (std::size_t k = 1; k + 1 < loop.size(); ++k) out.triangles.push_back({std::uint8_t(loop[0]), std::uint8_t(loop[k]), std::uint8_t(loop[k + 1])});
+    }
+    return out;
   }
 };
+
+// The asymptotic decider (Nielson and Hamann 1991) for ambiguous face f of a cell with corner
+// values `corner` (iso subtracted): the bilinear interpolant's saddle lies inside, joining the
+// face's inside corners, when the product of the inside diagonal's values exceeds the outside
+// one's. Symmetric in the face's corners, so both cells sharing the face agree; and for the
+// negated field the answer flips, so complementary parts of a partition draw the same
+// triangles. Ties separate the inside corners.
+bool joinsInsideCorners(const double* corner, int f, int pattern) {
+  const auto& q = kFaces[f];
+  const double p02 = corner[q[0]] * corner[q[2]], p13 = corner[q[1]] * corner[q[3]];
+  const bool zeroInside = (pattern >> q[0]) & 1;
+  return zeroInside ? p02 > p13 : p13 > p02;
+}
 
 const CaseTable& caseTable() {
   static const CaseTable table;
@@ -261,25 +318,46 @@ struct Extraction {
             if (corner[q] < l.iso) pattern |= 1 << q;
           }
           if (pattern == 0 || pattern == 255) continue;
-          for (const auto& t : table.triangles[std::size_t(pattern)]) {
+          int connect = 0;
+          if (const int amb = table.ambiguous[std::size_t(pattern)]) {
+            double rel[8];
+            for (int q = 0; q < 8; ++q) rel[q] = double(corner[q]) - double(l.iso);
+            for (int f = 0; f < 6; ++f)
+              if (((amb >> f) & 1) && joinsInsideCorners(rel, f, pattern)) connect |= 1 << f;
+          }
+          const CaseTable::Case& cell = table.cases[std::size_t(pattern * 64 + connect)];
+          // The vertex on cube edge e, made once per block (neighbouring cells share it).
+          auto edgeVertex = [&](int e) {
+            const int a = kEdgeCorners[e][0], c = kEdgeCorners[e][1];
+            const int axis = e / 4;
+            const std::size_t slot = std::size_t(axis) + 3 * (std::size_t(lx + (a & 1)) + n * (std::size_t(ly + ((a >> 1) & 1)) + n * std::size_t(lz + ((a >> 2) & 1))));
+            if (local[slot] == kNone) {
+              local[slot] = std::uint32_t(o.positions.size());
+              used.push_back(slot);
+              const float fa = corner[a], fc = corner[c];
+              const double s = std::clamp(double(l.iso - fa) / double(fc - fa), 0.0, 1.0);
+              const Vec3 pa(x + (a & 1), y + ((a >> 1) & 1), z + ((a >> 2) & 1));
+              const Vec3 pc(x + (c & 1), y + ((c >> 1) & 1), z + ((c >> 2) & 1));
+              o.positions.push_back(grid.transform().toWorld(pa + s * (pc - pa)));
+              o.keys.push_back(l.edgeKey(x + (a & 1), y + ((a >> 1) & 1), z + ((a >> 2) & 1), axis));
+            }
+            return local[slot];
+          };
+          // A loop without a fan apex gets a vertex of the cell's own at its center (its key
+          // outside the edge keys' range, so no other cell shares it).
+          std::uint32_t centers[4] = {};
+          for (std::size_t j = 0; j < cell.centers.size(); ++j) {
+            Vec3 sum = Vec3::Zero();
+            for (const std::uint8_t e : cell.centers[j]) sum += o.positions[edgeVertex(e)];
+            centers[j] = std::uint32_t(o.positions.size());
+            o.positions.push_back(sum / double(cell.centers[j].size()));
+            o.keys.push_back((std::uint64_t(1) << 63) | (l.edgeKey(x, y, z, 0) / 3 * 4 + j));
+          }
+          for (const auto& t : cell.triangles) {
             Tri tri{};
             for (int k = 0; k < 3; ++k) {
               const int e = t[std::size_t(k)];
-              const int a = kEdgeCorners[e][0], c = kEdgeCorners[e][1];
-              const int axis = e / 4;
-              const std::uint64_t key = l.edgeKey(x + (a & 1), y + ((a >> 1) & 1), z + ((a >> 2) & 1), axis);
-              const std::size_t slot = std::size_t(axis) + 3 * (std::size_t(lx + (a & 1)) + n * (std::size_t(ly + ((a >> 1) & 1)) + n * std::size_t(lz + ((a >> 2) & 1))));
-              if (local[slot] == kNone) {
-                local[slot] = std::uint32_t(o.positions.size());
-                used.push_back(slot);
-                const float fa = corner[a], fc = corner[c];
-                const double s = std::clamp(double(l.iso - fa) / double(fc - fa), 0.0, 1.0);
-                const Vec3 pa(x + (a & 1), y + ((a >> 1) & 1), z + ((a >> 2) & 1));
-                const Vec3 pc(x + (c & 1), y + ((c >> 1) & 1), z + ((c >> 2) & 1));
-                o.positions.push_back(grid.transform().toWorld(pa + s * (pc - pa)));
-                o.keys.push_back(key);
-              }
-              tri[std::size_t(k)] = local[slot];
+              tri[std::size_t(k)] = e >= CaseTable::kCenter ? centers[e - CaseTable::kCenter] : edgeVertex(e);
             }
             o.triangles.push_back(tri);
           }

@@ -12,6 +12,7 @@
 #include "cutaway/geometry/primitives.h"
 #include "cutaway/geometry/stroke.h"
 #include "cutaway/section/division.h"
+#include "fixtures/mesh_fixtures.h"
 #include "section/section_test_util.h"
 
 using namespace cutaway;
@@ -56,8 +57,9 @@ TEST(Divide, OffsetCircleInASphereGivesAConcentricSphere) {
   for (const Vec3& x : core.positions) ASSERT_NEAR(x.norm(), 1.0 - d, h) << x.transpose();
   expectClosed(core, "core");
   expectClosed(*m.region("flesh").surface, "flesh");
-  // The flesh's inner wall is the core's surface, vertex for vertex.
+  // The flesh's inner wall is the core's surface, vertex for vertex and triangle for triangle.
   EXPECT_EQ(fixtures::sharedVertices(core, *m.region("flesh").surface), core.positions.size());
+  EXPECT_EQ(fixtures::trianglesFoundReversed(core, *m.region("flesh").surface), core.triangles.size());
   const double shell = 4.0 / 3.0 * M_PI * (1 - std::pow(1 - d, 3));
   EXPECT_NEAR(geometry::signedVolume(*m.region("flesh").surface), shell, 0.05 * shell);
 }

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "cutaway/geometry/mesh_topology.h"
+#include "fixtures/mesh_fixtures.h"
 
 using namespace cutaway;
 using namespace cutaway::volume;
@@ -69,6 +70,51 @@ TEST(SurfaceExtraction, EveryPairOfCellsSharingAFaceMeetsInAManifold) {
       ASSERT_EQ(t.nonManifoldEdges, 0u) << "axis " << axis << " pattern " << c;
       ASSERT_TRUE(t.watertight() && t.oriented()) << "axis " << axis << " pattern " << c;
     }
+}
+
+TEST(SurfaceExtraction, AmbiguousFacesDecidedByTheirValuesStayManifoldBetweenCells) {
+  // The pairs again with random magnitudes, so the asymptotic decider joins some ambiguous
+  // faces' inside corners and separates others (values of one sign only: no ties).
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> magnitude(0.05f, 1.0f);
+  for (int trial = 0; trial < 2; ++trial)
+    for (int axis = 0; axis < 3; ++axis)
+      for (int c = 1; c < 4095; ++c) {
+        Index3 dims(2, 2, 2);
+        dims[axis] = 3;
+        ScalarGrid g(dims, 1.0f);
+        for (int q = 0; q < 12; ++q) {
+          Index3 at;
+          at[(axis + 1) % 3] = q & 1;
+          at[(axis + 2) % 3] = (q >> 1) & 1;
+          at[axis] = q >> 2;
+          g.set(at.x(), at.y(), at.z(), ((c >> q) & 1) ? -magnitude(rng) : magnitude(rng));
+        }
+        const geometry::MeshTopology t = geometry::analyzeTopology(extractSurface(g));
+        ASSERT_TRUE(t.watertight() && t.oriented() && t.manifold()) << "axis " << axis << " pattern " << c << " non-manifold edges " << t.nonManifoldEdges;
+      }
+}
+
+TEST(SurfaceExtraction, ANegatedFieldGivesTheSameTrianglesReversed) {
+  // Complementary fields (the two parts of a division, away from the outer surface) must draw
+  // one interface: every triangle of one is a triangle of the other, turned the other way.
+  // Random values make ambiguous faces everywhere.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> magnitude(0.05f, 1.0f);
+  std::bernoulli_distribution negative(0.5);
+  ScalarGrid g(Index3(14, 14, 14), 1.0f), negated(Index3(14, 14, 14), -1.0f);
+  for (int k = 0; k < 14; ++k)
+    for (int j = 0; j < 14; ++j)
+      for (int i = 0; i < 14; ++i) {
+        const float v = negative(rng) ? -magnitude(rng) : magnitude(rng);
+        g.set(i, j, k, v);
+        negated.set(i, j, k, -v);
+      }
+  ExtractOptions open;
+  open.closeAtBorder = false;
+  const geometry::Mesh a = extractSurface(g, open), b = extractSurface(negated, open);
+  ASSERT_EQ(a.triangles.size(), b.triangles.size());
+  EXPECT_EQ(fixtures::trianglesFoundReversed(a, b), a.triangles.size());
 }
 
 TEST(SurfaceExtraction, SphereIsAccurateClosedGenus0) {

@@ -1,7 +1,9 @@
 #pragma once
 /// Iso-surfaces of scalar grids: marching cubes with a table built in code from per-face rules
-/// (an ambiguous face always separates its inside corners), so neighbouring cells agree on
-/// every shared face and the surface is watertight, manifold and consistently oriented.
+/// (an ambiguous face joins or separates its inside corners by the asymptotic decider, from
+/// its four values), so neighbouring cells agree on every shared face and the surface is
+/// watertight, manifold and consistently oriented, and a negated field gives the same
+/// triangles turned over (the two parts of a division meet triangle for triangle).
 /// Bricks that are uniform on one side of the iso value, together with their neighbours, are
 /// skipped, so empty space and solid interiors cost nothing.
 
