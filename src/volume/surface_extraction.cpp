@@ -455,18 +455,24 @@ void taubinSmooth(geometry::Mesh& mesh, int iterations, double lambda, double mu
   if (nv == 0 || iterations <= 0) return;
   // Neighbours as a compressed adjacency list: each corner contributes its two triangle
   // neighbours, then each vertex's short list is deduplicated in place.
+  // Counted and filled by all threads (atomic slots): the order within a vertex's list varies
+  // from run to run, and the sort below makes it one again.
   std::vector<std::uint32_t> start(nv + 1, 0);
-  for (const auto& t : mesh.triangles)
-    for (auto v : t) start[v + 1] += 2;
+  const std::size_t nt = mesh.triangles.size();
+  parallelFor(nt, [&](std::size_t t) {
+    for (auto v : mesh.triangles[t]) std::atomic_ref<std::uint32_t>(start[v + 1]).fetch_add(2, std::memory_order_relaxed);
+  }, 8192);
   std::partial_sum(start.begin(), start.end(), start.begin());
   std::vector<std::uint32_t> adj, fill(start.begin(), start.end() - 1);
   resizePrefaulted(adj, start.back());
-  for (const auto& t : mesh.triangles)
+  parallelFor(nt, [&](std::size_t ti) {
+    const Tri& t = mesh.triangles[ti];
     for (int k = 0; k < 3; ++k) {
-      const std::uint32_t v = t[k];
-      adj[fill[v]++] = t[(k + 1) % 3];
-      adj[fill[v]++] = t[(k + 2) % 3];
+      const std::uint32_t at = std::atomic_ref<std::uint32_t>(fill[t[k]]).fetch_add(2, std::memory_order_relaxed);
+      adj[at] = t[(k + 1) % 3];
+      adj[at + 1] = t[(k + 2) % 3];
     }
+  }, 8192);
   std::vector<std::uint32_t> count(nv);
   parallelFor(nv, [&](std::size_t v) {
     auto b = adj.begin() + start[v], e = adj.begin() + start[v + 1];
