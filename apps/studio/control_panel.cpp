@@ -1,5 +1,7 @@
 #include "control_panel.h"
 
+#include <cstdio>
+
 #include <imgui.h>
 
 #include <algorithm>
@@ -81,16 +83,45 @@ void drawControls(const ToolControls& controls) {
   }
 }
 
+// The edit in progress (at most one at a time): the widget's id and its copy of the value. A
+// widget that is not being edited draws a copy of its own current value, so drawing the other
+// rows never touches the edit in progress.
 bool colorEditOnRelease(const char* label, const Color& current, Color& out) {
   static ImGuiID editing = 0;
   static float edit[3];
   const ImGuiID id = ImGui::GetID(label);
-  if (editing != id) edit[0] = current.r, edit[1] = current.g, edit[2] = current.b;
-  if (ImGui::ColorEdit3(label, edit, ImGuiColorEditFlags_NoInputs)) editing = id;
+  float mine[3] = {current.r, current.g, current.b};
+  float* value = editing == id ? edit : mine;
+  if (ImGui::ColorEdit3(label, value, ImGuiColorEditFlags_NoInputs) && editing != id) {
+    std::copy(mine, mine + 3, edit);
+    editing = id;
+  }
   if (!(ImGui::IsItemDeactivatedAfterEdit() && editing == id)) return false;
   editing = 0;
   out = Color{edit[0], edit[1], edit[2], current.a};
   return true;
+}
+
+bool textEditOnRelease(const char* label, const std::string& current, std::string& out) {
+  static ImGuiID editing = 0;
+  static char edit[128];
+  const ImGuiID id = ImGui::GetID(label);
+  char mine[sizeof edit];
+  std::snprintf(mine, sizeof mine, "%s", current.c_str());
+  char* value = editing == id ? edit : mine;
+  // A click selects the whole name, so typing replaces it.
+  if (ImGui::InputText(label, value, sizeof edit, ImGuiInputTextFlags_AutoSelectAll) && editing != id) {
+    std::copy(mine, mine + sizeof mine, edit);
+    editing = id;
+  }
+  if (ImGui::IsItemActive() && ImGui::IsKeyPressed(ImGuiKey_Escape)) {
+    if (editing == id) editing = 0;  // the old text comes back next frame
+    return false;
+  }
+  if (!(ImGui::IsItemDeactivatedAfterEdit() && editing == id)) return false;
+  editing = 0;
+  out = edit;
+  return out != current;
 }
 
 }  // namespace cutaway::studio

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "control_panel.h"
@@ -146,6 +147,8 @@ void regionsPanel(StudioApp& app) {
   ImGui::SetNextWindowSize(ImVec2(250, 0), ImGuiCond_Always);
   ImGui::Begin("Regions", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_AlwaysAutoResize);
   const auto& regions = app.model().regions();
+  // Applied after the list is drawn: an operation replaces the model the list walks over.
+  std::optional<model::Operation> pending;
   if (regions.empty()) ImGui::TextDisabled("No regions yet");
   for (std::size_t i = 0; i < regions.size(); ++i) {
     const model::Region& r = regions[i];
@@ -157,7 +160,7 @@ void regionsPanel(StudioApp& app) {
       op.type = "set_material";
       op.params["region"] = r.name;
       op.params["color"] = hex(Color{picked.r, picked.g, picked.b, 1});
-      app.apply(std::move(op));
+      pending = std::move(op);
     }
     ImGui::SameLine();
     bool visible = r.visible;
@@ -166,11 +169,21 @@ void regionsPanel(StudioApp& app) {
       op.type = "set_flags";
       op.params["region"] = r.name;
       op.params["visible"] = visible;
-      app.apply(std::move(op));
+      pending = std::move(op);
     }
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("Visible");
     ImGui::SameLine();
-    ImGui::TextUnformatted(r.name.c_str());
+    // The name, editable: Enter (or leaving the field) renames the region, one undoable step.
+    std::string name;
+    ImGui::SetNextItemWidth(i > 0 ? 95 : 170);
+    if (textEditOnRelease("##name", r.name, name)) {
+      model::Operation op;
+      op.type = "rename_region";
+      op.params["region"] = r.name;
+      op.params["name"] = name;
+      pending = std::move(op);
+    }
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("The region's name: type a new one and press Enter");
     if (i > 0) {
       ImGui::SameLine(170);
       int hollow = r.hollowWhenCut ? 1 : 0;
@@ -180,13 +193,14 @@ void regionsPanel(StudioApp& app) {
         op.type = "set_flags";
         op.params["region"] = r.name;
         op.params["hollow_when_cut"] = hollow == 1;
-        app.apply(std::move(op));
+        pending = std::move(op);
       }
       if (ImGui::IsItemHovered()) ImGui::SetTooltip("When cut: a filled section, or a hole in the region around it");
     }
     ImGui::PopID();
   }
   ImGui::End();
+  if (pending) app.apply(std::move(*pending));
 }
 
 void statusLine(StudioApp& app, const UiState& ui) {
