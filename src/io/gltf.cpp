@@ -4,6 +4,7 @@
 #include <tiny_gltf.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cstring>
 #include <limits>
 #include <set>
@@ -216,6 +217,10 @@ void saveGlb(const std::filesystem::path& path, const std::vector<MeshPart>& par
     return int(model.accessors.size() - 1);
   };
   tinygltf::Scene scene;
+  // One root node (the file), one child node and mesh per part object, a primitive per part.
+  tinygltf::Node root;
+  root.name = path.stem().string();
+  std::vector<std::string> objects;
   for (const auto& part : parts) {
     const auto& m = *part.mesh;
     if (m.triangles.empty()) continue;
@@ -277,16 +282,25 @@ void saveGlb(const std::filesystem::path& path, const std::vector<MeshPart>& par
     }
     model.materials.push_back(mat);
     prim.material = int(model.materials.size() - 1);
+    const std::string object = part.object.empty() ? part.name : part.object;
+    const auto known = part.object.empty() ? objects.end() : std::find(objects.begin(), objects.end(), object);
+    if (known != objects.end()) {
+      model.meshes[std::size_t(known - objects.begin())].primitives.push_back(prim);
+      continue;
+    }
+    objects.push_back(part.object.empty() ? std::string() : object);  // a part of its own is never joined
     tinygltf::Mesh mesh;
-    mesh.name = part.name;
+    mesh.name = object;
     mesh.primitives.push_back(prim);
     model.meshes.push_back(mesh);
     tinygltf::Node node;
-    node.name = part.name;
+    node.name = object;
     node.mesh = int(model.meshes.size() - 1);
     model.nodes.push_back(node);
-    scene.nodes.push_back(int(model.nodes.size() - 1));
   }
+  for (std::size_t n = 0; n < model.nodes.size(); ++n) root.children.push_back(int(n));
+  model.nodes.push_back(root);
+  scene.nodes.push_back(int(model.nodes.size() - 1));
   model.buffers.push_back(buffer);
   model.scenes.push_back(scene);
   model.defaultScene = 0;

@@ -10,6 +10,7 @@
 
 #include "cutaway/error.h"
 #include "cutaway/io/atomic_file.h"
+#include "cutaway/io/image.h"
 #include "cutaway/io/mesh_io.h"
 
 namespace cutaway::io {
@@ -86,7 +87,7 @@ geometry::Mesh parseObj(std::string_view text, const std::string& name) {
           tri[k] = std::uint32_t(idx.vertex_index);
           if (hasUv && idx.texcoord_index >= 0 && std::size_t(2 * idx.texcoord_index + 1) < attrib.texcoords.size())
             mesh.uvs[tri[k]] = Eigen::Vector2f(float(attrib.texcoords[2 * idx.texcoord_index]),
-                                               float(attrib.texcoords[2 * idx.texcoord_index + 1]));
+                                               1.0f - float(attrib.texcoords[2 * idx.texcoord_index + 1]));  // OBJ's v runs up
         }
         mesh.triangles.push_back(tri);
         mesh.groups.push_back(std::uint32_t(s));
@@ -110,15 +111,27 @@ void saveObj(const std::filesystem::path& path, const std::vector<MeshPart>& par
   std::ostringstream mtl, obj;
   char buf[256];
   obj << "# written by Cutaway\nmtllib " << mtlPath.filename().string() << "\n";
+  std::vector<std::pair<std::filesystem::path, std::string>> images;  // written after the text is built
+  std::string object;
   std::size_t base = 1, uvBase = 1, normalBase = 1;  // OBJ numbers v, vt and vn separately
   for (std::size_t p = 0; p < parts.size(); ++p) {
     const auto& part = parts[p];
     const auto& m = *part.mesh;
     const std::string matName = "m" + std::to_string(p) + "_" + part.name;
-    std::snprintf(buf, sizeof buf, "newmtl %s\nKd %.6g %.6g %.6g\nd %.6g\n\n", matName.c_str(), part.color.r,
-                  part.color.g, part.color.b, part.color.a);
+    const bool textured = part.texture && !m.uvs.empty();
+    std::snprintf(buf, sizeof buf, "newmtl %s\nKd %.6g %.6g %.6g\nd %.6g\n", matName.c_str(), textured ? 1.0 : part.color.r,
+                  textured ? 1.0 : part.color.g, textured ? 1.0 : part.color.b, part.color.a);
     mtl << buf;
-    obj << "o " << part.name << "\nusemtl " << matName << "\n";
+    if (textured) {
+      const std::string png = path.stem().string() + "_" + matName + ".png";
+      mtl << "map_Kd " << png << "\n";
+      images.emplace_back(path.parent_path() / png, encodePng(*part.texture));
+    }
+    mtl << "\n";
+    const std::string partObject = part.object.empty() ? part.name : part.object;
+    if (p == 0 || partObject != object || part.object.empty()) obj << "o " << partObject << "\n";
+    object = partObject;
+    obj << "usemtl " << matName << "\n";
     for (std::size_t i = 0; i < m.positions.size(); ++i) {
       const Vec3& v = m.positions[i];
       if (!m.colors.empty())
@@ -129,7 +142,7 @@ void saveObj(const std::filesystem::path& path, const std::vector<MeshPart>& par
       obj << buf;
     }
     for (const auto& uv : m.uvs) {
-      std::snprintf(buf, sizeof buf, "vt %.9g %.9g\n", uv.x(), uv.y());
+      std::snprintf(buf, sizeof buf, "vt %.9g %.9g\n", uv.x(), 1.0f - uv.y());  // OBJ's v runs up from the image's bottom row
       obj << buf;
     }
     for (const auto& n : m.normals) {
@@ -151,6 +164,7 @@ void saveObj(const std::filesystem::path& path, const std::vector<MeshPart>& par
     uvBase += m.uvs.size();
     normalBase += m.normals.size();
   }
+  for (const auto& [file, png] : images) writeFileAtomic(file, png);
   writeFileAtomic(mtlPath, mtl.str());
   writeFileAtomic(path, obj.str());
 }

@@ -32,6 +32,7 @@ void addGroupParts(const Region& r, ExportScene& scene) {
       part.texture = t.image;
     }
     part.mesh = std::make_shared<const geometry::Mesh>(std::move(mesh));
+    part.object = r.name;
     scene.parts.push_back(std::move(part));
     if (surface.groups.empty()) break;
   }
@@ -41,7 +42,7 @@ void addGroupParts(const Region& r, ExportScene& scene) {
 
 std::vector<io::MeshPart> ExportScene::meshParts() const {
   std::vector<io::MeshPart> out;
-  for (const auto& p : parts) out.push_back(io::MeshPart{p.name, p.mesh.get(), p.color, p.texture.get()});
+  for (const auto& p : parts) out.push_back(io::MeshPart{p.name, p.mesh.get(), p.color, p.texture.get(), p.object});
   return out;
 }
 
@@ -50,7 +51,7 @@ ExportScene exportScene(const Model& model) {
   for (const auto& r : model.regions()) {
     if (!exported(r)) continue;
     if (r.groupColors.empty() && r.groupTextures.empty())
-      scene.parts.push_back(ExportScene::Part{r.name, r.surface, r.material.color, nullptr});
+      scene.parts.push_back(ExportScene::Part{r.name, r.surface, r.material.color, nullptr, r.name});
     else
       addGroupParts(r, scene);
   }

@@ -37,7 +37,9 @@ struct Mesh {
   std::vector<Tri> triangles;
   std::vector<Vec3f> normals;  ///< per vertex, unit length; empty or positions.size()
   std::vector<Color> colors;   ///< per vertex; empty or positions.size()
-  std::vector<Eigen::Vector2f> uvs;  ///< per vertex; empty or positions.size()
+  /// Per vertex; empty or positions.size(). v runs down from the image's top row (glTF's
+  /// convention; OBJ files store 1 - v and are converted on load and save).
+  std::vector<Eigen::Vector2f> uvs;
   std::vector<std::uint32_t> groups;  ///< per triangle group index; empty or triangles.size()
   std::vector<std::string> groupNames;  ///< names of the groups, indexed by group
 

@@ -33,14 +33,19 @@ geometry::Mesh parseGltf(std::string_view bytes, const std::string& name, const 
 
 /// One named, colored mesh of a multi-part export (a Model's regions).
 struct MeshPart {
-  std::string name;
+  std::string name;  ///< also the name of its material
   const geometry::Mesh* mesh = nullptr;
   Color color;
-  /// Optional base-color texture (glb only; the mesh needs UVs).
+  /// Optional base-color texture (glb and OBJ; the mesh needs UVs).
   const struct Image* texture = nullptr;
+  /// The object the part belongs to (a region: its outer surface, walls and caps are parts of
+  /// one object, each with its own material); empty: an object of its own, named after it.
+  std::string object = {};
 };
 
-/// Writes OBJ with one object and material per part, plus a .mtl beside it.
+/// Writes OBJ with one object per part object (`o`) and one material per part (`usemtl`), plus
+/// a .mtl beside it; a textured part's image is written beside them as
+/// "<file stem>_<material>.png" and named by `map_Kd` (all files written atomically).
 void saveObj(const std::filesystem::path& path, const std::vector<MeshPart>& parts);
 /// Writes PLY, binary little-endian by default, with per-vertex colors (the part color where
 /// the mesh has none); a point cloud (no part has triangles) whose every part has normals
@@ -48,7 +53,8 @@ void saveObj(const std::filesystem::path& path, const std::vector<MeshPart>& par
 void savePly(const std::filesystem::path& path, const std::vector<MeshPart>& parts, bool binary = true);
 /// Writes STL, binary by default (all parts in one solid; STL has no colors or parts).
 void saveStl(const std::filesystem::path& path, const std::vector<MeshPart>& parts, bool binary = true);
-/// Writes a binary glTF 2.0 (.glb): one node, mesh and material per part.
+/// Writes a binary glTF 2.0 (.glb): one root node named after the file; under it one node and
+/// mesh per part object, with one primitive and material per part; textures embedded as PNG.
 void saveGlb(const std::filesystem::path& path, const std::vector<MeshPart>& parts);
 /// Writes by extension (.obj, .ply, .stl, .glb).
 void saveMesh(const std::filesystem::path& path, const std::vector<MeshPart>& parts);

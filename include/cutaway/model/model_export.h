@@ -23,6 +23,7 @@ struct ExportScene {
     std::shared_ptr<const geometry::Mesh> mesh;
     Color color;
     std::shared_ptr<const io::Image> texture;  ///< null: plain color
+    std::string object = {};  ///< the region: its groups' parts are one object of the files
   };
   std::vector<Part> parts;
   /// Views of the parts for io::saveMesh and friends (valid while the scene lives).
