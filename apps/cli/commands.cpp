@@ -329,6 +329,7 @@ int runRun(const RunArgs& args) {
     double exportMs = 0, renderMs = 0;
     for (const auto& f : formats) {
       const fs::path target = fs::path(args.outDir) / (f == "particles" ? stem + ".particles.ply" : stem + "." + f);
+      std::vector<std::string> extra;
       auto t = Clock::now();
       if (f == "png") {
         if (!renderer) {
@@ -343,11 +344,16 @@ int runRun(const RunArgs& args) {
         model::exportParticles(job.loaded.model, target);
         exportMs += msSince(t);
       } else {
-        model::exportModel(job.loaded.model, target);
+        for (const auto& file : model::exportModel(job.loaded.model, target))
+          if (file != target) extra.push_back(file.string());  // an OBJ's MTL and cap images
         exportMs += msSince(t);
       }
       outputs.push_back(target.string());
       if (!args.json) std::cout << "wrote " << target.string() << "\n";
+      for (auto& file : extra) {
+        if (!args.json) std::cout << "wrote " << file << "\n";
+        outputs.push_back(std::move(file));
+      }
     }
     bool watertight = true;
     std::size_t vertices = 0;

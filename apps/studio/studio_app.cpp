@@ -253,13 +253,14 @@ bool StudioApp::importMesh(const fs::path& path) {
 }
 
 bool StudioApp::exportModel(const fs::path& path) {
+  std::vector<fs::path> written;
   try {
-    model::exportModel(displayModel(), path);
+    written = model::exportModel(displayModel(), path);
   } catch (const std::exception& e) {
     error(e.what());
     return false;
   }
-  note("Exported " + path.string());
+  note("Exported " + path.string() + (written.size() > 1 ? " (and " + std::to_string(written.size() - 1) + " more files beside it: material, textures)" : std::string()));
   return true;
 }
 

@@ -38,17 +38,18 @@ geometry::Mesh loadMesh(const std::filesystem::path& path) {
   return mesh;
 }
 
-void saveMesh(const std::filesystem::path& path, const std::vector<MeshPart>& parts) {
+std::vector<std::filesystem::path> saveMesh(const std::filesystem::path& path, const std::vector<MeshPart>& parts) {
   std::string ext = path.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
   if (ext == ".gltf")
     throw Error(ErrorCode::FileFormat, "'" + path.string() + "': write binary glTF (.glb) instead of .gltf");
   switch (meshFormatFromPath(path)) {
-    case MeshFormat::Obj: saveObj(path, parts); break;
+    case MeshFormat::Obj: return saveObj(path, parts);
     case MeshFormat::Ply: savePly(path, parts); break;
     case MeshFormat::Stl: saveStl(path, parts); break;
     case MeshFormat::Gltf: saveGlb(path, parts); break;
   }
+  return {path};
 }
 
 }  // namespace cutaway::io

@@ -105,7 +105,7 @@ geometry::Mesh parseObj(std::string_view text, const std::string& name) {
   return mesh;
 }
 
-void saveObj(const std::filesystem::path& path, const std::vector<MeshPart>& parts) {
+std::vector<std::filesystem::path> saveObj(const std::filesystem::path& path, const std::vector<MeshPart>& parts) {
   std::filesystem::path mtlPath = path;
   mtlPath.replace_extension(".mtl");
   std::ostringstream mtl, obj;
@@ -164,9 +164,14 @@ void saveObj(const std::filesystem::path& path, const std::vector<MeshPart>& par
     uvBase += m.uvs.size();
     normalBase += m.normals.size();
   }
-  for (const auto& [file, png] : images) writeFileAtomic(file, png);
+  std::vector<std::filesystem::path> written{path, mtlPath};
+  for (const auto& [file, png] : images) {
+    writeFileAtomic(file, png);
+    written.push_back(file);
+  }
   writeFileAtomic(mtlPath, mtl.str());
   writeFileAtomic(path, obj.str());
+  return written;
 }
 
 }  // namespace cutaway::io

@@ -58,10 +58,10 @@ ExportScene exportScene(const Model& model) {
   return scene;
 }
 
-void exportModel(const Model& model, const std::filesystem::path& path) {
+std::vector<std::filesystem::path> exportModel(const Model& model, const std::filesystem::path& path) {
   const ExportScene scene = exportScene(model);
   if (scene.parts.empty()) throw Error(ErrorCode::InvalidArgument, "nothing to export to '" + path.string() + "': no visible region has a surface");
-  io::saveMesh(path, scene.meshParts());
+  return io::saveMesh(path, scene.meshParts());
 }
 
 namespace {

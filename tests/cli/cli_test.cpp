@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <fstream>
@@ -87,6 +88,10 @@ TEST(Cli, RunReplaysAndExportsEveryFormat) {
   EXPECT_EQ(img.width, 160);
   geometry::Mesh glb = io::loadMesh(dir / "out" / "demo.glb");
   EXPECT_EQ(glb.groupNames.size(), 2u);
+  // Every file written is reported, the OBJ's MTL with it, and each one exists.
+  std::vector<std::string> outputs = d["outputs"].get<std::vector<std::string>>();
+  EXPECT_NE(std::find(outputs.begin(), outputs.end(), (dir / "out" / "demo.mtl").string()), outputs.end());
+  for (const auto& o : outputs) EXPECT_TRUE(std::filesystem::exists(o)) << o;
 }
 
 TEST(Cli, TruncatedFileExitsWith2AndNamesIt) {

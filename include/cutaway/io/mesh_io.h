@@ -45,8 +45,9 @@ struct MeshPart {
 
 /// Writes OBJ with one object per part object (`o`) and one material per part (`usemtl`), plus
 /// a .mtl beside it; a textured part's image is written beside them as
-/// "<file stem>_<material>.png" and named by `map_Kd` (all files written atomically).
-void saveObj(const std::filesystem::path& path, const std::vector<MeshPart>& parts);
+/// "<file stem>_<material>.png" and named by `map_Kd` (all files written atomically). Returns
+/// the files written: the OBJ, the MTL, the images.
+std::vector<std::filesystem::path> saveObj(const std::filesystem::path& path, const std::vector<MeshPart>& parts);
 /// Writes PLY, binary little-endian by default, with per-vertex colors (the part color where
 /// the mesh has none); a point cloud (no part has triangles) whose every part has normals
 /// keeps them (nx, ny, nz).
@@ -56,7 +57,8 @@ void saveStl(const std::filesystem::path& path, const std::vector<MeshPart>& par
 /// Writes a binary glTF 2.0 (.glb): one root node named after the file; under it one node and
 /// mesh per part object, with one primitive and material per part; textures embedded as PNG.
 void saveGlb(const std::filesystem::path& path, const std::vector<MeshPart>& parts);
-/// Writes by extension (.obj, .ply, .stl, .glb).
-void saveMesh(const std::filesystem::path& path, const std::vector<MeshPart>& parts);
+/// Writes by extension (.obj, .ply, .stl, .glb); returns the files written (an OBJ's MTL and
+/// images too).
+std::vector<std::filesystem::path> saveMesh(const std::filesystem::path& path, const std::vector<MeshPart>& parts);
 
 }  // namespace cutaway::io

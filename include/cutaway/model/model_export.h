@@ -31,9 +31,10 @@ struct ExportScene {
 };
 ExportScene exportScene(const Model& model);
 
-/// Writes the model's export scene by file extension (.obj, .ply, .stl, .glb; textures in glb
-/// only), atomically. Throws Error(InvalidArgument) when no region has a visible surface.
-void exportModel(const Model& model, const std::filesystem::path& path);
+/// Writes the model's export scene by file extension (.obj, .ply, .stl, .glb; cap textures in
+/// glb and OBJ), atomically; returns the files written (an OBJ's MTL and images too). Throws
+/// Error(InvalidArgument) when no region has a visible surface.
+std::vector<std::filesystem::path> exportModel(const Model& model, const std::filesystem::path& path);
 
 /// Writes every region's synthesized particles (derived ParticleSet, owada2008 section 7) as a
 /// binary little-endian PLY point cloud, atomically: per particle x y z (float), the rotation
