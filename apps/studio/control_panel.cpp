@@ -92,7 +92,8 @@ bool colorEditOnRelease(const char* label, const Color& current, Color& out) {
   const ImGuiID id = ImGui::GetID(label);
   float mine[3] = {current.r, current.g, current.b};
   float* value = editing == id ? edit : mine;
-  if (ImGui::ColorEdit3(label, value, ImGuiColorEditFlags_NoInputs) && editing != id) {
+  // No drag and drop onto the swatch: a dropped color changes it without an edit to end.
+  if (ImGui::ColorEdit3(label, value, ImGuiColorEditFlags_NoInputs | ImGuiColorEditFlags_NoDragDrop) && editing != id) {
     std::copy(mine, mine + 3, edit);
     editing = id;
   }
@@ -114,10 +115,7 @@ bool textEditOnRelease(const char* label, const std::string& current, std::strin
     std::copy(mine, mine + sizeof mine, edit);
     editing = id;
   }
-  if (ImGui::IsItemActive() && ImGui::IsKeyPressed(ImGuiKey_Escape)) {
-    if (editing == id) editing = 0;  // the old text comes back next frame
-    return false;
-  }
+  // Esc: InputText puts the old text back, so the edit ends unchanged.
   if (!(ImGui::IsItemDeactivatedAfterEdit() && editing == id)) return false;
   editing = 0;
   out = edit;

@@ -136,7 +136,12 @@ void appendMesh(const tinygltf::Model& m, int meshIndex, const Eigen::Matrix4d& 
     if (lin.determinant() < 0)
       for (auto& tri : part.triangles) std::swap(tri[1], tri[2]);
     part.groups.assign(part.triangles.size(), 0);
-    part.groupNames = {mesh.name.empty() ? "mesh" + std::to_string(meshIndex) : mesh.name};
+    // One group per primitive: the mesh's name, or where a mesh has several primitives (a
+    // region's outer surface, walls and caps), the primitive's material's name.
+    std::string group = mesh.name.empty() ? "mesh" + std::to_string(meshIndex) : mesh.name;
+    if (mesh.primitives.size() > 1 && prim.material >= 0 && std::size_t(prim.material) < m.materials.size() && !m.materials[std::size_t(prim.material)].name.empty())
+      group = m.materials[std::size_t(prim.material)].name;
+    part.groupNames = {group};
     out.append(part);
   }
 }

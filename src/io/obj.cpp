@@ -105,6 +105,17 @@ geometry::Mesh parseObj(std::string_view text, const std::string& name) {
   return mesh;
 }
 
+namespace {
+// A name as one token of an MTL line and a file name: letters, digits, '-', '_' and '.' kept,
+// anything else (spaces, slashes, line breaks) as '_'.
+std::string token(const std::string& name) {
+  std::string out = name.empty() ? std::string("unnamed") : name;
+  for (char& c : out)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.')) c = '_';
+  return out;
+}
+}  // namespace
+
 std::vector<std::filesystem::path> saveObj(const std::filesystem::path& path, const std::vector<MeshPart>& parts) {
   std::filesystem::path mtlPath = path;
   mtlPath.replace_extension(".mtl");
@@ -117,18 +128,18 @@ std::vector<std::filesystem::path> saveObj(const std::filesystem::path& path, co
   for (std::size_t p = 0; p < parts.size(); ++p) {
     const auto& part = parts[p];
     const auto& m = *part.mesh;
-    const std::string matName = "m" + std::to_string(p) + "_" + part.name;
+    const std::string matName = "m" + std::to_string(p) + "_" + token(part.name);
     const bool textured = part.texture && !m.uvs.empty();
-    std::snprintf(buf, sizeof buf, "newmtl %s\nKd %.6g %.6g %.6g\nd %.6g\n", matName.c_str(), textured ? 1.0 : part.color.r,
-                  textured ? 1.0 : part.color.g, textured ? 1.0 : part.color.b, part.color.a);
-    mtl << buf;
+    std::snprintf(buf, sizeof buf, "Kd %.6g %.6g %.6g\nd %.6g\n", textured ? 1.0 : part.color.r, textured ? 1.0 : part.color.g,
+                  textured ? 1.0 : part.color.b, part.color.a);
+    mtl << "newmtl " << matName << "\n" << buf;
     if (textured) {
-      const std::string png = path.stem().string() + "_" + matName + ".png";
+      const std::string png = token(path.stem().string()) + "_" + matName + ".png";
       mtl << "map_Kd " << png << "\n";
       images.emplace_back(path.parent_path() / png, encodePng(*part.texture));
     }
     mtl << "\n";
-    const std::string partObject = part.object.empty() ? part.name : part.object;
+    const std::string partObject = token(part.object.empty() ? part.name : part.object);
     if (p == 0 || partObject != object || part.object.empty()) obj << "o " << partObject << "\n";
     object = partObject;
     obj << "usemtl " << matName << "\n";

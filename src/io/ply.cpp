@@ -218,7 +218,7 @@ geometry::Mesh parsePly(std::string_view data, const std::string& name) {
           };
           mesh.colors[i] = Color{channel(ir), channel(ig), channel(ib), ia >= 0 ? channel(ia) : 1.f};
         }
-        if (uvs) mesh.uvs[i] = Eigen::Vector2f(float(values[std::size_t(iu)]), float(values[std::size_t(iv)]));
+        if (uvs) mesh.uvs[i] = Eigen::Vector2f(float(values[std::size_t(iu)]), 1.0f - float(values[std::size_t(iv)]));  // PLY's v runs up, as OBJ's
       }
     } else {
       if (isFace && ifl < 0) fail("face element has no 'vertex_indices' list");

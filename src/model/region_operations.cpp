@@ -98,6 +98,7 @@ void setFlags(Model& model, const Operation& op, const OperationContext&) {
 void renameRegion(Model& model, const Operation& op, const OperationContext&) {
   Params p(op.params);
   const std::string from = p.string("region"), to = p.string("name");
+  if (to.find_first_not_of(" \t\r\n") == std::string::npos) throw Error(ErrorCode::InvalidArgument, "parameter 'name' must not be empty, got '" + to + "'");
   if (from != to && model.find(to)) throw Error(ErrorCode::InvalidArgument, "a region named '" + to + "' already exists");
   model.region(from).name = to;
 }

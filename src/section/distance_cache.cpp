@@ -33,6 +33,7 @@ std::size_t voxelsOf(const ScalarGrid& g) { return std::size_t(g.dims().prod());
 struct Entry {
   ScalarGrid grid;                  // keeps the bricks alive
   std::shared_future<Field> field;  // ready, or being computed by a caller or the worker
+  const void* token = nullptr;      // its promise: which entry a failed computation drops
 };
 
 struct Job {
@@ -74,7 +75,7 @@ class Cache {
   // A new entry for `grid`, its promise to be kept by the caller. Under the lock.
   std::shared_ptr<std::promise<Field>> add(const ScalarGrid& grid) {
     auto promise = std::make_shared<std::promise<Field>>();
-    mEntries.push_front(Entry{grid, promise->get_future().share()});
+    mEntries.push_front(Entry{grid, promise->get_future().share(), promise.get()});
     std::size_t held = 0, keep = 0;
     while (keep < mEntries.size() && held + voxelsOf(mEntries[keep].grid) <= kDistanceCacheVoxels) held += voxelsOf(mEntries[keep++].grid);
     mEntries.resize(std::max<std::size_t>(keep, 1));
@@ -89,7 +90,7 @@ class Cache {
       {
         std::lock_guard lock(mMutex);
         for (auto it = mEntries.begin(); it != mEntries.end(); ++it)
-          if (sameVolume(it->grid, grid)) {
+          if (it->token == &promise) {
             mEntries.erase(it);
             break;
           }
@@ -98,13 +99,27 @@ class Cache {
     }
   }
 
+  // The queued job for `grid`, taken off the queue (the caller computes it now instead of
+  // waiting behind the jobs before it), or null. Under the lock.
+  std::shared_ptr<std::promise<Field>> takeQueued(const ScalarGrid& grid) {
+    for (auto it = mJobs.begin(); it != mJobs.end(); ++it)
+      if (sameVolume(it->grid, grid)) {
+        auto promise = std::move(it->promise);
+        mJobs.erase(it);
+        return promise;
+      }
+    return nullptr;
+  }
+
   Field get(const ScalarGrid& grid, bool* hit) {
     std::unique_lock lock(mMutex);
     if (const Entry* e = find(grid)) {
       std::shared_future<Field> f = e->field;
+      const auto queued = takeQueued(grid);
       lock.unlock();
       if (hit) *hit = true;
-      return f.get();  // waits when the worker is still on it
+      if (queued) compute(grid, *queued);
+      return f.get();  // waits when the worker is already on it
     }
     if (hit) *hit = false;
     if (voxelsOf(grid) > kDistanceCacheVoxels) {
@@ -122,8 +137,8 @@ class Cache {
     if (voxelsOf(grid) > kDistanceCacheVoxels) return;
     std::lock_guard lock(mMutex);
     if (mStop || find(grid)) return;
+    if (!mWorker.joinable()) mWorker = std::thread([this] { work(); });  // first: if it cannot start, nothing waits on a job
     mJobs.push_back(Job{grid, add(grid)});
-    if (!mWorker.joinable()) mWorker = std::thread([this] { work(); });
     mWake.notify_one();
   }
 

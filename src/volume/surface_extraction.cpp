@@ -183,11 +183,14 @@ struct CaseTable {
 // face's inside corners, when the product of the inside diagonal's values exceeds the outside
 // one's. Symmetric in the face's corners, so both cells sharing the face agree; and for the
 // negated field the answer flips, so complementary parts of a partition draw the same
-// triangles. Ties separate the inside corners.
+// triangles. A tie (values clamped to a band, a ±1 grid) joins the inside corners when the
+// face's lowest corner is inside: that too both cells see alike (the lowest cube corner index
+// of a face is its lowest voxel) and negation flips.
 bool joinsInsideCorners(const double* corner, int f, int pattern) {
   const auto& q = kFaces[f];
   const double p02 = corner[q[0]] * corner[q[2]], p13 = corner[q[1]] * corner[q[3]];
   const bool zeroInside = (pattern >> q[0]) & 1;
+  if (p02 == p13) return (pattern >> *std::min_element(q, q + 4)) & 1;
   return zeroInside ? p02 > p13 : p13 > p02;
 }
 

@@ -68,6 +68,7 @@ TEST(RegionOperations, BadParametersNameTheParameterAndChangeNothing) {
   expectError(op("transform_region", {{"region", "s"}, {"translate", {0, nullptr, 0}}}), "translate");
   expectError(op("set_flags", {{"region", "x"}}), "'x'");
   expectError(op("add_primitive", {{"shape", "sphere"}, {"name", "s"}}), "already exists");
+  expectError(op("rename_region", {{"region", "s"}, {"name", " "}}), "'name'");
 }
 
 TEST(RegionOperations, ImportMeshResolvesRelativePathsAndChecksDigest) {

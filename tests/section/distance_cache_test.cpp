@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
+#include <thread>
 #include <vector>
 
 #include "cutaway/volume/distance_transform.h"
@@ -81,5 +83,26 @@ TEST(DistanceCache, APreparedFieldIsFoundOrWaitedFor) {
   const auto f = section::cachedSignedDistance(g, &hit);
   EXPECT_TRUE(hit);  // computed by the cache's worker (waited for if it was still running)
   EXPECT_EQ(f->values, volume::signedDistanceField(g).values);
+  section::clearDistanceCache();
+}
+
+TEST(DistanceCache, ThreadsAskingAndPreparingAtOnceGetTheTransformsValues) {
+  section::clearDistanceCache();
+  const std::vector<ScalarGrid> grids = {ball(24, 0.5), ball(24, 0.3), ball(28, 0.6)};
+  std::vector<std::vector<float>> expected;
+  for (const auto& g : grids) expected.push_back(volume::signedDistanceField(g).values);
+  std::vector<std::thread> threads;
+  std::atomic<int> wrong{0};
+  for (int t = 0; t < 4; ++t)
+    threads.emplace_back([&, t] {
+      for (int round = 0; round < 3; ++round)
+        for (std::size_t i = 0; i < grids.size(); ++i) {
+          const std::size_t k = (i + std::size_t(t)) % grids.size();
+          if ((t + round) % 2) section::prepareSignedDistance(grids[k]);
+          if (section::cachedSignedDistance(grids[k])->values != expected[k]) ++wrong;
+        }
+    });
+  for (auto& th : threads) th.join();
+  EXPECT_EQ(wrong.load(), 0);
   section::clearDistanceCache();
 }

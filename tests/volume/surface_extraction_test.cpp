@@ -98,23 +98,26 @@ TEST(SurfaceExtraction, AmbiguousFacesDecidedByTheirValuesStayManifoldBetweenCel
 TEST(SurfaceExtraction, ANegatedFieldGivesTheSameTrianglesReversed) {
   // Complementary fields (the two parts of a division, away from the outer surface) must draw
   // one interface: every triangle of one is a triangle of the other, turned the other way.
-  // Random values make ambiguous faces everywhere.
-  std::mt19937 rng(5);
-  std::uniform_real_distribution<float> magnitude(0.05f, 1.0f);
-  std::bernoulli_distribution negative(0.5);
-  ScalarGrid g(Index3(14, 14, 14), 1.0f), negated(Index3(14, 14, 14), -1.0f);
-  for (int k = 0; k < 14; ++k)
-    for (int j = 0; j < 14; ++j)
-      for (int i = 0; i < 14; ++i) {
-        const float v = negative(rng) ? -magnitude(rng) : magnitude(rng);
-        g.set(i, j, k, v);
-        negated.set(i, j, k, -v);
-      }
-  ExtractOptions open;
-  open.closeAtBorder = false;
-  const geometry::Mesh a = extractSurface(g, open), b = extractSurface(negated, open);
-  ASSERT_EQ(a.triangles.size(), b.triangles.size());
-  EXPECT_EQ(fixtures::trianglesFoundReversed(a, b), a.triangles.size());
+  // Random values make ambiguous faces everywhere; values of +-1 only make every one a tie.
+  for (const bool ties : {false, true}) {
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> magnitude(0.05f, 1.0f);
+    std::bernoulli_distribution negative(0.5);
+    ScalarGrid g(Index3(14, 14, 14), 1.0f), negated(Index3(14, 14, 14), -1.0f);
+    for (int k = 0; k < 14; ++k)
+      for (int j = 0; j < 14; ++j)
+        for (int i = 0; i < 14; ++i) {
+          const float m = ties ? 1.0f : magnitude(rng);
+          const float v = negative(rng) ? -m : m;
+          g.set(i, j, k, v);
+          negated.set(i, j, k, -v);
+        }
+    ExtractOptions open;
+    open.closeAtBorder = false;
+    const geometry::Mesh a = extractSurface(g, open), b = extractSurface(negated, open);
+    ASSERT_EQ(a.triangles.size(), b.triangles.size()) << (ties ? "ties" : "no ties");
+    EXPECT_EQ(fixtures::trianglesFoundReversed(a, b), a.triangles.size()) << (ties ? "ties" : "no ties");
+  }
 }
 
 TEST(SurfaceExtraction, SphereIsAccurateClosedGenus0) {

@@ -26,7 +26,9 @@ std::shared_ptr<const volume::DenseField> cachedSignedDistance(const volume::Sca
 
 /// Starts computing grid's field on the cache's own background thread, unless it is cached or
 /// being computed already, and returns at once: a later cachedSignedDistance of the grid then
-/// finds it, or waits for it, instead of computing it again. Studio calls it after a split or
+/// finds it, waits for it (the worker is on it) or computes it itself (still queued), instead of
+/// computing it twice. The worker keeps its transform's working memory (about 85 MB at 256^3)
+/// for the process's life. Studio calls it after a split or
 /// a division for the regions the user may divide next. Grids above the budget are ignored.
 void prepareSignedDistance(const volume::ScalarGrid& grid);
 
