@@ -4,7 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <map>
+#include <vector>
 
 #include "cutaway/error.h"
 #include "cutaway/geometry/closest_point.h"
@@ -319,11 +322,23 @@ TEST(Divide, DividedRegionDividesAgain) {
   const std::size_t shared = fixtures::sharedVertices(stone, neighbours);
   EXPECT_GT(shared, stone.positions.size() * 9 / 10);
   const double h = voxel(m, "stone");
+  // Every stone vertex within a voxel of a neighbour's vertex (those bucketed in cells of a
+  // voxel, so only the 27 cells around each vertex are searched: exact, and fast under ASan).
+  std::map<std::array<long, 3>, std::vector<Vec3>> cells;
+  auto cellOf = [h](const Vec3& p) { return std::array<long, 3>{long(std::floor(p.x() / h)), long(std::floor(p.y() / h)), long(std::floor(p.z() / h))}; };
+  for (const Vec3& y : neighbours.positions) cells[cellOf(y)].push_back(y);
   std::size_t far = 0;
   for (const Vec3& x : stone.positions) {
-    double best = 1e300;
-    for (const Vec3& y : neighbours.positions) best = std::min(best, (x - y).squaredNorm());
-    far += std::sqrt(best) > h;
+    const auto c = cellOf(x);
+    bool near = false;
+    for (long dz = -1; dz <= 1 && !near; ++dz)
+      for (long dy = -1; dy <= 1 && !near; ++dy)
+        for (long dx = -1; dx <= 1 && !near; ++dx) {
+          const auto it = cells.find({c[0] + dx, c[1] + dy, c[2] + dz});
+          if (it == cells.end()) continue;
+          for (const Vec3& y : it->second) near = near || (x - y).norm() <= h;
+        }
+    far += !near;
   }
   EXPECT_EQ(far, 0u);
 }
