@@ -136,8 +136,9 @@ class SectionTool final : public Tool {
   void voxelize(StudioApp& app) {
     for (const auto& r : app.model().regions()) {
       if (r.volume || !r.surface || !r.visible) continue;
-      if (!app.apply(model::Operation{"voxelize_region", {}, std::nullopt, {{"region", r.name}, {"resolution", mResolution}}})) return;
-      prepareDistances(app, {r.name});
+      const std::string name = r.name;  // r is the old model's once the operation is applied
+      if (!app.apply(model::Operation{"voxelize_region", {}, std::nullopt, {{"region", name}, {"resolution", mResolution}}})) return;
+      prepareDistances(app, {name});
       return voxelize(app);  // the model changed: look again
     }
   }
