@@ -141,6 +141,14 @@ void toolbar(StudioApp& app) {
   ImGui::End();
 }
 
+// An operation of type `type` on region `name`, its other parameters to be added.
+model::Operation regionOp(const char* type, const std::string& name) {
+  model::Operation op;
+  op.type = type;
+  op.params["region"] = name;
+  return op;
+}
+
 void regionsPanel(StudioApp& app) {
   const ImVec2 size = ImGui::GetIO().DisplaySize;
   ImGui::SetNextWindowPos(ImVec2(size.x - 250, ImGui::GetFrameHeight()), ImGuiCond_Always);
@@ -156,18 +164,14 @@ void regionsPanel(StudioApp& app) {
     // The color picker edits a local copy; one set_material operation when the edit ends.
     Color picked;
     if (colorEditOnRelease("##color", r.material.color, picked)) {
-      model::Operation op;
-      op.type = "set_material";
-      op.params["region"] = r.name;
+      model::Operation op = regionOp("set_material", r.name);
       op.params["color"] = hex(Color{picked.r, picked.g, picked.b, 1});
       pending = std::move(op);
     }
     ImGui::SameLine();
     bool visible = r.visible;
     if (ImGui::Checkbox("##visible", &visible)) {
-      model::Operation op;
-      op.type = "set_flags";
-      op.params["region"] = r.name;
+      model::Operation op = regionOp("set_flags", r.name);
       op.params["visible"] = visible;
       pending = std::move(op);
     }
@@ -177,9 +181,7 @@ void regionsPanel(StudioApp& app) {
     std::string name;
     ImGui::SetNextItemWidth(i > 0 ? 95 : 170);
     if (textEditOnRelease("##name", r.name, name)) {
-      model::Operation op;
-      op.type = "rename_region";
-      op.params["region"] = r.name;
+      model::Operation op = regionOp("rename_region", r.name);
       op.params["name"] = name;
       pending = std::move(op);
     }
@@ -189,9 +191,7 @@ void regionsPanel(StudioApp& app) {
       int hollow = r.hollowWhenCut ? 1 : 0;
       ImGui::SetNextItemWidth(70);
       if (ImGui::Combo("##cut", &hollow, "filled\0hollow\0")) {
-        model::Operation op;
-        op.type = "set_flags";
-        op.params["region"] = r.name;
+        model::Operation op = regionOp("set_flags", r.name);
         op.params["hollow_when_cut"] = hollow == 1;
         pending = std::move(op);
       }

@@ -37,6 +37,25 @@ void expectClosed(const geometry::Mesh& m, long genus, const std::string& what) 
   EXPECT_GT(geometry::signedVolume(m), 0) << what;
 }
 
+// Two cells side by side along `axis` (a 3 x 2 x 2 grid turned), corner q inside where bit q
+// of `pattern` is set (q: two bits across the pair, then 0..2 along it), each value's size
+// from magnitude().
+template <class F>
+ScalarGrid cellPair(int axis, int pattern, F&& magnitude) {
+  Index3 dims(2, 2, 2);
+  dims[axis] = 3;
+  ScalarGrid g(dims, 1.0f);
+  for (int q = 0; q < 12; ++q) {
+    Index3 at;
+    at[(axis + 1) % 3] = q & 1;
+    at[(axis + 2) % 3] = (q >> 1) & 1;
+    at[axis] = q >> 2;
+    const float m = magnitude();
+    g.set(at.x(), at.y(), at.z(), ((pattern >> q) & 1) ? -m : m);
+  }
+  return g;
+}
+
 }  // namespace
 
 TEST(SurfaceExtraction, EveryCaseGivesAClosedManifold) {
@@ -56,16 +75,7 @@ TEST(SurfaceExtraction, EveryPairOfCellsSharingAFaceMeetsInAManifold) {
   // the same diagonal (that edge would be in four triangles).
   for (int axis = 0; axis < 3; ++axis)
     for (int c = 1; c < 4095; ++c) {
-      Index3 dims(2, 2, 2);
-      dims[axis] = 3;
-      ScalarGrid g(dims, 1.0f);
-      for (int q = 0; q < 12; ++q) {
-        Index3 at;  // q: two bits across the pair, then 0..2 along it
-        at[(axis + 1) % 3] = q & 1;
-        at[(axis + 2) % 3] = (q >> 1) & 1;
-        at[axis] = q >> 2;
-        g.set(at.x(), at.y(), at.z(), ((c >> q) & 1) ? -1.0f : 1.0f);
-      }
+      const ScalarGrid g = cellPair(axis, c, [] { return 1.0f; });
       const geometry::MeshTopology t = geometry::analyzeTopology(extractSurface(g));
       ASSERT_EQ(t.nonManifoldEdges, 0u) << "axis " << axis << " pattern " << c;
       ASSERT_TRUE(t.watertight() && t.oriented()) << "axis " << axis << " pattern " << c;
@@ -80,16 +90,7 @@ TEST(SurfaceExtraction, AmbiguousFacesDecidedByTheirValuesStayManifoldBetweenCel
   for (int trial = 0; trial < 2; ++trial)
     for (int axis = 0; axis < 3; ++axis)
       for (int c = 1; c < 4095; ++c) {
-        Index3 dims(2, 2, 2);
-        dims[axis] = 3;
-        ScalarGrid g(dims, 1.0f);
-        for (int q = 0; q < 12; ++q) {
-          Index3 at;
-          at[(axis + 1) % 3] = q & 1;
-          at[(axis + 2) % 3] = (q >> 1) & 1;
-          at[axis] = q >> 2;
-          g.set(at.x(), at.y(), at.z(), ((c >> q) & 1) ? -magnitude(rng) : magnitude(rng));
-        }
+        const ScalarGrid g = cellPair(axis, c, [&] { return magnitude(rng); });
         const geometry::MeshTopology t = geometry::analyzeTopology(extractSurface(g));
         ASSERT_TRUE(t.watertight() && t.oriented() && t.manifold()) << "axis " << axis << " pattern " << c << " non-manifold edges " << t.nonManifoldEdges;
       }
