@@ -6,12 +6,13 @@
 #include "cutaway/io/image.h"
 #include "cutaway/model/history.h"
 #include "fixtures/mesh_fixtures.h"
+#include "fixtures/operation_fixtures.h"
 
 using namespace cutaway;
 using namespace cutaway::model;
 
 namespace {
-Operation op(const std::string& type, nlohmann::json params) { return Operation{type, {}, std::nullopt, std::move(params)}; }
+using fixtures::op;
 History layeredFruit(bool hollowFlesh) {
   History h;
   h.apply(op("add_primitive", {{"shape", "sphere"}, {"name", "rind"}, {"radius", 1.0}}));

@@ -8,13 +8,14 @@
 #include "cutaway/error.h"
 #include "cutaway/geometry/mesh_topology.h"
 #include "cutaway/model/history.h"
+#include "fixtures/operation_fixtures.h"
 
 using namespace cutaway;
 using namespace cutaway::model;
 
 namespace {
 
-Operation op(const std::string& type, nlohmann::json params) { return Operation{type, {}, std::nullopt, std::move(params)}; }
+using fixtures::op;
 
 Model fruit() {
   Model m;

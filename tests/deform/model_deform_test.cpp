@@ -30,7 +30,7 @@ geometry::Camera frontCamera() {
 }
 
 // A unit ball voxelized at 64 with dabs 0.08 apart at depth 0.35 on its left (x < 0), multiplied at 64.
-model::Model paintedBall() {
+model::Model multipliedBall() {
   model::Model m;
   fixtures::addSolid(m, "ball", geometry::makeUvSphere(1.0, 48), 64);
   for (int i = 0; i < 3; ++i) {
@@ -69,7 +69,7 @@ std::vector<Vec3> positions(const model::ParticleSet& s) {
 }  // namespace
 
 TEST(ModelDeform, StretchingAPaintedBallResynthesizesItsParticles) {
-  model::Model m = paintedBall();
+  model::Model m = multipliedBall();
   const geometry::Camera cam = frontCamera();
   const auto before = m.region("ball").derived.get<model::ParticleSet>();
   ASSERT_TRUE(before);
@@ -115,7 +115,7 @@ TEST(ModelDeform, StretchingAPaintedBallResynthesizesItsParticles) {
   {
     // The same deformation applied to the old particle positions (a second model, deformed
     // with the particles carried as examples would be, through the public point mapping).
-    model::Model probe = paintedBall();
+    model::Model probe = multipliedBall();
     model::Region& pr = probe.region("ball");
     pr.paint.multiplied = false;  // carry only
     pr.paint.examples.clear();

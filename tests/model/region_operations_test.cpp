@@ -5,12 +5,13 @@
 #include "cutaway/io/mesh_io.h"
 #include "cutaway/model/operation.h"
 #include "fixtures/mesh_fixtures.h"
+#include "fixtures/operation_fixtures.h"
 
 using namespace cutaway;
 using namespace cutaway::model;
 
 namespace {
-Operation op(const std::string& type, nlohmann::json params) { return Operation{type, {}, std::nullopt, std::move(params)}; }
+using fixtures::op;
 }  // namespace
 
 TEST(RegionOperations, PrimitivesAreClosedRegions) {

@@ -9,12 +9,11 @@
 #include "cutaway/geometry/mesh.h"
 #include "cutaway/geometry/primitives.h"
 #include "cutaway/model/operation.h"
+#include "fixtures/operation_fixtures.h"
 
 namespace cutaway::fixtures {
 
-inline model::Operation sectionOp(const std::string& type, nlohmann::json params) {
-  return model::Operation{type, {}, std::nullopt, std::move(params)};
-}
+inline model::Operation sectionOp(const std::string& type, nlohmann::json params) { return op(type, std::move(params)); }
 
 /// `mesh` as region `name` of `model`, voxelized at `resolution`.
 inline void addSolid(model::Model& model, const std::string& name, const geometry::Mesh& mesh, int resolution) {

@@ -18,23 +18,23 @@ namespace {
 
 using fixtures::frontCamera;
 
-Stroke circle(double r, double cx = 200, double cy = 200, bool reverse = false) { return fixtures::circleStroke(r, cx, cy, reverse); }
+using fixtures::circleStroke;
 
 // A ball of radius 0.5 (100 px) at the origin.
 History ball() {
   History h;
-  h.apply(Operation{"create", {circle(100)}, frontCamera(), {{"resolution", 80}}});
+  h.apply(Operation{"create", {circleStroke(100)}, frontCamera(), {{"resolution", 80}}});
   return h;
 }
 
-const geometry::Mesh& body(const History& h) { return *h.model().region("body").surface; }
+using fixtures::body;
 double volumeOf(const History& h) { return geometry::signedVolume(body(h)); }
 geometry::MeshTopology topo(const History& h) { return geometry::analyzeTopology(body(h)); }
 
 // The contour (radius 25 px at the screen center) projected on the ball, and the camera that
 // shows it edge-on.
 std::pair<sketch::SurfaceContour, geometry::Camera> frontContour(const History& h) {
-  auto contour = sketch::projectOntoSurface(sketch::activeVolume(h.model().region("body")), circle(25), frontCamera());
+  auto contour = sketch::projectOntoSurface(sketch::activeVolume(h.model().region("body")), circleStroke(25), frontCamera());
   return {contour, sketch::cameraForExtrusion(frontCamera(), contour)};
 }
 
@@ -65,7 +65,7 @@ TEST(Extrude, ContourProjectsOntoTheSurfaceAndRotationShowsItEdgeOn) {
   EXPECT_NEAR((a - b).norm(), 50.0, 8.0);
   EXPECT_TRUE(sketch::isExtrusionStroke(cam2, contour, uStroke(a, b, -60)));
   EXPECT_FALSE(sketch::isExtrusionStroke(cam2, contour, Stroke({a, a + Vec2(0, -150)})));
-  EXPECT_THROW(sketch::projectOntoSurface(sketch::activeVolume(h.model().region("body")), circle(20, 30, 30), frontCamera()), Error);
+  EXPECT_THROW(sketch::projectOntoSurface(sketch::activeVolume(h.model().region("body")), circleStroke(20, 30, 30), frontCamera()), Error);
 }
 
 TEST(Extrude, OutwardAddsAProtuberance) {
@@ -73,7 +73,7 @@ TEST(Extrude, OutwardAddsAProtuberance) {
   const double before = volumeOf(h);
   auto [contour, cam2] = frontContour(h);
   auto [a, b] = sketch::contourEnds(cam2, contour);
-  h.apply(Operation{"extrude", {circle(25), uStroke(a, b, -80)}, frontCamera(), {}});
+  h.apply(Operation{"extrude", {circleStroke(25), uStroke(a, b, -80)}, frontCamera(), {}});
   EXPECT_GT(volumeOf(h), before * 1.01);
   EXPECT_TRUE(topo(h).watertight());
   EXPECT_EQ(topo(h).genus(), 0);
@@ -85,7 +85,7 @@ TEST(Extrude, ShortInwardStrokeMakesADent) {
   const double before = volumeOf(h);
   auto [contour, cam2] = frontContour(h);
   auto [a, b] = sketch::contourEnds(cam2, contour);
-  h.apply(Operation{"extrude", {circle(25), uStroke(a, b, 40)}, frontCamera(), {}});
+  h.apply(Operation{"extrude", {circleStroke(25), uStroke(a, b, 40)}, frontCamera(), {}});
   EXPECT_LT(volumeOf(h), before * 0.995);
   EXPECT_EQ(topo(h).genus(), 0);
 }
@@ -96,7 +96,7 @@ TEST(Extrude, InwardStrokeThroughTheSolidMakesAHole) {
   auto [a, b] = sketch::contourEnds(cam2, contour);
   // Down through the ball (200 px deep) and out of the back.
   std::vector<Vec2> p{a, a + Vec2(0, 260), b + Vec2(0, 260), b};
-  h.apply(Operation{"extrude", {circle(25), Stroke(p)}, frontCamera(), {}});
+  h.apply(Operation{"extrude", {circleStroke(25), Stroke(p)}, frontCamera(), {}});
   EXPECT_TRUE(topo(h).watertight());
   EXPECT_EQ(topo(h).genus(), 1);
 }
@@ -111,12 +111,12 @@ TEST(Extrude, LoopExtrusionOnAnExposedFaceMakesAHollowObject) {
   h.apply(Operation{"deactivate", {line}, frontCamera(), {}});
   // Look at the exposed face, draw a contour on it, then a loop around its edge-on view.
   const geometry::Camera faceCam = sketch::cameraFacingCut(frontCamera(), Stroke({pts.front(), Vec2(200, 40)}), 1);
-  auto contour = sketch::projectOntoSurface(sketch::activeVolume(h.model().region("body")), circle(40), faceCam);
+  auto contour = sketch::projectOntoSurface(sketch::activeVolume(h.model().region("body")), circleStroke(40), faceCam);
   EXPECT_GT(std::abs(contour.normal.x()), 0.95);  // on the flat face x = 0
   const geometry::Camera loopCam = sketch::cameraForExtrusion(faceCam, contour);
   auto [a, b] = sketch::contourEnds(loopCam, contour);
   const Vec2 mid = 0.5 * (a + b);
-  h.apply(Operation{"loop_extrude", {circle(40), circle(0.65 * (a - b).norm(), mid.x(), mid.y())}, faceCam, {}});
+  h.apply(Operation{"loop_extrude", {circleStroke(40), circleStroke(0.65 * (a - b).norm(), mid.x(), mid.y())}, faceCam, {}});
   h.apply(Operation{"reactivate", {}, std::nullopt, nlohmann::json::object()});
   // Two closed shells: the ball and the wall of the cavity inside it.
   auto t = topo(h);
@@ -142,7 +142,7 @@ TEST(Extrude, SweepOfNestedContoursMakesATube) {
   const Vec3 c = cam2.project(contour.center);
   // Straight through the ball and out of the back.
   const Stroke path({Vec2(c.x(), c.y()), Vec2(c.x(), c.y() + 150), Vec2(c.x(), c.y() + 260)});
-  h.apply(Operation{"sweep", {circle(30), circle(16, 200, 200, true), path}, frontCamera(), {}});
+  h.apply(Operation{"sweep", {circleStroke(30), circleStroke(16, 200, 200, true), path}, frontCamera(), {}});
   EXPECT_TRUE(topo(h).watertight());
   EXPECT_EQ(topo(h).genus(), 1);
 }
@@ -150,9 +150,9 @@ TEST(Extrude, SweepOfNestedContoursMakesATube) {
 TEST(Extrude, BadStrokesChangeNothing) {
   History h = ball();
   const auto before = h.model().digest();
-  EXPECT_THROW(h.apply(Operation{"extrude", {circle(25)}, frontCamera(), {}}), Error);
-  EXPECT_THROW(h.apply(Operation{"extrude", {circle(20, 20, 20), Stroke({{0, 0}, {5, 5}})}, frontCamera(), {}}), Error);
-  EXPECT_THROW(h.apply(Operation{"sweep", {circle(25)}, frontCamera(), {}}), Error);
+  EXPECT_THROW(h.apply(Operation{"extrude", {circleStroke(25)}, frontCamera(), {}}), Error);
+  EXPECT_THROW(h.apply(Operation{"extrude", {circleStroke(20, 20, 20), Stroke({{0, 0}, {5, 5}})}, frontCamera(), {}}), Error);
+  EXPECT_THROW(h.apply(Operation{"sweep", {circleStroke(25)}, frontCamera(), {}}), Error);
   EXPECT_EQ(h.model().digest(), before);
 }
 
@@ -169,9 +169,9 @@ TEST(Extrude, UndoAfterEverySketchOperationIsBitIdentical) {
   auto [contour, cam2] = frontContour(h);
   auto [a, b] = sketch::contourEnds(cam2, contour);
   const std::vector<Operation> ops{
-      Operation{"extrude", {circle(25), uStroke(a, b, -60)}, frontCamera(), {}},
-      Operation{"extrude", {circle(20, 150, 230), uStroke(a, b, 30)}, frontCamera(), {}},
-      Operation{"sweep", {circle(18, 260, 180), Stroke({Vec2(200, 200), Vec2(200, 120)})}, frontCamera(), {}},
+      Operation{"extrude", {circleStroke(25), uStroke(a, b, -60)}, frontCamera(), {}},
+      Operation{"extrude", {circleStroke(20, 150, 230), uStroke(a, b, 30)}, frontCamera(), {}},
+      Operation{"sweep", {circleStroke(18, 260, 180), Stroke({Vec2(200, 200), Vec2(200, 120)})}, frontCamera(), {}},
       Operation{"cut", {Stroke({{60, 390}, {60, 10}})}, frontCamera(), {}},
       Operation{"deactivate", {Stroke({{200, 390}, {200, 60}, {195, 60}, {160, 60}})}, frontCamera(), {}},
   };
@@ -198,7 +198,7 @@ TEST(Extrude, SecondStrokeAwayFromTheContourEndsIsASweep) {
   // Starts at the contour's middle, not at its ends: a sweep path going out of the surface.
   const Stroke path({Vec2(c.x(), c.y()), Vec2(c.x() + 40, c.y() - 80), Vec2(c.x() + 60, c.y() - 160)});
   EXPECT_FALSE(sketch::isExtrusionStroke(cam2, contour, path));
-  h.apply(Operation{"extrude", {circle(25), path}, frontCamera(), {}});
+  h.apply(Operation{"extrude", {circleStroke(25), path}, frontCamera(), {}});
   EXPECT_GT(volumeOf(h), before * 1.01);
   EXPECT_EQ(topo(h).genus(), 0);
   EXPECT_GT(body(h).bounds().hi.z(), 0.7);

@@ -5,24 +5,14 @@
 #include <cmath>
 
 #include "cutaway/error.h"
+#include "fixtures/sketch_fixtures.h"
 
 using namespace cutaway;
 using namespace cutaway::sketch;
 using geometry::Stroke;
 
-namespace {
-Stroke circle(double cx, double cy, double r, int n = 120, bool reverse = false) {
-  std::vector<Vec2> p;
-  for (int i = 0; i < n; ++i) {
-    const double a = 2 * M_PI * i / n * (reverse ? -1 : 1);
-    p.emplace_back(cx + r * std::cos(a), cy + r * std::sin(a));
-  }
-  return Stroke(p, true);
-}
-}  // namespace
-
 TEST(Inflate, CircleBecomesAHemisphere) {
-  HeightField h = inflate({circle(200, 200, 100)});
+  HeightField h = inflate({fixtures::circleStroke(100, 200, 200, false, 120)});
   EXPECT_NEAR(h.at(Vec2(200, 200)), 100.0, 3.0);
   EXPECT_NEAR(h.at(Vec2(260, 200)), std::sqrt(100.0 * 100 - 60.0 * 60), 3.0);
   EXPECT_NEAR(h.maxHeight(), 100.0, 3.0);
@@ -32,7 +22,7 @@ TEST(Inflate, CircleBecomesAHemisphere) {
 }
 
 TEST(Inflate, NestedContoursLeaveAHole) {
-  HeightField h = inflate({circle(200, 200, 100), circle(200, 200, 40, 80, true)});
+  HeightField h = inflate({fixtures::circleStroke(100, 200, 200, false, 120), fixtures::circleStroke(40, 200, 200, true, 80)});
   EXPECT_EQ(h.at(Vec2(200, 200)), 0.0);
   EXPECT_GT(h.at(Vec2(270, 200)), 20.0);
   EXPECT_GT(h.distance(Vec2(200, 200)), 0.0);
@@ -61,6 +51,6 @@ TEST(Inflate, BadStrokesAreRejected) {
   expectStrokeError({Stroke({{5, 5}})}, "contour 1");
   expectStrokeError({Stroke({{0, 0}, {10, 0}, {std::nan(""), 10}}, true)}, "not a finite");
   expectStrokeError({Stroke({{0, 0}, {100, 100}, {100, 0}, {0, 100}}, true)}, "crosses itself");
-  expectStrokeError({circle(100, 100, 50), circle(140, 100, 50)}, "cross each other");
+  expectStrokeError({fixtures::circleStroke(50, 100, 100, false, 120), fixtures::circleStroke(50, 140, 100, false, 120)}, "cross each other");
   expectStrokeError({Stroke({{0, 0}, {100, 0}, {200, 0}}, true)}, "contour 1");  // folds back on itself
 }

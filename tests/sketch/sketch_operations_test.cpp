@@ -17,7 +17,8 @@ namespace {
 // Looking down -z, 1 pixel = 0.005 world units, the origin at pixel (200, 200).
 using fixtures::frontCamera;
 
-Stroke circle(double r, int n = 120, bool reverse = false, double cx = 200, double cy = 200) {
+// A circle of 120 points unless told (the fixture's default is 96).
+Stroke roundStroke(double r, int n = 120, bool reverse = false, double cx = 200, double cy = 200) {
   return fixtures::circleStroke(r, cx, cy, reverse, n);
 }
 
@@ -26,7 +27,7 @@ Operation sketchOp(const std::string& type, std::vector<Stroke> strokes, nlohman
   return Operation{type, std::move(strokes), frontCamera(), std::move(params)};
 }
 
-const geometry::Mesh& body(const History& h) { return *h.model().region("body").surface; }
+using fixtures::body;
 
 void expectGenus(const geometry::Mesh& m, long genus) {
   auto t = geometry::analyzeTopology(m);
@@ -38,7 +39,7 @@ void expectGenus(const geometry::Mesh& m, long genus) {
 
 TEST(SketchOperations, CircleGivesARotundSymmetricGenus0Solid) {
   History h;
-  h.apply(sketchOp("create", {circle(100)}));
+  h.apply(sketchOp("create", {roundStroke(100)}));
   const geometry::Mesh& m = body(h);
   expectGenus(m, 0);
   auto b = m.bounds();
@@ -53,14 +54,14 @@ TEST(SketchOperations, CircleGivesARotundSymmetricGenus0Solid) {
 
 TEST(SketchOperations, AnnulusGivesATorus) {
   History h;
-  h.apply(sketchOp("create", {circle(110), circle(45, 90, true)}));
+  h.apply(sketchOp("create", {roundStroke(110), roundStroke(45, 90, true)}));
   expectGenus(body(h), 1);
   EXPECT_EQ(geometry::analyzeTopology(body(h)).eulerCharacteristic, 0);
 }
 
 TEST(SketchOperations, CutRemovesTheLeftOfTheStrokeAndLeavesAFlatFace) {
   History h;
-  h.apply(sketchOp("create", {circle(100)}));
+  h.apply(sketchOp("create", {roundStroke(100)}));
   const double before = geometry::signedVolume(body(h));
   // An upward stroke at x = 230 px: its left (x < 230 px, world x < 0.15) is removed.
   Stroke up({{230, 380}, {230, 200}, {230, 20}});
@@ -88,7 +89,7 @@ TEST(SketchOperations, CutRemovesTheLeftOfTheStrokeAndLeavesAFlatFace) {
 
 TEST(SketchOperations, DeactivateKeepsTheVolumeAndReactivateRestoresTheSurface) {
   History h;
-  h.apply(sketchOp("create", {circle(100)}));
+  h.apply(sketchOp("create", {roundStroke(100)}));
   Digest before;
   h.model().region("body").volume->digest(before);
   const auto surfaceBefore = geometry::signedVolume(body(h));
@@ -111,9 +112,9 @@ TEST(SketchOperations, DeactivateKeepsTheVolumeAndReactivateRestoresTheSurface) 
 TEST(SketchOperations, UndoAfterEveryOperationIsBitIdentical) {
   History h;
   std::vector<std::uint64_t> digests{h.model().digest()};
-  h.apply(sketchOp("create", {circle(100)}));
+  h.apply(sketchOp("create", {roundStroke(100)}));
   digests.push_back(h.model().digest());
-  h.apply(sketchOp("create", {circle(40, 60, false, 300, 200)}));
+  h.apply(sketchOp("create", {roundStroke(40, 60, false, 300, 200)}));
   digests.push_back(h.model().digest());
   h.apply(sketchOp("cut", {Stroke({{120, 20}, {120, 380}})}));
   digests.push_back(h.model().digest());
@@ -128,7 +129,7 @@ TEST(SketchOperations, UndoAfterEveryOperationIsBitIdentical) {
 
 TEST(SketchOperations, BadStrokesLeaveTheModelUnchanged) {
   History h;
-  h.apply(sketchOp("create", {circle(100)}));
+  h.apply(sketchOp("create", {roundStroke(100)}));
   const auto before = h.model().digest();
   auto expectError = [&](const Operation& op) {
     EXPECT_THROW(h.apply(op), Error) << op.type;
@@ -143,7 +144,7 @@ TEST(SketchOperations, BadStrokesLeaveTheModelUnchanged) {
   expectError(sketchOp("cut", {Stroke({{100, 100}, {300, 300}, {300, 100}, {100, 300}})}));  // crosses itself
   expectError(sketchOp("cut", {Stroke({{std::nan(""), 100}, {300, 300}})}));
   expectError(sketchOp("deactivate", {Stroke({{200, 380}, {200, 20}})}));  // no corner
-  Operation noCamera = sketchOp("create", {circle(50)});
+  Operation noCamera = sketchOp("create", {roundStroke(50)});
   noCamera.camera.reset();
   expectError(noCamera);
 }
@@ -163,7 +164,7 @@ TEST(SketchOperations, CornerAtTheEndMeansDeactivate) {
 
 TEST(SketchOperations, CreateWithoutARegionNameMakesTheDefaultRegion) {
   History h;
-  h.apply(sketchOp("create", {circle(60)}));
+  h.apply(sketchOp("create", {roundStroke(60)}));
   ASSERT_EQ(h.model().regions().size(), 1u);
   EXPECT_EQ(h.model().regions()[0].name, sketch::kDefaultRegion);
   EXPECT_EQ(std::string(sketch::kDefaultRegion), "body");  // replayed documents name their region so
