@@ -1,5 +1,8 @@
 #include "cutaway/error.h"
 
+#include <cstdio>
+#include <string>
+
 #include "cutaway/progress.h"
 
 namespace cutaway {
@@ -16,6 +19,12 @@ const char* errorCodeName(ErrorCode code) {
     case ErrorCode::Internal: return "internal";
   }
   return "unknown";
+}
+
+std::string pixelText(std::array<double, 2> pixel) {
+  char text[64];
+  std::snprintf(text, sizeof text, "pixel (%.0f, %.0f)", pixel[0], pixel[1]);
+  return text;
 }
 
 void reportProgress(const ProgressFn& progress, double fraction, std::string_view stage) {

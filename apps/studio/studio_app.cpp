@@ -90,7 +90,7 @@ bool StudioApp::apply(model::Operation op, nlohmann::json* report) {
       d.operations.push_back(std::move(*traced));
       std::fprintf(stderr, "failed: %s\n%s\n", e.what(), d.toJson().dump().c_str());
     }
-    error(std::string(e.what()) + "\n\nNothing was changed.");
+    refuse(e);
     return false;
   }
   afterChange();
@@ -437,6 +437,7 @@ void StudioApp::mouseDown(MouseButton button, double x, double y) {
     return;
   }
   mNote.clear();
+  mErrorMark.reset();
   try {
     mToolDrag = tool().pointerDown(*this, Vec2(x, y));
   } catch (const std::exception& e) {
@@ -506,7 +507,7 @@ void StudioApp::mouseUp(MouseButton button, double x, double y) {
   try {
     tool().stroke(*this, s);
   } catch (const std::exception& e) {
-    error(e.what());
+    refuse(e);
   }
 }
 
@@ -578,6 +579,26 @@ std::string StudioApp::statusLine() const {
 }
 
 void StudioApp::error(std::string text) { mError = std::move(text); }
+
+void StudioApp::refuse(std::string text) {
+  static const std::string kUnchanged = "\n\nNothing was changed.";
+  if (text.size() < kUnchanged.size() || text.compare(text.size() - kUnchanged.size(), kUnchanged.size(), kUnchanged) != 0) text += kUnchanged;
+  error(std::move(text));
+}
+
+void StudioApp::refuse(const std::exception& e) {
+  mErrorMark.reset();
+  if (const auto* err = dynamic_cast<const Error*>(&e); err && err->pixel()) {
+    mErrorMark = Vec2((*err->pixel())[0], (*err->pixel())[1]);
+    mErrorMarkView = mViewVersion;
+  }
+  refuse(std::string(e.what()));
+}
+
+std::optional<Vec2> StudioApp::errorMark() const {
+  if (mErrorMark && mErrorMarkView == mViewVersion) return mErrorMark;
+  return std::nullopt;
+}
 void StudioApp::note(std::string text) { mNote = std::move(text); }
 
 }  // namespace cutaway::studio

@@ -181,6 +181,13 @@ class StudioApp {
   // ------------------------------------------------------------------ messages
   /// An error for the message box (the model is unchanged).
   void error(std::string text);
+  /// A refused request: the message box says why and that nothing was changed; an Error that
+  /// names a screen place (Error::pixel: where a stroke crosses itself, where a contour leaves
+  /// the surface) marks it on screen until the next stroke or view change (errorMark).
+  void refuse(const std::exception& e);
+  void refuse(std::string text);
+  /// The place on screen the last refusal named, in framebuffer pixels, while it still applies.
+  std::optional<Vec2> errorMark() const;
   /// A short note on the status line.
   void note(std::string text);
   const std::string& errorMessage() const { return mError; }
@@ -235,6 +242,8 @@ class StudioApp {
   std::vector<std::unique_ptr<Tool>> mTools;
   std::size_t mToolIndex = 0;
   std::string mError, mNote;
+  std::optional<Vec2> mErrorMark;    // where the last refusal pointed (errorMark)
+  std::uint64_t mErrorMarkView = 0;  // the view it was seen in
 };
 
 }  // namespace cutaway::studio

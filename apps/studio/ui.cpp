@@ -255,6 +255,17 @@ void overlays(StudioApp& app) {
     dl->AddRect(lo, hi, IM_COL32(255, 255, 255, 220), 0, 0, 1.5f);
   }
   for (const auto& t : o.labels) dl->AddText(pt(t.at), toU32(t.color), t.text.c_str());
+  if (const auto mark = app.errorMark()) {
+    // Where the last refusal pointed: a red ring and cross, above every window and the dimming.
+    ImDrawList* top = ImGui::GetForegroundDrawList();
+    const ImVec2 c = pt(*mark);
+    top->AddCircle(c, 16.0f, IM_COL32(255, 255, 255, 230), 0, 5.0f);
+    top->AddCircle(c, 16.0f, IM_COL32(220, 30, 30, 255), 0, 3.0f);
+    top->AddLine(ImVec2(c.x - 24, c.y), ImVec2(c.x - 8, c.y), IM_COL32(220, 30, 30, 255), 2.0f);
+    top->AddLine(ImVec2(c.x + 8, c.y), ImVec2(c.x + 24, c.y), IM_COL32(220, 30, 30, 255), 2.0f);
+    top->AddLine(ImVec2(c.x, c.y - 24), ImVec2(c.x, c.y - 8), IM_COL32(220, 30, 30, 255), 2.0f);
+    top->AddLine(ImVec2(c.x, c.y + 8), ImVec2(c.x, c.y + 24), IM_COL32(220, 30, 30, 255), 2.0f);
+  }
   const auto& live = app.liveStroke();
   if (live.size() >= 2) {
     std::vector<ImVec2> pts;
@@ -322,6 +333,12 @@ void dialogs(StudioApp& app) {
     }
   }
   if (!app.errorMessage().empty() && !ImGui::IsPopupOpen("Message")) ImGui::OpenPopup("Message");
+  if (const auto mark = app.errorMark()) {
+    // Beside the place the message is about, not over it (overlays() marks it above the dimming).
+    const ImVec2 size = ImGui::GetIO().DisplaySize, scale = ImGui::GetIO().DisplayFramebufferScale;
+    const bool left = mark->x() / scale.x < size.x * 0.5f;
+    ImGui::SetNextWindowPos(ImVec2(size.x * (left ? 0.72f : 0.28f), size.y * 0.5f), ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
+  }
   if (ImGui::BeginPopupModal("Message", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
     if (app.errorMessage().empty()) ImGui::CloseCurrentPopup();  // answered by a key
     ImGui::PushTextWrapPos(520);

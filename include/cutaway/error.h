@@ -2,6 +2,8 @@
 /// Errors raised by the Cutaway library. The library never exits or aborts: bad input at a
 /// public entry point throws cutaway::Error with a code and a message naming the value.
 
+#include <array>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -26,11 +28,21 @@ const char* errorCodeName(ErrorCode code);
 class Error : public std::runtime_error {
  public:
   Error(ErrorCode code, const std::string& message) : std::runtime_error(message), mCode(code) {}
+  /// An error about a place on the screen (where a stroke crosses itself, where a contour
+  /// leaves the surface): `pixel` in the operation camera's pixels, x right, y down.
+  Error(ErrorCode code, const std::string& message, std::array<double, 2> pixel)
+      : std::runtime_error(message), mCode(code), mPixel(pixel) {}
   ErrorCode code() const { return mCode; }
+  /// The screen place the error is about, when it names one.
+  const std::optional<std::array<double, 2>>& pixel() const { return mPixel; }
 
  private:
   ErrorCode mCode;
+  std::optional<std::array<double, 2>> mPixel;
 };
+
+/// "pixel (x, y)", rounded to whole pixels, for messages about a place on the screen.
+std::string pixelText(std::array<double, 2> pixel);
 
 /// Process exit code for an error: 2 for bad input of any kind, 1 for internal errors.
 inline int exitCodeFor(ErrorCode code) { return code == ErrorCode::Internal ? 1 : 2; }

@@ -49,7 +49,136 @@ std::optional<Vec2> segmentCrossing(const Vec2& a, const Vec2& b, const Vec2& c,
   return Vec2(a + t * r);
 }
 
+// A point where segments a-b and c-d cross or touch (collinear overlaps included), or nullopt.
+std::optional<Vec2> touchingPoint(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
+  if (!segmentsIntersect(a, b, c, d)) return std::nullopt;
+  if (const auto x = segmentCrossing(a, b, c, d)) return x;
+  for (const Vec2* p : {&c, &d})
+    if (orient(a, b, *p) == CGAL::COLLINEAR && onSegment(a, b, *p)) return *p;
+  return orient(c, d, a) == CGAL::COLLINEAR && onSegment(c, d, a) ? a : b;
+}
+
+// Arc length from the first point to each point of an open polyline.
+std::vector<double> arcLengths(const std::vector<Vec2>& p) {
+  std::vector<double> arc(p.size(), 0.0);
+  for (std::size_t i = 1; i < p.size(); ++i) arc[i] = arc[i - 1] + (p[i] - p[i - 1]).norm();
+  return arc;
+}
+
+double polygonArea(const std::vector<Vec2>& p) { return Stroke(p, true).signedArea(); }
+
+// One way to trim a drawn stroke: what is kept (closed later), what is cut off (as a polygon,
+// for its area) and how much stroke that is.
+struct TrimCandidate {
+  double trimmed = 0;  // length cut off, pixels
+  std::vector<Vec2> kept, cutOff;
+};
+
+std::vector<Vec2> pointRange(const std::vector<Vec2>& p, std::size_t from, std::size_t to) {
+  return std::vector<Vec2>(p.begin() + std::ptrdiff_t(from), p.begin() + std::ptrdiff_t(to));
+}
+
+// Trims where the stroke crosses itself near its ends, each cutting off at most `budget`
+// pixels of stroke. A crossing x of segments i and j splits the stroke into A (up to x), B
+// (the loop from x back to x) and C (after x): an overshoot keeps B (A and C are the run-on
+// past the start); a hesitation at an end (B within the first or last `budget` pixels, where
+// the hand backed up and went on) keeps A, x, C.
+std::vector<TrimCandidate> crossingTrims(const std::vector<Vec2>& p, const std::vector<double>& arc, double budget) {
+  std::vector<TrimCandidate> out;
+  const std::size_t n = p.size();
+  const double total = arc.back();
+  for (std::size_t i = 0; i + 3 < n; ++i) {
+    if (arc[i] > budget && total - arc[i] > budget) continue;  // x must lie near an end
+    for (std::size_t j = i + 2; j + 1 < n; ++j) {
+      const auto x = segmentCrossing(p[i], p[i + 1], p[j], p[j + 1]);
+      if (!x) continue;
+      const double lenA = arc[i] + (*x - p[i]).norm(), lenC = (p[j + 1] - *x).norm() + total - arc[j + 1];
+      const double lenB = total - lenA - lenC;
+      std::vector<Vec2> loopB{*x};
+      const std::vector<Vec2> inner = pointRange(p, i + 1, j + 1), after = pointRange(p, j + 1, n);
+      loopB.insert(loopB.end(), inner.begin(), inner.end());
+      if (lenA + lenC <= budget) {  // an overshoot: keep B
+        TrimCandidate t;
+        t.trimmed = lenA + lenC;
+        t.kept = loopB;
+        t.cutOff = pointRange(p, 0, i + 1);
+        t.cutOff.push_back(*x);
+        t.cutOff.insert(t.cutOff.end(), after.begin(), after.end());
+        out.push_back(std::move(t));
+      }
+      if (lenB + lenC <= budget || lenA + lenB <= budget) {  // a hesitation: drop B
+        TrimCandidate t;
+        t.trimmed = lenB;
+        t.kept = pointRange(p, 0, i + 1);
+        t.kept.push_back(*x);
+        t.kept.insert(t.kept.end(), after.begin(), after.end());
+        t.cutOff = std::move(loopB);
+        out.push_back(std::move(t));
+      }
+    }
+  }
+  return out;
+}
+
+// The tail running back over the head without crossing it (touching, or collinear): the loop
+// from a head point to the nearest tail point within `gap` pixels, that tail point dropped as
+// the head's twin.
+std::optional<TrimCandidate> overlapTrim(const std::vector<Vec2>& p, const std::vector<double>& arc, double budget, double gap) {
+  const std::size_t n = p.size();
+  const double total = arc.back();
+  std::size_t bi = 0, bj = 0;
+  double best = gap * gap;
+  for (std::size_t i = 0; i < n && arc[i] <= budget; ++i)
+    for (std::size_t j = n - 1; j > i + 2 && total - arc[j] + arc[i] <= budget; --j)
+      if ((p[j] - p[i]).squaredNorm() < best) best = (p[j] - p[i]).squaredNorm(), bi = i, bj = j;
+  if (bj == 0) return std::nullopt;
+  TrimCandidate t;
+  t.trimmed = arc[bi] + total - arc[bj];
+  t.kept = pointRange(p, bi, bj);
+  t.cutOff = pointRange(p, 0, bi + 1);
+  const std::vector<Vec2> after = pointRange(p, bj, n);
+  t.cutOff.insert(t.cutOff.end(), after.begin(), after.end());
+  return t;
+}
+
+// The least trim whose cut-off part is small beside what it keeps, or nullopt.
+std::optional<TrimCandidate> smallestTrim(const std::vector<Vec2>& p, double budget, const LoopOptions& options) {
+  const std::vector<double> arc = arcLengths(p);
+  std::vector<TrimCandidate> candidates = crossingTrims(p, arc, budget);
+  if (auto t = overlapTrim(p, arc, budget, options.overlapFraction * arc.back())) candidates.push_back(std::move(*t));
+  std::sort(candidates.begin(), candidates.end(), [](const TrimCandidate& a, const TrimCandidate& b) { return a.trimmed < b.trimmed; });
+  for (auto& t : candidates) {
+    const double area = std::abs(polygonArea(t.kept));
+    if (t.kept.size() >= 3 && area > 0 && std::abs(polygonArea(t.cutOff)) <= options.maxTrimAreaFraction * area) return std::move(t);
+  }
+  return std::nullopt;
+}
+
 }  // namespace
+
+ClosedLoop closeLoop(const Stroke& drawn, const LoopOptions& options) {
+  ClosedLoop out;
+  out.loop = Stroke(drawn.points(), true);
+  out.crossing = out.loop.selfCrossing();
+  if (!out.crossing || drawn.size() < 4) return out;
+  // Trim the least that removes a crossing near the ends, again while the loop still crosses
+  // itself (a hesitation, then an overshoot), within one budget for the whole stroke.
+  double budget = options.maxTrimFraction * Stroke(drawn.points()).length();
+  std::vector<Vec2> p = drawn.points();
+  for (int round = 0; round < 4 && budget > 0; ++round) {
+    std::optional<TrimCandidate> t = smallestTrim(p, budget, options);
+    if (!t) break;
+    budget -= t->trimmed;
+    p = std::move(t->kept);
+    if (!Stroke(p, true).selfIntersects()) {
+      out.loop = Stroke(std::move(p), true);
+      out.trimmed = true;
+      out.crossing.reset();
+      return out;
+    }
+  }
+  return out;  // the drawn stroke, with its first crossing
+}
 
 Stroke::Stroke(std::vector<Vec2> points, bool closed) : mPoints(std::move(points)), mClosed(closed) {}
 
@@ -146,7 +275,7 @@ bool Stroke::looksClosed(const StrokeOptions& options) const {
   return gap <= std::max(options.closeDistancePx, options.closeFraction * open.length());
 }
 
-bool Stroke::selfIntersects() const {
+std::optional<Vec2> Stroke::selfCrossing() const {
   const std::size_t n = mPoints.size();
   const std::size_t segs = mClosed ? n : (n == 0 ? 0 : n - 1);
   for (std::size_t i = 0; i < segs; ++i) {
@@ -155,10 +284,10 @@ bool Stroke::selfIntersects() const {
     for (std::size_t j = i + 1; j < segs; ++j) {
       bool adjacent = (j == i + 1) || (mClosed && i == 0 && j + 1 == segs);
       if (adjacent) continue;
-      if (segmentsIntersect(a, b, mPoints[j], mPoints[(j + 1) % n])) return true;
+      if (const auto x = touchingPoint(a, b, mPoints[j], mPoints[(j + 1) % n])) return x;
     }
   }
-  return false;
+  return std::nullopt;
 }
 
 std::optional<EndCorner> Stroke::endCorner(const StrokeOptions& options) const {
@@ -203,31 +332,12 @@ std::optional<EndCorner> Stroke::endCorner(const StrokeOptions& options) const {
   return best;
 }
 
-Stroke Stroke::withoutOvershoot() const {
-  const std::vector<Vec2>& stroke = mPoints;
-  const std::size_t n = stroke.size();
-  if (n < 8) return *this;
-  // A hand closing a loop overshoots: the last stretch crosses the first, or runs back over
-  // it. Keep the loop between the crossing points, or between the nearest head and tail points.
-  const std::size_t head = std::max<std::size_t>(2, n / 4), tail = n - std::max<std::size_t>(2, n / 4);
-  for (std::size_t i = 0; i + 1 < head; ++i)
-    for (std::size_t j = n - 2; j >= tail; --j)
-      if (const auto x = segmentCrossing(stroke[i], stroke[i + 1], stroke[j], stroke[j + 1])) {
-        std::vector<Vec2> loop{*x};
-        loop.insert(loop.end(), stroke.begin() + std::ptrdiff_t(i + 1), stroke.begin() + std::ptrdiff_t(j + 1));
-        return Stroke(std::move(loop), mClosed);  // its last point joins its first, the crossing
-      }
-  if (!Stroke(stroke).selfIntersects()) return *this;
-  double length = 0;
-  for (std::size_t i = 1; i < n; ++i) length += (stroke[i] - stroke[i - 1]).norm();
-  std::size_t bi = 0, bj = n - 1;
-  double best = 1e300;
-  for (std::size_t i = 0; i < head; ++i)
-    for (std::size_t j = tail; j < n; ++j)
-      if ((stroke[j] - stroke[i]).squaredNorm() < best) best = (stroke[j] - stroke[i]).squaredNorm(), bi = i, bj = j;
-  if (std::sqrt(best) > 0.05 * length) return *this;
-  // The tail point nearest the head one closes the loop; it is dropped as the head's twin.
-  return Stroke(std::vector<Vec2>(stroke.begin() + std::ptrdiff_t(bi), stroke.begin() + std::ptrdiff_t(bj)), mClosed);
+void throwSelfCrossing(const std::string& what, const Vec2& at) {
+  throw Error(ErrorCode::InvalidStroke, what + " crosses itself at " + pixelText({at.x(), at.y()}), {at.x(), at.y()});
+}
+
+void requireNoSelfCrossing(const Stroke& stroke, const std::string& what) {
+  if (const auto x = stroke.selfCrossing()) throwSelfCrossing(what, *x);
 }
 
 Stroke extendToScreenEdges(const Stroke& stroke, const Camera& camera) {

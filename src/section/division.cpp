@@ -99,7 +99,8 @@ void checkStroke(const DenseField& d, const std::vector<Vec2>& stroke) {
   const double length = geometry::Stroke(stroke).length();
   if (length < 2 * h)
     throw Error(ErrorCode::InvalidStroke, "the dividing stroke is too short (" + std::to_string(length) + " world units, under two voxels)");
-  if (geometry::Stroke(stroke).selfIntersects()) throw Error(ErrorCode::InvalidStroke, "the dividing stroke crosses itself");
+  if (const auto x = geometry::Stroke(stroke).selfCrossing())
+    throw Error(ErrorCode::InvalidStroke, "the dividing stroke crosses itself at (" + std::to_string(x->x()) + ", " + std::to_string(x->y()) + ") on the section");
 }
 
 // Step 2: the kind of a checked stroke, with the variance that decided it.
@@ -466,7 +467,9 @@ std::vector<SweepStep> sweepSteps(const DenseField& d, const PlaneFrame& f, cons
 
 Division divide(const DenseField& distance, const PlaneFrame& f, const std::vector<Vec2>& strokeDrawn, const DivideOptions& o, const ProgressFn& progress) {
   checkPoints(distance, f, strokeDrawn);
-  const std::vector<Vec2> strokeIn = geometry::Stroke(strokeDrawn).withoutOvershoot().points();
+  // A loop drawn past its start is taken as the loop (an open stroke that crosses nothing as it is).
+  const geometry::Stroke drawn(strokeDrawn);
+  const std::vector<Vec2> strokeIn = drawn.selfIntersects() ? geometry::closeLoop(drawn).loop.points() : strokeDrawn;
   checkStroke(distance, strokeIn);
   const double h = distance.transform.voxelSize;
   const bool closed = o.kind && *o.kind != DivisionKind::Open ? true : strokeIsClosed(strokeIn, 3 * h, o.closeFraction);

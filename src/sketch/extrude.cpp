@@ -90,14 +90,17 @@ void applyInflated(ScalarGrid& grid, const std::vector<geometry::Stroke>& outlin
 
 SurfaceContour projectOntoSurface(const ScalarGrid& grid, const geometry::Stroke& stroke, const geometry::Camera& camera) {
   stroke.validate(3);
-  geometry::Stroke s(stroke.points(), true);
+  // A contour drawn past its start is taken as its loop; one that crosses itself is refused.
+  const geometry::ClosedLoop closed = geometry::closeLoop(stroke);
+  if (closed.crossing) geometry::throwSelfCrossing("the contour", *closed.crossing);
+  geometry::Stroke s = closed.loop;
   s = s.resampled(std::max(s.length() / 200.0, 2.0));
   SurfaceContour c;
   for (std::size_t i = 0; i < s.size(); ++i) {
     Vec3 hit;
-    if (!rayHit(grid, camera.ray(s.points()[i].x(), s.points()[i].y()), hit))
-      throw Error(ErrorCode::InvalidStroke, "the contour leaves the surface near pixel (" + std::to_string(int(s.points()[i].x())) + ", " +
-                                                std::to_string(int(s.points()[i].y())) + "); draw it on the model");
+    const Vec2& px = s.points()[i];
+    if (!rayHit(grid, camera.ray(px.x(), px.y()), hit))
+      throw Error(ErrorCode::InvalidStroke, "the contour leaves the surface near " + pixelText({px.x(), px.y()}) + "; draw it on the model", {px.x(), px.y()});
     c.points.push_back(hit);
   }
   c.center = Vec3::Zero();

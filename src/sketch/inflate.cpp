@@ -46,13 +46,15 @@ HeightField inflate(const std::vector<geometry::Stroke>& input, const InflateOpt
     } catch (const Error& e) {
       throw Error(ErrorCode::InvalidStroke, name + ": " + e.what());
     }
-    // A loop drawn past its start is taken as the loop.
-    geometry::Stroke s(input[c].withoutOvershoot().points(), true);
+    // A loop drawn past its start is taken as the loop; one that crosses itself elsewhere is refused.
+    const geometry::ClosedLoop closed = geometry::closeLoop(input[c]);
+    if (closed.crossing) geometry::throwSelfCrossing(name, *closed.crossing);
     // Resample for an even outline, then test the outline as a closed polygon.
+    geometry::Stroke s = closed.loop;
     const double len = s.length();
     s = s.resampled(std::max(len / 400.0, 1.0));
     if (s.size() < 3) throw Error(ErrorCode::InvalidStroke, name + " is too short to enclose an area");
-    if (s.selfIntersects()) throw Error(ErrorCode::InvalidStroke, name + " crosses itself");
+    geometry::requireNoSelfCrossing(s, name);
     if (std::abs(s.signedArea()) < 4.0) throw Error(ErrorCode::InvalidStroke, name + " encloses no area");
     for (const auto& p : s.points()) box.extend(Vec3(p.x(), p.y(), 0));
     contours.push_back(std::move(s));
@@ -63,7 +65,8 @@ HeightField inflate(const std::vector<geometry::Stroke>& input, const InflateOpt
       for (std::size_t i = 0; i < pa.size(); ++i)
         for (std::size_t j = 0; j < pb.size(); ++j)
           if (segmentsCross(pa[i], pa[(i + 1) % pa.size()], pb[j], pb[(j + 1) % pb.size()]))
-            throw Error(ErrorCode::InvalidStroke, "contours " + std::to_string(a + 1) + " and " + std::to_string(b + 1) + " cross each other");
+            throw Error(ErrorCode::InvalidStroke, "contours " + std::to_string(a + 1) + " and " + std::to_string(b + 1) + " cross each other near " + pixelText({pa[i].x(), pa[i].y()}),
+                        {pa[i].x(), pa[i].y()});
     }
   const double extent = std::max(box.size().x(), box.size().y());
   const double cell = options.cellPx > 0 ? options.cellPx : std::max(extent / options.maxCells, 0.25);

@@ -64,7 +64,7 @@ void cutOp(Model& model, const Operation& op, const OperationContext&) {
   const geometry::Camera& camera = requireCamera(op);
   if (op.strokes.size() != 1) throw Error(ErrorCode::InvalidStroke, "cut takes exactly one stroke, got " + std::to_string(op.strokes.size()));
   op.strokes[0].validate(2);
-  if (op.strokes[0].selfIntersects()) throw Error(ErrorCode::InvalidStroke, "the cut stroke crosses itself");
+  geometry::requireNoSelfCrossing(op.strokes[0], "the cut stroke");
   Region& r = model.region(p.string("region", kDefaultRegion));
   if (!r.volume) throw Error(ErrorCode::InvalidArgument, "region '" + r.name + "' has no volume to cut");
   const int side = p.string("side", "left") == "right" ? -1 : 1;
@@ -88,7 +88,7 @@ void deactivate(Model& model, const Operation& op, const OperationContext&) {
   int side = 0;
   geometry::Stroke line = op.strokes[0];
   line.validate(2);
-  if (line.selfIntersects()) throw Error(ErrorCode::InvalidStroke, "the deactivate stroke crosses itself");
+  geometry::requireNoSelfCrossing(line, "the deactivate stroke");
   if (p.has("side")) {
     side = p.string("side") == "right" ? -1 : 1;
   } else {

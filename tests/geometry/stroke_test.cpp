@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "cutaway/error.h"
+#include "fixtures/sketch_fixtures.h"
 
 using namespace cutaway;
 using namespace cutaway::geometry;
@@ -99,4 +100,76 @@ TEST(Stroke, ValidateRejectsBadStrokes) {
   }
   EXPECT_NO_THROW(Stroke({{0, 0}, {1, 1}}).validate());
   EXPECT_THROW(Stroke({{0, 0}, {1, 1}}).resampled(0.0), Error);
+}
+
+namespace {
+// The area the loop of a drawn circle should enclose (fixtures::handDrawnCircle).
+double expectedArea(double r, double driftPx) { return M_PI * r * r + 4 * r * driftPx * std::cos(0.1); }
+}  // namespace
+
+TEST(CloseLoop, CirclesDrawnPastTheirStartAreTrimmedToTheLoop) {
+  // Overshoots of 10 to 90 px on a circle of 628 px, ending outside, on or inside the start.
+  for (double overshoot : {10.0, 28.0, 50.0, 90.0})
+    for (double drift : {-6.0, 0.0, 6.0})
+      for (double hesitate : {0.0, 12.0}) {
+        SCOPED_TRACE(testing::Message() << "overshoot " << overshoot << " drift " << drift << " hesitate " << hesitate);
+        const Stroke drawn(fixtures::handDrawnCircle(100, overshoot, drift, hesitate));
+        // Trimmed when it would be refused as it is: past the crossing 20 px along, or hesitating.
+        const bool crosses = Stroke(drawn.points(), true).selfIntersects();
+        EXPECT_TRUE(crosses || (overshoot < 20 && hesitate == 0));
+        const ClosedLoop c = closeLoop(drawn);
+        EXPECT_EQ(c.trimmed, crosses);
+        EXPECT_FALSE(c.crossing.has_value());
+        EXPECT_FALSE(c.loop.selfIntersects());
+        EXPECT_TRUE(c.loop.closed());
+        EXPECT_NEAR(std::abs(c.loop.signedArea()), expectedArea(100, drift), 0.02 * expectedArea(100, drift));
+      }
+}
+
+TEST(CloseLoop, LoopsThatCrossNothingStayAsDrawn) {
+  // Stopping 5 to 40 px short of the start: the gap closes with a straight segment.
+  for (double gap : {5.0, 20.0, 40.0}) {
+    const Stroke drawn(fixtures::handDrawnCircle(100, -gap, 3.0));
+    const ClosedLoop c = closeLoop(drawn);
+    EXPECT_FALSE(c.trimmed);
+    EXPECT_FALSE(c.crossing.has_value());
+    EXPECT_EQ(c.loop.points(), drawn.points());
+    EXPECT_NEAR(std::abs(c.loop.signedArea()), expectedArea(100, 3.0), 0.01 * expectedArea(100, 3.0));
+  }
+}
+
+TEST(CloseLoop, AStrokeCrossingItselfInTheMiddleIsRefusedWithTheCrossing) {
+  // A figure eight crosses itself at its center, halfway along: no overshoot to trim.
+  const ClosedLoop eight = closeLoop(Stroke(fixtures::figureEight(80)));
+  ASSERT_TRUE(eight.crossing.has_value());
+  EXPECT_LT((*eight.crossing - Vec2(200, 200)).norm(), 3.0);
+  EXPECT_FALSE(eight.trimmed);
+  // A circle with a small knot drawn into its far side, closed cleanly.
+  std::vector<Vec2> knot;
+  for (int i = 0; i < 200; ++i) {
+    const double a = 2 * M_PI * i / 200;
+    knot.emplace_back(200 + 100 * std::cos(a), 200 - 100 * std::sin(a));
+    if (i == 100)  // at (100, 200): a loop of radius 15 outside the circle and back
+      for (int k = 1; k < 24; ++k) knot.emplace_back(100 - 15 + 15 * std::cos(2 * M_PI * k / 24) - 3, 200 + 15 * std::sin(2 * M_PI * k / 24));
+  }
+  const ClosedLoop c = closeLoop(Stroke(knot, true));
+  ASSERT_TRUE(c.crossing.has_value());
+  EXPECT_LT((*c.crossing - Vec2(100, 200)).norm(), 20.0);
+  // Two full turns are no overshoot either.
+  const ClosedLoop twice = closeLoop(Stroke(fixtures::handDrawnCircle(100, 628, 10)));
+  EXPECT_TRUE(twice.crossing.has_value());
+}
+
+TEST(CloseLoop, TheCrossingIsNamedInTheError) {
+  try {
+    requireNoSelfCrossing(Stroke(fixtures::figureEight(80), true), "contour 1");
+    FAIL() << "a figure eight crosses itself";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::InvalidStroke);
+    EXPECT_NE(std::string(e.what()).find("contour 1 crosses itself at pixel (200, 200)"), std::string::npos) << e.what();
+    ASSERT_TRUE(e.pixel().has_value());
+    EXPECT_NEAR((*e.pixel())[0], 200, 3);
+    EXPECT_NEAR((*e.pixel())[1], 200, 3);
+  }
+  EXPECT_NO_THROW(requireNoSelfCrossing(Stroke(fixtures::handDrawnCircle(100, -10)), "contour 1"));
 }

@@ -257,7 +257,7 @@ TEST(Divide, AClosedStrokeDrawnPastItsStartIsTrimmedToItsLoop) {
   // A hand closing a circle goes on past where it started (here by 30 degrees).
   std::vector<Vec2> pts;
   for (int i = 0; i <= 52; ++i) pts.push_back(0.5 * Vec2(std::cos(i * M_PI / 24), std::sin(i * M_PI / 24)) + Vec2(0, 0.02 * i / 52.0));
-  const std::vector<Vec2> loop = geometry::Stroke(pts).withoutOvershoot().points();
+  const std::vector<Vec2> loop = geometry::closeLoop(geometry::Stroke(pts)).loop.points();
   ASSERT_LT(loop.size(), pts.size());
   EXPECT_LT((loop.front() - loop.back()).norm(), 0.1);
   EXPECT_FALSE(geometry::Stroke(loop, true).selfIntersects());
@@ -265,12 +265,12 @@ TEST(Divide, AClosedStrokeDrawnPastItsStartIsTrimmedToItsLoop) {
   std::vector<Vec2> over;
   for (int i = 0; i <= 50; ++i) over.push_back(Vec2(std::cos(i * M_PI / 24), std::sin(i * M_PI / 24)));
   ASSERT_TRUE(geometry::Stroke(over).selfIntersects());
-  const std::vector<Vec2> loop2 = geometry::Stroke(over).withoutOvershoot().points();
+  const std::vector<Vec2> loop2 = geometry::closeLoop(geometry::Stroke(over)).loop.points();
   EXPECT_FALSE(geometry::Stroke(loop2, true).selfIntersects());
   EXPECT_NEAR(double(loop2.size()), 48.0, 1.0);  // one turn (ties between coinciding points decide the seam)
   // A stroke that does not overshoot is kept as it is.
   const std::vector<Vec2> open = {{0, 0}, {1, 0}, {1, 1}, {0, 1}, {0, 0.5}, {0.2, 0.4}, {0.3, 0.45}, {0.35, 0.5}};
-  EXPECT_EQ(geometry::Stroke(open).withoutOvershoot().points(), open);
+  EXPECT_EQ(geometry::closeLoop(geometry::Stroke(open)).loop.points(), open);
   // And the division takes it as the circle.
   model::Model m;
   fixtures::addSolid(m, "fruit", geometry::makeUvSphere(1.0, 64, 32), 64);

@@ -149,6 +149,33 @@ TEST(SketchOperations, BadStrokesLeaveTheModelUnchanged) {
   expectError(noCamera);
 }
 
+TEST(SketchOperations, CreateTakesCirclesAsHandsCloseThem) {
+  // Drawn 28 and 50 px past the start (and backing up at the end), or stopping 30 px short: the
+  // same solid as the circle drawn cleanly, within what the wander of the radius changes.
+  History clean;
+  clean.apply(sketchOp("create", {Stroke(fixtures::handDrawnCircle(100, -3, 4.0), true)}));
+  const double volume = geometry::signedVolume(body(clean));
+  for (const auto& [overshoot, hesitate] : std::vector<std::pair<double, double>>{{28, 0}, {50, 0}, {50, 15}, {-30, 0}}) {
+    SCOPED_TRACE(testing::Message() << "overshoot " << overshoot << " px, hesitation " << hesitate << " px");
+    History h;
+    ASSERT_NO_THROW(h.apply(sketchOp("create", {Stroke(fixtures::handDrawnCircle(100, overshoot, 4.0, hesitate), true)})));
+    expectGenus(body(h), 0);
+    EXPECT_NEAR(geometry::signedVolume(body(h)), volume, 0.02 * volume);
+  }
+  // A figure eight is refused, naming where it crosses itself.
+  History h;
+  try {
+    h.apply(sketchOp("create", {Stroke(fixtures::figureEight(80), true)}));
+    FAIL() << "a figure eight was taken";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("contour 1 crosses itself at pixel ("), std::string::npos) << e.what();
+    ASSERT_TRUE(e.pixel().has_value());
+    EXPECT_NEAR((*e.pixel())[0], 200, 3);
+    EXPECT_NEAR((*e.pixel())[1], 200, 3);
+  }
+  EXPECT_TRUE(h.model().regions().empty());
+}
+
 TEST(SketchOperations, CornerAtTheEndMeansDeactivate) {
   std::vector<Vec2> pts;
   for (int y = 380; y >= 60; y -= 10) pts.emplace_back(200, y);

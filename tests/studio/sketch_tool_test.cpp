@@ -10,6 +10,7 @@
 #include "cutaway/sketch/extrude.h"
 #include "cutaway/sketch/sketch_volume.h"
 #include "fixtures/mesh_fixtures.h"
+#include "fixtures/sketch_fixtures.h"
 #include "studio/studio_test_util.h"
 #include "studio_app.h"
 
@@ -40,6 +41,35 @@ TEST_F(SketchToolTest, NestedContoursAndCreateMakeATorus) {
   EXPECT_EQ(app.document().operations[0].strokes.size(), 2u);
   EXPECT_EQ(genus(), 1);
   expectReplays();
+}
+
+TEST_F(SketchToolTest, CirclesDrawnPastTheirStartCreateAndAFigureEightIsMarkedWhereItCrosses) {
+  // Past the start by 40 px and backing up, as hands close circles.
+  drawStroke(app, fixtures::handDrawnCircle(110, 40, 5, 12, 320, 200));
+  ASSERT_TRUE(app.command("create"));
+  ASSERT_TRUE(app.errorMessage().empty()) << app.errorMessage();
+  EXPECT_EQ(genus(), 0);
+  app.undo();
+  // A figure eight: refused, saying so, with its crossing marked on screen.
+  drawStroke(app, fixtures::figureEight(90, 320, 200));
+  app.command("create");
+  EXPECT_NE(app.errorMessage().find("crosses itself at pixel (320, 200)"), std::string::npos) << app.errorMessage();
+  EXPECT_NE(app.errorMessage().find("Nothing was changed."), std::string::npos);
+  ASSERT_TRUE(app.errorMark().has_value());
+  EXPECT_LT((*app.errorMark() - Vec2(320, 200)).norm(), 3.0);
+  EXPECT_EQ(app.model().find("body"), std::nullopt);
+  // The mark goes with the next stroke.
+  app.clearError();
+  drawStroke(app, circlePoints(320, 200, 100));
+  EXPECT_FALSE(app.errorMark().has_value());
+}
+
+TEST_F(SketchToolTest, ATinyScribbleIsIgnoredWithANote) {
+  drawStroke(app, {{300, 200}, {305, 203}, {302, 207}, {307, 204}, {301, 201}});
+  EXPECT_NE(app.statusLine().find("ignored"), std::string::npos) << app.statusLine();
+  EXPECT_TRUE(app.errorMessage().empty());
+  app.command("create");  // nothing to create from
+  EXPECT_TRUE(app.document().operations.empty());
 }
 
 TEST_F(SketchToolTest, EscDropsThePendingContoursAndCreateThenRefuses) {

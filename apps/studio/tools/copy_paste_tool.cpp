@@ -94,7 +94,7 @@ class CopyPasteTool final : public Tool {
         case Step::Ready: return app.note("Press Enter to add the copy, H to draw new handles, or Esc to start over");
       }
     } catch (const Error& e) {
-      app.error(std::string(e.what()) + "\n\nNothing was changed.");
+      app.refuse(e);
     }
   }
 
@@ -409,7 +409,7 @@ class CopyPasteTool final : public Tool {
     } catch (const Error& e) {
       mPasted.reset();
       dropPreview(app);
-      app.error(std::string(e.what()) + "\n\nNothing was changed.");
+      app.refuse(e);
     }
   }
 

@@ -185,7 +185,7 @@ class CutExplorerTool final : public Tool {
   }
 
   void addPlane(StudioApp& app) {
-    if (mPlanes.size() >= 3) return app.error("At most three cutting planes");
+    if (mPlanes.size() >= 3) return app.refuse("At most three cutting planes");
     cut::Plane p = defaultPlane(app);
     // A new plane turned a quarter around the view axis from the last one: a wedge.
     if (!mPlanes.empty()) {
@@ -200,14 +200,14 @@ class CutExplorerTool final : public Tool {
   }
 
   void removePlane(StudioApp& app) {
-    if (mPlanes.size() <= 1) return app.error("The explorer keeps at least one plane; switch tools to stop cutting");
+    if (mPlanes.size() <= 1) return app.refuse("The explorer keeps at least one plane; switch tools to stop cutting");
     mPlanes.erase(mPlanes.begin() + long(mSelected));
     mSelected = std::min(mSelected, mPlanes.size() - 1);
     invalidate();
   }
 
   void applyCut(StudioApp& app) {
-    if (!ensurePreview(app)) return app.error("This cut cannot be applied: " + mProblem);
+    if (!ensurePreview(app)) return app.refuse("This cut cannot be applied: " + mProblem);
     if (app.apply(cutOperation())) {
       mPlanes.clear();
       mCenterless = true;
@@ -230,7 +230,7 @@ class CutExplorerTool final : public Tool {
       mPlanes[i] = cut::Plane{n, double(v[3])};
       invalidate();
     } else {
-      app.error("A plane needs a non-zero normal (a, b, c) and a finite d");
+      app.refuse("A plane needs a non-zero normal (a, b, c) and a finite d");
     }
   }
 

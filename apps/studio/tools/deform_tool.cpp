@@ -255,7 +255,7 @@ class DeformTool final : public Tool {
       if (mPreview->anchors() != mAnchors) mPreview->setAnchors(mAnchors);
     } catch (const Error& e) {
       mPreview.reset();
-      app.error(std::string(e.what()) + "\n\nNothing was changed.");
+      app.refuse(e);
       return false;
     }
     return true;

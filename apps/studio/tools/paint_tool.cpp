@@ -189,7 +189,7 @@ class PaintTool final : public Tool {
     try {
       setPoints(op, app, plane, points);
     } catch (const Error& e) {
-      return app.error(std::string(e.what()) + "\n\nNothing was changed.");
+      return app.refuse(e);
     }
     nlohmann::json report;
     if (!app.apply(std::move(op), &report)) return;
@@ -202,7 +202,7 @@ class PaintTool final : public Tool {
     try {
       setPoints(op, app, plane, {at});
     } catch (const Error& e) {
-      return app.error(std::string(e.what()) + "\n\nNothing was changed.");
+      return app.refuse(e);
     }
     if (!app.apply(std::move(op))) return;
     app.note("Filled '" + app.document().operations.back().params.value("region", std::string()) + "' with the current color");
@@ -238,7 +238,7 @@ class PaintTool final : public Tool {
 
   void multiply(StudioApp& app) {
     if (app.job()) return app.note("Wait for the work in progress (or cancel it)");
-    if (!hasExamples(app.model())) return app.error("Nothing to multiply: paint some particles on the section first.\n\nNothing was changed.");
+    if (!hasExamples(app.model())) return app.refuse("Nothing to multiply: paint some particles on the section first.");
     model::Operation op{"multiply", {}, std::nullopt, {{"seed", mSeed}, {"resolution", mResolution}, {"texture_resolution", mTextureResolution}}};
     app.applyInBackground("Multiplying the painted particles", std::move(op), [&app](const nlohmann::json& report) {
       std::size_t particles = 0, regions = 0;

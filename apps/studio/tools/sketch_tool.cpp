@@ -9,6 +9,7 @@
 #include "../studio_app.h"
 #include "../tool.h"
 #include "cutaway/error.h"
+#include "cutaway/geometry/planar.h"
 #include "cutaway/sketch/extrude.h"
 #include "cutaway/sketch/sketch_volume.h"
 
@@ -17,6 +18,14 @@ namespace cutaway::studio {
 namespace {
 
 constexpr const char* kRegion = sketch::kDefaultRegion;  // the region the sketch operations edit
+// A scribble smaller than this across (pixels) is neither a contour nor a cut: a slip of the hand.
+constexpr double kMinStrokePx = 12.0;
+
+double extentPx(const geometry::Stroke& s) {
+  geometry::Box2 box;
+  for (const Vec2& p : s.points()) box.extend(p);
+  return box.empty() ? 0.0 : (box.hi - box.lo).norm();
+}
 
 class SketchTool final : public Tool {
  public:
@@ -35,6 +44,10 @@ class SketchTool final : public Tool {
   }
 
   void stroke(StudioApp& app, const geometry::Stroke& s) override {
+    if (extentPx(s) < kMinStrokePx) {
+      app.note("Stroke ignored: it is under " + std::to_string(int(kMinStrokePx)) + " pixels across (draw larger). Nothing was changed");
+      return;
+    }
     if (mAwaiting) return secondStroke(app, s);
     if (!contoursCurrent(app)) mContours.clear();
     if (s.closed()) {
@@ -141,7 +154,7 @@ class SketchTool final : public Tool {
 
   void create(StudioApp& app) {
     if (!contoursCurrent(app) || mContours.empty() || mAwaiting) {
-      app.error("Create needs closed contours: draw one or more, then press Create");
+      app.refuse("Create needs closed contours: draw one or more, then press Create");
       return;
     }
     model::Operation op;
@@ -156,11 +169,11 @@ class SketchTool final : public Tool {
 
   void extrudeSweep(StudioApp& app) {
     if (!contoursCurrent(app) || mContours.empty() || mAwaiting) {
-      app.error("Extrusion/Sweep needs contours drawn on the model: draw them, then press Extrusion/Sweep");
+      app.refuse("Extrusion/Sweep needs contours drawn on the model: draw them, then press Extrusion/Sweep");
       return;
     }
     if (!hasBody(app)) {
-      app.error("Extrusion/Sweep works on a solid: Create one first");
+      app.refuse("Extrusion/Sweep works on a solid: Create one first");
       return;
     }
     const volume::ScalarGrid active = sketch::activeVolume(app.model().region(kRegion));
@@ -174,7 +187,7 @@ class SketchTool final : public Tool {
   void secondStroke(StudioApp& app, const geometry::Stroke& s) {
     model::Operation op;
     if (mContours.size() == 1) op.type = s.closed() ? "loop_extrude" : "extrude";
-    else if (s.closed()) return app.error("A sweep path is an open stroke; this one is closed");
+    else if (s.closed()) return app.refuse("A sweep path is an open stroke; this one is closed");
     else op.type = "sweep";
     op.camera = mCamera;
     op.strokes = mContours;

@@ -2,6 +2,7 @@
 /// A freehand stroke: a 2D polyline in screen pixels (x right, y down), as the mouse drew it.
 
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "cutaway/geometry/types.h"
@@ -60,13 +61,12 @@ class Stroke {
   Stroke smoothed(int iterations = 1) const;
   /// Whether the ends are close enough to treat the stroke as closed (see StrokeOptions).
   bool looksClosed(const StrokeOptions& options = {}) const;
-  /// Whether any two non-adjacent segments cross (O(n^2), fine for strokes of a few hundred
-  /// points; robust orientation tests).
-  bool selfIntersects() const;
-  /// A loop drawn past its start, as hands close them (its last quarter crossing its first, or
-  /// running back over it to within 5% of its length), trimmed to the loop: from the crossing
-  /// point (or the nearest head point) to the point before it. Any other stroke as it is.
-  Stroke withoutOvershoot() const;
+  /// Whether any two non-adjacent segments cross or touch (O(n^2), fine for strokes of a few
+  /// hundred points; robust orientation tests).
+  bool selfIntersects() const { return selfCrossing().has_value(); }
+  /// A point where two non-adjacent segments cross or touch (the first pair in stroke order),
+  /// or nullopt when none do.
+  std::optional<Vec2> selfCrossing() const;
   /// The sharpest corner in the last part of the stroke, if its turning angle exceeds the
   /// threshold.
   std::optional<EndCorner> endCorner(const StrokeOptions& options = {}) const;
@@ -75,6 +75,42 @@ class Stroke {
   std::vector<Vec2> mPoints;
   bool mClosed = false;
 };
+
+/// How much of a hand-drawn closed stroke closeLoop may take as overshoot.
+struct LoopOptions {
+  /// The part trimmed off (before the loop's start and past its end together) is at most this
+  /// fraction of the stroke's length.
+  double maxTrimFraction = 0.3;
+  /// ...and encloses at most this fraction of the loop's area: a figure eight's second lobe is
+  /// no overshoot.
+  double maxTrimAreaFraction = 0.1;
+  /// Ends that run back over each other without crossing are joined where they come within
+  /// this fraction of the stroke's length.
+  double overlapFraction = 0.05;
+};
+
+/// A closed stroke as closeLoop reads it.
+struct ClosedLoop {
+  Stroke loop;                   ///< closed; the drawn stroke itself unless trimmed
+  bool trimmed = false;          ///< an overshoot past the start was cut off
+  std::optional<Vec2> crossing;  ///< where the loop still crosses itself, in pixels; set only
+                                 ///< when it does (the loop is then no contour)
+};
+
+/// The loop a hand means by a closed stroke (owada2003's contours, the section's dividing
+/// loops). A stroke that does not cross itself as a closed polygon is kept as it is (a gap
+/// between its ends closes with a straight segment). One that does is trimmed where its tail
+/// crosses its head (or runs back over it, LoopOptions::overlapFraction), when what is cut off
+/// is small (LoopOptions) and what is left crosses nothing; of several such places, the one
+/// that cuts off least. Otherwise `crossing` names where the stroke crosses itself. Does not
+/// throw; validate the stroke first.
+ClosedLoop closeLoop(const Stroke& drawn, const LoopOptions& options = {});
+
+/// Throws Error(InvalidStroke) "<what> crosses itself at pixel (x, y)" with the pixel attached
+/// (Error::pixel) when `stroke` crosses or touches itself.
+void requireNoSelfCrossing(const Stroke& stroke, const std::string& what);
+/// As above for a crossing already found at `at`.
+[[noreturn]] void throwSelfCrossing(const std::string& what, const Vec2& at);
 
 /// The open stroke with a point added before its first and after its last, far past the
 /// camera's viewport (4 (width + height) pixels beyond them), outward along the line from the

@@ -73,7 +73,7 @@ struct Division {
 /// Divides the region whose signed distance field is `distance` (negative inside, exact
 /// Euclidean, on the region's grid; volume::signedDistanceField) by `stroke`, points in the
 /// section frame's 2D coordinates (section_plane.h); a loop drawn past its start is trimmed
-/// (geometry::Stroke::withoutOvershoot). Throws Error(InvalidStroke) naming the
+/// (geometry::closeLoop, for a stroke that crosses itself). Throws Error(InvalidStroke) naming the
 /// problem for a stroke with fewer than 3 points, NaN, one that crosses itself, a closed stroke
 /// not wholly inside the region, an open stroke whose ends are not outside it or that never
 /// enters it, or one outside the grid; Error(Cancelled) when `progress` says stop.
