@@ -231,8 +231,13 @@ TEST(StudioEndToEnd, SketchCutDeactivateSaveAndReplay) {
   const io::Image empty = studio.screenshot("studio-empty");
   EXPECT_LT(modelPixels(empty), 100);
 
-  // A circle and Create (the toolbar button, clicked as a person would).
-  studio.stroke(circle(640, 400, 150));
+  // A circle drawn 40 px past its start and backing up at the end, as hands close them, and
+  // Create (the toolbar button, clicked as a person would).
+  std::vector<Vec2> overshot;
+  const std::vector<Vec2> hand = fixtures::handDrawnCircle(150, 40, 6, 12, 640, 400);
+  for (std::size_t i = 0; i < hand.size(); i += 3) overshot.push_back(hand[i]);
+  overshot.push_back(hand.back());
+  studio.stroke(overshot);
   studio.xdo("mousemove 104 121");
   sleepMs(400);
   studio.xdo("click 1");
