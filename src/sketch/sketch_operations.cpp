@@ -72,10 +72,11 @@ void cutOp(Model& model, const Operation& op, const OperationContext&) {
   volume::ScalarGrid visible = activeVolume(r);
   if (cutScreenRegion(visible, op.strokes[0], camera, side) == 0)
     throw Error(ErrorCode::InvalidStroke, "the cut stroke misses region '" + r.name + "': nothing lies on its " + (side > 0 ? "left" : "right"));
-  // Apply the same cut to the stored volume (hidden parts stay as they are where not cut).
-  // Cuts and masks are both max with a clamped distance, so their order does not matter and
-  // `visible` is already the new active volume.
+  // Apply the same cut to the stored volume, outside the hidden parts only (they come back
+  // whole on reactivation). `visible` is already the new active volume.
+  const volume::ScalarGrid before = *r.volume;
   cutScreenRegion(*r.volume, op.strokes[0], camera, side);
+  keepHiddenParts(r, before, *r.volume);
   rebuild(r, p, &visible);
 }
 
@@ -137,10 +138,13 @@ void extrudeOp(Model& model, const Operation& op, const OperationContext&) {
   const geometry::Camera second = secondCamera(op, contour);
   // The Extrusion/Sweep button of the paper: a second stroke whose ends are not near the ends
   // of the edge-on contour is a sweep path instead.
+  // What they remove comes out of the active part only (a dent in an exposed face stops at it).
+  const volume::ScalarGrid before = *r.volume;
   if (isExtrusionStroke(second, contour, op.strokes[1], p.number("end_tolerance_px", 40.0, 0.0, 1e4)))
     extrude(*r.volume, contour, second, op.strokes[1]);
   else
     sweep(*r.volume, {contour}, second, op.strokes[1]);
+  keepHiddenParts(r, before, *r.volume);
   rebuild(r, p);
 }
 
@@ -153,6 +157,7 @@ void loopExtrudeOp(Model& model, const Operation& op, const OperationContext&) {
   Region& r = model.region(p.string("region", kDefaultRegion));
   if (!r.volume) throw Error(ErrorCode::InvalidArgument, "region '" + r.name + "' has no volume");
   const SurfaceContour contour = projectOntoSurface(activeVolume(r), op.strokes[0], camera);
+  // Loop Extrusion subtracts both ways by definition: through the hidden part too.
   loopExtrude(*r.volume, contour, secondCamera(op, contour), op.strokes[1]);
   rebuild(r, p);
 }
@@ -167,7 +172,9 @@ void sweepOp(Model& model, const Operation& op, const OperationContext&) {
   const volume::ScalarGrid active = activeVolume(r);
   std::vector<SurfaceContour> contours;
   for (std::size_t i = 0; i + 1 < op.strokes.size(); ++i) contours.push_back(projectOntoSurface(active, op.strokes[i], camera));
+  const volume::ScalarGrid before = *r.volume;
   sweep(*r.volume, contours, secondCamera(op, outermostContour(contours)), op.strokes.back());
+  keepHiddenParts(r, before, *r.volume);
   rebuild(r, p);
 }
 

@@ -99,22 +99,61 @@ std::size_t addInflated(ScalarGrid& grid, const HeightField& field, const geomet
       });
 }
 
+namespace {
+
+// The part a screen stroke marks (a cut's or a deactivation's side), as a field: world units,
+// positive in that part, negative outside it.
+struct ScreenSide {
+  geometry::Stroke extended;
+  geometry::Camera camera;
+  Projector screen;
+  double sign;
+  ScreenSide(const geometry::Stroke& stroke, const geometry::Camera& c, int side)
+      : extended(geometry::extendToScreenEdges(stroke, c)), camera(c), screen(c), sign(side >= 0 ? 1.0 : -1.0) {}
+  double at(const Vec3& x) const { return sign * geometry::leftDistance(extended.points(), screen(x)) * pixelSize(camera, x); }
+};
+
+}  // namespace
+
 std::size_t cutScreenRegion(ScalarGrid& grid, const geometry::Stroke& stroke, const geometry::Camera& camera, int side) {
-  const geometry::Stroke ext = geometry::extendToScreenEdges(stroke, camera);
-  const Projector screen(camera);
+  const ScreenSide part(stroke, camera, side);
   const double band = kBandVoxels * grid.transform().voxelSize;
-  const double sgn = side >= 0 ? 1.0 : -1.0;
   return updateBricks(
       grid,
       [&](const Vec3& center, double halfDiag) {
-        const double d = sgn * geometry::leftDistance(ext.points(), screen(center)) * pixelSize(camera, center);
+        const double d = part.at(center);
         if (d - halfDiag > band) return 2;
         if (d + halfDiag < -band) return 0;
         return 1;
       },
-      [&](const Vec3& x, float old) {
-        return std::max(double(old), sgn * geometry::leftDistance(ext.points(), screen(x)) * pixelSize(camera, x));
-      });
+      [&](const Vec3& x, float old) { return std::max(double(old), part.at(x)); });
+}
+
+std::size_t keepHiddenParts(const model::Region& region, const ScalarGrid& before, ScalarGrid& edited) {
+  if (region.deactivatedParts.empty()) return 0;
+  if (before.dims() != edited.dims() || before.transform().voxelSize != edited.transform().voxelSize)
+    throw Error(ErrorCode::InvalidArgument, "keepHiddenParts: the grids before and after the edit differ in layout");
+  std::vector<ScreenSide> hidden;
+  for (const auto& m : region.deactivatedParts) hidden.emplace_back(m.stroke, m.camera, m.side);
+  const float band = float(kBandVoxels * edited.transform().voxelSize);
+  const volume::GridTransform t = edited.transform();
+  std::size_t restored = 0;
+  for (std::size_t b = 0; b < edited.brickCount(); ++b) {
+    const auto* was = before.brickData(b);
+    if (was == edited.brickData(b) && (was || before.brickValue(b) == edited.brickValue(b))) continue;  // untouched
+    const float wasUniform = before.brickValue(b);
+    restored += volume::rewriteBrickAt(edited, b, [&](const volume::Index3& v, float after) {
+      constexpr int m = ScalarGrid::kBrickSize - 1;
+      const float old = was ? (*was)[std::size_t(ScalarGrid::voxelOffset(v.x() & m, v.y() & m, v.z() & m))] : wasUniform;
+      if (!(after > old)) return after;  // added (or unchanged): everywhere
+      // Removed: only outside the hidden parts, max(old, -sdf(removed minus hidden)).
+      const Vec3 x = t.toWorld(v.cast<double>());
+      double outsideHidden = 1e300;
+      for (const auto& h : hidden) outsideHidden = std::min(outsideHidden, -h.at(x));
+      return std::clamp(std::max(old, float(std::min(double(after), outsideHidden))), -band, band);
+    });
+  }
+  return restored;
 }
 
 ScalarGrid activeVolume(const model::Region& region) {

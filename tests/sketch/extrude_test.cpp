@@ -136,6 +136,52 @@ TEST(Extrude, LoopExtrusionOnAnExposedFaceMakesAHollowObject) {
   EXPECT_GT(inner, 1e-4);
 }
 
+TEST(Extrude, ADentInAnExposedFaceLeavesTheDeactivatedPartWhole) {
+  // The case: a dent drawn on the face a deactivation exposed reached through it into
+  // the hidden half (5% of its volume). It works as on an outer face: the hidden half stays.
+  History h = ball();
+  const double whole = volumeOf(h);
+  std::vector<Vec2> pts;
+  for (int y = 390; y >= 40; y -= 10) pts.emplace_back(200, y);
+  for (int x = 190; x >= 150; x -= 10) pts.emplace_back(x, 40);
+  h.apply(Operation{"deactivate", {Stroke(pts)}, frontCamera(), {}});
+  const double activeBefore = volumeOf(h);
+  const double hiddenBefore = whole - activeBefore;
+  const geometry::Camera faceCam = sketch::cameraFacingCut(frontCamera(), Stroke({pts.front(), Vec2(200, 40)}), 1);
+  auto contour = sketch::projectOntoSurface(sketch::activeVolume(h.model().region("body")), circleStroke(40), faceCam);
+  const geometry::Camera dentCam = sketch::cameraForExtrusion(faceCam, contour);
+  auto [a, b] = sketch::contourEnds(dentCam, contour);
+  // 60 px into the body (screen +y in the edge-on view: the contour's normal points up).
+  h.apply(Operation{"extrude", {circleStroke(40), uStroke(a, b, 60)}, faceCam, {}});
+  const double activeAfter = volumeOf(h);
+  EXPECT_LT(activeAfter, activeBefore - 0.005);  // the dent is there
+  h.apply(Operation{"reactivate", {}, std::nullopt, nlohmann::json::object()});
+  const double hiddenAfter = volumeOf(h) - activeAfter;
+  EXPECT_NEAR(hiddenAfter, hiddenBefore, 0.005 * hiddenBefore);
+  // Whole again, the dent is a cavity closed by the hidden half's face.
+  auto t = topo(h);
+  EXPECT_TRUE(t.watertight() && t.oriented());
+  EXPECT_EQ(t.components, 2u);
+}
+
+TEST(Extrude, ACutWhilePartsAreDeactivatedCutsOnlyTheActivePart) {
+  History h = ball();
+  const double whole = volumeOf(h);
+  // Deactivate the left half, then cut away the top of what is left (a stroke across, right to
+  // left: its left is the top of the screen).
+  std::vector<Vec2> pts;
+  for (int y = 390; y >= 40; y -= 10) pts.emplace_back(200, y);
+  for (int x = 190; x >= 150; x -= 10) pts.emplace_back(x, 40);
+  h.apply(Operation{"deactivate", {Stroke(pts)}, frontCamera(), {}});
+  const double activeBefore = volumeOf(h);
+  h.apply(Operation{"cut", {Stroke({Vec2(390, 180), Vec2(10, 180)})}, frontCamera(), {}});
+  const double activeAfter = volumeOf(h);
+  EXPECT_LT(activeAfter, activeBefore * 0.8);
+  h.apply(Operation{"reactivate", {}, std::nullopt, nlohmann::json::object()});
+  // The hidden half comes back whole: the top was cut from the right half only.
+  EXPECT_NEAR(volumeOf(h) - activeAfter, whole - activeBefore, 0.005 * (whole - activeBefore));
+}
+
 TEST(Extrude, SweepOfNestedContoursMakesATube) {
   History h = ball();
   auto [contour, cam2] = frontContour(h);

@@ -43,6 +43,15 @@ std::size_t cutScreenRegion(volume::ScalarGrid& grid, const geometry::Stroke& st
 /// The region's volume with its deactivated parts removed (a copy; bricks are shared).
 volume::ScalarGrid activeVolume(const model::Region& region);
 
+/// Limits an edit of the region's stored volume to its active part (owada2003 section 3.3: an
+/// exposed face works as an outer one): where `edited` holds less material than `before`, it
+/// is removed only outside the region's deactivated parts (the result is `before` minus the
+/// removed part outside them, as a distance field); material added stays everywhere. Only
+/// bricks whose storage differs are visited. A region with nothing deactivated leaves `edited`
+/// as it is. Returns the number of voxels rewritten; throws Error(InvalidArgument) when the two
+/// grids differ in layout.
+std::size_t keepHiddenParts(const model::Region& region, const volume::ScalarGrid& before, volume::ScalarGrid& edited);
+
 /// The smoothed surface of a grid: marching cubes (reusing and updating `cache` when given),
 /// then `smoothIterations` Taubin steps.
 geometry::Mesh sketchSurface(const volume::ScalarGrid& grid, int smoothIterations = 10, volume::SurfaceCache* cache = nullptr);
