@@ -166,6 +166,7 @@ void StudioApp::newDocument() {
   mHistory = std::make_unique<model::History>();
   mPath.clear();
   afterChange(true);
+  resetView();
   note("New document");
 }
 
@@ -395,6 +396,25 @@ void StudioApp::frame() {
   ++mViewVersion;
 }
 
+void StudioApp::showPreset(ViewPreset preset) {
+  const geometry::Box3 box = displayModel().bounds();
+  geometry::Camera to = settledCamera();
+  viewPreset(to, preset, box.lo, box.hi);
+  animateTo(to, 0.35);
+}
+
+void StudioApp::resetView() {
+  mAnimation.stop();
+  geometry::Camera c;
+  c.width = mCamera.width;
+  c.height = mCamera.height;
+  c.eye = Vec3(0, 0, 6);
+  const geometry::Box3 box = displayModel().bounds();
+  viewPreset(c, ViewPreset::Front, box.lo, box.hi);
+  mCamera = c;
+  ++mViewVersion;
+}
+
 void StudioApp::animateTo(const geometry::Camera& to, double seconds) {
   geometry::Camera target = to;
   target.width = mCamera.width;
@@ -464,7 +484,7 @@ void StudioApp::mouseMove(double x, double y) {
       }
       break;
     case MouseButton::Right:
-      orbit(mCamera, d.x(), d.y());
+      orbit(mCamera, d.x(), d.y(), orbitMode);
       ++mViewVersion;
       break;
     case MouseButton::Middle:

@@ -140,6 +140,13 @@ class StudioApp {
   void setCamera(const geometry::Camera& camera);
   /// Fits the shown model in the view (key F).
   void frame();
+  /// Turns the view (eased) to a standard direction, world +y up, and frames the shown model.
+  void showPreset(ViewPreset preset);
+  /// The front view of the shown model, or the starting view when it is empty (key Home; New
+  /// does it too).
+  void resetView();
+  /// How dragging with the right button turns the view.
+  OrbitMode orbitMode = OrbitMode::Turntable;
   /// The automatic rotation: animates the view to `to` over `seconds` (eased).
   void animateTo(const geometry::Camera& to, double seconds = 0.5);
   bool animating() const { return mAnimation.active(); }

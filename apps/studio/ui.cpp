@@ -17,6 +17,34 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// The standard views on the keypad, as in Blender: 1 front, 3 right, 7 top (Ctrl: the
+// opposite side), 9 iso.
+struct PresetKey {
+  ViewPreset preset;
+  const char* label;
+  const char* key;
+};
+const std::vector<PresetKey>& viewPresetKeys() {
+  static const std::vector<PresetKey> keys = {
+      {ViewPreset::Front, "Front", "Numpad 1"},       {ViewPreset::Back, "Back", "Ctrl+Numpad 1"},
+      {ViewPreset::Right, "Right", "Numpad 3"},       {ViewPreset::Left, "Left", "Ctrl+Numpad 3"},
+      {ViewPreset::Top, "Top", "Numpad 7"},           {ViewPreset::Bottom, "Bottom", "Ctrl+Numpad 7"},
+      {ViewPreset::Iso, "Iso (front, right, top)", "Numpad 9"},
+  };
+  return keys;
+}
+
+std::optional<ViewPreset> keypadPreset(int key, bool ctrl) {
+  switch (key) {
+    case GLFW_KEY_KP_1: return ctrl ? ViewPreset::Back : ViewPreset::Front;
+    case GLFW_KEY_KP_3: return ctrl ? ViewPreset::Left : ViewPreset::Right;
+    case GLFW_KEY_KP_7: return ctrl ? ViewPreset::Bottom : ViewPreset::Top;
+    case GLFW_KEY_KP_9: return ViewPreset::Iso;
+    default: return std::nullopt;
+  }
+}
+
+
 ImU32 toU32(const Color& c) { return ImGui::ColorConvertFloat4ToU32(ImVec4(c.r, c.g, c.b, c.a)); }
 
 std::string hex(const Color& c) {
@@ -94,6 +122,14 @@ void menuBar(StudioApp& app, UiState& ui) {
   }
   if (ImGui::BeginMenu("View")) {
     if (ImGui::MenuItem("Frame the model", "F")) app.frame();
+    if (ImGui::MenuItem("Reset the view", "Home")) app.resetView();
+    if (ImGui::BeginMenu("Look from")) {
+      for (const auto& [preset, label, key] : viewPresetKeys())
+        if (ImGui::MenuItem(label, key)) app.showPreset(preset);
+      ImGui::EndMenu();
+    }
+    bool trackball = app.orbitMode == OrbitMode::Trackball;
+    if (ImGui::MenuItem("Trackball rotation (may roll)", nullptr, &trackball)) app.orbitMode = trackball ? OrbitMode::Trackball : OrbitMode::Turntable;
     ImGui::MenuItem("Toon shading", "T", &app.toon);
     ImGui::MenuItem("Silhouettes", "L", &app.silhouettes);
     if (ImGui::BeginMenu("Particles")) {
@@ -374,7 +410,7 @@ void help(StudioApp& app) {
 const std::vector<std::pair<const char*, const char*>>& shortcutList() {
   static const std::vector<std::pair<const char*, const char*>> list = {
       {"Left drag", "draw a stroke (or drag a handle of the cut explorer)"},
-      {"Right drag", "rotate the view"},
+      {"Right drag", "turn the view (turntable about +y; View menu: trackball)"},
       {"Middle drag", "pan"},
       {"Wheel", "zoom"},
       {"C", "Create: inflate the closed contours"},
@@ -389,6 +425,7 @@ const std::vector<std::pair<const char*, const char*>>& shortcutList() {
       {"1, 2, 3, 4, 5, 6", "Sketch tool, Cut explorer, Section tool, Paint tool, Deform tool, Copy-paste tool"},
       {"Esc", "cancel the stroke, then the pending contours (or the work in progress)"},
       {"F", "frame the model"},
+      {"Numpad 1 / 3 / 7 / 9, Home", "front / right / top / iso view (Ctrl: back / left / bottom); reset the view"},
       {"T / L", "toon shading / silhouettes on or off"},
       {"Ctrl+Z, Ctrl+Shift+Z", "undo, redo (Ctrl+Y too)"},
       {"Ctrl+N / Ctrl+O", "new document / open (documents and meshes; or drop files on the window)"},
@@ -424,6 +461,14 @@ bool handleKey(StudioApp& app, UiState& ui, int key, int mods) {
   if (typing || ImGui::IsPopupOpen(nullptr, ImGuiPopupFlags_AnyPopupId)) {
     if (app.settings().trace) std::fprintf(stderr, "key %d left to the dialog or text field\n", key);
     return false;
+  }
+  if (const auto preset = keypadPreset(key, ctrl)) {
+    app.showPreset(*preset);
+    return true;
+  }
+  if (key == GLFW_KEY_HOME) {
+    app.resetView();
+    return true;
   }
   if (ctrl) {
     switch (key) {

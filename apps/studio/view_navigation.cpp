@@ -24,13 +24,51 @@ Frame frameOf(const geometry::Camera& c) {
 
 }  // namespace
 
-void orbit(geometry::Camera& camera, double dxPx, double dyPx) {
+void orbit(geometry::Camera& camera, double dxPx, double dyPx, OrbitMode mode) {
   const double radPerPx = 0.4 * M_PI / 180.0;
   const Frame f = frameOf(camera);
-  const Eigen::AngleAxisd yaw(-dxPx * radPerPx, f.up), pitch(-dyPx * radPerPx, f.right);
-  const Mat3 r = (yaw * pitch).toRotationMatrix();
-  camera.eye = camera.target + r * (camera.eye - camera.target);
-  camera.up = r * f.up;
+  if (mode == OrbitMode::Trackball) {
+    const Eigen::AngleAxisd yaw(-dxPx * radPerPx, f.up), pitch(-dyPx * radPerPx, f.right);
+    const Mat3 r = (yaw * pitch).toRotationMatrix();
+    camera.eye = camera.target + r * (camera.eye - camera.target);
+    camera.up = r * f.up;
+    return;
+  }
+  // Turntable: azimuth about +y, elevation kept within 1 degree of the poles.
+  const Vec3 worldUp(0, 1, 0);
+  const double distance = (camera.eye - camera.target).norm();
+  const double limit = (90.0 - 1.0) * M_PI / 180.0;
+  double elevation = std::asin(std::clamp(f.back.dot(worldUp), -1.0, 1.0));
+  // Straight down or up the axis, the azimuth comes from the view's up instead.
+  const Vec3 level = std::abs(elevation) < limit ? f.back : (elevation > 0 ? -f.up : f.up);
+  double azimuth = std::atan2(level.x(), level.z());
+  azimuth -= dxPx * radPerPx;
+  elevation = std::clamp(elevation + dyPx * radPerPx, -limit, limit);
+  const Vec3 back(std::cos(elevation) * std::sin(azimuth), std::sin(elevation), std::cos(elevation) * std::cos(azimuth));
+  camera.eye = camera.target + distance * back;
+  camera.up = (worldUp - worldUp.dot(back) * back).normalized();
+}
+
+Vec3 presetDirection(ViewPreset preset) {
+  switch (preset) {
+    case ViewPreset::Front: return Vec3(0, 0, 1);
+    case ViewPreset::Back: return Vec3(0, 0, -1);
+    case ViewPreset::Right: return Vec3(1, 0, 0);
+    case ViewPreset::Left: return Vec3(-1, 0, 0);
+    case ViewPreset::Top: return Vec3(0, 1, 0);
+    case ViewPreset::Bottom: return Vec3(0, -1, 0);
+    case ViewPreset::Iso: return Vec3(1, 1, 1).normalized();
+  }
+  return Vec3(0, 0, 1);
+}
+
+void viewPreset(geometry::Camera& camera, ViewPreset preset, const Vec3& lo, const Vec3& hi) {
+  const Vec3 back = presetDirection(preset);
+  const double distance = (camera.eye - camera.target).norm();
+  camera.eye = camera.target + distance * back;
+  camera.up = preset == ViewPreset::Top ? Vec3(0, 0, -1) : preset == ViewPreset::Bottom ? Vec3(0, 0, 1) : Vec3(0, 1, 0);
+  camera.up = (camera.up - camera.up.dot(back) * back).normalized();
+  if ((lo.array() <= hi.array()).all()) frameBox(camera, lo, hi);
 }
 
 void pan(geometry::Camera& camera, double dxPx, double dyPx) {

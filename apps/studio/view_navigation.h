@@ -6,9 +6,25 @@
 
 namespace cutaway::studio {
 
-/// Turns the eye around the target: `dxPx` about the view's up axis, `dyPx` about its right
-/// axis; 0.4 degrees per pixel. Keeps the distance to the target.
-void orbit(geometry::Camera& camera, double dxPx, double dyPx);
+/// How dragging turns the view.
+enum class OrbitMode {
+  Turntable,  ///< about the world's up axis (+y) and the view's right axis: never rolls, stops 1 degree short of the poles
+  Trackball,  ///< about the view's own up and right axes (the view may roll)
+};
+
+/// Turns the eye around the target: `dxPx` across, `dyPx` up and down, 0.4 degrees per pixel,
+/// as `mode` says. Keeps the distance to the target. A turntable orbit also levels a view that
+/// was rolled (its up becomes world +y made perpendicular to the view).
+void orbit(geometry::Camera& camera, double dxPx, double dyPx, OrbitMode mode = OrbitMode::Turntable);
+
+/// The standard views, with world +y up the screen (top and bottom: -z and +z up).
+enum class ViewPreset { Front, Back, Left, Right, Top, Bottom, Iso };
+/// The direction from the target to the eye of a preset: front +z, back -z, right +x, left -x,
+/// top +y, bottom -y, iso (1, 1, 1) normalized (front, right and top at once).
+Vec3 presetDirection(ViewPreset preset);
+/// Turns the camera to the preset, keeping its target and distance, then frames the box
+/// [lo, hi] unless it is empty (lo > hi).
+void viewPreset(geometry::Camera& camera, ViewPreset preset, const Vec3& lo, const Vec3& hi);
 /// Moves eye and target together so the point under the cursor follows it (pixels).
 void pan(geometry::Camera& camera, double dxPx, double dyPx);
 /// Moves the eye toward the target by 12% per step (negative steps move away); orthographic

@@ -209,5 +209,30 @@ TEST_F(StudioTest, RightDragOrbitsMiddlePansWheelZooms) {
   EXPECT_TRUE(app.document().operations.empty()) << "navigation records nothing";
 }
 
+TEST_F(StudioTest, NewResetsTheViewAndPresetsTurnItUpright) {
+  drawStroke(app, circlePoints(320, 200, 90));
+  app.command("create");
+  // Turn and pan away, then a preset: front, framed, +y up, eased there.
+  app.mouseDown(MouseButton::Right, 100, 100);
+  app.mouseMove(190, 160);
+  app.mouseUp(MouseButton::Right, 190, 160);
+  EXPECT_NEAR(app.camera().forward().cross(app.camera().up).y(), 0.0, 1e-9) << "the turntable never rolls";
+  app.showPreset(ViewPreset::Top);
+  app.update(app.now() + 10);  // past the end of the animation
+  EXPECT_NEAR(app.camera().forward().dot(Vec3(0, -1, 0)), 1.0, 1e-9);
+  const geometry::Box3 box = app.model().bounds();
+  EXPECT_LT((app.camera().target - 0.5 * (box.lo + box.hi)).norm(), 1e-9);
+  // New starts from the starting view.
+  app.mouseDown(MouseButton::Right, 100, 100);
+  app.mouseMove(150, 130);
+  app.mouseUp(MouseButton::Right, 150, 130);
+  app.requestNew();
+  app.resolvePending(StudioApp::Answer::Discard);
+  ASSERT_TRUE(app.model().empty());
+  EXPECT_NEAR(app.camera().forward().dot(Vec3(0, 0, -1)), 1.0, 1e-9);
+  EXPECT_NEAR(app.camera().up.y(), 1.0, 1e-9);
+  EXPECT_TRUE(app.camera().target.isZero());
+}
+
 }  // namespace
 }  // namespace cutaway::studio

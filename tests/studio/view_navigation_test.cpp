@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <random>
+
 namespace cutaway::studio {
 namespace {
 
@@ -105,6 +108,56 @@ TEST(ViewNavigation, AnimationTakesHalfASecondAndLandsOnTheTarget) {
   EXPECT_FALSE(mid.eye.isApprox(b.eye));
   EXPECT_EQ(anim.at(10.5), b);
   EXPECT_FALSE(anim.active());
+}
+
+TEST(ViewNavigation, TurntableOrbitNeverRollsAndStopsShortOfThePoles) {
+  geometry::Camera c = camera();
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> px(-300, 300);
+  for (int i = 0; i < 200; ++i) {
+    orbit(c, px(rng), px(rng));
+    EXPECT_NEAR((c.eye - c.target).norm(), 5.0, 1e-9);
+    const Vec3 right = c.forward().cross(c.up);
+    EXPECT_NEAR(right.y(), 0.0, 1e-9) << "the view rolled at drag " << i;  // the screen's x stays level
+    EXPECT_GT(c.up.y(), 0.0);                                               // and +y stays up the screen
+    EXPECT_LT(std::abs(c.forward().y()), std::sin(89.5 * M_PI / 180));      // never over a pole
+    EXPECT_NO_THROW(c.validate());
+  }
+  // A rolled view (the trackball's, or a document's) is levelled by the next turntable drag.
+  geometry::Camera rolled = camera();
+  rolled.up = Vec3(0.67, 0.01, -0.75).normalized();
+  rolled.up = (rolled.up - rolled.up.dot(rolled.forward()) * rolled.forward()).normalized();
+  orbit(rolled, 1, 0);
+  EXPECT_NEAR(rolled.forward().cross(rolled.up).y(), 0.0, 1e-9);
+  // The trackball still turns about the view's own axes.
+  geometry::Camera t = camera();
+  orbit(t, 0, 300, OrbitMode::Trackball);  // 120 degrees: over the top
+  EXPECT_LT(t.up.y(), 0.0);
+}
+
+TEST(ViewNavigation, PresetsLookAlongTheirAxesWithYUpAndFrameTheBox) {
+  const Vec3 lo(-1, -0.5, -0.2), hi(2, 1.5, 0.4);
+  for (ViewPreset p : {ViewPreset::Front, ViewPreset::Back, ViewPreset::Left, ViewPreset::Right, ViewPreset::Top, ViewPreset::Bottom,
+                       ViewPreset::Iso}) {
+    geometry::Camera c = camera();
+    orbit(c, 77, 31, OrbitMode::Trackball);
+    viewPreset(c, p, lo, hi);
+    EXPECT_NEAR(c.forward().dot(-presetDirection(p)), 1.0, 1e-9);
+    EXPECT_NEAR(c.up.dot(c.forward()), 0.0, 1e-9);
+    if (p == ViewPreset::Top) EXPECT_NEAR(c.up.z(), -1.0, 1e-9);
+    else if (p == ViewPreset::Bottom) EXPECT_NEAR(c.up.z(), 1.0, 1e-9);
+    else EXPECT_GT(c.up.y(), 0.5);
+    for (int k = 0; k < 8; ++k) {
+      const Vec3 corner((k & 1) ? hi.x() : lo.x(), (k & 2) ? hi.y() : lo.y(), (k & 4) ? hi.z() : lo.z());
+      const Vec3 s = c.project(corner);
+      EXPECT_TRUE(s.x() >= 0 && s.x() <= c.width && s.y() >= 0 && s.y() <= c.height) << "corner " << k;
+    }
+  }
+  // An empty box keeps the target and distance.
+  geometry::Camera c = camera();
+  viewPreset(c, ViewPreset::Right, Vec3::Constant(1), Vec3::Constant(-1));
+  EXPECT_NEAR((c.eye - c.target).norm(), 5.0, 1e-12);
+  EXPECT_NEAR(c.eye.x() - c.target.x(), 5.0, 1e-12);
 }
 
 }  // namespace
