@@ -278,6 +278,16 @@ void StudioApp::requestOpen(const fs::path& path) {
   mPending = PendingAction{"open " + path.filename().string(), [this, path] { open(path); }};
 }
 
+void StudioApp::requestOpenChooser() {
+  if (!dirty()) {
+    openRequested = true;
+    return;
+  }
+  mPending = PendingAction{"open another file", [this] { openRequested = true; }};
+}
+
+std::string StudioApp::exportName() const { return mPath.empty() ? "model.glb" : mPath.stem().string() + ".glb"; }
+
 void StudioApp::requestQuit() {
   if (!dirty()) {
     mQuit = true;

@@ -92,6 +92,12 @@ class StudioApp {
   /// resolvePending(save / discard / cancel).
   void requestNew();
   void requestOpen(const std::filesystem::path& path);
+  /// File > Open (Ctrl+O): asks about unsaved changes first, then sets openRequested for the
+  /// UI's file chooser, whose pick goes to openAny without asking again.
+  void requestOpenChooser();
+  bool openRequested = false;
+  /// The file name the Export dialog offers: the document's name with .glb, else model.glb.
+  std::string exportName() const;
   void requestQuit();
   const std::optional<PendingAction>& pendingAction() const { return mPending; }
   enum class Answer { Save, Discard, Cancel };

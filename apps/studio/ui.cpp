@@ -68,9 +68,10 @@ std::string keyName(int key) {
   }
 }
 
+// The chooser after StudioApp::requestOpenChooser (unsaved changes were asked about already).
 void openDialog(StudioApp& app) {
   requestFile({"Open a document, or import a mesh", {".json", ".obj", ".ply", ".stl", ".glb", ".gltf"}, false, "",
-               [&app](const fs::path& p) { app.requestOpen(p); }});
+               [&app](const fs::path& p) { app.openAny(p); }});
 }
 void saveAsDialog(StudioApp& app) {
   const std::string name = app.documentPath().empty() ? "untitled.json" : app.documentPath().filename().string();
@@ -84,7 +85,7 @@ void importDialog(StudioApp& app) {
   requestFile({"Import a mesh as a new region", {".obj", ".ply", ".stl", ".glb", ".gltf"}, false, "", [&app](const fs::path& p) { app.importMesh(p); }});
 }
 void exportDialog(StudioApp& app) {
-  requestFile({"Export the model (.obj .ply .stl .glb by extension)", {".obj", ".ply", ".stl", ".glb"}, true, "model.glb",
+  requestFile({"Export the model (.obj .ply .stl .glb by extension)", {".obj", ".ply", ".stl", ".glb"}, true, app.exportName(),
                [&app](const fs::path& p) { app.exportModel(p); }});
 }
 void screenshotDialog(UiState& ui) {
@@ -99,7 +100,7 @@ void menuBar(StudioApp& app, UiState& ui) {
   if (!ImGui::BeginMainMenuBar()) return;
   if (ImGui::BeginMenu("File")) {
     if (ImGui::MenuItem("New", "Ctrl+N")) app.requestNew();
-    if (ImGui::MenuItem("Open...", "Ctrl+O")) openDialog(app);
+    if (ImGui::MenuItem("Open...", "Ctrl+O")) app.requestOpenChooser();
     if (ImGui::BeginMenu("Open recent", !app.recentFiles().empty())) {
       for (const auto& p : app.recentFiles())
         if (ImGui::MenuItem(p.string().c_str())) app.requestOpen(p);
@@ -350,6 +351,10 @@ void dialogs(StudioApp& app) {
     }
     ImGui::EndPopup();
   }
+  if (app.openRequested) {
+    app.openRequested = false;
+    openDialog(app);
+  }
   if (app.saveAsRequested) {
     app.saveAsRequested = false;
     saveAsDialog(app);
@@ -475,7 +480,7 @@ bool handleKey(StudioApp& app, UiState& ui, int key, int mods) {
       case GLFW_KEY_Z: shift ? app.redo() : app.undo(); return true;
       case GLFW_KEY_Y: app.redo(); return true;
       case GLFW_KEY_N: app.requestNew(); return true;
-      case GLFW_KEY_O: openDialog(app); return true;
+      case GLFW_KEY_O: app.requestOpenChooser(); return true;
       case GLFW_KEY_S: shift ? saveAsDialog(app) : (void)app.save(); return true;
       case GLFW_KEY_I: importDialog(app); return true;
       case GLFW_KEY_E: exportDialog(app); return true;

@@ -209,6 +209,30 @@ TEST_F(StudioTest, RightDragOrbitsMiddlePansWheelZooms) {
   EXPECT_TRUE(app.document().operations.empty()) << "navigation records nothing";
 }
 
+TEST_F(StudioTest, OpenAsksAboutUnsavedChangesBeforeTheChooserAndExportIsNamedAfterTheDocument) {
+  EXPECT_EQ(app.exportName(), "model.glb");
+  app.requestOpenChooser();  // nothing to lose: the chooser at once
+  EXPECT_TRUE(app.openRequested);
+  EXPECT_FALSE(app.pendingAction());
+  app.openRequested = false;
+  drawStroke(app, circlePoints(320, 200, 90));
+  app.command("create");
+  ASSERT_TRUE(app.saveAs(home / "hollow.json"));
+  EXPECT_EQ(app.exportName(), "hollow.glb");
+  drawStroke(app, circlePoints(200, 200, 40));
+  app.command("create");
+  app.requestOpenChooser();  // unsaved changes: the question first, the chooser after it
+  ASSERT_TRUE(app.pendingAction());
+  EXPECT_FALSE(app.openRequested);
+  app.resolvePending(StudioApp::Answer::Cancel);
+  EXPECT_FALSE(app.openRequested);
+  app.requestOpenChooser();
+  app.resolvePending(StudioApp::Answer::Discard);
+  EXPECT_TRUE(app.openRequested);
+  ASSERT_TRUE(app.openAny(home / "hollow.json"));  // the pick: opened without asking again
+  EXPECT_FALSE(app.pendingAction());
+}
+
 TEST_F(StudioTest, NewResetsTheViewAndPresetsTurnItUpright) {
   drawStroke(app, circlePoints(320, 200, 90));
   app.command("create");
