@@ -99,14 +99,43 @@ bool StudioApp::apply(model::Operation op, nlohmann::json* report) {
 
 void StudioApp::undo() {
   if (!canUndo()) return note("Nothing to undo");
+  const std::string what = describe(mHistory->document().operations.back());
   mHistory->undo();
   afterChange(true);
+  note("Undone: " + what);
 }
 
 void StudioApp::redo() {
   if (!canRedo()) return note("Nothing to redo");
   mHistory->redo();
   afterChange(true);
+  note("Redone: " + describe(mHistory->document().operations.back()));
+}
+
+void StudioApp::stepTo(std::size_t count) {
+  const std::size_t applied = mHistory->document().operations.size();
+  if (count > applied + mHistory->redoCount()) return;
+  if (count == applied) return;
+  while (mHistory->document().operations.size() > count) mHistory->undo();
+  while (mHistory->document().operations.size() < count) mHistory->redo();
+  afterChange(true);
+  note(count == 0 ? "Back to the start: nothing applied" : "At step " + std::to_string(count) + ": " + describe(mHistory->document().operations.back()));
+}
+
+std::vector<const model::Operation*> StudioApp::historyList(std::size_t& applied) const {
+  std::vector<const model::Operation*> list;
+  for (const auto& op : mHistory->document().operations) list.push_back(&op);
+  applied = list.size();
+  for (std::size_t k = 0; k < mHistory->redoCount(); ++k) list.push_back(&mHistory->undone(k));
+  return list;
+}
+
+std::string StudioApp::describe(const model::Operation& op) {
+  std::string name = op.type;
+  std::replace(name.begin(), name.end(), '_', ' ');
+  for (const char* key : {"region", "name"})
+    if (op.params.is_object() && op.params.contains(key) && op.params.at(key).is_string()) return name + " " + op.params.at(key).get<std::string>();
+  return name;
 }
 
 void StudioApp::afterChange(bool documentReplaced) {

@@ -64,8 +64,18 @@ class StudioApp {
   bool apply(model::Operation op, nlohmann::json* report = nullptr);
   bool canUndo() const { return mHistory->canUndo(); }
   bool canRedo() const { return mHistory->canRedo(); }
+  /// Undo and redo say on the status line what they stepped over.
   void undo();
   void redo();
+  /// The History panel: undoes or redoes until `count` operations are applied (0: the empty
+  /// start; at most the applied plus the undone ones).
+  void stepTo(std::size_t count);
+  /// The operations the History panel lists: the applied ones, then the undone ones that redo
+  /// brings back, in order; `applied` of them are applied.
+  std::vector<const model::Operation*> historyList(std::size_t& applied) const;
+  /// A short name of an operation for the History panel and the status line ("loop extrude",
+  /// "divide flesh").
+  static std::string describe(const model::Operation& op);
   bool dirty() const { return mHistory->dirty(); }
 
   // ------------------------------------------------------------------ files

@@ -186,7 +186,7 @@ model::Operation regionOp(const char* type, const std::string& name) {
   return op;
 }
 
-void regionsPanel(StudioApp& app) {
+float regionsPanel(StudioApp& app) {
   const ImVec2 size = ImGui::GetIO().DisplaySize;
   ImGui::SetNextWindowPos(ImVec2(size.x - 250, ImGui::GetFrameHeight()), ImGuiCond_Always);
   ImGui::SetNextWindowSize(ImVec2(250, 0), ImGuiCond_Always);
@@ -236,8 +236,39 @@ void regionsPanel(StudioApp& app) {
     }
     ImGui::PopID();
   }
+  const float bottom = ImGui::GetWindowPos().y + ImGui::GetWindowHeight();
   ImGui::End();
   if (pending) app.apply(std::move(*pending));
+  return bottom;
+}
+
+// The operations of the document, the undone ones greyed; a click steps back (or forward) to
+// just after that operation.
+void historyPanel(StudioApp& app, float top) {
+  const ImVec2 size = ImGui::GetIO().DisplaySize;
+  ImGui::SetNextWindowPos(ImVec2(size.x - 250, top + 4), ImGuiCond_Always);
+  ImGui::SetNextWindowSize(ImVec2(250, 0), ImGuiCond_Always);
+  if (!ImGui::Begin("History", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_AlwaysAutoResize)) {
+    ImGui::End();
+    return;
+  }
+  std::size_t applied = 0;
+  const std::vector<const model::Operation*> list = app.historyList(applied);
+  std::optional<std::size_t> step;  // applied after the list is drawn: stepping replaces what it shows
+  if (ImGui::Selectable("(start)", applied == 0)) step = 0;
+  ImGui::BeginChild("##ops", ImVec2(0, std::min(240.0f, ImGui::GetTextLineHeightWithSpacing() * float(list.size() + 1))));
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string label = std::to_string(i + 1) + ". " + StudioApp::describe(*list[i]);
+    if (i >= applied) ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+    ImGui::PushID(int(i));
+    if (ImGui::Selectable(label.c_str(), i + 1 == applied)) step = i + 1;
+    ImGui::PopID();
+    if (i >= applied) ImGui::PopStyleColor();
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip(i < applied ? "Step back to just after this operation" : "Redo up to this operation");
+  }
+  ImGui::EndChild();
+  ImGui::End();
+  if (step) app.stepTo(*step);
 }
 
 void statusLine(StudioApp& app, const UiState& ui) {
@@ -515,7 +546,7 @@ bool handleKey(StudioApp& app, UiState& ui, int key, int mods) {
 void drawUi(StudioApp& app, UiState& ui) {
   menuBar(app, ui);
   toolbar(app);
-  regionsPanel(app);
+  historyPanel(app, regionsPanel(app));
   statusLine(app, ui);
   overlays(app);
   help(app);

@@ -233,6 +233,42 @@ TEST_F(StudioTest, OpenAsksAboutUnsavedChangesBeforeTheChooserAndExportIsNamedAf
   EXPECT_FALSE(app.pendingAction());
 }
 
+TEST_F(StudioTest, TheHistoryListsTheOperationsAndStepsBackToAnyOfThem) {
+  drawStroke(app, circlePoints(320, 200, 110));
+  app.command("create");
+  const std::uint64_t afterCreate = app.model().digest();
+  drawStroke(app, circlePoints(320, 200, 30));
+  app.command("create");
+  drawStroke(app, circlePoints(200, 120, 25));
+  app.command("create");
+  const std::uint64_t afterAll = app.model().digest();
+  std::size_t applied = 0;
+  ASSERT_EQ(app.historyList(applied).size(), 3u);
+  EXPECT_EQ(applied, 3u);
+  EXPECT_EQ(StudioApp::describe(*app.historyList(applied)[0]), "create body");
+  app.stepTo(1);
+  EXPECT_EQ(app.model().digest(), afterCreate);
+  EXPECT_NE(app.statusLine().find("At step 1: create body"), std::string::npos) << app.statusLine();
+  const auto list = app.historyList(applied);
+  EXPECT_EQ(list.size(), 3u);  // the undone ones stay listed, to step forward again
+  EXPECT_EQ(applied, 1u);
+  app.stepTo(3);
+  EXPECT_EQ(app.model().digest(), afterAll);
+  app.stepTo(0);
+  EXPECT_TRUE(app.model().empty());
+  app.stepTo(9);  // past the end: nothing
+  EXPECT_TRUE(app.model().empty());
+  app.redo();
+  EXPECT_NE(app.statusLine().find("Redone: create"), std::string::npos) << app.statusLine();
+  app.undo();
+  EXPECT_NE(app.statusLine().find("Undone: create"), std::string::npos) << app.statusLine();
+  // A new operation drops what was undone, as undo does.
+  drawStroke(app, circlePoints(320, 200, 80));
+  app.command("create");
+  EXPECT_EQ(app.historyList(applied).size(), 1u);
+  EXPECT_EQ(StudioApp::describe(model::Operation{"loop_extrude", {}, std::nullopt, {{"region", "body"}}}), "loop extrude body");
+}
+
 TEST_F(StudioTest, NewResetsTheViewAndPresetsTurnItUpright) {
   drawStroke(app, circlePoints(320, 200, 90));
   app.command("create");

@@ -28,6 +28,10 @@ class History {
   void undo();
   /// Re-applies the last undone operation.
   void redo();
+  /// How many undone operations redo() can bring back.
+  std::size_t redoCount() const { return mRedo.size(); }
+  /// The undone operation that the (k + 1)-th redo() from now re-applies (k < redoCount()).
+  const Operation& undone(std::size_t k) const { return mRedo[mRedo.size() - 1 - k].op; }
 
   /// Whether there are operations since the last markSaved().
   bool dirty() const { return mStateIds.back() != mSavedId; }
