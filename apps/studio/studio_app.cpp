@@ -139,6 +139,7 @@ std::string StudioApp::describe(const model::Operation& op) {
 }
 
 void StudioApp::afterChange(bool documentReplaced) {
+  mErrorMark.reset();
   touchDisplay();
   ++mDocumentVersion;
   if (documentReplaced)
@@ -389,7 +390,7 @@ void StudioApp::applyInBackground(std::string label, model::Operation op, std::f
         return !job.cancel;
       });
     } catch (const Error& e) {
-      if (e.code() != ErrorCode::Cancelled) throw Error(e.code(), std::string(e.what()) + "\n\nNothing was changed.");
+      if (e.code() != ErrorCode::Cancelled) throw;  // refused when the job finishes, with its pixel
       job.finish = [this, label] { note(label + ": cancelled, nothing was changed"); };
       return;
     }
@@ -479,7 +480,7 @@ void StudioApp::update(double now) {
       if (job->finish) job->finish();
     } catch (const Error& e) {
       if (e.code() == ErrorCode::Cancelled) note(job->label + ": cancelled");
-      else error(job->label + ": " + e.what());
+      else refuse(e, job->label + ": ");
     } catch (const std::exception& e) {
       error(job->label + ": " + e.what());
     }
@@ -500,7 +501,7 @@ void StudioApp::mouseDown(MouseButton button, double x, double y) {
   try {
     mToolDrag = tool().pointerDown(*this, Vec2(x, y));
   } catch (const std::exception& e) {
-    error(e.what());
+    refuse(e);
     mToolDrag = true;  // swallow the rest of the press
   }
   if (!mToolDrag) mLive = {Vec2(x, y)};
@@ -516,7 +517,7 @@ void StudioApp::mouseMove(double x, double y) {
         try {
           tool().pointerDrag(*this, p);
         } catch (const std::exception& e) {
-          error(e.what());
+          refuse(e);
         }
       } else if (!mLive.empty() && (p - mLive.back()).norm() >= 1.5) {
         mLive.push_back(p);
@@ -543,7 +544,7 @@ void StudioApp::mouseUp(MouseButton button, double x, double y) {
     try {
       tool().pointerUp(*this, Vec2(x, y));
     } catch (const std::exception& e) {
-      error(e.what());
+      refuse(e);
     }
     return;
   }
@@ -626,7 +627,7 @@ bool StudioApp::command(const std::string& name) {
   try {
     return runCommand(tool().commands(*this), name);
   } catch (const std::exception& e) {
-    error(e.what());
+    refuse(e);
   }
   return true;
 }
@@ -637,7 +638,10 @@ std::string StudioApp::statusLine() const {
   return tool().hint(*this);
 }
 
-void StudioApp::error(std::string text) { mError = std::move(text); }
+void StudioApp::error(std::string text) {
+  mError = std::move(text);
+  mErrorMark.reset();
+}
 
 void StudioApp::refuse(std::string text) {
   static const std::string kUnchanged = "\n\nNothing was changed.";
@@ -645,13 +649,12 @@ void StudioApp::refuse(std::string text) {
   error(std::move(text));
 }
 
-void StudioApp::refuse(const std::exception& e) {
-  mErrorMark.reset();
+void StudioApp::refuse(const std::exception& e, const std::string& context) {
+  refuse(context + e.what());
   if (const auto* err = dynamic_cast<const Error*>(&e); err && err->pixel()) {
     mErrorMark = Vec2((*err->pixel())[0], (*err->pixel())[1]);
     mErrorMarkView = mViewVersion;
   }
-  refuse(std::string(e.what()));
 }
 
 std::optional<Vec2> StudioApp::errorMark() const {

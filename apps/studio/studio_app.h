@@ -202,12 +202,12 @@ class StudioApp {
   std::string statusLine() const;
 
   // ------------------------------------------------------------------ messages
-  /// An error for the message box (the model is unchanged).
+  /// An error for the message box (the model is unchanged); clears the error mark.
   void error(std::string text);
   /// A refused request: the message box says why and that nothing was changed; an Error that
   /// names a screen place (Error::pixel: where a stroke crosses itself, where a contour leaves
   /// the surface) marks it on screen until the next stroke or view change (errorMark).
-  void refuse(const std::exception& e);
+  void refuse(const std::exception& e, const std::string& context = {});
   void refuse(std::string text);
   /// The place on screen the last refusal named, in framebuffer pixels, while it still applies.
   std::optional<Vec2> errorMark() const;

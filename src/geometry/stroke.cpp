@@ -67,54 +67,55 @@ std::vector<double> arcLengths(const std::vector<Vec2>& p) {
 
 double polygonArea(const std::vector<Vec2>& p) { return Stroke(p, true).signedArea(); }
 
-// One way to trim a drawn stroke: what is kept (closed later), what is cut off (as a polygon,
-// for its area) and how much stroke that is.
+// One way to trim a drawn stroke, found at the crossing x of segments i and j (or, for an
+// overlap, the head point i and the tail point j): kept later as a polygon only if it wins.
 struct TrimCandidate {
+  enum class Kind { KeepLoop, DropLoop, Overlap } kind = Kind::KeepLoop;
+  std::size_t i = 0, j = 0;
+  Vec2 x = Vec2::Zero();
   double trimmed = 0;  // length cut off, pixels
-  std::vector<Vec2> kept, cutOff;
 };
 
 std::vector<Vec2> pointRange(const std::vector<Vec2>& p, std::size_t from, std::size_t to) {
   return std::vector<Vec2>(p.begin() + std::ptrdiff_t(from), p.begin() + std::ptrdiff_t(to));
 }
 
-// Trims where the stroke crosses itself near its ends, each cutting off at most `budget`
-// pixels of stroke. A crossing x of segments i and j splits the stroke into A (up to x), B
-// (the loop from x back to x) and C (after x): an overshoot keeps B (A and C are the run-on
-// past the start); a hesitation at an end (B within the first or last `budget` pixels, where
-// the hand backed up and went on) keeps A, x, C.
-std::vector<TrimCandidate> crossingTrims(const std::vector<Vec2>& p, const std::vector<double>& arc, double budget) {
+// The kept stroke and the cut-off polygon of a candidate. A crossing splits the stroke into A
+// (up to x), B (the loop from x back to x) and C (after x).
+std::pair<std::vector<Vec2>, std::vector<Vec2>> trimParts(const std::vector<Vec2>& p, const TrimCandidate& t) {
+  const std::size_t n = p.size();
+  std::vector<Vec2> loopB{t.x}, aXc = pointRange(p, 0, t.i + 1);
+  if (t.kind == TrimCandidate::Kind::Overlap) {
+    std::vector<Vec2> cut = aXc;
+    const std::vector<Vec2> after = pointRange(p, t.j, n);
+    cut.insert(cut.end(), after.begin(), after.end());
+    return {pointRange(p, t.i, t.j), cut};
+  }
+  const std::vector<Vec2> inner = pointRange(p, t.i + 1, t.j + 1), after = pointRange(p, t.j + 1, n);
+  loopB.insert(loopB.end(), inner.begin(), inner.end());
+  aXc.push_back(t.x);
+  aXc.insert(aXc.end(), after.begin(), after.end());
+  return t.kind == TrimCandidate::Kind::KeepLoop ? std::make_pair(loopB, aXc) : std::make_pair(aXc, loopB);
+}
+
+// Trims where the stroke crosses itself near its ends: an overshoot keeps B, cutting off A and
+// C together at most `budget` pixels of stroke; a hesitation at an end (the hand backed up and
+// went on: a short B within `hesitation` pixels of the first or last point) keeps A, x, C.
+std::vector<TrimCandidate> crossingTrims(const std::vector<Vec2>& p, const std::vector<double>& arc, double budget, double hesitation) {
   std::vector<TrimCandidate> out;
   const std::size_t n = p.size();
   const double total = arc.back();
+  const double reach = std::max(budget, 2 * hesitation);
   for (std::size_t i = 0; i + 3 < n; ++i) {
-    if (arc[i] > budget && total - arc[i] > budget) continue;  // x must lie near an end
+    if (arc[i] > reach && total - arc[i + 1] > reach) continue;  // x must lie near an end
     for (std::size_t j = i + 2; j + 1 < n; ++j) {
       const auto x = segmentCrossing(p[i], p[i + 1], p[j], p[j + 1]);
       if (!x) continue;
       const double lenA = arc[i] + (*x - p[i]).norm(), lenC = (p[j + 1] - *x).norm() + total - arc[j + 1];
       const double lenB = total - lenA - lenC;
-      std::vector<Vec2> loopB{*x};
-      const std::vector<Vec2> inner = pointRange(p, i + 1, j + 1), after = pointRange(p, j + 1, n);
-      loopB.insert(loopB.end(), inner.begin(), inner.end());
-      if (lenA + lenC <= budget) {  // an overshoot: keep B
-        TrimCandidate t;
-        t.trimmed = lenA + lenC;
-        t.kept = loopB;
-        t.cutOff = pointRange(p, 0, i + 1);
-        t.cutOff.push_back(*x);
-        t.cutOff.insert(t.cutOff.end(), after.begin(), after.end());
-        out.push_back(std::move(t));
-      }
-      if (lenB + lenC <= budget || lenA + lenB <= budget) {  // a hesitation: drop B
-        TrimCandidate t;
-        t.trimmed = lenB;
-        t.kept = pointRange(p, 0, i + 1);
-        t.kept.push_back(*x);
-        t.kept.insert(t.kept.end(), after.begin(), after.end());
-        t.cutOff = std::move(loopB);
-        out.push_back(std::move(t));
-      }
+      if (lenA + lenC <= budget) out.push_back({TrimCandidate::Kind::KeepLoop, i, j, *x, lenA + lenC});
+      if (lenB <= hesitation && (lenB + lenC <= 2 * hesitation || lenA + lenB <= 2 * hesitation))
+        out.push_back({TrimCandidate::Kind::DropLoop, i, j, *x, lenB});
     }
   }
   return out;
@@ -132,52 +133,66 @@ std::optional<TrimCandidate> overlapTrim(const std::vector<Vec2>& p, const std::
     for (std::size_t j = n - 1; j > i + 2 && total - arc[j] + arc[i] <= budget; --j)
       if ((p[j] - p[i]).squaredNorm() < best) best = (p[j] - p[i]).squaredNorm(), bi = i, bj = j;
   if (bj == 0) return std::nullopt;
-  TrimCandidate t;
-  t.trimmed = arc[bi] + total - arc[bj];
-  t.kept = pointRange(p, bi, bj);
-  t.cutOff = pointRange(p, 0, bi + 1);
-  const std::vector<Vec2> after = pointRange(p, bj, n);
-  t.cutOff.insert(t.cutOff.end(), after.begin(), after.end());
-  return t;
+  return TrimCandidate{TrimCandidate::Kind::Overlap, bi, bj, p[bi], arc[bi] + total - arc[bj]};
 }
 
-// The least trim whose cut-off part is small beside what it keeps, or nullopt.
-std::optional<TrimCandidate> smallestTrim(const std::vector<Vec2>& p, double budget, const LoopOptions& options) {
+// The least trim whose cut-off part is small beside what it keeps and crosses nothing itself
+// (so its area is what it covers), as the kept stroke; nullopt when there is none.
+std::optional<std::vector<Vec2>> smallestTrim(const std::vector<Vec2>& p, double budget, const LoopOptions& options) {
   const std::vector<double> arc = arcLengths(p);
-  std::vector<TrimCandidate> candidates = crossingTrims(p, arc, budget);
-  if (auto t = overlapTrim(p, arc, budget, options.overlapFraction * arc.back())) candidates.push_back(std::move(*t));
+  const double hesitation = std::min(budget, options.maxHesitationFraction * arc.back());
+  std::vector<TrimCandidate> candidates = crossingTrims(p, arc, budget, hesitation);
+  if (auto t = overlapTrim(p, arc, budget, options.overlapFraction * arc.back())) candidates.push_back(*t);
   std::sort(candidates.begin(), candidates.end(), [](const TrimCandidate& a, const TrimCandidate& b) { return a.trimmed < b.trimmed; });
-  for (auto& t : candidates) {
-    const double area = std::abs(polygonArea(t.kept));
-    if (t.kept.size() >= 3 && area > 0 && std::abs(polygonArea(t.cutOff)) <= options.maxTrimAreaFraction * area) return std::move(t);
+  // Each test builds two polygons and checks one for crossings; a hand's trim is among the first.
+  if (candidates.size() > 16) candidates.resize(16);
+  for (const auto& t : candidates) {
+    auto [kept, cutOff] = trimParts(p, t);
+    const double area = std::abs(polygonArea(kept));
+    if (kept.size() < 3 || !(area > 0) || std::abs(polygonArea(cutOff)) > options.maxTrimAreaFraction * area) continue;
+    if (cutOff.size() > 3 && Stroke(cutOff, true).selfIntersects() && t.kind != TrimCandidate::Kind::Overlap) continue;
+    return std::move(kept);
   }
   return std::nullopt;
+}
+
+// The points without repeats in a row (a repeated point makes its neighbours' segments touch).
+std::vector<Vec2> withoutRepeats(const std::vector<Vec2>& p) {
+  std::vector<Vec2> out;
+  for (const Vec2& q : p)
+    if (out.empty() || q != out.back()) out.push_back(q);
+  while (out.size() > 1 && out.back() == out.front()) out.pop_back();
+  return out;
 }
 
 }  // namespace
 
 ClosedLoop closeLoop(const Stroke& drawn, const LoopOptions& options) {
   ClosedLoop out;
-  out.loop = Stroke(drawn.points(), true);
+  std::vector<Vec2> p = withoutRepeats(drawn.points());
+  out.loop = Stroke(p, true);
   out.crossing = out.loop.selfCrossing();
-  if (!out.crossing || drawn.size() < 4) return out;
+  if (!out.crossing || p.size() < 4) return out;
   // Trim the least that removes a crossing near the ends, again while the loop still crosses
   // itself (a hesitation, then an overshoot), within one budget for the whole stroke.
-  double budget = options.maxTrimFraction * Stroke(drawn.points()).length();
-  std::vector<Vec2> p = drawn.points();
+  double budget = options.maxTrimFraction * Stroke(p).length();
   for (int round = 0; round < 4 && budget > 0; ++round) {
-    std::optional<TrimCandidate> t = smallestTrim(p, budget, options);
-    if (!t) break;
-    budget -= t->trimmed;
-    p = std::move(t->kept);
-    if (!Stroke(p, true).selfIntersects()) {
-      out.loop = Stroke(std::move(p), true);
-      out.trimmed = true;
-      out.crossing.reset();
-      return out;
+    const std::vector<double> arc = arcLengths(p);
+    std::optional<std::vector<Vec2>> kept = smallestTrim(p, budget, options);
+    if (!kept) break;
+    budget -= arc.back() - Stroke(*kept).length();
+    p = std::move(*kept);
+    if (const auto x = Stroke(p, true).selfCrossing()) {
+      out.crossing = x;  // what is left crosses here: the place to show if nothing more can go
+      continue;
     }
+    out.loop = Stroke(std::move(p), true);
+    out.trimmed = true;
+    out.crossing.reset();
+    return out;
   }
-  return out;  // the drawn stroke, with its first crossing
+  out.loop = Stroke(withoutRepeats(drawn.points()), true);  // the stroke as drawn, with the crossing left
+  return out;
 }
 
 Stroke::Stroke(std::vector<Vec2> points, bool closed) : mPoints(std::move(points)), mClosed(closed) {}

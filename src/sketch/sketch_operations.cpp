@@ -73,11 +73,13 @@ void cutOp(Model& model, const Operation& op, const OperationContext&) {
   if (cutScreenRegion(visible, op.strokes[0], camera, side) == 0)
     throw Error(ErrorCode::InvalidStroke, "the cut stroke misses region '" + r.name + "': nothing lies on its " + (side > 0 ? "left" : "right"));
   // Apply the same cut to the stored volume, outside the hidden parts only (they come back
-  // whole on reactivation). `visible` is already the new active volume.
+  // whole on reactivation).
   const volume::ScalarGrid before = *r.volume;
   cutScreenRegion(*r.volume, op.strokes[0], camera, side);
   keepHiddenParts(r, before, *r.volume);
-  rebuild(r, p, &visible);
+  // Without hidden parts `visible` is the new active volume; with them, near the seam of the
+  // cut and a hidden part its values differ by under a voxel, so it is extracted again.
+  rebuild(r, p, r.deactivatedParts.empty() ? &visible : nullptr);
 }
 
 void deactivate(Model& model, const Operation& op, const OperationContext&) {

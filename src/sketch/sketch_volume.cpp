@@ -131,7 +131,7 @@ std::size_t cutScreenRegion(ScalarGrid& grid, const geometry::Stroke& stroke, co
 
 std::size_t keepHiddenParts(const model::Region& region, const ScalarGrid& before, ScalarGrid& edited) {
   if (region.deactivatedParts.empty()) return 0;
-  if (before.dims() != edited.dims() || before.transform().voxelSize != edited.transform().voxelSize)
+  if (before.dims() != edited.dims() || !(before.transform() == edited.transform()))
     throw Error(ErrorCode::InvalidArgument, "keepHiddenParts: the grids before and after the edit differ in layout");
   std::vector<ScreenSide> hidden;
   for (const auto& m : region.deactivatedParts) hidden.emplace_back(m.stroke, m.camera, m.side);

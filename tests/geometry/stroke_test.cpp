@@ -160,6 +160,56 @@ TEST(CloseLoop, AStrokeCrossingItselfInTheMiddleIsRefusedWithTheCrossing) {
   EXPECT_TRUE(twice.crossing.has_value());
 }
 
+TEST(CloseLoop, RepeatedPointsAreNoCrossing) {
+  // Every point twice (a script or a tablet that repeats samples): the same loop.
+  std::vector<Vec2> twice;
+  for (const Vec2& q : fixtures::handDrawnCircle(100, -10)) twice.insert(twice.end(), {q, q});
+  const ClosedLoop c = closeLoop(Stroke(twice));
+  EXPECT_FALSE(c.crossing.has_value());
+  EXPECT_FALSE(c.trimmed);
+  EXPECT_EQ(c.loop.size(), twice.size() / 2);
+}
+
+TEST(CloseLoop, KnotsAndSmallLobesAreRefusedAndTheRemainingCrossingIsNamed) {
+  // A circle with a knot drawn a quarter of the way along (a loop of radius 8 px around a point
+  // of the path, crossing it before and after): a real crossing, not a hesitation at an end.
+  auto withKnot = [](double overshoot, double atFraction) {
+    std::vector<Vec2> p;
+    const std::vector<Vec2> c = fixtures::handDrawnCircle(100, overshoot, 4.0);
+    const std::size_t at = std::size_t(atFraction * double(c.size()));
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      p.push_back(c[i]);
+      if (i == at) {
+        for (int k = 0; k <= 16; ++k) p.push_back(c[i] + 8 * Vec2(std::cos(2 * M_PI * (k + 0.5) / 16), std::sin(2 * M_PI * (k + 0.5) / 16)));
+        p.push_back(c[i]);
+      }
+    }
+    return std::make_pair(p, c[at]);
+  };
+  const auto [knotted, knotAt] = withKnot(-5, 0.25);
+  const ClosedLoop k = closeLoop(Stroke(knotted));
+  ASSERT_TRUE(k.crossing.has_value());
+  EXPECT_LT((*k.crossing - knotAt).norm(), 16.0);
+  // With an overshoot as well: the overshoot goes, and the knot is what is named.
+  const auto [both, knotAt2] = withKnot(40, 0.5);
+  const ClosedLoop b = closeLoop(Stroke(both));
+  ASSERT_TRUE(b.crossing.has_value());
+  EXPECT_LT((*b.crossing - knotAt2).norm(), 16.0);
+  // A figure eight with a small second lobe (radius 30 px beside 100, crossing the big loop
+  // near its start and back) is no overshoot.
+  std::vector<Vec2> lobes;
+  for (int i = 0; i <= 120; ++i) {
+    const double a = 2 * M_PI * i / 120;
+    lobes.emplace_back(200 - 100 * std::cos(a), 200 + 100 * std::sin(a));  // from (100, 200) round
+  }
+  for (int i = 0; i <= 40; ++i) {
+    const double a = 2 * M_PI * i / 40;
+    lobes.emplace_back(75 + 30 * std::cos(a), 200 - 30 * std::sin(a));  // from (105, 200) out and back in
+  }
+  lobes.emplace_back(112, 204);
+  EXPECT_TRUE(closeLoop(Stroke(lobes)).crossing.has_value());
+}
+
 TEST(CloseLoop, TheCrossingIsNamedInTheError) {
   try {
     requireNoSelfCrossing(Stroke(fixtures::figureEight(80), true), "contour 1");

@@ -58,7 +58,17 @@ TEST_F(SketchToolTest, CirclesDrawnPastTheirStartCreateAndAFigureEightIsMarkedWh
   ASSERT_TRUE(app.errorMark().has_value());
   EXPECT_LT((*app.errorMark() - Vec2(320, 200)).norm(), 3.0);
   EXPECT_EQ(app.model().find("body"), std::nullopt);
+  // A refusal that names no place takes the mark away.
+  app.clearError();
+  app.cancel();
+  app.command("create");
+  EXPECT_FALSE(app.errorMessage().empty());
+  EXPECT_FALSE(app.errorMark().has_value());
   // The mark goes with the next stroke.
+  app.clearError();
+  drawStroke(app, fixtures::figureEight(90, 320, 200));
+  app.command("create");
+  ASSERT_TRUE(app.errorMark().has_value());
   app.clearError();
   drawStroke(app, circlePoints(320, 200, 100));
   EXPECT_FALSE(app.errorMark().has_value());

@@ -61,8 +61,8 @@ class Stroke {
   Stroke smoothed(int iterations = 1) const;
   /// Whether the ends are close enough to treat the stroke as closed (see StrokeOptions).
   bool looksClosed(const StrokeOptions& options = {}) const;
-  /// Whether any two non-adjacent segments cross or touch (O(n^2), fine for strokes of a few
-  /// hundred points; robust orientation tests).
+  /// Whether any two non-adjacent segments cross or touch (O(n^2) robust orientation tests:
+  /// about 10 ms for 2000 points).
   bool selfIntersects() const { return selfCrossing().has_value(); }
   /// A point where two non-adjacent segments cross or touch (the first pair in stroke order),
   /// or nullopt when none do.
@@ -81,9 +81,13 @@ struct LoopOptions {
   /// The part trimmed off (before the loop's start and past its end together) is at most this
   /// fraction of the stroke's length.
   double maxTrimFraction = 0.3;
-  /// ...and encloses at most this fraction of the loop's area: a figure eight's second lobe is
-  /// no overshoot.
-  double maxTrimAreaFraction = 0.1;
+  /// ...and encloses at most this fraction of the loop's area, without crossing itself: a
+  /// figure eight's second lobe is no overshoot.
+  double maxTrimAreaFraction = 0.03;
+  /// A hesitation (the hand backing up at an end and going on: a small loop there) is cut off
+  /// when it is at most this fraction of the stroke's length and lies within twice that of the
+  /// stroke's first or last point; a knot further in is a real crossing.
+  double maxHesitationFraction = 0.06;
   /// Ends that run back over each other without crossing are joined where they come within
   /// this fraction of the stroke's length.
   double overlapFraction = 0.05;
@@ -92,18 +96,20 @@ struct LoopOptions {
 /// A closed stroke as closeLoop reads it.
 struct ClosedLoop {
   Stroke loop;                   ///< closed; the drawn stroke itself unless trimmed
-  bool trimmed = false;          ///< an overshoot past the start was cut off
+  bool trimmed = false;          ///< an overshoot past the start (or a hesitation at an end) was cut off
   std::optional<Vec2> crossing;  ///< where the loop still crosses itself, in pixels; set only
                                  ///< when it does (the loop is then no contour)
 };
 
 /// The loop a hand means by a closed stroke (owada2003's contours, the section's dividing
-/// loops). A stroke that does not cross itself as a closed polygon is kept as it is (a gap
-/// between its ends closes with a straight segment). One that does is trimmed where its tail
-/// crosses its head (or runs back over it, LoopOptions::overlapFraction), when what is cut off
-/// is small (LoopOptions) and what is left crosses nothing; of several such places, the one
-/// that cuts off least. Otherwise `crossing` names where the stroke crosses itself. Does not
-/// throw; validate the stroke first.
+/// loops). Repeated points in a row are dropped. A stroke that does not cross itself as a
+/// closed polygon is kept as it is (a gap between its ends closes with a straight segment).
+/// One that does is trimmed where its tail crosses its head (or runs back over it,
+/// LoopOptions::overlapFraction), and where a hesitation at an end crosses itself, when what
+/// is cut off is small (LoopOptions) and what is left crosses nothing; of several such places,
+/// the one that cuts off least first. Otherwise `crossing` names where what is left crosses
+/// itself. About n^2 robust orientation tests for n points, a few times over (a 2000-point
+/// stroke: tens of milliseconds). Does not throw; validate the stroke first.
 ClosedLoop closeLoop(const Stroke& drawn, const LoopOptions& options = {});
 
 /// Throws Error(InvalidStroke) "<what> crosses itself at pixel (x, y)" with the pixel attached
