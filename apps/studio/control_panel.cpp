@@ -20,13 +20,21 @@ struct Draw {
 
   void operator()(const ToolControl::Text&) const { ImGui::TextUnformatted(label); }
   void operator()(const ToolControl::Separator&) const { ImGui::Separator(); }
+  // The label on its own line above a full-width widget: the toolbar is too narrow for a label
+  // beside a slider or a list (it was cut off).
+  const char* labelAbove() const {
+    if (c.label.empty()) return "##value";
+    ImGui::TextUnformatted(label);
+    ImGui::SetNextItemWidth(-1);
+    return "##value";
+  }
   void operator()(const ToolControl::IntSlider& s) const {
     int v = s.get();
-    if (ImGui::SliderInt(label, &v, s.min, s.max, s.format.c_str())) s.set(v);
+    if (ImGui::SliderInt(labelAbove(), &v, s.min, s.max, s.format.c_str())) s.set(v);
   }
   void operator()(const ToolControl::FloatSlider& s) const {
     float v = s.get();
-    if (ImGui::SliderFloat(label, &v, s.min, s.max, s.format.c_str())) s.set(v);
+    if (ImGui::SliderFloat(labelAbove(), &v, s.min, s.max, s.format.c_str())) s.set(v);
   }
   void operator()(const ToolControl::Checkbox& b) const {
     bool v = b.get();
@@ -41,7 +49,7 @@ struct Draw {
       *out = (*static_cast<const std::vector<std::string>*>(data))[std::size_t(i)].c_str();
       return true;
     };
-    if (ImGui::Combo(label, &v, item, const_cast<std::vector<std::string>*>(&ch.options), int(ch.options.size()))) ch.set(v);
+    if (ImGui::Combo(labelAbove(), &v, item, const_cast<std::vector<std::string>*>(&ch.options), int(ch.options.size()))) ch.set(v);
   }
   void operator()(const ToolControl::ColorEdit& e) const {
     const Color c0 = e.get();
