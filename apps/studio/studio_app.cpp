@@ -53,9 +53,9 @@ StudioApp::StudioApp(StudioOptions options, StudioSettings settings) : mOptions(
   mHistory = std::make_unique<model::History>();
   mCamera.width = std::max(1, mOptions.viewWidth);
   mCamera.height = std::max(1, mOptions.viewHeight);
-  mCamera.eye = Vec3(0, 0, 6);
   mTools = makeTools();
   for (auto& t : mTools) t->settingsChanged(*this);
+  resetView();  // the starting view
   loadRecent();
   mRecoveryOffered = fs::exists(recoveryPath(), ec);
   tool().activated(*this);
@@ -445,7 +445,7 @@ void StudioApp::showPreset(ViewPreset preset) {
 
 void StudioApp::resetView() {
   mAnimation.stop();
-  geometry::Camera c;
+  geometry::Camera c;  // the starting view: from +z, 6 units out, +y up
   c.width = mCamera.width;
   c.height = mCamera.height;
   c.eye = Vec3(0, 0, 6);

@@ -18,32 +18,29 @@ namespace fs = std::filesystem;
 namespace {
 
 // The standard views on the keypad, as in Blender: 1 front, 3 right, 7 top (Ctrl: the
-// opposite side), 9 iso.
+// opposite side), 9 iso. One table for the View menu and the keys.
 struct PresetKey {
   ViewPreset preset;
   const char* label;
-  const char* key;
+  const char* keyName;
+  int key;
+  bool ctrl;
 };
 const std::vector<PresetKey>& viewPresetKeys() {
   static const std::vector<PresetKey> keys = {
-      {ViewPreset::Front, "Front", "Numpad 1"},       {ViewPreset::Back, "Back", "Ctrl+Numpad 1"},
-      {ViewPreset::Right, "Right", "Numpad 3"},       {ViewPreset::Left, "Left", "Ctrl+Numpad 3"},
-      {ViewPreset::Top, "Top", "Numpad 7"},           {ViewPreset::Bottom, "Bottom", "Ctrl+Numpad 7"},
-      {ViewPreset::Iso, "Iso (front, right, top)", "Numpad 9"},
+      {ViewPreset::Front, "Front", "Numpad 1", GLFW_KEY_KP_1, false}, {ViewPreset::Back, "Back", "Ctrl+Numpad 1", GLFW_KEY_KP_1, true},
+      {ViewPreset::Right, "Right", "Numpad 3", GLFW_KEY_KP_3, false}, {ViewPreset::Left, "Left", "Ctrl+Numpad 3", GLFW_KEY_KP_3, true},
+      {ViewPreset::Top, "Top", "Numpad 7", GLFW_KEY_KP_7, false},     {ViewPreset::Bottom, "Bottom", "Ctrl+Numpad 7", GLFW_KEY_KP_7, true},
+      {ViewPreset::Iso, "Iso (front, right, top)", "Numpad 9", GLFW_KEY_KP_9, false},
   };
   return keys;
 }
 
 std::optional<ViewPreset> keypadPreset(int key, bool ctrl) {
-  switch (key) {
-    case GLFW_KEY_KP_1: return ctrl ? ViewPreset::Back : ViewPreset::Front;
-    case GLFW_KEY_KP_3: return ctrl ? ViewPreset::Left : ViewPreset::Right;
-    case GLFW_KEY_KP_7: return ctrl ? ViewPreset::Bottom : ViewPreset::Top;
-    case GLFW_KEY_KP_9: return ViewPreset::Iso;
-    default: return std::nullopt;
-  }
+  for (const PresetKey& k : viewPresetKeys())
+    if (k.key == key && (k.ctrl == ctrl || k.preset == ViewPreset::Iso)) return k.preset;
+  return std::nullopt;
 }
-
 
 ImU32 toU32(const Color& c) { return ImGui::ColorConvertFloat4ToU32(ImVec4(c.r, c.g, c.b, c.a)); }
 
@@ -125,8 +122,8 @@ void menuBar(StudioApp& app, UiState& ui) {
     if (ImGui::MenuItem("Frame the model", "F")) app.frame();
     if (ImGui::MenuItem("Reset the view", "Home")) app.resetView();
     if (ImGui::BeginMenu("Look from")) {
-      for (const auto& [preset, label, key] : viewPresetKeys())
-        if (ImGui::MenuItem(label, key)) app.showPreset(preset);
+      for (const PresetKey& k : viewPresetKeys())
+        if (ImGui::MenuItem(k.label, k.keyName)) app.showPreset(k.preset);
       ImGui::EndMenu();
     }
     bool trackball = app.orbitMode == OrbitMode::Trackball;

@@ -169,18 +169,20 @@ std::vector<Vec2> withoutRepeats(const std::vector<Vec2>& p) {
 
 ClosedLoop closeLoop(const Stroke& drawn, const LoopOptions& options) {
   ClosedLoop out;
-  std::vector<Vec2> p = withoutRepeats(drawn.points());
-  out.loop = Stroke(p, true);
+  out.loop = Stroke(withoutRepeats(drawn.points()), true);
   out.crossing = out.loop.selfCrossing();
-  if (!out.crossing || p.size() < 4) return out;
+  if (!out.crossing || out.loop.size() < 4) return out;
   // Trim the least that removes a crossing near the ends, again while the loop still crosses
   // itself (a hesitation, then an overshoot), within one budget for the whole stroke.
-  double budget = options.maxTrimFraction * Stroke(p).length();
+  std::vector<Vec2> p = out.loop.points();
+  double length = Stroke(p).length();
+  double budget = options.maxTrimFraction * length;
   for (int round = 0; round < 4 && budget > 0; ++round) {
-    const std::vector<double> arc = arcLengths(p);
     std::optional<std::vector<Vec2>> kept = smallestTrim(p, budget, options);
     if (!kept) break;
-    budget -= arc.back() - Stroke(*kept).length();
+    const double keptLength = Stroke(*kept).length();
+    budget -= length - keptLength;
+    length = keptLength;
     p = std::move(*kept);
     if (const auto x = Stroke(p, true).selfCrossing()) {
       out.crossing = x;  // what is left crosses here: the place to show if nothing more can go
@@ -191,8 +193,7 @@ ClosedLoop closeLoop(const Stroke& drawn, const LoopOptions& options) {
     out.crossing.reset();
     return out;
   }
-  out.loop = Stroke(withoutRepeats(drawn.points()), true);  // the stroke as drawn, with the crossing left
-  return out;
+  return out;  // the stroke as drawn (repeats dropped), with the crossing left
 }
 
 Stroke::Stroke(std::vector<Vec2> points, bool closed) : mPoints(std::move(points)), mClosed(closed) {}

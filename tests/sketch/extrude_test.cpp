@@ -49,6 +49,16 @@ Stroke uStroke(const Vec2& a, const Vec2& b, double depthPx, int n = 40) {
   return Stroke(p);
 }
 
+// Deactivates the left half of the ball: a vertical line through the center with a corner
+// turning left at its top. Returns the camera facing the exposed face (x = 0).
+geometry::Camera deactivateLeftHalf(History& h) {
+  std::vector<Vec2> pts;
+  for (int y = 390; y >= 40; y -= 10) pts.emplace_back(200, y);
+  for (int x = 190; x >= 150; x -= 10) pts.emplace_back(x, 40);
+  h.apply(Operation{"deactivate", {Stroke(pts)}, frontCamera(), {}});
+  return sketch::cameraFacingCut(frontCamera(), Stroke({pts.front(), Vec2(200, 40)}), 1);
+}
+
 }  // namespace
 
 TEST(Extrude, ContourProjectsOntoTheSurfaceAndRotationShowsItEdgeOn) {
@@ -103,14 +113,8 @@ TEST(Extrude, InwardStrokeThroughTheSolidMakesAHole) {
 
 TEST(Extrude, LoopExtrusionOnAnExposedFaceMakesAHollowObject) {
   History h = ball();
-  // Deactivate the left half: a vertical line through the center with a corner turning left.
-  std::vector<Vec2> pts;
-  for (int y = 390; y >= 40; y -= 10) pts.emplace_back(200, y);
-  for (int x = 190; x >= 150; x -= 10) pts.emplace_back(x, 40);
-  const Stroke line(pts);
-  h.apply(Operation{"deactivate", {line}, frontCamera(), {}});
   // Look at the exposed face, draw a contour on it, then a loop around its edge-on view.
-  const geometry::Camera faceCam = sketch::cameraFacingCut(frontCamera(), Stroke({pts.front(), Vec2(200, 40)}), 1);
+  const geometry::Camera faceCam = deactivateLeftHalf(h);
   auto contour = sketch::projectOntoSurface(sketch::activeVolume(h.model().region("body")), circleStroke(40), faceCam);
   EXPECT_GT(std::abs(contour.normal.x()), 0.95);  // on the flat face x = 0
   const geometry::Camera loopCam = sketch::cameraForExtrusion(faceCam, contour);
@@ -141,13 +145,9 @@ TEST(Extrude, ADentInAnExposedFaceLeavesTheDeactivatedPartWhole) {
   // the hidden half (5% of its volume). It works as on an outer face: the hidden half stays.
   History h = ball();
   const double whole = volumeOf(h);
-  std::vector<Vec2> pts;
-  for (int y = 390; y >= 40; y -= 10) pts.emplace_back(200, y);
-  for (int x = 190; x >= 150; x -= 10) pts.emplace_back(x, 40);
-  h.apply(Operation{"deactivate", {Stroke(pts)}, frontCamera(), {}});
+  const geometry::Camera faceCam = deactivateLeftHalf(h);
   const double activeBefore = volumeOf(h);
   const double hiddenBefore = whole - activeBefore;
-  const geometry::Camera faceCam = sketch::cameraFacingCut(frontCamera(), Stroke({pts.front(), Vec2(200, 40)}), 1);
   auto contour = sketch::projectOntoSurface(sketch::activeVolume(h.model().region("body")), circleStroke(40), faceCam);
   const geometry::Camera dentCam = sketch::cameraForExtrusion(faceCam, contour);
   auto [a, b] = sketch::contourEnds(dentCam, contour);
@@ -169,10 +169,7 @@ TEST(Extrude, ACutWhilePartsAreDeactivatedCutsOnlyTheActivePart) {
   const double whole = volumeOf(h);
   // Deactivate the left half, then cut away the top of what is left (a stroke across, right to
   // left: its left is the top of the screen).
-  std::vector<Vec2> pts;
-  for (int y = 390; y >= 40; y -= 10) pts.emplace_back(200, y);
-  for (int x = 190; x >= 150; x -= 10) pts.emplace_back(x, 40);
-  h.apply(Operation{"deactivate", {Stroke(pts)}, frontCamera(), {}});
+  deactivateLeftHalf(h);
   const double activeBefore = volumeOf(h);
   h.apply(Operation{"cut", {Stroke({Vec2(390, 180), Vec2(10, 180)})}, frontCamera(), {}});
   const double activeAfter = volumeOf(h);
