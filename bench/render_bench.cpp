@@ -1,6 +1,6 @@
 // Studio's frame: the renderer drawing a sketched model (a blob Created at 256^3, the volume
 // filled) at 1280 x 800 through a headless EGL context, as Studio's window draws it (toon
-// shading, silhouettes, one sample per pixel). On a machine without a GPU this is Mesa's
+// shading, silhouettes, hidden lines, one sample per pixel). On a machine without a GPU this is Mesa's
 // llvmpipe, the renderer Studio's tests run on.
 
 #include <benchmark/benchmark.h>
@@ -61,6 +61,8 @@ static void BM_Studio_Frame(benchmark::State& state) {
   options.toon = true;
   options.supersample = int(state.range(1));
   options.silhouettes = state.range(2) != 0;
+  options.hiddenLines = state.range(3) != 0;       // Studio's default: on
+  if (state.range(4) != 0) options.xray = 0.4f;  // Studio's X-ray (Alt+Z)
   for (auto _ : state) {
     s->renderer->setModel(s->model);  // Studio calls it every frame; unchanged surfaces are not re-sent
     s->renderer->draw(s->camera, options, s->fbo);
@@ -68,7 +70,15 @@ static void BM_Studio_Frame(benchmark::State& state) {
   }
   state.counters["triangles"] = double(s->model.triangleCount());
 }
-BENCHMARK(BM_Studio_Frame)->Args({256, 1, 1})->Args({256, 2, 1})->Args({256, 1, 0})->Args({32, 1, 1})->Unit(benchmark::kMillisecond)->Iterations(20)->Repetitions(3)->ReportAggregatesOnly(true);
+// Args: resolution, supersample, silhouettes, hidden lines, X-ray. Studio draws {256, 1, 1, 1, 0}.
+BENCHMARK(BM_Studio_Frame)
+    ->Args({256, 1, 1, 1, 0})
+    ->Args({256, 1, 1, 0, 0})
+    ->Args({256, 1, 1, 1, 1})
+    ->Args({256, 2, 1, 1, 0})
+    ->Args({256, 1, 0, 0, 0})
+    ->Args({32, 1, 1, 1, 0})
+    ->Unit(benchmark::kMillisecond)->Iterations(20)->Repetitions(3)->ReportAggregatesOnly(true);
 
 // 100,000 color particles in a ball (half dabs, half five-point strokes: 300k sample points),
 // drawn at 960 x 720 with 2x supersampling as `cutaway render` does: 0 none, 1 billboards,

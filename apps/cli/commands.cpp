@@ -386,6 +386,8 @@ int runRender(const RenderArgs& args) {
   render::RenderOptions opt;
   opt.toon = args.toon;
   opt.silhouettes = !args.noLines;
+  opt.hiddenLines = !args.noHiddenLines && (args.hiddenLines || args.toon);
+  if (args.xray) opt.xray = 0.4f;
   opt.particles = particles;
   io::Image img = render::renderHeadless(l.model, cam, opt);
   io::savePng(out, img);

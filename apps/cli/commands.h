@@ -28,6 +28,9 @@ struct RenderArgs {
   std::string size = "960x720";
   bool toon = false;
   bool noLines = false;
+  bool hiddenLines = false;    ///< broken hidden silhouettes (on with --toon unless noHiddenLines)
+  bool noHiddenLines = false;
+  bool xray = false;
   bool orthographic = false;
   std::string particles = "none";  ///< none, billboards or meshes
 };

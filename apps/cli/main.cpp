@@ -41,6 +41,9 @@ int main(int argc, char** argv) {
   renderCmd->add_option("--size", render.size, "image size WxH in pixels")->capture_default_str();
   renderCmd->add_flag("--toon", render.toon, "banded toon shading");
   renderCmd->add_flag("--no-lines", render.noLines, "no silhouette lines");
+  renderCmd->add_flag("--hidden-lines", render.hiddenLines, "silhouettes of hidden surfaces (cavities, tunnels, inner structures) as broken lines (on with --toon)");
+  renderCmd->add_flag("--no-hidden-lines", render.noHiddenLines, "no broken hidden silhouettes, also with --toon");
+  renderCmd->add_flag("--xray", render.xray, "X-ray: surfaces half transparent, so cavities and inner structures show");
   renderCmd->add_flag("--ortho", render.orthographic, "orthographic projection");
   renderCmd->add_option("--particles", render.particles, "draw painted regions' color particles: none|billboards|meshes")->capture_default_str();
 

@@ -276,6 +276,8 @@ int main(int argc, char** argv) {
         render::RenderOptions ro;
         ro.toon = app.toon;
         ro.silhouettes = app.silhouettes;
+        ro.hiddenLines = app.hiddenLines && !app.interacting();
+        if (app.xray) ro.xray = 0.4f;
         ro.particles = render::ParticleDisplay(app.particles);
         ro.supersample = 1;  // interactive: one sample per pixel keeps llvmpipe fluid
         renderer.draw(app.camera(), ro, 0);

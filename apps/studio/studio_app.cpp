@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cutaway/error.h"
+#include "cutaway/geometry/mesh_topology.h"
 #include "cutaway/io/atomic_file.h"
 #include "cutaway/model/model_export.h"
 
@@ -94,6 +95,7 @@ bool StudioApp::apply(model::Operation op, nlohmann::json* report) {
     return false;
   }
   afterChange();
+  if (std::string inside = insideChanges(); !inside.empty()) note(std::move(inside));
   return true;
 }
 
@@ -142,9 +144,48 @@ void StudioApp::afterChange(bool documentReplaced) {
   mErrorMark.reset();
   touchDisplay();
   ++mDocumentVersion;
-  if (documentReplaced)
+  if (documentReplaced) {
     for (auto& t : mTools) t->documentChanged(*this);
+    insideChanges();  // the new baseline: undo and open say what they did themselves
+  }
   writeRecovery();
+}
+
+std::string StudioApp::insideChanges() {
+  std::vector<Cavities> now;
+  std::string said;
+  for (const auto& r : model().regions()) {
+    if (!r.surface || r.surface->empty()) continue;
+    auto seen = std::find_if(mCavities.begin(), mCavities.end(), [&](const Cavities& c) { return c.surface == r.surface; });
+    if (seen != mCavities.end()) {
+      now.push_back(*seen);
+      now.back().region = r.name;
+      continue;
+    }
+    Cavities c{r.name, r.surface};
+    for (const double v : geometry::componentVolumes(*r.surface))
+      if (v < 0) {
+        ++c.count;
+        c.volume -= v;
+      }
+    now.push_back(c);
+    const auto before = std::find_if(mCavities.begin(), mCavities.end(), [&](const Cavities& b) { return b.region == r.name; });
+    const std::size_t countBefore = before == mCavities.end() ? 0 : before->count;
+    const double volumeBefore = before == mCavities.end() ? 0 : before->volume;
+    if (c.count > countBefore || c.volume > volumeBefore * 1.001 + 1e-9) {
+      char text[200];
+      if (c.count > countBefore)
+        std::snprintf(text, sizeof text, "%sInside %s: %s closed %s of %.3g volume units", said.empty() ? "" : "; ", r.name.c_str(),
+                      c.count - countBefore == 1 ? "a" : std::to_string(c.count - countBefore).c_str(), c.count - countBefore == 1 ? "cavity" : "cavities",
+                      c.volume - volumeBefore);
+      else
+        std::snprintf(text, sizeof text, "%sInside %s: the closed cavities grew by %.3g volume units", said.empty() ? "" : "; ", r.name.c_str(),
+                      c.volume - volumeBefore);
+      said += text;
+    }
+  }
+  mCavities = std::move(now);
+  return said.empty() || xray ? said : said + " (X-ray, Alt+Z, shows it)";
 }
 
 void StudioApp::writeRecovery() {
@@ -398,6 +439,7 @@ void StudioApp::applyInBackground(std::string label, model::Operation op, std::f
       if (mDocumentVersion != version) return note("The document changed while the operation ran: nothing was changed");
       mHistory = std::make_unique<model::History>(std::move(*copy));
       afterChange();
+      if (std::string inside = insideChanges(); !inside.empty()) note(std::move(inside));
       if (done) done(*report);
     };
   });
@@ -608,6 +650,11 @@ CommandTable StudioApp::appCommands() {
       {"help", "Shortcuts", "F1", "Show or hide the shortcuts", true, [this] { showHelp = !showHelp; }},
       {"toon", "Toon shading", "T", "Toon shading on or off", true, [this] { toon = !toon; }},
       {"lines", "Silhouettes", "L", "Silhouettes on or off", true, [this] { silhouettes = !silhouettes; }},
+      {"hidden_lines", "Hidden lines", "", "Silhouettes of hidden surfaces as broken lines, on or off", true, [this] { hiddenLines = !hiddenLines; }},
+      {"xray", "X-ray", "Alt+Z", "See through the surfaces: cavities and inner structures show", true, [this] {
+         xray = !xray;
+         note(xray ? "X-ray on: the surfaces are half transparent (Alt+Z turns it off)" : "X-ray off");
+       }},
       {"particles", "Particles", "", "Draw the painted color particles: off, billboards, capsules (in turn)", true, [this] {
          particles = (particles + 1) % 3;
          note(std::string("Particles: ") + (particles == 0 ? "off (cut faces show them)" : particles == 1 ? "billboards" : "capsules"));

@@ -166,6 +166,9 @@ class StudioApp {
   /// The automatic rotation: animates the view to `to` over `seconds` (eased).
   void animateTo(const geometry::Camera& to, double seconds = 0.5);
   bool animating() const { return mAnimation.active(); }
+  /// Whether a button is held or the view is animating: the window skips the hidden lines'
+  /// passes then (they double a frame on a software renderer), so strokes and drags stay fluid.
+  bool interacting() const { return mDragButton.has_value() || mAnimation.active(); }
   /// The final camera of an animation in progress, or the current camera.
   const geometry::Camera& settledCamera() const { return mAnimation.active() ? mAnimation.destination() : mCamera; }
   /// Advances the animation and finished jobs; `now` in seconds (any monotonic clock).
@@ -191,7 +194,7 @@ class StudioApp {
   std::size_t toolIndex() const { return mToolIndex; }
   void setTool(std::size_t index);
   /// Studio's own commands: "new", "undo", "redo", "frame", "save", "help", "toon", "lines",
-  /// "particles" (cycles the particle display), "quit".
+  /// "hidden_lines", "xray", "particles" (cycles the particle display), "quit".
   CommandTable appCommands();
   /// One of appCommands() by name, for a tool to show in its toolbar; throws for an unknown one.
   Command appCommand(const std::string& name);
@@ -223,6 +226,10 @@ class StudioApp {
   /// Display settings the UI edits.
   bool toon = true;
   bool silhouettes = true;
+  /// Hidden silhouettes (cavities, tunnels, inner structures) as broken lines (owada2003's look).
+  bool hiddenLines = true;
+  /// The X-ray view (Alt+Z): surfaces half transparent, so what lies inside shows.
+  bool xray = false;
   bool showHelp = false;
   /// How painted color particles are drawn: 0 not at all (the solid texture shows them on cut
   /// faces), 1 as soft billboards, 2 as small shaded capsules (render::ParticleDisplay).
@@ -230,6 +237,9 @@ class StudioApp {
 
  private:
   void afterChange(bool documentReplaced = false);
+  /// What the last change made inside the regions that the opaque view does not show (a
+  /// cavity), as a note: "" when nothing. Updates mShells to the model.
+  std::string insideChanges();
   void writeRecovery();
   void addRecent(const std::filesystem::path& path);
   void loadRecent();
@@ -265,6 +275,14 @@ class StudioApp {
   std::vector<std::unique_ptr<Tool>> mTools;
   std::size_t mToolIndex = 0;
   std::string mError, mNote;
+  // Each region's closed cavities as last seen (insideChanges), by its surface.
+  struct Cavities {
+    std::string region;
+    std::shared_ptr<const geometry::Mesh> surface;
+    std::size_t count = 0;
+    double volume = 0;  // in all
+  };
+  std::vector<Cavities> mCavities;
   std::optional<Vec2> mErrorMark;    // where the last refusal pointed (errorMark)
   std::uint64_t mErrorMarkView = 0;  // the view it was seen in
 };

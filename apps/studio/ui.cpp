@@ -2,6 +2,7 @@
 
 #include <GLFW/glfw3.h>
 #include <imgui.h>
+#include <imgui_internal.h>  // ClosePopupsExceptModals, GetTopMostPopupModal (1.86 has no public call)
 
 #include <cmath>
 #include <cstdio>
@@ -130,6 +131,8 @@ void menuBar(StudioApp& app, UiState& ui) {
     if (ImGui::MenuItem("Trackball rotation (may roll)", nullptr, &trackball)) app.orbitMode = trackball ? OrbitMode::Trackball : OrbitMode::Turntable;
     ImGui::MenuItem("Toon shading", "T", &app.toon);
     ImGui::MenuItem("Silhouettes", "L", &app.silhouettes);
+    ImGui::MenuItem("Hidden lines (broken)", nullptr, &app.hiddenLines, app.silhouettes);
+    if (ImGui::MenuItem("X-ray", "Alt+Z", app.xray)) app.command("xray");
     if (ImGui::BeginMenu("Particles")) {
       const char* names[] = {"Off (cut faces show them)", "Billboards", "Capsules"};
       for (int i = 0; i < 3; ++i)
@@ -460,6 +463,7 @@ const std::vector<std::pair<const char*, const char*>>& shortcutList() {
       {"F", "frame the model"},
       {"Numpad 1 / 3 / 7 / 9, Home", "front / right / top / iso view (Ctrl: back / left / bottom); reset the view"},
       {"T / L", "toon shading / silhouettes on or off"},
+      {"Alt+Z", "X-ray: see through the surfaces (cavities, inner structures)"},
       {"Ctrl+Z, Ctrl+Shift+Z", "undo, redo (Ctrl+Y too)"},
       {"Ctrl+N / Ctrl+O", "new document / open (documents and meshes; or drop files on the window)"},
       {"Ctrl+S / Ctrl+Shift+S", "save / save as"},
@@ -472,7 +476,7 @@ const std::vector<std::pair<const char*, const char*>>& shortcutList() {
 }
 
 bool handleKey(StudioApp& app, UiState& ui, int key, int mods) {
-  const bool ctrl = mods & GLFW_MOD_CONTROL, shift = mods & GLFW_MOD_SHIFT;
+  const bool ctrl = mods & GLFW_MOD_CONTROL, shift = mods & GLFW_MOD_SHIFT, alt = mods & GLFW_MOD_ALT;
   // Answers to the open dialogs first.
   if (!app.errorMessage().empty()) {
     if (key == GLFW_KEY_ENTER || key == GLFW_KEY_ESCAPE || key == GLFW_KEY_KP_ENTER) app.clearError();
@@ -491,9 +495,14 @@ bool handleKey(StudioApp& app, UiState& ui, int key, int mods) {
   // Text fields and the other dialogs keep their keys.
   // (io.WantTextInput alone lags a frame behind a dialog that just closed.)
   const bool typing = fileDialogOpen() || (ImGui::GetIO().WantTextInput && ImGui::IsAnyItemActive());
-  if (typing || ImGui::IsPopupOpen(nullptr, ImGuiPopupFlags_AnyPopupId)) {
+  if (typing || ImGui::GetTopMostPopupModal()) {
     if (app.settings().trace) std::fprintf(stderr, "key %d left to the dialog or text field\n", key);
     return false;
+  }
+  // An open menu closes on any key; Esc only closes it, other shortcuts go on to work.
+  if (ImGui::IsPopupOpen(nullptr, ImGuiPopupFlags_AnyPopupId)) {
+    ui.closeMenus = true;
+    if (key == GLFW_KEY_ESCAPE) return true;
   }
   if (const auto preset = keypadPreset(key, ctrl)) {
     app.showPreset(*preset);
@@ -501,6 +510,10 @@ bool handleKey(StudioApp& app, UiState& ui, int key, int mods) {
   }
   if (key == GLFW_KEY_HOME) {
     app.resetView();
+    return true;
+  }
+  if (alt && key == GLFW_KEY_Z) {
+    app.command("xray");
     return true;
   }
   if (ctrl) {
@@ -541,6 +554,10 @@ bool handleKey(StudioApp& app, UiState& ui, int key, int mods) {
 }
 
 void drawUi(StudioApp& app, UiState& ui) {
+  if (ui.closeMenus) {
+    ImGui::ClosePopupsExceptModals();
+    ui.closeMenus = false;
+  }
   menuBar(app, ui);
   toolbar(app);
   historyPanel(app, regionsPanel(app));

@@ -15,6 +15,7 @@ struct UiState {
   std::optional<std::filesystem::path> screenshot;
   double frameMs = 0;  ///< last frame time, shown on the status line
   std::size_t triangles = 0;
+  bool closeMenus = false;  ///< a key closed the open menu; drawUi closes it in the next frame
 };
 
 /// Builds this frame's interface (between ImGui::NewFrame and ImGui::Render).

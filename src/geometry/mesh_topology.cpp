@@ -174,6 +174,17 @@ double signedVolume(const Mesh& mesh) {
   return v / 6.0;
 }
 
+std::vector<double> componentVolumes(const Mesh& mesh) {
+  std::size_t count = 0;
+  const std::vector<std::uint32_t> component = triangleComponents(mesh, &count);
+  std::vector<double> volumes(count, 0.0);
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const auto& tri = mesh.triangles[t];
+    volumes[component[t]] += mesh.positions[tri[0]].dot(mesh.positions[tri[1]].cross(mesh.positions[tri[2]])) / 6.0;
+  }
+  return volumes;
+}
+
 double surfaceArea(const Mesh& mesh) {
   double a = 0;
   for (const auto& t : mesh.triangles)

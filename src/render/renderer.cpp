@@ -72,9 +72,25 @@ uniform int uSolid;  // 1: the base color is the solid texture's voxel at the wo
 uniform sampler3D uSolidTex;
 uniform vec3 uSolidScale;  // world to texture coordinates: vWorld * uSolidScale + uSolidOffset
 uniform vec3 uSolidOffset;
+// Depth peeling (the hidden layers): 1 keeps only fragments more than uPeelGap behind the
+// layer in front, whose eye depth is channel uPrevChannel of uPrevDepth (0: nothing there).
+uniform int uPeel;
+uniform sampler2D uPrevDepth;
+uniform int uPrevChannel;
+uniform float uPeelGap;
+uniform int uPeelShade;  // 0: a peeled layer's depth only (no X-ray: its color is not shown)
 layout(location = 0) out vec4 outColor;
 layout(location = 1) out vec4 outNormalDepth;
 void main() {
+  if (uPeel == 1) {
+    float prev = texelFetch(uPrevDepth, ivec2(gl_FragCoord.xy), 0)[uPrevChannel];
+    if (prev <= 0.0 || -vPos.z <= prev + uPeelGap) discard;
+    if (uPeelShade == 0) {
+      outColor = vec4(0.0);
+      outNormalDepth = vec4(-vPos.z);
+      return;
+    }
+  }
   vec3 n = normalize(vNormal);
   vec3 v = normalize(-vPos);
   bool back = !gl_FrontFacing;
@@ -84,7 +100,7 @@ void main() {
   vec3 c = shade(n, v, base);
   if (back) c *= 0.7;
   outColor = vec4(c, 1.0);
-  outNormalDepth = vec4(n, -vPos.z);
+  outNormalDepth = uPeel == 1 ? vec4(-vPos.z) : vec4(n, -vPos.z);  // a peeled layer keeps the depth only (R32F)
 }
 )";
 
@@ -341,6 +357,16 @@ uniform sampler2D uColorTex;
 uniform sampler2D uNormalDepthTex;
 uniform sampler2D uGhostTex;
 uniform int uGhost;
+// The peeled layers behind the visible surface: eye depth (.r, 0 where none) and shaded color.
+uniform int uLayers;  // 0..3
+uniform sampler2D uLayerDepth1;
+uniform sampler2D uLayerDepth2;
+uniform sampler2D uLayerDepth3;
+uniform sampler2D uLayerColor1;
+uniform sampler2D uLayerColor2;
+uniform sampler2D uLayerColor3;
+uniform int uHiddenLines;  // 1: the layers' silhouettes as broken lines
+uniform float uXray;       // each surface's opacity in the X-ray view; 1: opaque
 uniform sampler2D uParticleTex;  // premultiplied color particles, over everything else
 uniform int uParticles;
 uniform int uSuper;
@@ -356,19 +382,45 @@ ivec2 gSize;  // the buffers' size, set once per pixel in main()
 
 vec4 nd(ivec2 p) { return texelFetch(uNormalDepthTex, clamp(p, ivec2(0), gSize - 1), 0); }
 
-// Silhouettes of the hidden (deactivated) solid: where its coverage or depth jumps.
-float ghostEdge(ivec2 p) {
-  ivec2 size = textureSize(uGhostTex, 0);
+// Outlines in a layer of depth (channel ch of tex: 0 where nothing is): where its coverage or
+// its depth jumps. The hidden (deactivated) solid and the peeled layers.
+float layerEdge(sampler2D tex, int ch, ivec2 p) {
+  ivec2 size = textureSize(tex, 0);
   int r = int(max(1.0, uRadius));
-  float c = texelFetch(uGhostTex, clamp(p, ivec2(0), size - 1), 0).w;
+  float c = texelFetch(tex, clamp(p, ivec2(0), size - 1), 0)[ch];
   ivec2 dirs[4] = ivec2[4](ivec2(1, 0), ivec2(0, 1), ivec2(1, 1), ivec2(1, -1));
   for (int k = 0; k < 4; ++k) {
-    float a = texelFetch(uGhostTex, clamp(p + dirs[k] * r, ivec2(0), size - 1), 0).w;
-    float b = texelFetch(uGhostTex, clamp(p - dirs[k] * r, ivec2(0), size - 1), 0).w;
+    float a = texelFetch(tex, clamp(p + dirs[k] * r, ivec2(0), size - 1), 0)[ch];
+    float b = texelFetch(tex, clamp(p - dirs[k] * r, ivec2(0), size - 1), 0)[ch];
     if ((c > 0.0) != (a > 0.0) || (c > 0.0) != (b > 0.0)) return 1.0;
     if (c > 0.0 && abs(a + b - 2.0 * c) > 0.015 * c) return 1.0;
   }
   return 0.0;
+}
+
+// Broken lines: a checker of dashes, so lines at any angle break.
+bool dashOn(ivec2 p) {
+  int cell = 7 * uSuper;
+  return ((p.x / cell) + (p.y / cell)) % 2 == 1;
+}
+
+float layerDepth(int k, ivec2 p) {
+  if (k == 1) return texelFetch(uLayerDepth1, p, 0).r;
+  if (k == 2) return texelFetch(uLayerDepth2, p, 0).r;
+  return texelFetch(uLayerDepth3, p, 0).r;
+}
+vec3 layerColor(int k, ivec2 p) {
+  if (k == 1) return texelFetch(uLayerColor1, p, 0).rgb;
+  if (k == 2) return texelFetch(uLayerColor2, p, 0).rgb;
+  return texelFetch(uLayerColor3, p, 0).rgb;
+}
+// The strongest outline of the peeled layers at p.
+float hiddenEdge(ivec2 p) {
+  float e = 0.0;
+  if (uLayers >= 1) e = max(e, layerEdge(uLayerDepth1, 0, p));
+  if (uLayers >= 2) e = max(e, layerEdge(uLayerDepth2, 0, p));
+  if (uLayers >= 3) e = max(e, layerEdge(uLayerDepth3, 0, p));
+  return e;
 }
 
 float edgeAt(ivec2 p) {
@@ -400,18 +452,32 @@ void main() {
     for (int i = 0; i < uSuper; ++i) {
       ivec2 p = base + ivec2(i, j);
       vec4 c = nd(p);
+      vec3 background = mix(uBgBottom.rgb, uBgTop.rgb, gl_FragCoord.y / uOutSize.y);
       vec3 col;
-      if (c.w > 0.0) col = texelFetch(uColorTex, p, 0).rgb;
-      else col = mix(uBgBottom.rgb, uBgTop.rgb, gl_FragCoord.y / uOutSize.y);
-      if (uLines == 1) col = mix(col, vec3(0.08, 0.08, 0.1), edgeAt(p));
+      if (c.w > 0.0 && uXray < 1.0) {
+        // X-ray: every surface lets (1 - uXray) of what is behind it through, front to back.
+        col = uXray * texelFetch(uColorTex, p, 0).rgb;
+        float through = 1.0 - uXray;
+        for (int k = 1; k <= uLayers; ++k)
+          if (layerDepth(k, p) > 0.0) {
+            col += through * uXray * layerColor(k, p);
+            through *= 1.0 - uXray;
+          }
+        col += through * background;
+      } else if (c.w > 0.0) {
+        col = texelFetch(uColorTex, p, 0).rgb;
+      } else {
+        col = background;
+      }
+      float visibleEdge = uLines == 1 ? edgeAt(p) : 0.0;
+      col = mix(col, vec3(0.08, 0.08, 0.1), visibleEdge);
+      // Hidden silhouettes, broken, where no visible line is drawn already.
+      if (uHiddenLines == 1 && visibleEdge == 0.0 && dashOn(p)) col = mix(col, vec3(0.2, 0.2, 0.25), 0.75 * hiddenEdge(p));
       if (uGhost == 1) {
-        // Broken lines (a checker of dashes, so lines at any angle break), where the hidden
-        // solid's outline is not already on the visible surface.
+        // Broken lines where the hidden solid's outline is not already on the visible surface.
         vec4 g = texelFetch(uGhostTex, clamp(p, ivec2(0), textureSize(uGhostTex, 0) - 1), 0);
         bool onVisible = c.w > 0.0 && abs(g.w - c.w) < 0.01 * c.w;
-        int cell = 7 * uSuper;
-        float dash = float(((p.x / cell) + (p.y / cell)) % 2);
-        if (!onVisible && dash > 0.0) col = mix(col, vec3(0.2, 0.2, 0.25), 0.75 * ghostEdge(p));
+        if (!onVisible && dashOn(p)) col = mix(col, vec3(0.2, 0.2, 0.25), 0.75 * layerEdge(uGhostTex, 3, p));
       }
       if (uParticles == 1) {
         vec4 q = texelFetch(uParticleTex, p, 0);
@@ -670,6 +736,7 @@ struct Renderer::Impl {
     std::vector<Draw> draws;
     std::vector<GLuint> textures;
     int solid = -1;  // index into solids of the region's solid texture, or -1 (set by each setModel)
+    geometry::Box3 bounds;
   };
   // A region's solid texture as a 3D texture, nearest filtering, the background beyond it.
   struct GpuSolid {
@@ -698,6 +765,10 @@ struct Renderer::Impl {
   GLuint fbo = 0, colorTex = 0, normalTex = 0, depthRb = 0;
   GLuint ghostFbo = 0, ghostColorTex = 0, ghostTex = 0, ghostDepthRb = 0;
   GLuint particleFbo = 0, particleTex = 0;  // billboards, over the main depth buffer
+  // The peeled layers behind the visible surface (made when first asked for): color and eye depth.
+  static constexpr int kMaxLayers = 3;
+  GLuint peelFbo[kMaxLayers] = {}, peelColorTex[kMaxLayers] = {}, peelDepthTex[kMaxLayers] = {}, peelDepthRb[kMaxLayers] = {};
+  double sceneSize = 1;  // the diagonal of the shown surfaces' bounds
   GLuint quadVao = 0, quadEbo = 0;  // the particle draws' index pattern
   int fboW = 0, fboH = 0;
   std::vector<GpuMesh> meshes;
@@ -902,6 +973,7 @@ struct Renderer::Impl {
     GpuMesh g;
     g.source = r.surface.get();
     g.keepAlive = r.surface;
+    g.bounds = mesh.bounds();
     g.color = r.material.color;
     g.groupColors = r.groupColors;
     g.indexCount = GLsizei(nt * 3);
@@ -951,14 +1023,24 @@ struct Renderer::Impl {
     for (GLuint* t : {&colorTex, &normalTex, &ghostColorTex, &ghostTex, &particleTex}) glDeleteTextures(1, t);
     for (GLuint* r : {&depthRb, &ghostDepthRb}) glDeleteRenderbuffers(1, r);
     fbo = ghostFbo = particleFbo = 0;
+    for (int k = 0; k < kMaxLayers; ++k) {
+      if (!peelFbo[k]) continue;
+      glDeleteFramebuffers(1, &peelFbo[k]);
+      glDeleteTextures(1, &peelColorTex[k]);
+      glDeleteTextures(1, &peelDepthTex[k]);
+      glDeleteRenderbuffers(1, &peelDepthRb[k]);
+      peelFbo[k] = 0;
+    }
   }
 
-  // A color + normal/depth target with its own depth buffer.
-  void makeTarget(int w, int h, GLuint& target, GLuint& color, GLuint& normal, GLuint& depth) {
+  // A color + normal/depth target with its own depth buffer (`depthOnly`: the second
+  // attachment holds the eye depth alone, R32F).
+  void makeTarget(int w, int h, GLuint& target, GLuint& color, GLuint& normal, GLuint& depth, bool depthOnly = false) {
     glGenFramebuffers(1, &target);
     glBindFramebuffer(GL_FRAMEBUFFER, target);
     makeTex(w, h, color, GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, GL_COLOR_ATTACHMENT0);
-    makeTex(w, h, normal, GL_RGBA32F, GL_RGBA, GL_FLOAT, GL_COLOR_ATTACHMENT1);
+    if (depthOnly) makeTex(w, h, normal, GL_R32F, GL_RED, GL_FLOAT, GL_COLOR_ATTACHMENT1);
+    else makeTex(w, h, normal, GL_RGBA32F, GL_RGBA, GL_FLOAT, GL_COLOR_ATTACHMENT1);
     glGenRenderbuffers(1, &depth);
     glBindRenderbuffer(GL_RENDERBUFFER, depth);
     glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, w, h);
@@ -1008,7 +1090,9 @@ struct Renderer::Impl {
   void drawParticleMeshes(const geometry::Camera& camera, const RenderOptions& options);
   void drawGhosts();
   void drawBillboards(const geometry::Camera& camera);
-  void composite(const geometry::Camera& camera, const RenderOptions& options, int ss, bool ghosts, bool billboards, unsigned targetFbo);
+  void peelLayers(const geometry::Camera& camera, const RenderOptions& options, int layers);
+  void composite(const geometry::Camera& camera, const RenderOptions& options, int ss, bool ghosts, bool billboards, int layers,
+                 unsigned targetFbo);
 };
 
 void Renderer::Impl::drawSurfaces(const geometry::Camera& camera, const RenderOptions& options) {
@@ -1089,8 +1173,37 @@ void Renderer::Impl::drawBillboards(const geometry::Camera& camera) {
   glDepthMask(GL_TRUE);
 }
 
+// Depth peeling: layer k holds the nearest surfaces behind layer k - 1 (layer 0 the visible
+// one, drawn by drawSurfaces into the main target), each more than a small gap behind it.
+void Renderer::Impl::peelLayers(const geometry::Camera& camera, const RenderOptions& options, int layers) {
+  GLuint gp = geometryProgram;
+  glUseProgram(gp);
+  glUniform1i(glGetUniformLocation(gp, "uPeel"), 1);
+  glUniform1i(glGetUniformLocation(gp, "uPrevDepth"), 7);
+  glUniform1f(glGetUniformLocation(gp, "uPeelGap"), float(2e-3 * sceneSize));
+  glUniform1i(glGetUniformLocation(gp, "uPeelShade"), options.xray < 1.0f ? 1 : 0);
+  const float zero[4] = {0, 0, 0, 0};
+  for (int k = 0; k < layers; ++k) {
+    if (!peelFbo[k]) makeTarget(fboW, fboH, peelFbo[k], peelColorTex[k], peelDepthTex[k], peelDepthRb[k], true);
+    glBindFramebuffer(GL_FRAMEBUFFER, peelFbo[k]);
+    glClearBufferfv(GL_COLOR, 0, zero);
+    glClearBufferfv(GL_COLOR, 1, zero);
+    glClear(GL_DEPTH_BUFFER_BIT);
+    glUseProgram(gp);
+    glUniform1i(glGetUniformLocation(gp, "uPrevChannel"), k == 0 ? 3 : 0);
+    glActiveTexture(GL_TEXTURE7);
+    glBindTexture(GL_TEXTURE_2D, k == 0 ? normalTex : peelDepthTex[k - 1]);
+    drawSurfaces(camera, options);
+  }
+  glUseProgram(gp);
+  glUniform1i(glGetUniformLocation(gp, "uPeel"), 0);
+  glActiveTexture(GL_TEXTURE7);
+  glBindTexture(GL_TEXTURE_2D, 0);
+  glActiveTexture(GL_TEXTURE0);
+}
+
 void Renderer::Impl::composite(const geometry::Camera& camera, const RenderOptions& options, int ss, bool ghostLines, bool billboards,
-                               unsigned targetFbo) {
+                               int layers, unsigned targetFbo) {
   glBindFramebuffer(GL_FRAMEBUFFER, targetFbo);
   glViewport(0, 0, camera.width, camera.height);
   glDisable(GL_DEPTH_TEST);
@@ -1105,6 +1218,21 @@ void Renderer::Impl::composite(const geometry::Camera& camera, const RenderOptio
   glUniform1i(glGetUniformLocation(cp, "uNormalDepthTex"), 1);
   glUniform1i(glGetUniformLocation(cp, "uGhostTex"), 2);
   glUniform1i(glGetUniformLocation(cp, "uParticleTex"), 3);
+  // Peeled layers on units 4 to 9; units of layers not drawn get layer 0's, never sampled.
+  const char* depthNames[kMaxLayers] = {"uLayerDepth1", "uLayerDepth2", "uLayerDepth3"};
+  const char* colorNames[kMaxLayers] = {"uLayerColor1", "uLayerColor2", "uLayerColor3"};
+  for (int k = 0; k < kMaxLayers; ++k) {
+    const int from = k < layers ? k : 0;
+    glActiveTexture(GLenum(GL_TEXTURE4 + 2 * k));
+    glBindTexture(GL_TEXTURE_2D, layers > 0 ? peelDepthTex[from] : 0);
+    glUniform1i(glGetUniformLocation(cp, depthNames[k]), 4 + 2 * k);
+    glActiveTexture(GLenum(GL_TEXTURE5 + 2 * k));
+    glBindTexture(GL_TEXTURE_2D, layers > 0 ? peelColorTex[from] : 0);
+    glUniform1i(glGetUniformLocation(cp, colorNames[k]), 5 + 2 * k);
+  }
+  glUniform1i(glGetUniformLocation(cp, "uLayers"), layers);
+  glUniform1i(glGetUniformLocation(cp, "uHiddenLines"), layers > 0 && options.hiddenLines && options.silhouettes ? 1 : 0);
+  glUniform1f(glGetUniformLocation(cp, "uXray"), layers > 0 ? std::clamp(options.xray, 0.05f, 1.0f) : 1.0f);
   glUniform1i(glGetUniformLocation(cp, "uGhost"), ghostLines ? 1 : 0);
   glUniform1i(glGetUniformLocation(cp, "uParticles"), billboards ? 1 : 0);
   glUniform1i(glGetUniformLocation(cp, "uSuper"), ss);
@@ -1117,6 +1245,10 @@ void Renderer::Impl::composite(const geometry::Camera& camera, const RenderOptio
   glBindVertexArray(emptyVao);
   glDrawArrays(GL_TRIANGLES, 0, 3);
   glBindVertexArray(0);
+  for (int unit = 4; unit < 4 + 2 * kMaxLayers; ++unit) {
+    glActiveTexture(GLenum(GL_TEXTURE0 + unit));
+    glBindTexture(GL_TEXTURE_2D, 0);
+  }
   glActiveTexture(GL_TEXTURE0);
 }
 
@@ -1131,6 +1263,9 @@ Renderer::Renderer() : mImpl(std::make_unique<Impl>()) {
   mImpl->billboardProgram = link(billboardVs().c_str(), kBillboardFs);
   glGenVertexArrays(1, &mImpl->emptyVao);
   mImpl->makeQuadPattern();
+  glUseProgram(mImpl->geometryProgram);
+  glUniform1i(glGetUniformLocation(mImpl->geometryProgram, "uPrevDepth"), 7);  // a unit of its own: never the target's textures
+  glUseProgram(0);
 }
 
 Renderer::~Renderer() {
@@ -1179,6 +1314,9 @@ void Renderer::setModel(const model::Model& model) {
   for (auto& m : mImpl->meshes)
     if (m.vao) mImpl->release(m);
   mImpl->meshes = std::move(next);
+  geometry::Box3 box;
+  for (const auto& m : mImpl->meshes) box.extend(m.bounds);
+  mImpl->sceneSize = mImpl->meshes.empty() ? 1.0 : (box.hi - box.lo).norm();
   mImpl->replaceCache(mImpl->solids, std::move(solids));
   mImpl->replaceCache(mImpl->particleSets, std::move(particleSets));
   // Ghosts change only with deactivation; re-upload them when they do.
@@ -1230,7 +1368,10 @@ void Renderer::draw(const geometry::Camera& camera, const RenderOptions& options
     mImpl->setCamera(mImpl->geometryProgram, camera);
     mImpl->drawGhosts();
   }
-  mImpl->composite(camera, options, ss, ghosts, billboards, targetFbo);
+  const bool peel = !mImpl->meshes.empty() && ((options.hiddenLines && options.silhouettes) || options.xray < 1.0f);
+  const int layers = peel ? std::clamp(options.hiddenLayers, 1, int(Impl::kMaxLayers)) : 0;
+  if (layers > 0) mImpl->peelLayers(camera, options, layers);
+  mImpl->composite(camera, options, ss, ghosts, billboards, layers, targetFbo);
 }
 
 UploadCounts Renderer::uploads() const { return mImpl->counts; }

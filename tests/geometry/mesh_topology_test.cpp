@@ -117,6 +117,19 @@ TEST(MeshTopology, ComponentsLabelEachTriangle) {
   EXPECT_NE(comp.front(), comp.back());
 }
 
+TEST(MeshTopology, ComponentVolumesTellShellsFromCavities) {
+  // A ball of radius 1 with a cavity of radius 0.5: the cavity's wall faces inward.
+  Mesh ball = makeUvSphere(1.0, 64, 32), cavity = makeUvSphere(0.5, 48, 24);
+  for (auto& t : cavity.triangles) std::swap(t[1], t[2]);
+  const double outer = signedVolume(ball), inner = signedVolume(cavity);
+  ball.append(cavity);
+  const std::vector<double> v = componentVolumes(ball);
+  ASSERT_EQ(v.size(), 2u);
+  EXPECT_NEAR(v[0], outer, 1e-12);
+  EXPECT_NEAR(v[1], inner, 1e-12);
+  EXPECT_NEAR(inner, -4.0 / 3.0 * M_PI * 0.125, 0.01);  // a polyhedron a little inside the sphere
+}
+
 TEST(MeshTopology, WindingNumberSeparatesInsideFromOutside) {
   Mesh torus = fixtures::standardTorus();
   EXPECT_NEAR(windingNumber(torus, Vec3(1.0, 0, 0)), 1.0, 1e-9);   // in the tube

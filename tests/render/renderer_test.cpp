@@ -473,3 +473,92 @@ TEST(Renderer, BillboardStrokesAreContinuousAndEvenlySoft) {
   EXPECT_LT(middle, 200);
   EXPECT_NEAR(joint, middle, 12) << "the joint's rim is blended once";
 }
+
+namespace {
+// A ball of radius 1 (grey) with a ball of radius 0.45 (red) inside it, and the screen circle
+// the inner ball's silhouette makes through `cam` (its center and radius in pixels).
+model::Model ballInBall() {
+  model::Model m = sphereModel(Color{0.75f, 0.75f, 0.72f, 1});
+  model::Region inner;
+  inner.name = "core";
+  inner.material.color = Color{0.9f, 0.2f, 0.2f, 1};
+  inner.surface = std::make_shared<const geometry::Mesh>(geometry::makeUvSphere(0.45, 64, 32));
+  m.add(inner);
+  return m;
+}
+struct ScreenCircle {
+  Vec2 center;
+  double radius;
+};
+ScreenCircle outlineOf(const geometry::Camera& cam, double r) {
+  const Vec3 c = cam.project(Vec3::Zero());
+  double radius = 0;
+  for (int i = 0; i < 200; ++i)
+    for (int j = 1; j < 100; ++j) {
+      const double th = 2 * M_PI * i / 200, ph = M_PI * j / 100;
+      const Vec3 p = cam.project(r * Vec3(std::sin(ph) * std::cos(th), std::cos(ph), std::sin(ph) * std::sin(th)));
+      radius = std::max(radius, std::hypot(p.x() - c.x(), p.y() - c.y()));
+    }
+  return {Vec2(c.x(), c.y()), radius};
+}
+// Whether each of `n` angles round `circle` has a dark pixel within 2 px of it (in a pixel
+// darker by 40 than the same angle 6 px inside and outside the circle).
+std::vector<bool> darkAround(const io::Image& img, const ScreenCircle& circle, int n) {
+  std::vector<bool> dark(std::size_t(n), false);
+  auto lum = [&](double r, double th) {
+    const int x = int(circle.center.x() + r * std::cos(th)), y = int(circle.center.y() + r * std::sin(th));
+    return luminance(img.pixel(std::clamp(x, 0, img.width - 1), std::clamp(y, 0, img.height - 1)));
+  };
+  for (int i = 0; i < n; ++i) {
+    const double th = 2 * M_PI * i / n;
+    const int around = std::min(lum(circle.radius - 6, th), lum(circle.radius + 6, th));
+    for (double d = -2; d <= 2; d += 0.5)
+      if (lum(circle.radius + d, th) < around - 40) dark[std::size_t(i)] = true;
+  }
+  return dark;
+}
+}  // namespace
+
+TEST(Renderer, HiddenSilhouettesAreBrokenLines) {
+  const model::Model m = ballInBall();
+  const geometry::Camera cam = geometry::Camera::framing(Vec3(-1, -1, -1), Vec3(1, 1, 1), 0, 0, 320, 320);
+  const ScreenCircle inner = outlineOf(cam, 0.45);
+  ASSERT_GT(inner.radius, 40);
+  render::RenderOptions on;
+  on.hiddenLines = true;
+  const std::vector<bool> dashed = darkAround(render::renderHeadless(m, cam, on), inner, 360);
+  const std::vector<bool> plain = darkAround(render::renderHeadless(m, cam), inner, 360);
+  const auto count = [](const std::vector<bool>& v) { return int(std::count(v.begin(), v.end(), true)); };
+  EXPECT_LT(count(plain), 10) << "no line where the inner ball hides behind the outer one, with the option off";
+  // Broken: dark and light runs alternate all the way round.
+  int runs = 0;
+  for (std::size_t i = 0; i < dashed.size(); ++i) runs += dashed[i] && !dashed[(i + 1) % dashed.size()];
+  EXPECT_GT(count(dashed), 360 / 5) << "the hidden silhouette is drawn";
+  EXPECT_LT(count(dashed), 360 * 4 / 5) << "and broken";
+  EXPECT_GT(runs, 12) << "in many dashes";
+  // The outer ball's own (visible) silhouette stays a solid line.
+  const ScreenCircle outer = outlineOf(cam, 1.0);
+  const std::vector<bool> rim = darkAround(render::renderHeadless(m, cam, on), ScreenCircle{outer.center, outer.radius - 1}, 360);
+  EXPECT_GT(count(rim), 360 * 9 / 10);
+}
+
+TEST(Renderer, XrayShowsWhatTheFrontSurfaceHides) {
+  const model::Model m = ballInBall();
+  const geometry::Camera cam = geometry::Camera::framing(Vec3(-1, -1, -1), Vec3(1, 1, 1), 0, 0, 200, 200);
+  render::RenderOptions xray;
+  xray.xray = 0.4f;
+  const io::Image opaque = render::renderHeadless(m, cam), seeThrough = render::renderHeadless(m, cam, xray);
+  const ScreenCircle inner = outlineOf(cam, 0.45), outer = outlineOf(cam, 1.0);
+  const auto* o = opaque.pixel(int(inner.center.x()), int(inner.center.y()));
+  const auto* x = seeThrough.pixel(int(inner.center.x()), int(inner.center.y()));
+  EXPECT_NEAR(o[0], o[1], 25) << "opaque: the grey outer ball covers the core";
+  EXPECT_GT(x[0], x[1] + 40) << "X-ray: the red core shows through it";
+  // Between the core and the outer rim, X-ray shows the outer ball's back and the background
+  // through it: lighter than the core, but still the ball's grey.
+  const int px = int(inner.center.x() + 0.5 * (inner.radius + outer.radius)), py = int(inner.center.y());
+  EXPECT_NEAR(seeThrough.pixel(px, py)[0], seeThrough.pixel(px, py)[1], 25);
+  // Opaque is what it was: X-ray off draws no hidden layer.
+  render::RenderOptions opaqueAgain;
+  opaqueAgain.xray = 1.0f;
+  EXPECT_EQ(render::renderHeadless(m, cam, opaqueAgain).rgba, opaque.rgba);
+}

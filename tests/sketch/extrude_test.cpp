@@ -126,18 +126,10 @@ TEST(Extrude, LoopExtrusionOnAnExposedFaceMakesAHollowObject) {
   auto t = topo(h);
   EXPECT_TRUE(t.watertight() && t.oriented());
   EXPECT_EQ(t.components, 2u);
-  std::size_t n = 0;
-  auto comp = geometry::triangleComponents(body(h), &n);
-  double inner = 0;
-  for (std::uint32_t c = 0; c < 2; ++c) {
-    geometry::Mesh part;
-    part.positions = body(h).positions;
-    for (std::size_t i = 0; i < comp.size(); ++i)
-      if (comp[i] == c) part.triangles.push_back(body(h).triangles[i]);
-    const double v = geometry::signedVolume(part);
-    if (v < 0) inner = -v;  // the cavity wall faces inward
-  }
-  EXPECT_GT(inner, 1e-4);
+  const std::vector<double> volumes = geometry::componentVolumes(body(h));
+  ASSERT_EQ(volumes.size(), 2u);
+  EXPECT_GT(-std::min(volumes[0], volumes[1]), 1e-4) << "the cavity wall faces inward";
+  EXPECT_GT(std::max(volumes[0], volumes[1]), 0.1);
 }
 
 TEST(Extrude, ADentInAnExposedFaceLeavesTheDeactivatedPartWhole) {

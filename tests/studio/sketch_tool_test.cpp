@@ -214,6 +214,14 @@ TEST_F(SketchToolTest, DeactivateThenALoopAroundAContourMakesAHollowSphere) {
   std::size_t components = 0;
   geometry::triangleComponents(*body().surface, &components);
   EXPECT_EQ(components, 2u) << "a hollow sphere has an outer and an inner surface";
+  // The cavity is out of sight now: the status line says it is there and how to see it.
+  EXPECT_NE(app.statusLine().find("a closed cavity of"), std::string::npos) << app.statusLine();
+  EXPECT_NE(app.statusLine().find("Alt+Z"), std::string::npos) << app.statusLine();
+  app.command("xray");
+  EXPECT_TRUE(app.xray);
+  app.command("undo");
+  app.command("redo");
+  EXPECT_EQ(app.statusLine().find("cavity"), std::string::npos) << "redo says what it redid: " << app.statusLine();
   EXPECT_TRUE(geometry::analyzeTopology(*body().surface).watertight());
   expectReplays();
 }

@@ -100,6 +100,16 @@ int modelPixels(const io::Image& img) {
     for (int x = kX0; x < kX1; ++x) n += at(img, x, y).saturation() > 45;
   return n;
 }
+// Pixels of the rectangle [x0, x1) x [y0, y1) whose color differs by more than 30 in a channel.
+int changedPixels(const io::Image& a, const io::Image& b, int x0, int y0, int x1, int y1) {
+  int n = 0;
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x) {
+      const Pixel p = at(a, x, y), q = at(b, x, y);
+      n += std::max({std::abs(p.r - q.r), std::abs(p.g - q.g), std::abs(p.b - q.b)}) > 30;
+    }
+  return n;
+}
 // Dark line pixels with background on both sides: broken silhouettes of hidden parts (the model's
 // own silhouettes have the model on one side).
 int ghostLinePixels(const io::Image& img) {
@@ -387,6 +397,27 @@ TEST(StudioEndToEnd, ReadmeWalkthrough) {
     const auto hollow = info(home / "recovery.json").at("regions")[0].at("surface");
     EXPECT_EQ(hollow.at("components"), 2) << "not hollow: " << hollow.dump();
     EXPECT_TRUE(hollow.at("watertight").get<bool>());
+    // 4b. X-ray (Alt+Z) shows the cavity behind the face: the pixels over it change.
+    const io::Image opaque = studio.screenshot("studio-hollow-opaque");
+    studio.key("alt+z");
+    sleepMs(800);
+    const io::Image xray = studio.screenshot("studio-hollow-xray");
+    EXPECT_GT(changedPixels(opaque, xray, 560, 320, 720, 480), 4000) << "X-ray shows nothing more inside";
+    // A shortcut works while a menu is open, and closes it: View, then Alt+Z (X-ray off). The
+    // rectangle is the part of the menu over the 3D view (the toolbar's title shows focus).
+    studio.xdo("mousemove 113 10");
+    sleepMs(1000);  // a frame or two (300 ms each on llvmpipe) to see the pointer over the menu
+    studio.xdo("mousedown 1");
+    sleepMs(150);
+    studio.xdo("mouseup 1");
+    sleepMs(1000);
+    const io::Image menu = studio.screenshot("studio-view-menu");
+    EXPECT_GT(changedPixels(opaque, menu, 215, 40, 370, 190), 300) << "the View menu did not open (its text)";
+    studio.key("alt+z");
+    sleepMs(800);
+    const io::Image closed = studio.screenshot("studio-menu-closed");
+    EXPECT_LT(changedPixels(opaque, closed, 215, 40, 370, 190), 100) << "the menu stayed open";
+    EXPECT_LT(changedPixels(opaque, closed, 560, 320, 720, 480), 200) << "X-ray stayed on";
     // 5. Cut it open and look inside: the cut explorer (2), then Apply cut (Enter).
     studio.key("2");
     sleepMs(1500);

@@ -49,6 +49,9 @@ void requireClosedManifold(const Mesh& mesh, const std::string& what);
 
 /// Signed enclosed volume (divergence theorem); positive for outward-oriented closed meshes.
 double signedVolume(const Mesh& mesh);
+/// The signed volume of each edge-connected component (in triangleComponents' order): an
+/// outward-oriented closed shell counts positive, the wall of a cavity inside one negative.
+std::vector<double> componentVolumes(const Mesh& mesh);
 /// Total triangle area.
 double surfaceArea(const Mesh& mesh);
 

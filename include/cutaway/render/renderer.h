@@ -38,6 +38,17 @@ struct RenderOptions {
   bool toon = false;             ///< banded (toon) shading instead of smooth shading
   int supersample = 2;           ///< render at this multiple of the size, then filter down; 1..4
   ParticleDisplay particles = ParticleDisplay::None;  ///< how color particles are drawn
+  /// Silhouettes of hidden surfaces (a cavity behind the front surface, a tunnel, a tube's
+  /// inside, inner structures) as broken lines, as owada2003 draws them (sections 3.2 and 4),
+  /// where no visible line is; needs `silhouettes`. `cutaway render --toon` and Studio turn it on.
+  bool hiddenLines = false;
+  /// Surfaces' opacity: 1 opaque; below 1 the X-ray view, each surface letting (1 - xray) of
+  /// what lies behind it show through, front to back, in [0.05, 1].
+  float xray = 1.0f;
+  /// Surface layers behind the visible one that hidden lines and X-ray reach (depth peeling:
+  /// each one more pass over the surfaces), in [1, 3]. Layers closer than 0.2% of the model's
+  /// size to the one in front count as one (a boundary two partition regions share).
+  int hiddenLayers = 2;
 };
 
 /// What a Renderer has sent to the GPU since it was made (the caches' test: setModel() of an
