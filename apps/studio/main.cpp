@@ -247,9 +247,13 @@ int main(int argc, char** argv) {
     auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
     while (!app.quitRequested()) {
       // Sleep until input when nothing moves (software GL costs a core per frame).
+      const double waitStart = seconds();
       if (app.animating() || app.job()) glfwPollEvents();
       else glfwWaitEventsTimeout(0.25);
       const double start = seconds();
+      // Where a slow frame's time went (CUTAWAY_STUDIO_TRACE): the input handlers (operations
+      // run from keys), the interface (operations run from buttons), the upload, the drawing.
+      double uiDone = 0, uploaded = 0, drawn = 0;
       app.update(start);
       int fw2, fh2;
       glfwGetFramebufferSize(window, &fw2, &fh2);
@@ -266,6 +270,7 @@ int main(int argc, char** argv) {
         ImGui::ErrorCheckEndFrameRecover(nullptr);  // close the windows the exception left open
       }
       ImGui::Render();
+      uiDone = seconds();
 
       const model::Model& shown = app.displayModel();
       ui.triangles = 0;
@@ -273,6 +278,7 @@ int main(int argc, char** argv) {
         if (r.visible && r.surface) ui.triangles += r.surface->triangles.size();
       try {
         renderer.setModel(shown);
+        uploaded = seconds();
         render::RenderOptions ro;
         ro.toon = app.toon;
         ro.silhouettes = app.silhouettes;
@@ -281,6 +287,8 @@ int main(int argc, char** argv) {
         ro.particles = render::ParticleDisplay(app.particles);
         ro.supersample = 1;  // interactive: one sample per pixel keeps llvmpipe fluid
         renderer.draw(app.camera(), ro, 0);
+        glFinish();
+        drawn = seconds();
       } catch (const std::exception& e) {
         app.error(std::string("Drawing failed: ") + e.what());
       }
@@ -296,6 +304,9 @@ int main(int argc, char** argv) {
                                 (app.dirty() ? " *" : "");
       if (title != windowTitle) glfwSetWindowTitle(window, (windowTitle = title).c_str());
       ui.frameMs = (seconds() - start) * 1000.0;
+      if (settings.trace && (ui.frameMs > 250 || start - waitStart > 0.3))
+        std::fprintf(stderr, "slow frame: events %.0f ms (of which waiting for them), ui %.0f, upload %.0f, draw %.0f, rest %.0f\n", (start - waitStart) * 1e3,
+                     (uiDone - start) * 1e3, (uploaded - uiDone) * 1e3, (drawn - uploaded) * 1e3, (seconds() - drawn) * 1e3);
     }
     app.shutdown();
     gApp = nullptr;

@@ -1,6 +1,7 @@
 #include "studio_app.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -83,6 +84,8 @@ bool StudioApp::apply(model::Operation op, nlohmann::json* report) {
   // Only the trace needs the operation after a failed apply; keep a copy just then.
   std::optional<model::Operation> traced;
   if (mSettings.trace) traced = op;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto ms = [](auto from) { return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - from).count(); };
   try {
     mHistory->apply(std::move(op), report);
   } catch (const std::exception& e) {
@@ -94,8 +97,11 @@ bool StudioApp::apply(model::Operation op, nlohmann::json* report) {
     refuse(e);
     return false;
   }
+  const double applied = ms(t0);
+  const auto t1 = std::chrono::steady_clock::now();
   afterChange();
-  if (std::string inside = insideChanges(); !inside.empty()) note(std::move(inside));
+  noteInsideChanges();
+  if (traced) std::fprintf(stderr, "%s: applied in %.0f ms, then %.0f ms to record it\n", traced->type.c_str(), applied, ms(t1));
   return true;
 }
 
@@ -147,42 +153,62 @@ void StudioApp::afterChange(bool documentReplaced) {
   if (documentReplaced) {
     for (auto& t : mTools) t->documentChanged(*this);
     insideChanges();  // the new baseline: undo and open say what they did themselves
+    mInsideNote.clear();
   }
   writeRecovery();
 }
 
+void StudioApp::noteInsideChanges() {
+  mInsideNote = insideChanges();
+  if (!mInsideNote.empty()) mNote = mInsideNote;
+}
+
 std::string StudioApp::insideChanges() {
+  // Each shown region's closed shells (positive) and cavity walls (negative), made once per
+  // surface: signed volumes mean inside and outside only on a closed surface.
   std::vector<Cavities> now;
-  std::string said;
   for (const auto& r : model().regions()) {
-    if (!r.surface || r.surface->empty()) continue;
+    if (!r.visible || r.deactivated || !r.surface || r.surface->empty()) continue;
     auto seen = std::find_if(mCavities.begin(), mCavities.end(), [&](const Cavities& c) { return c.surface == r.surface; });
-    if (seen != mCavities.end()) {
-      now.push_back(*seen);
-      now.back().region = r.name;
-      continue;
-    }
-    Cavities c{r.name, r.surface};
-    for (const double v : geometry::componentVolumes(*r.surface))
-      if (v < 0) {
-        ++c.count;
-        c.volume -= v;
+    Cavities c = seen != mCavities.end() ? *seen : Cavities{r.name, r.surface, {}};
+    c.region = r.name;
+    if (seen == mCavities.end() && geometry::analyzeTopology(*r.surface).watertight()) c.volumes = geometry::componentVolumes(*r.surface);
+    now.push_back(std::move(c));
+  }
+  // A hollow that another region fills (a divided core, a pasted part) is no cavity.
+  auto filled = [&](double hollow) {
+    for (const auto& c : now)
+      for (const double v : c.volumes)
+        if (v > 0 && std::abs(v - hollow) <= 0.02 * hollow) return true;
+    return false;
+  };
+  auto cavities = [&](const Cavities& c, std::size_t& count, double& volume) {
+    count = 0;
+    volume = 0;
+    for (const double v : c.volumes)
+      if (v < 0 && !filled(-v)) {
+        ++count;
+        volume -= v;
       }
-    now.push_back(c);
-    const auto before = std::find_if(mCavities.begin(), mCavities.end(), [&](const Cavities& b) { return b.region == r.name; });
-    const std::size_t countBefore = before == mCavities.end() ? 0 : before->count;
-    const double volumeBefore = before == mCavities.end() ? 0 : before->volume;
-    if (c.count > countBefore || c.volume > volumeBefore * 1.001 + 1e-9) {
-      char text[200];
-      if (c.count > countBefore)
-        std::snprintf(text, sizeof text, "%sInside %s: %s closed %s of %.3g volume units", said.empty() ? "" : "; ", r.name.c_str(),
-                      c.count - countBefore == 1 ? "a" : std::to_string(c.count - countBefore).c_str(), c.count - countBefore == 1 ? "cavity" : "cavities",
-                      c.volume - volumeBefore);
-      else
-        std::snprintf(text, sizeof text, "%sInside %s: the closed cavities grew by %.3g volume units", said.empty() ? "" : "; ", r.name.c_str(),
-                      c.volume - volumeBefore);
-      said += text;
-    }
+  };
+  std::string said;
+  for (const auto& c : now) {
+    if (std::any_of(mCavities.begin(), mCavities.end(), [&](const Cavities& b) { return b.surface == c.surface; })) continue;  // unchanged
+    std::size_t count = 0, countBefore = 0;
+    double volume = 0, volumeBefore = 0;
+    cavities(c, count, volume);
+    const auto before = std::find_if(mCavities.begin(), mCavities.end(), [&](const Cavities& b) { return b.region == c.region; });
+    if (before != mCavities.end()) cavities(*before, countBefore, volumeBefore);
+    if (count <= countBefore && !(volume > volumeBefore * 1.001 + 1e-9)) continue;
+    char text[200];
+    if (count > countBefore)
+      std::snprintf(text, sizeof text, "%sInside %s: %s closed %s of %.3g volume units", said.empty() ? "" : "; ", c.region.c_str(),
+                    count - countBefore == 1 ? "a" : std::to_string(count - countBefore).c_str(), count - countBefore == 1 ? "cavity" : "cavities",
+                    volume - volumeBefore);
+    else
+      std::snprintf(text, sizeof text, "%sInside %s: the closed cavities grew by %.3g volume units", said.empty() ? "" : "; ", c.region.c_str(),
+                    volume - volumeBefore);
+    said += text;
   }
   mCavities = std::move(now);
   return said.empty() || xray ? said : said + " (X-ray, Alt+Z, shows it)";
@@ -439,7 +465,7 @@ void StudioApp::applyInBackground(std::string label, model::Operation op, std::f
       if (mDocumentVersion != version) return note("The document changed while the operation ran: nothing was changed");
       mHistory = std::make_unique<model::History>(std::move(*copy));
       afterChange();
-      if (std::string inside = insideChanges(); !inside.empty()) note(std::move(inside));
+      noteInsideChanges();
       if (done) done(*report);
     };
   });
@@ -539,6 +565,7 @@ void StudioApp::mouseDown(MouseButton button, double x, double y) {
     return;
   }
   mNote.clear();
+  mInsideNote.clear();
   mErrorMark.reset();
   try {
     mToolDrag = tool().pointerDown(*this, Vec2(x, y));
@@ -653,6 +680,7 @@ CommandTable StudioApp::appCommands() {
       {"hidden_lines", "Hidden lines", "", "Silhouettes of hidden surfaces as broken lines, on or off", true, [this] { hiddenLines = !hiddenLines; }},
       {"xray", "X-ray", "Alt+Z", "See through the surfaces: cavities and inner structures show", true, [this] {
          xray = !xray;
+         mInsideNote.clear();
          note(xray ? "X-ray on: the surfaces are half transparent (Alt+Z turns it off)" : "X-ray off");
        }},
       {"particles", "Particles", "", "Draw the painted color particles: off, billboards, capsules (in turn)", true, [this] {
@@ -708,6 +736,9 @@ std::optional<Vec2> StudioApp::errorMark() const {
   if (mErrorMark && mErrorMarkView == mViewVersion) return mErrorMark;
   return std::nullopt;
 }
-void StudioApp::note(std::string text) { mNote = std::move(text); }
+void StudioApp::note(std::string text) {
+  // What the last operation left out of sight stays said beside what its tool says about it.
+  mNote = mInsideNote.empty() || text.empty() ? std::move(text) : text + ". " + mInsideNote;
+}
 
 }  // namespace cutaway::studio

@@ -240,6 +240,8 @@ class StudioApp {
   /// What the last change made inside the regions that the opaque view does not show (a
   /// cavity), as a note: "" when nothing. Updates mShells to the model.
   std::string insideChanges();
+  /// Puts insideChanges() on the status line after an operation; a tool's own note then keeps it.
+  void noteInsideChanges();
   void writeRecovery();
   void addRecent(const std::filesystem::path& path);
   void loadRecent();
@@ -275,12 +277,13 @@ class StudioApp {
   std::vector<std::unique_ptr<Tool>> mTools;
   std::size_t mToolIndex = 0;
   std::string mError, mNote;
-  // Each region's closed cavities as last seen (insideChanges), by its surface.
+  std::string mInsideNote;  // what the last operation left out of sight (noteInsideChanges)
+  // Each shown region's surface as last seen (insideChanges) with the signed volumes of its
+  // components (none unless it is closed): shells positive, cavity walls negative.
   struct Cavities {
     std::string region;
     std::shared_ptr<const geometry::Mesh> surface;
-    std::size_t count = 0;
-    double volume = 0;  // in all
+    std::vector<double> volumes;
   };
   std::vector<Cavities> mCavities;
   std::optional<Vec2> mErrorMark;    // where the last refusal pointed (errorMark)

@@ -500,7 +500,9 @@ bool handleKey(StudioApp& app, UiState& ui, int key, int mods) {
     return false;
   }
   // An open menu closes on any key; Esc only closes it, other shortcuts go on to work.
-  if (ImGui::IsPopupOpen(nullptr, ImGuiPopupFlags_AnyPopupId)) {
+  const bool modifier = key == GLFW_KEY_LEFT_SHIFT || key == GLFW_KEY_RIGHT_SHIFT || key == GLFW_KEY_LEFT_CONTROL || key == GLFW_KEY_RIGHT_CONTROL ||
+                        key == GLFW_KEY_LEFT_ALT || key == GLFW_KEY_RIGHT_ALT || key == GLFW_KEY_LEFT_SUPER || key == GLFW_KEY_RIGHT_SUPER;
+  if (!modifier && ImGui::IsPopupOpen(nullptr, ImGuiPopupFlags_AnyPopupId)) {
     ui.closeMenus = true;
     if (key == GLFW_KEY_ESCAPE) return true;
   }

@@ -178,9 +178,19 @@ std::vector<double> componentVolumes(const Mesh& mesh) {
   std::size_t count = 0;
   const std::vector<std::uint32_t> component = triangleComponents(mesh, &count);
   std::vector<double> volumes(count, 0.0);
+  // Each component's tetrahedra from one of its own vertices, not the origin: far from the
+  // origin the sum of large terms would lose a small shell's volume.
+  std::vector<Vec3> origin(count);
+  std::vector<bool> seen(count, false);
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
     const auto& tri = mesh.triangles[t];
-    volumes[component[t]] += mesh.positions[tri[0]].dot(mesh.positions[tri[1]].cross(mesh.positions[tri[2]])) / 6.0;
+    const std::uint32_t c = component[t];
+    if (!seen[c]) {
+      seen[c] = true;
+      origin[c] = mesh.positions[tri[0]];
+    }
+    const Vec3 a = mesh.positions[tri[0]] - origin[c], b = mesh.positions[tri[1]] - origin[c], d = mesh.positions[tri[2]] - origin[c];
+    volumes[c] += a.dot(b.cross(d)) / 6.0;
   }
   return volumes;
 }

@@ -78,29 +78,41 @@ uniform int uPeel;
 uniform sampler2D uPrevDepth;
 uniform int uPrevChannel;
 uniform float uPeelGap;
-uniform int uPeelShade;  // 0: a peeled layer's depth only (no X-ray: its color is not shown)
 layout(location = 0) out vec4 outColor;
 layout(location = 1) out vec4 outNormalDepth;
 void main() {
+  // Sampled before the peel's discard: mipmapped lookups need the neighbours' derivatives.
+  vec3 base = uColor.rgb * (uTextured == 1 ? texture(uTex, vUv).rgb
+                             : uSolid == 1 ? texture(uSolidTex, vWorld * uSolidScale + uSolidOffset).rgb : vColor.rgb);
   if (uPeel == 1) {
     float prev = texelFetch(uPrevDepth, ivec2(gl_FragCoord.xy), 0)[uPrevChannel];
     if (prev <= 0.0 || -vPos.z <= prev + uPeelGap) discard;
-    if (uPeelShade == 0) {
-      outColor = vec4(0.0);
-      outNormalDepth = vec4(-vPos.z);
-      return;
-    }
   }
   vec3 n = normalize(vNormal);
   vec3 v = normalize(-vPos);
   bool back = !gl_FrontFacing;
   if (back) n = -n;  // inside walls seen through openings
-  vec3 base = uColor.rgb * (uTextured == 1 ? texture(uTex, vUv).rgb
-                             : uSolid == 1 ? texture(uSolidTex, vWorld * uSolidScale + uSolidOffset).rgb : vColor.rgb);
   vec3 c = shade(n, v, base);
   if (back) c *= 0.7;
   outColor = vec4(c, 1.0);
   outNormalDepth = uPeel == 1 ? vec4(-vPos.z) : vec4(n, -vPos.z);  // a peeled layer keeps the depth only (R32F)
+}
+)";
+
+// A peeled layer's depth alone (hidden lines without X-ray): the surfaces more than uPeelGap
+// behind the layer in front (channel uPrevChannel of uPrevDepth), no shading.
+const char* kPeelFs = R"(#version 330 core
+in vec3 vPos;
+uniform sampler2D uPrevDepth;
+uniform int uPrevChannel;
+uniform float uPeelGap;
+layout(location = 0) out vec4 outColor;
+layout(location = 1) out vec4 outNormalDepth;
+void main() {
+  float prev = texelFetch(uPrevDepth, ivec2(gl_FragCoord.xy), 0)[uPrevChannel];
+  if (prev <= 0.0 || -vPos.z <= prev + uPeelGap) discard;
+  outColor = vec4(0.0);
+  outNormalDepth = vec4(-vPos.z);
 }
 )";
 
@@ -351,28 +363,32 @@ void main() {
 
 // Resolves the supersampled buffers to the output: background, shading, and lines where depth
 // has a kink (second difference) or the normal turns sharply.
-const char* kCompositeFs = R"(#version 330 core
+// Compiled once per combination of the features a frame uses (CompositeFeatures: the defines
+// below), so a software renderer runs only the code the frame needs: llvmpipe executes both
+// sides of every branch its SIMD lanes do not all skip, and a uniform-driven shader cost it
+// 100 ms a 1280 x 800 frame against 40 for a pass that only copies.
+const char* kCompositeFs = R"(
 in vec2 vUv;
 uniform sampler2D uColorTex;
 uniform sampler2D uNormalDepthTex;
 uniform sampler2D uGhostTex;
-uniform int uGhost;
+const int uGhost = GHOST;
 // The peeled layers behind the visible surface: eye depth (.r, 0 where none) and shaded color.
-uniform int uLayers;  // 0..3
+const int uLayers = LAYERS;  // 0..3
 uniform sampler2D uLayerDepth1;
 uniform sampler2D uLayerDepth2;
 uniform sampler2D uLayerDepth3;
 uniform sampler2D uLayerColor1;
 uniform sampler2D uLayerColor2;
 uniform sampler2D uLayerColor3;
-uniform int uHiddenLines;  // 1: the layers' silhouettes as broken lines
+const int uHiddenLines = HIDDEN_LINES;  // 1: the layers' silhouettes as broken lines
 uniform float uXray;       // each surface's opacity in the X-ray view; 1: opaque
 uniform sampler2D uParticleTex;  // premultiplied color particles, over everything else
-uniform int uParticles;
-uniform int uSuper;
+const int uParticles = PARTICLES;
+const int uSuper = SUPER;
 uniform float uRadius;
 uniform float uCreaseCos;
-uniform int uLines;
+const int uLines = LINES;
 uniform vec4 uBgTop;
 uniform vec4 uBgBottom;
 uniform vec2 uOutSize;
@@ -454,7 +470,7 @@ void main() {
       vec4 c = nd(p);
       vec3 background = mix(uBgBottom.rgb, uBgTop.rgb, gl_FragCoord.y / uOutSize.y);
       vec3 col;
-      if (c.w > 0.0 && uXray < 1.0) {
+      if (XRAY == 1 && c.w > 0.0) {
         // X-ray: every surface lets (1 - uXray) of what is behind it through, front to back.
         col = uXray * texelFetch(uColorTex, p, 0).rgb;
         float through = 1.0 - uXray;
@@ -472,7 +488,7 @@ void main() {
       float visibleEdge = uLines == 1 ? edgeAt(p) : 0.0;
       col = mix(col, vec3(0.08, 0.08, 0.1), visibleEdge);
       // Hidden silhouettes, broken, where no visible line is drawn already.
-      if (uHiddenLines == 1 && visibleEdge == 0.0 && dashOn(p)) col = mix(col, vec3(0.2, 0.2, 0.25), 0.75 * hiddenEdge(p));
+      if (uHiddenLines == 1 && c.w > 0.0 && visibleEdge == 0.0 && dashOn(p)) col = mix(col, vec3(0.2, 0.2, 0.25), 0.75 * hiddenEdge(p));
       if (uGhost == 1) {
         // Broken lines where the hidden solid's outline is not already on the visible surface.
         vec4 g = texelFetch(uGhostTex, clamp(p, ivec2(0), textureSize(uGhostTex, 0) - 1), 0);
@@ -723,13 +739,13 @@ struct Renderer::Impl {
   struct GpuMesh {
     const geometry::Mesh* source = nullptr;  // identity of the uploaded surface
     std::shared_ptr<const geometry::Mesh> keepAlive;
-    GLuint vao = 0, vbo = 0;
+    GLuint vao = 0, vbo = 0, ebo = 0;  // vertices (a corner each where normals, colors or uv differ) and triangles' indices
     GLsizei indexCount = 0;
     Color color;  // what was baked into the vertices
     std::vector<Color> groupColors;
     std::vector<std::shared_ptr<const io::Image>> images;  // identity of the group textures
     struct Draw {
-      GLint first;
+      GLint first;  // the first index
       GLsizei count;
       GLuint texture;  // 0: vertex colors
     };
@@ -761,7 +777,19 @@ struct Renderer::Impl {
       return source == set && surface == r.surface && sameMasks(masks, r.deactivatedParts);
     }
   };
-  GLuint geometryProgram = 0, compositeProgram = 0, capsuleProgram = 0, billboardProgram = 0, emptyVao = 0;
+  GLuint geometryProgram = 0, peelProgram = 0, capsuleProgram = 0, billboardProgram = 0, emptyVao = 0;
+  // The composite programs made so far, by their features (compositeProgram()).
+  std::vector<std::pair<std::string, GLuint>> compositePrograms;
+  GLuint compositeProgram(int super, bool lines, bool ghosts, bool particles, int layers, bool hiddenLines, bool xray) {
+    const std::string defines = "#version 330 core\n#define SUPER " + std::to_string(super) + "\n#define LINES " + std::to_string(int(lines)) +
+                                "\n#define GHOST " + std::to_string(int(ghosts)) + "\n#define PARTICLES " + std::to_string(int(particles)) +
+                                "\n#define LAYERS " + std::to_string(layers) + "\n#define HIDDEN_LINES " + std::to_string(int(hiddenLines)) +
+                                "\n#define XRAY " + std::to_string(int(xray)) + "\n";
+    for (const auto& [key, program] : compositePrograms)
+      if (key == defines) return program;
+    compositePrograms.emplace_back(defines, link(kCompositeVs, (defines + kCompositeFs).c_str()));
+    return compositePrograms.back().second;
+  }
   GLuint fbo = 0, colorTex = 0, normalTex = 0, depthRb = 0;
   GLuint ghostFbo = 0, ghostColorTex = 0, ghostTex = 0, ghostDepthRb = 0;
   GLuint particleFbo = 0, particleTex = 0;  // billboards, over the main depth buffer
@@ -781,6 +809,7 @@ struct Renderer::Impl {
     if (!m.textures.empty()) glDeleteTextures(GLsizei(m.textures.size()), m.textures.data());
     m.textures.clear();
     glDeleteBuffers(1, &m.vbo);
+    glDeleteBuffers(1, &m.ebo);
     glDeleteVertexArrays(1, &m.vao);
   }
   void release(GpuSolid& s) {
@@ -929,13 +958,21 @@ struct Renderer::Impl {
     // Per-corner normals: average the normals of the faces around a vertex that lie within a
     // crease angle of this face, so boxes keep hard edges and smooth surfaces stay smooth.
     const double creaseCos = std::cos(40.0 * M_PI / 180.0);
-    const std::size_t nt = mesh.triangles.size();
-    std::vector<Vec3> faceN(nt);
-    std::vector<std::vector<std::uint32_t>> around(mesh.positions.size());
+    const std::size_t nt = mesh.triangles.size(), nv = mesh.positions.size();
+    std::vector<Vec3> faceN(nt), faceUnit(nt);
+    // The triangles around each vertex (offsets into one list).
+    std::vector<std::uint32_t> aroundStart(nv + 1, 0), around(nt * 3);
     for (std::size_t t = 0; t < nt; ++t) {
       const auto& tri = mesh.triangles[t];
       faceN[t] = (mesh.positions[tri[1]] - mesh.positions[tri[0]]).cross(mesh.positions[tri[2]] - mesh.positions[tri[0]]);
-      for (auto v : tri) around[v].push_back(std::uint32_t(t));
+      faceUnit[t] = faceN[t].normalized();
+      for (auto v : tri) ++aroundStart[v + 1];
+    }
+    for (std::size_t v = 0; v < nv; ++v) aroundStart[v + 1] += aroundStart[v];
+    {
+      std::vector<std::uint32_t> fill(aroundStart.begin(), aroundStart.end() - 1);
+      for (std::size_t t = 0; t < nt; ++t)
+        for (auto v : mesh.triangles[t]) around[fill[v]++] = std::uint32_t(t);
     }
     // Untextured triangles first, then those of each textured group: one draw call each.
     auto textureOf = [&](std::size_t t) -> int {
@@ -947,15 +984,22 @@ struct Renderer::Impl {
     std::vector<std::uint32_t> order(nt);
     std::iota(order.begin(), order.end(), 0u);
     std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return textureOf(a) < textureOf(b); });
+    // Corners with the same vertex and the same attributes share one GPU vertex (a smooth
+    // surface's corners all do), so the vertex stage runs once per vertex, not per corner.
+    constexpr std::uint32_t kNone = ~std::uint32_t(0);
+    constexpr int kFloats = 12;
     std::vector<float> data;
-    data.reserve(nt * 36);
+    data.reserve(nv * kFloats * 5 / 4);
+    std::vector<std::uint32_t> indices, firstOf(nv, kNone), nextOf;
+    indices.reserve(nt * 3);
+    nextOf.reserve(nv * 5 / 4);
     for (std::uint32_t t : order) {
-      const Vec3 self = faceN[t].normalized();
+      const Vec3& self = faceUnit[t];
       const int tex = textureOf(t);
       for (auto v : mesh.triangles[t]) {
         Vec3 n = Vec3::Zero();
-        for (auto o : around[v])
-          if (faceN[o].normalized().dot(self) >= creaseCos) n += faceN[o];
+        for (std::uint32_t k = aroundStart[v]; k < aroundStart[v + 1]; ++k)
+          if (faceUnit[around[k]].dot(self) >= creaseCos) n += faceN[around[k]];
         n = n.norm() > 0 ? Vec3(n.normalized()) : self;
         const auto& p = mesh.positions[v];
         // Bake material (or group) color times vertex color into the vertex.
@@ -966,8 +1010,16 @@ struct Renderer::Impl {
         if (tex >= 0) {
           uv = r.groupTextures[std::size_t(tex)].uv(p);
         }
-        const float vtx[12] = {float(p.x()), float(p.y()), float(p.z()), float(n.x()), float(n.y()), float(n.z()), c.r, c.g, c.b, c.a, uv.x(), uv.y()};
-        data.insert(data.end(), vtx, vtx + 12);
+        const float vtx[kFloats] = {float(p.x()), float(p.y()), float(p.z()), float(n.x()), float(n.y()), float(n.z()), c.r, c.g, c.b, c.a, uv.x(), uv.y()};
+        std::uint32_t id = firstOf[v];
+        while (id != kNone && !std::equal(vtx, vtx + kFloats, data.data() + std::size_t(id) * kFloats)) id = nextOf[id];
+        if (id == kNone) {
+          id = std::uint32_t(nextOf.size());
+          nextOf.push_back(firstOf[v]);
+          firstOf[v] = id;
+          data.insert(data.end(), vtx, vtx + kFloats);
+        }
+        indices.push_back(id);
       }
     }
     GpuMesh g;
@@ -1004,7 +1056,10 @@ struct Renderer::Impl {
     glGenBuffers(1, &g.vbo);
     glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
     glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(data.size() * sizeof(float)), data.data(), GL_STATIC_DRAW);
-    const GLsizei stride = 12 * sizeof(float);
+    glGenBuffers(1, &g.ebo);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.ebo);  // part of the vertex array
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(indices.size() * sizeof(std::uint32_t)), indices.data(), GL_STATIC_DRAW);
+    const GLsizei stride = kFloats * sizeof(float);
     glEnableVertexAttribArray(0);
     glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(0));
     glEnableVertexAttribArray(1);
@@ -1086,7 +1141,7 @@ struct Renderer::Impl {
     setMat(program, "uProj", camera.projectionMatrix());
   }
 
-  void drawSurfaces(const geometry::Camera& camera, const RenderOptions& options);
+  void drawSurfaces(const geometry::Camera& camera, const RenderOptions& options, GLuint program);
   void drawParticleMeshes(const geometry::Camera& camera, const RenderOptions& options);
   void drawGhosts();
   void drawBillboards(const geometry::Camera& camera);
@@ -1095,8 +1150,7 @@ struct Renderer::Impl {
                  unsigned targetFbo);
 };
 
-void Renderer::Impl::drawSurfaces(const geometry::Camera& camera, const RenderOptions& options) {
-  GLuint gp = geometryProgram;
+void Renderer::Impl::drawSurfaces(const geometry::Camera& camera, const RenderOptions& options, GLuint gp) {
   setCamera(gp, camera);
   glUniform1i(glGetUniformLocation(gp, "uToon"), options.toon ? 1 : 0);
   setColor(gp, "uColor", Color{1, 1, 1, 1});  // colors are baked into the vertices
@@ -1116,7 +1170,7 @@ void Renderer::Impl::drawSurfaces(const geometry::Camera& camera, const RenderOp
     for (const auto& d : m.draws) {
       glUniform1i(glGetUniformLocation(gp, "uTextured"), d.texture ? 1 : 0);
       glBindTexture(GL_TEXTURE_2D, d.texture);
-      glDrawArrays(GL_TRIANGLES, d.first, d.count);
+      glDrawElements(GL_TRIANGLES, d.count, GL_UNSIGNED_INT, reinterpret_cast<void*>(std::size_t(d.first) * sizeof(std::uint32_t)));
     }
   }
   glUniform1i(glGetUniformLocation(gp, "uTextured"), 0);
@@ -1146,7 +1200,7 @@ void Renderer::Impl::drawGhosts() {
   glUseProgram(geometryProgram);  // its camera and uniforms are still those of drawSurfaces()
   for (const auto& m : ghosts) {
     glBindVertexArray(m.vao);
-    glDrawArrays(GL_TRIANGLES, 0, m.indexCount);
+    glDrawElements(GL_TRIANGLES, m.indexCount, GL_UNSIGNED_INT, nullptr);
   }
   glBindVertexArray(0);
 }
@@ -1176,27 +1230,39 @@ void Renderer::Impl::drawBillboards(const geometry::Camera& camera) {
 // Depth peeling: layer k holds the nearest surfaces behind layer k - 1 (layer 0 the visible
 // one, drawn by drawSurfaces into the main target), each more than a small gap behind it.
 void Renderer::Impl::peelLayers(const geometry::Camera& camera, const RenderOptions& options, int layers) {
-  GLuint gp = geometryProgram;
-  glUseProgram(gp);
-  glUniform1i(glGetUniformLocation(gp, "uPeel"), 1);
-  glUniform1i(glGetUniformLocation(gp, "uPrevDepth"), 7);
-  glUniform1f(glGetUniformLocation(gp, "uPeelGap"), float(2e-3 * sceneSize));
-  glUniform1i(glGetUniformLocation(gp, "uPeelShade"), options.xray < 1.0f ? 1 : 0);
+  // X-ray shows the layers' colors: the shading program, told to peel; else depth alone.
+  const bool shade = options.xray < 1.0f;
+  const GLuint program = shade ? geometryProgram : peelProgram;
+  glUseProgram(program);
+  glUniform1i(glGetUniformLocation(program, "uPeel"), 1);
+  glUniform1i(glGetUniformLocation(program, "uPrevDepth"), 7);
+  glUniform1f(glGetUniformLocation(program, "uPeelGap"), float(2e-3 * sceneSize));
   const float zero[4] = {0, 0, 0, 0};
   for (int k = 0; k < layers; ++k) {
-    if (!peelFbo[k]) makeTarget(fboW, fboH, peelFbo[k], peelColorTex[k], peelDepthTex[k], peelDepthRb[k], true);
+    if (!peelFbo[k]) {
+      try {
+        makeTarget(fboW, fboH, peelFbo[k], peelColorTex[k], peelDepthTex[k], peelDepthRb[k], true);
+      } catch (const Error&) {
+        glDeleteFramebuffers(1, &peelFbo[k]);
+        glDeleteTextures(1, &peelColorTex[k]);
+        glDeleteTextures(1, &peelDepthTex[k]);
+        glDeleteRenderbuffers(1, &peelDepthRb[k]);
+        peelFbo[k] = 0;
+        throw;
+      }
+    }
     glBindFramebuffer(GL_FRAMEBUFFER, peelFbo[k]);
     glClearBufferfv(GL_COLOR, 0, zero);
     glClearBufferfv(GL_COLOR, 1, zero);
     glClear(GL_DEPTH_BUFFER_BIT);
-    glUseProgram(gp);
-    glUniform1i(glGetUniformLocation(gp, "uPrevChannel"), k == 0 ? 3 : 0);
+    glUseProgram(program);
+    glUniform1i(glGetUniformLocation(program, "uPrevChannel"), k == 0 ? 3 : 0);
     glActiveTexture(GL_TEXTURE7);
     glBindTexture(GL_TEXTURE_2D, k == 0 ? normalTex : peelDepthTex[k - 1]);
-    drawSurfaces(camera, options);
+    drawSurfaces(camera, options, program);
   }
-  glUseProgram(gp);
-  glUniform1i(glGetUniformLocation(gp, "uPeel"), 0);
+  glUseProgram(geometryProgram);
+  glUniform1i(glGetUniformLocation(geometryProgram, "uPeel"), 0);
   glActiveTexture(GL_TEXTURE7);
   glBindTexture(GL_TEXTURE_2D, 0);
   glActiveTexture(GL_TEXTURE0);
@@ -1207,7 +1273,8 @@ void Renderer::Impl::composite(const geometry::Camera& camera, const RenderOptio
   glBindFramebuffer(GL_FRAMEBUFFER, targetFbo);
   glViewport(0, 0, camera.width, camera.height);
   glDisable(GL_DEPTH_TEST);
-  GLuint cp = compositeProgram;
+  const bool hiddenLines = layers > 0 && options.hiddenLines && options.silhouettes, xray = layers > 0 && options.xray < 1.0f;
+  GLuint cp = compositeProgram(ss, options.silhouettes, ghostLines, billboards, layers, hiddenLines, xray);
   glUseProgram(cp);
   const GLuint inputs[4] = {colorTex, normalTex, ghostTex, particleTex};
   for (int k = 0; k < 4; ++k) {
@@ -1230,15 +1297,9 @@ void Renderer::Impl::composite(const geometry::Camera& camera, const RenderOptio
     glBindTexture(GL_TEXTURE_2D, layers > 0 ? peelColorTex[from] : 0);
     glUniform1i(glGetUniformLocation(cp, colorNames[k]), 5 + 2 * k);
   }
-  glUniform1i(glGetUniformLocation(cp, "uLayers"), layers);
-  glUniform1i(glGetUniformLocation(cp, "uHiddenLines"), layers > 0 && options.hiddenLines && options.silhouettes ? 1 : 0);
-  glUniform1f(glGetUniformLocation(cp, "uXray"), layers > 0 ? std::clamp(options.xray, 0.05f, 1.0f) : 1.0f);
-  glUniform1i(glGetUniformLocation(cp, "uGhost"), ghostLines ? 1 : 0);
-  glUniform1i(glGetUniformLocation(cp, "uParticles"), billboards ? 1 : 0);
-  glUniform1i(glGetUniformLocation(cp, "uSuper"), ss);
+  glUniform1f(glGetUniformLocation(cp, "uXray"), std::clamp(options.xray, 0.05f, 1.0f));
   glUniform1f(glGetUniformLocation(cp, "uRadius"), std::clamp(options.lineWidthPx, 0.5f, 8.0f) * float(ss) * 0.5f);
   glUniform1f(glGetUniformLocation(cp, "uCreaseCos"), std::cos(options.creaseAngleDeg * float(M_PI) / 180.0f));
-  glUniform1i(glGetUniformLocation(cp, "uLines"), options.silhouettes ? 1 : 0);
   setColor(cp, "uBgTop", options.backgroundTop);
   setColor(cp, "uBgBottom", options.backgroundBottom);
   glUniform2f(glGetUniformLocation(cp, "uOutSize"), float(camera.width), float(camera.height));
@@ -1258,7 +1319,8 @@ Renderer::Renderer() : mImpl(std::make_unique<Impl>()) {
   if (epoxy_gl_version() < 33)
     throw Error(ErrorCode::Unsupported, std::string("OpenGL 3.3 is required, the context offers ") + version);
   mImpl->geometryProgram = link(kGeometryVs, geometryFs().c_str());
-  mImpl->compositeProgram = link(kCompositeVs, kCompositeFs);
+  mImpl->peelProgram = link(kGeometryVs, kPeelFs);
+  mImpl->compositeProgram(1, true, false, false, 0, false, false);  // Studio's first frame; compile errors show at once
   mImpl->capsuleProgram = link(capsuleVs().c_str(), capsuleFs().c_str());
   mImpl->billboardProgram = link(billboardVs().c_str(), kBillboardFs);
   glGenVertexArrays(1, &mImpl->emptyVao);
@@ -1276,7 +1338,8 @@ Renderer::~Renderer() {
   if (mImpl->fbo) mImpl->releaseFbos();
   glDeleteBuffers(1, &mImpl->quadEbo);
   for (GLuint* v : {&mImpl->emptyVao, &mImpl->quadVao}) glDeleteVertexArrays(1, v);
-  for (GLuint p : {mImpl->geometryProgram, mImpl->compositeProgram, mImpl->capsuleProgram, mImpl->billboardProgram}) glDeleteProgram(p);
+  for (GLuint p : {mImpl->geometryProgram, mImpl->peelProgram, mImpl->capsuleProgram, mImpl->billboardProgram}) glDeleteProgram(p);
+  for (const auto& c : mImpl->compositePrograms) glDeleteProgram(c.second);
 }
 
 void Renderer::setModel(const model::Model& model) {
@@ -1300,7 +1363,7 @@ void Renderer::setModel(const model::Model& model) {
     if (it != mImpl->meshes.end()) {
       next.push_back(*it);
       it->source = nullptr;  // moved; do not release below
-      it->vao = it->vbo = 0;
+      it->vao = it->vbo = it->ebo = 0;
       it->textures.clear();
     } else {
       next.push_back(mImpl->upload(r));
@@ -1328,7 +1391,7 @@ void Renderer::setModel(const model::Model& model) {
     if (it != mImpl->ghosts.end()) {
       ghosts.push_back(*it);
       it->source = nullptr;
-      it->vao = it->vbo = 0;
+      it->vao = it->vbo = it->ebo = 0;
       it->textures.clear();
     } else {
       model::Region ghost = r;
@@ -1358,7 +1421,9 @@ void Renderer::draw(const geometry::Camera& camera, const RenderOptions& options
   glClearBufferfv(GL_COLOR, 0, zero);
   glClearBufferfv(GL_COLOR, 1, zero);
   glClear(GL_DEPTH_BUFFER_BIT);
-  mImpl->drawSurfaces(camera, options);
+  glUseProgram(mImpl->geometryProgram);
+  glUniform1i(glGetUniformLocation(mImpl->geometryProgram, "uPeel"), 0);  // also after a peel that threw
+  mImpl->drawSurfaces(camera, options, mImpl->geometryProgram);
   const bool anyParticles = std::any_of(mImpl->particleSets.begin(), mImpl->particleSets.end(), [](const auto& p) { return !p.chunks.empty(); });
   if (anyParticles && options.particles == ParticleDisplay::Meshes) mImpl->drawParticleMeshes(camera, options);
   const bool billboards = anyParticles && options.particles == ParticleDisplay::Billboards;

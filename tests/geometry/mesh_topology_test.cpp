@@ -128,6 +128,11 @@ TEST(MeshTopology, ComponentVolumesTellShellsFromCavities) {
   EXPECT_NEAR(v[0], outer, 1e-12);
   EXPECT_NEAR(v[1], inner, 1e-12);
   EXPECT_NEAR(inner, -4.0 / 3.0 * M_PI * 0.125, 0.01);  // a polyhedron a little inside the sphere
+  // Far from the origin the volumes stay what they are.
+  ball.transform(Mat3::Identity(), Vec3(1e6, -2e6, 3e6));
+  const std::vector<double> far = componentVolumes(ball);
+  EXPECT_NEAR(far[0], outer, 1e-6);
+  EXPECT_NEAR(far[1], inner, 1e-6);
 }
 
 TEST(MeshTopology, WindingNumberSeparatesInsideFromOutside) {

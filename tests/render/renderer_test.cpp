@@ -557,8 +557,27 @@ TEST(Renderer, XrayShowsWhatTheFrontSurfaceHides) {
   // through it: lighter than the core, but still the ball's grey.
   const int px = int(inner.center.x() + 0.5 * (inner.radius + outer.radius)), py = int(inner.center.y());
   EXPECT_NEAR(seeThrough.pixel(px, py)[0], seeThrough.pixel(px, py)[1], 25);
-  // Opaque is what it was: X-ray off draws no hidden layer.
-  render::RenderOptions opaqueAgain;
-  opaqueAgain.xray = 1.0f;
-  EXPECT_EQ(render::renderHeadless(m, cam, opaqueAgain).rgba, opaque.rgba);
+}
+
+TEST(Renderer, OneRendererSwitchesBetweenHiddenLinesXrayAndOpaque) {
+  // The peeling passes leave no state behind: one Renderer drawing opaque, hidden lines, X-ray
+  // with three layers, then opaque again, draws each picture as a fresh one does.
+  const model::Model m = ballInBall();
+  const geometry::Camera cam = geometry::Camera::framing(Vec3(-1, -1, -1), Vec3(1, 1, 1), 0, 0, 160, 160);
+  render::RenderOptions lines, xray;
+  lines.hiddenLines = true;
+  xray.xray = 0.4f;
+  xray.hiddenLayers = 3;
+  render::HeadlessContext context;
+  render::Renderer renderer;
+  renderer.setModel(m);
+  const io::Image opaque = renderer.renderImage(cam, {}), dashed = renderer.renderImage(cam, lines), seeThrough = renderer.renderImage(cam, xray);
+  EXPECT_EQ(renderer.renderImage(cam, {}).rgba, opaque.rgba);
+  EXPECT_NE(dashed.rgba, opaque.rgba);
+  EXPECT_NE(seeThrough.rgba, opaque.rgba);
+  EXPECT_EQ(renderer.renderImage(cam, lines).rgba, dashed.rgba);
+  // A bigger view after a smaller one (the layers' buffers remade) draws as a fresh renderer.
+  const geometry::Camera big = geometry::Camera::framing(Vec3(-1, -1, -1), Vec3(1, 1, 1), 0, 0, 240, 200);
+  const io::Image bigDashed = renderer.renderImage(big, lines);
+  EXPECT_EQ(bigDashed.rgba, render::renderHeadless(m, big, lines).rgba);
 }

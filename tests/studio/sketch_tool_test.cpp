@@ -219,11 +219,11 @@ TEST_F(SketchToolTest, DeactivateThenALoopAroundAContourMakesAHollowSphere) {
   EXPECT_NE(app.statusLine().find("Alt+Z"), std::string::npos) << app.statusLine();
   app.command("xray");
   EXPECT_TRUE(app.xray);
-  app.command("undo");
-  app.command("redo");
-  EXPECT_EQ(app.statusLine().find("cavity"), std::string::npos) << "redo says what it redid: " << app.statusLine();
   EXPECT_TRUE(geometry::analyzeTopology(*body().surface).watertight());
   expectReplays();
+  // An operation that makes no cavity says nothing of one.
+  ASSERT_TRUE(app.apply(model::Operation{"rename_region", {}, std::nullopt, {{"region", "body"}, {"name", "shell"}}}));
+  EXPECT_EQ(app.statusLine().find("cavity"), std::string::npos) << app.statusLine();
 }
 
 TEST_F(SketchToolTest, AFailedOperationShowsAMessageAndChangesNothing) {

@@ -398,6 +398,7 @@ TEST(StudioEndToEnd, ReadmeWalkthrough) {
     EXPECT_EQ(hollow.at("components"), 2) << "not hollow: " << hollow.dump();
     EXPECT_TRUE(hollow.at("watertight").get<bool>());
     // 4b. X-ray (Alt+Z) shows the cavity behind the face: the pixels over it change.
+    sleepMs(800);  // the frame with the re-extracted surface (300 ms a frame on llvmpipe)
     const io::Image opaque = studio.screenshot("studio-hollow-opaque");
     studio.key("alt+z");
     sleepMs(800);

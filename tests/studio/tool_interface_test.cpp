@@ -155,3 +155,32 @@ TEST_F(ToolInterfaceTest, TheTraceSettingPrintsStrokes) {
 
 }  // namespace
 }  // namespace cutaway::studio
+
+namespace cutaway::studio {
+namespace {
+
+// #17 item 10: every control says what it is and what it does. Each tool's settings, in an
+// empty document and with a model, have a visible label and a tooltip; every toolbar button
+// and Studio command a tooltip.
+TEST_F(ToolInterfaceTest, EveryControlHasALabelAndATooltip) {
+  auto check = [&](const std::string& when) {
+    for (std::size_t t = 0; t < app.tools().size(); ++t) {
+      app.setTool(t);
+      const std::string tool = app.tool().name();
+      for (const auto& c : app.tool().controls(app)) {
+        if (std::holds_alternative<ToolControl::Text>(c.kind) || std::holds_alternative<ToolControl::Separator>(c.kind)) continue;
+        EXPECT_FALSE(c.label.empty()) << tool << " (" << when << "): a control without a label";
+        EXPECT_FALSE(c.tooltip.empty()) << tool << " (" << when << "): '" << c.label << "' has no tooltip";
+      }
+      for (const auto& c : app.tool().commands(app))
+        if (!c.label.empty()) EXPECT_FALSE(c.tooltip.empty()) << tool << " (" << when << "): button '" << c.label << "' has no tooltip";
+    }
+    for (const auto& c : app.appCommands()) EXPECT_FALSE(c.tooltip.empty()) << "Studio command '" << c.name << "' has no tooltip";
+  };
+  check("empty document");
+  ASSERT_TRUE(fixtures::importBallInBall(app, home.path(), 32));
+  check("a ball in a ball");
+}
+
+}  // namespace
+}  // namespace cutaway::studio
