@@ -64,9 +64,7 @@ struct Draw {
   void operator()(const ToolControl::Numbers& n) const {
     std::vector<float> v = n.get();
     v.resize(std::size_t(std::clamp(n.count, 1, 4)));
-    if (c.label.empty()) ImGui::SetNextItemWidth(-1);
-    if (ImGui::InputScalarN(c.label.empty() ? "##numbers" : label, ImGuiDataType_Float, v.data(), int(v.size()), nullptr, nullptr, n.format.c_str(),
-                            ImGuiInputTextFlags_EnterReturnsTrue))
+    if (ImGui::InputScalarN(labelAbove(), ImGuiDataType_Float, v.data(), int(v.size()), nullptr, nullptr, n.format.c_str(), ImGuiInputTextFlags_EnterReturnsTrue))
       n.set(v);
   }
   void operator()(const ToolControl::FilePath& f) const {

@@ -54,7 +54,7 @@ struct ToolControl {
     std::function<void(const Color&)> set;
     bool onRelease = false;
   };
-  /// 1 to 4 numbers in a row, set when the user presses Enter; an empty label fills the width.
+  /// 1 to 4 numbers in a row under the label, set when the user presses Enter.
   struct Numbers {
     int count = 4;
     std::string format = "%.3f";
@@ -75,7 +75,7 @@ struct ToolControl {
 
   std::string label;
   Kind kind;
-  std::string tooltip = {};  ///< shown while the pointer is over it; empty: none
+  std::string tooltip = {};  ///< shown while the pointer is over it (every control has one: a test checks)
 };
 using ToolControls = std::vector<ToolControl>;
 

@@ -100,7 +100,7 @@ TEST_F(ToolInterfaceTest, TheSketchPanelSetsWhatCreateRecords) {
 TEST_F(ToolInterfaceTest, TheCutExplorerPanelSetsThePlaneTheInnerModeAndTheCapGrid) {
   explore();
   ToolControls controls = app.tool().controls(app);
-  EXPECT_EQ(labels(controls), (std::vector<std::string>{"Plane 1", "Inner structures", "As set per region", "All hollow", "All filled",
+  EXPECT_EQ(labels(controls), (std::vector<std::string>{"Plane 1", "a, b, c, d", "Inner structures", "As set per region", "All hollow", "All filled",
                                                         "Cap texture (x, y, z images)", "x", "y", "z", "Use region colors", "Cap grid"}));
   auto* plane = std::get_if<ToolControl::Numbers>(&controls[1].kind);
   ASSERT_NE(plane, nullptr);

@@ -23,8 +23,15 @@ namespace {
 
 enum class Drag { None, Move, Turn };
 enum class InnerMode { PerRegion = 0, Hollow = 1, Filled = 2 };
-constexpr std::pair<InnerMode, const char*> kInnerModes[] = {
-    {InnerMode::PerRegion, "As set per region"}, {InnerMode::Hollow, "All hollow"}, {InnerMode::Filled, "All filled"}};
+struct InnerModeEntry {
+  InnerMode mode;
+  const char* label;
+  const char* tooltip;
+};
+constexpr InnerModeEntry kInnerModes[] = {
+    {InnerMode::PerRegion, "As set per region", "Each inner region as its filled/hollow box in the Regions panel says"},
+    {InnerMode::Hollow, "All hollow", "Every inner structure a hole in the cap (vessels seen as empty tubes)"},
+    {InnerMode::Filled, "All filled", "Every inner structure cut as a solid with its own section"}};
 
 class CutExplorerTool final : public Tool {
  public:
@@ -133,22 +140,26 @@ class CutExplorerTool final : public Tool {
   ToolControls controls(StudioApp& app) override {
     ToolControls out;
     for (std::size_t i = 0; i < mPlanes.size(); ++i) {
-      out.push_back({"Plane " + std::to_string(i + 1), ToolControl::Radio{[this, i] { return mSelected == i; }, [this, i] { mSelected = i; }}});
-      out.push_back({"", ToolControl::Numbers{4, "%.3f", [this, i] { return planeNumbers(i); }, [this, i, &app](auto& v) { setPlane(app, i, v); }}});
+      out.push_back({"Plane " + std::to_string(i + 1), ToolControl::Radio{[this, i] { return mSelected == i; }, [this, i] { mSelected = i; }},
+                     "Drag the gizmo to move this plane (its center) or turn it (its tip)"});
+      out.push_back({"a, b, c, d", ToolControl::Numbers{4, "%.3f", [this, i] { return planeNumbers(i); }, [this, i, &app](auto& v) { setPlane(app, i, v); }},
+                     "The plane a*x + b*y + c*z + d = 0; the side where it is positive is cut away. Type the numbers, then Enter"});
     }
     out.push_back({"", ToolControl::Separator{}});
     out.push_back({"Inner structures", ToolControl::Text{}});
-    for (const auto& [mode, label] : kInnerModes)
-      out.push_back({label, ToolControl::Radio{[this, m = mode] { return mInner == m; }, [this, m = mode] { changeCutter(mInner, m); }}});
+    for (const auto& m : kInnerModes)
+      out.push_back({m.label, ToolControl::Radio{[this, mode = m.mode] { return mInner == mode; }, [this, mode = m.mode] { changeCutter(mInner, mode); }}, m.tooltip});
     out.push_back({"", ToolControl::Separator{}});
     out.push_back({"Cap texture (x, y, z images)", ToolControl::Text{}});
     for (std::size_t k = 0; k < 3; ++k) {
       const std::string axis(1, char('x' + k));
       out.push_back({axis, ToolControl::FilePath{"Cap image on the " + axis + " = 0 plane", {".png", ".jpg", ".jpeg", ".bmp", ".tga"},
-                                                 [this, k] { return mImages[k]; }, [this, k](auto& p) { changeCutter(mImages[k], p); }}});
+                                                 [this, k] { return mImages[k]; }, [this, k](auto& p) { changeCutter(mImages[k], p); }},
+                     "The picture of the model's inside on the " + axis + " = 0 plane (cuts-in-organs section 4): the cap blends the three"});
     }
-    out.push_back({"Use region colors", ToolControl::Button{[this] { changeCutter(mImages, {}); }}});
-    out.push_back({"Cap grid", ToolControl::IntSlider{32, 1024, "%d", [this] { return mGrid; }, [this](int v) { changeCutter(mGrid, v); }}});
+    out.push_back({"Use region colors", ToolControl::Button{[this] { changeCutter(mImages, {}); }}, "Drop the cap images: caps take their region's color"});
+    out.push_back({"Cap grid", ToolControl::IntSlider{32, 1024, "%d texels", [this] { return mGrid; }, [this](int v) { changeCutter(mGrid, v); }},
+                   "The cap texture's size (N x N texels): finer shows the images' detail, coarser cuts faster"});
     return out;
   }
 

@@ -55,7 +55,7 @@ class SectionTool final : public Tool {
     ToolControls c;
     c.push_back({"Split hides", ToolControl::Text{}});
     c.push_back({"left of the line", ToolControl::Radio{[this] { return mSide > 0; }, [this] { mSide = 1; }}, "The side of the split line (as you drew it) that is hidden"});
-    c.push_back({"right of the line", ToolControl::Radio{[this] { return mSide < 0; }, [this] { mSide = -1; }}});
+    c.push_back({"right of the line", ToolControl::Radio{[this] { return mSide < 0; }, [this] { mSide = -1; }}, "The side of the split line (as you drew it) that is hidden"});
     c.push_back({"Resolution", ToolControl::IntSlider{32, 512, "%d voxels", [this] { return mResolution; }, [this](int v) { mResolution = v; }},
                  "Voxels along the longest side when an imported mesh is voxelized"});
     c.push_back({"", ToolControl::Separator{}});
