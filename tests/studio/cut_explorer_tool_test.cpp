@@ -3,11 +3,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "cutaway/cut/plane_cut.h"
 #include "cutaway/geometry/mesh_topology.h"
 #include "cutaway/geometry/primitives.h"
+#include "cutaway/io/image.h"
 #include "cutaway/io/mesh_io.h"
 #include "cutaway/model/document.h"
 #include "fixtures/mesh_fixtures.h"
@@ -142,6 +145,34 @@ TEST_F(CutExplorerTest, ApplyRecordsAPlaneCutThatReplaysAndUndoes) {
   EXPECT_EQ(model::replay(app.document()).digest(), preview);
   app.undo();
   EXPECT_EQ(app.model().digest(), whole);
+}
+
+TEST_F(CutExplorerTest, ADocumentsCapImagesAreWhatTheExplorerCutsWith) {
+  // #17 item 7: a document whose cut has cap images (paths relative to it) showed "(none)" and
+  // cut untextured. Now the explorer takes them, and Apply records them again.
+  io::Image green(8, 8);
+  for (std::size_t i = 0; i < green.rgba.size(); i += 4) green.rgba[i] = 40, green.rgba[i + 1] = 200, green.rgba[i + 2] = 60, green.rgba[i + 3] = 255;
+  std::filesystem::create_directories(home / "doc" / "img");
+  for (const char* n : {"x.png", "y.png", "z.png"}) std::ofstream(home / "doc" / "img" / n, std::ios::binary) << io::encodePng(green);
+  model::Document doc = app.document();
+  doc.operations.push_back(
+      model::Operation{"plane_cut", {}, std::nullopt, {{"planes", {{1, 0, 0, 0.2}}}, {"cap_images", {"img/x.png", "img/y.png", "img/z.png"}}, {"cap_grid", 64}}});
+  doc.save(home / "doc" / "cut.json");
+  ASSERT_TRUE(app.open(home / "doc" / "cut.json")) << app.errorMessage();
+  app.waitForJob();  // opening replays in the background
+  ASSERT_TRUE(app.errorMessage().empty()) << app.errorMessage();
+  app.setTool(1);
+  const ToolControls controls = app.tool().controls(app);
+  const auto x = std::find_if(controls.begin(), controls.end(), [](const ToolControl& c) { return c.label == "x"; });
+  ASSERT_NE(x, controls.end());
+  EXPECT_EQ(std::get<ToolControl::FilePath>(x->kind).get(), home / "doc" / "img" / "x.png");
+  const model::Region& outer = shown("outer");
+  EXPECT_TRUE(std::any_of(outer.groupTextures.begin(), outer.groupTextures.end(), [](const auto& t) { return t.image != nullptr; }))
+      << "the live cut's cap is textured";
+  app.command("apply_cut");
+  ASSERT_EQ(app.document().operations.back().type, "plane_cut");
+  EXPECT_TRUE(app.document().operations.back().params.contains("cap_images"));
+  EXPECT_EQ(app.document().operations.back().params.value("cap_grid", 0), 64);
 }
 
 TEST_F(CutExplorerTest, HollowInnerStructuresLeaveHolesInTheCap) {

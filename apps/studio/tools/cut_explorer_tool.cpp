@@ -52,6 +52,7 @@ class CutExplorerTool final : public Tool {
   void documentChanged(StudioApp& app) override {
     invalidate();
     if (mPlanes.empty() || mCenterless) resetPlanes(app);
+    adoptDocumentCut(app);
   }
 
   bool pointerDown(StudioApp& app, const Vec2& p) override {
@@ -182,6 +183,32 @@ class CutExplorerTool final : public Tool {
   };
 
   void invalidate() { mStale = true; }
+
+  // The explorer shows what Apply records: a document whose last cut has cap images (and a
+  // grid and inner mode) cuts with them too, unless images were chosen here or given to Studio.
+  // Paths resolve against the document's folder, as replay does.
+  void adoptDocumentCut(const StudioApp& app) {
+    const bool chosenHere = mImages != mAdoptedImages && mImages != mSettingsImages;
+    if (chosenHere) return;
+    const auto& ops = app.document().operations;
+    const auto last = std::find_if(ops.rbegin(), ops.rend(), [](const model::Operation& op) { return op.type == "plane_cut"; });
+    std::array<std::filesystem::path, 3> images = mSettingsImages;
+    if (last != ops.rend()) {
+      try {
+        const cut::CutSettings s = cut::readCutSettings(last->params);
+        if (s.capImages && mSettingsImages[0].empty()) {
+          const std::filesystem::path dir = app.documentPath().empty() ? std::filesystem::path() : app.documentPath().parent_path();
+          for (std::size_t k = 0; k < 3; ++k) images[k] = (*s.capImages)[k].is_absolute() || dir.empty() ? (*s.capImages)[k] : dir / (*s.capImages)[k];
+          mGrid = s.capGrid;
+        }
+        if (s.fillInner) mInner = *s.fillInner ? InnerMode::Filled : InnerMode::Hollow;
+      } catch (const Error&) {
+        // A cut that does not read does not replay either; the document's load said so.
+      }
+    }
+    if (images != mImages) changeCutter(mImages, images);
+    mAdoptedImages = images;
+  }
   // Settings that change what the cutter prepares.
   void invalidateCutter() {
     mCutter.reset();
@@ -376,6 +403,7 @@ class CutExplorerTool final : public Tool {
   InnerMode mInner = InnerMode::PerRegion;
   std::array<std::filesystem::path, 3> mImages;
   std::array<std::filesystem::path, 3> mSettingsImages;  // app.settings().capImages last seen
+  std::array<std::filesystem::path, 3> mAdoptedImages;   // the images adoptDocumentCut() last set
   int mGrid = 256;
   bool mStale = true;
   std::uint64_t mKey = 0;
