@@ -158,22 +158,35 @@ void StudioApp::afterChange(bool documentReplaced) {
   writeRecovery();
 }
 
-void StudioApp::noteInsideChanges() {
-  mInsideNote = insideChanges();
+void StudioApp::noteInsideChanges(std::vector<Cavities> measured) {
+  mInsideNote = insideChanges(std::move(measured));
   if (!mInsideNote.empty()) mNote = mInsideNote;
 }
 
-std::string StudioApp::insideChanges() {
+std::vector<StudioApp::Cavities> StudioApp::measureCavities(const model::Model& model, const std::vector<Cavities>& known) {
   // Each shown region's closed shells (positive) and cavity walls (negative), made once per
   // surface: signed volumes mean inside and outside only on a closed surface.
+  std::vector<Cavities> out;
+  for (const auto& r : model.regions()) {
+    if (!r.visible || r.deactivated || !r.surface || r.surface->empty()) continue;
+    if (std::any_of(known.begin(), known.end(), [&](const Cavities& c) { return c.surface == r.surface; })) continue;
+    Cavities c{r.name, r.surface, {}};
+    if (geometry::analyzeTopology(*r.surface).watertight()) c.volumes = geometry::componentVolumes(*r.surface);
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+std::string StudioApp::insideChanges(std::vector<Cavities> measured) {
+  std::vector<Cavities> known = mCavities;
+  known.insert(known.end(), measured.begin(), measured.end());
+  for (auto& c : measureCavities(model(), known)) known.push_back(std::move(c));
   std::vector<Cavities> now;
   for (const auto& r : model().regions()) {
     if (!r.visible || r.deactivated || !r.surface || r.surface->empty()) continue;
-    auto seen = std::find_if(mCavities.begin(), mCavities.end(), [&](const Cavities& c) { return c.surface == r.surface; });
-    Cavities c = seen != mCavities.end() ? *seen : Cavities{r.name, r.surface, {}};
-    c.region = r.name;
-    if (seen == mCavities.end() && geometry::analyzeTopology(*r.surface).watertight()) c.volumes = geometry::componentVolumes(*r.surface);
-    now.push_back(std::move(c));
+    const auto seen = std::find_if(known.begin(), known.end(), [&](const Cavities& c) { return c.surface == r.surface; });
+    now.push_back(*seen);
+    now.back().region = r.name;
   }
   // A hollow that another region fills (a divided core, a pasted part) is no cavity.
   auto filled = [&](double hollow) {
@@ -438,8 +451,15 @@ void StudioApp::startJob(std::string label, std::function<void(Job&)> work) {
   waitForJob();
   mJob = std::make_unique<Job>();
   mJob->label = std::move(label);
+  mJob->started = mNow;
   Job* job = mJob.get();
   mJob->done = std::async(std::launch::async, [work, job] { work(*job); });
+}
+
+void StudioApp::applyLong(std::string label, model::Operation op, std::function<void(const nlohmann::json&)> done) {
+  if (mOptions.backgroundOperations) return applyInBackground(std::move(label), std::move(op), std::move(done));
+  nlohmann::json report = nlohmann::json::object();
+  if (apply(std::move(op), &report) && done) done(report);
 }
 
 void StudioApp::applyInBackground(std::string label, model::Operation op, std::function<void(const nlohmann::json&)> done,
@@ -461,11 +481,13 @@ void StudioApp::applyInBackground(std::string label, model::Operation op, std::f
       job.finish = [this, label] { note(label + ": cancelled, nothing was changed"); };
       return;
     }
-    job.finish = [this, copy, version, report, done] {
+    // Measured here, off the UI thread: the surfaces the job made.
+    auto measured = std::make_shared<std::vector<Cavities>>(measureCavities(copy->model(), {}));
+    job.finish = [this, copy, version, report, done, measured] {
       if (mDocumentVersion != version) return note("The document changed while the operation ran: nothing was changed");
       mHistory = std::make_unique<model::History>(std::move(*copy));
       afterChange();
-      noteInsideChanges();
+      noteInsideChanges(std::move(*measured));
       if (done) done(*report);
     };
   });
@@ -543,9 +565,13 @@ void StudioApp::update(double now) {
   }
   if (mJob && mJob->done.valid() && mJob->done.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
     std::unique_ptr<Job> job = std::move(mJob);
+    if (mSettings.trace) std::fprintf(stderr, "%s: done after %.0f ms\n", job->label.c_str(), (now - job->started) * 1e3);
     try {
       job->done.get();
+      const auto t0 = std::chrono::steady_clock::now();
       if (job->finish) job->finish();
+      if (mSettings.trace)
+        std::fprintf(stderr, "%s: %.0f ms to swap it in\n", job->label.c_str(), std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     } catch (const Error& e) {
       if (e.code() == ErrorCode::Cancelled) note(job->label + ": cancelled");
       else refuse(e, job->label + ": ");
@@ -558,6 +584,7 @@ void StudioApp::update(double now) {
 
 void StudioApp::mouseDown(MouseButton button, double x, double y) {
   if (mDragButton) return;
+  if (mJob && button == MouseButton::Left) return note(mJob->label + "... (Esc cancels): the next stroke waits for it");
   mDragButton = button;
   mLast = Vec2(x, y);
   if (button != MouseButton::Left) {

@@ -28,6 +28,9 @@ struct StudioOptions {
   int viewWidth = 1280, viewHeight = 800;
   /// Voxels on a side of the volume the first Create makes (the sketch tool's default), 16..512.
   int sketchResolution = 256;
+  /// Operations that can take long (applyLong: Create, extrusions, sweeps, cuts) run off the UI
+  /// thread while the window stays responsive; false runs them at once (scripts, the tools' tests).
+  bool backgroundOperations = true;
 };
 
 enum class MouseButton { Left, Right, Middle };
@@ -126,6 +129,7 @@ class StudioApp {
   // ------------------------------------------------------------------ long work
   struct Job {
     std::string label;
+    double started = 0;  ///< now() when it began: the window shows it busy after a quarter second
     std::atomic<double> fraction{0};
     std::atomic<bool> cancel{false};
     std::future<void> done;
@@ -146,6 +150,11 @@ class StudioApp {
   /// UI thread last, whatever the outcome (a tool drops its preview there).
   void applyInBackground(std::string label, model::Operation op, std::function<void(const nlohmann::json& report)> done = {},
                          std::function<void()> ended = {});
+
+  /// Applies and records an operation that may take a second (Create, an extrusion, a cut):
+  /// as a background job `label` when StudioOptions::backgroundOperations, else at once. `done`
+  /// runs on the UI thread when it succeeded (with its report); a refusal leaves all as it was.
+  void applyLong(std::string label, model::Operation op, std::function<void(const nlohmann::json& report)> done = {});
 
   // ------------------------------------------------------------------ view
   geometry::Camera& camera() { return mCamera; }
@@ -236,12 +245,22 @@ class StudioApp {
   int particles = 0;
 
  private:
+  // Each shown region's surface as last seen (insideChanges) with the signed volumes of its
+  // components (none unless it is closed): shells positive, cavity walls negative.
+  struct Cavities {
+    std::string region;
+    std::shared_ptr<const geometry::Mesh> surface;
+    std::vector<double> volumes;
+  };
+  /// Cavities of each shown region of `model` whose surface is not in `known` (any thread).
+  static std::vector<Cavities> measureCavities(const model::Model& model, const std::vector<Cavities>& known);
   void afterChange(bool documentReplaced = false);
   /// What the last change made inside the regions that the opaque view does not show (a
-  /// cavity), as a note: "" when nothing. Updates mShells to the model.
-  std::string insideChanges();
+  /// cavity), as a note: "" when nothing. Updates mCavities to the model.
+  /// `measured`: surfaces measured already (a background job measures its result on its thread).
+  std::string insideChanges(std::vector<Cavities> measured = {});
   /// Puts insideChanges() on the status line after an operation; a tool's own note then keeps it.
-  void noteInsideChanges();
+  void noteInsideChanges(std::vector<Cavities> measured = {});
   void writeRecovery();
   void addRecent(const std::filesystem::path& path);
   void loadRecent();
@@ -278,14 +297,7 @@ class StudioApp {
   std::size_t mToolIndex = 0;
   std::string mError, mNote;
   std::string mInsideNote;  // what the last operation left out of sight (noteInsideChanges)
-  // Each shown region's surface as last seen (insideChanges) with the signed volumes of its
-  // components (none unless it is closed): shells positive, cavity walls negative.
-  struct Cavities {
-    std::string region;
-    std::shared_ptr<const geometry::Mesh> surface;
-    std::vector<double> volumes;
-  };
-  std::vector<Cavities> mCavities;
+  std::vector<Cavities> mCavities;  // as last seen
   std::optional<Vec2> mErrorMark;    // where the last refusal pointed (errorMark)
   std::uint64_t mErrorMarkView = 0;  // the view it was seen in
 };

@@ -390,7 +390,8 @@ void dialogs(StudioApp& app) {
     app.saveAsRequested = false;
     saveAsDialog(app);
   }
-  if (StudioApp::Job* job = app.job()) {
+  // A job shows on the status line at once, and in this box once it has taken a quarter second.
+  if (StudioApp::Job* job = app.job(); job && app.now() - job->started >= 0.25) {
     if (!ImGui::IsPopupOpen("Working")) ImGui::OpenPopup("Working");
     if (ImGui::BeginPopupModal("Working", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
       ImGui::TextUnformatted(job->label.c_str());
@@ -398,7 +399,7 @@ void dialogs(StudioApp& app) {
       if (ImGui::Button("Cancel")) app.cancelJob();
       ImGui::EndPopup();
     }
-  } else if (ImGui::IsPopupOpen("Working")) {
+  } else if (!app.job() && ImGui::IsPopupOpen("Working")) {
     if (ImGui::BeginPopupModal("Working")) {
       ImGui::CloseCurrentPopup();
       ImGui::EndPopup();

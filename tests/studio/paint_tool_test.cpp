@@ -264,7 +264,7 @@ TEST_F(PaintToolTest, AStrokeOutsideTheModelOnlyExplains) {
 
 TEST(PaintToolWithoutSection, SaysToSplitFirst) {
   fixtures::TempDir home;
-  StudioApp app{StudioOptions{home.path(), 640, 400, 96}};
+  StudioApp app{StudioOptions{home.path(), 640, 400, 96, false}};
   app.setTool(3);  // key 4
   ASSERT_EQ(app.tool().name(), "Paint");
   EXPECT_NE(app.tool().hint(app).find("split"), std::string::npos) << app.tool().hint(app);

@@ -21,7 +21,7 @@ using fixtures::linePoints;
 
 struct StudioTest : ::testing::Test {
   fixtures::TempDir home;
-  StudioApp app{StudioOptions{home.path(), 640, 400, 96}};
+  StudioApp app{StudioOptions{home.path(), 640, 400, 96, false}};
   void SetUp() override {
     // The sketch tool at low resolution keeps the tests quick.
     app.setTool(0);
@@ -29,6 +29,36 @@ struct StudioTest : ::testing::Test {
   void finishAnimation() { app.update(app.now() + 10.0); }
   const model::Region& body() { return app.model().region("body"); }
 };
+
+TEST(StudioBackground, CreateRunsOffTheUiThreadAndSwapsInWhenDone) {
+  // #17 item 9: Studio's own setting. The shown model stays as it was while the job runs, the
+  // status line says what runs, a stroke waits, and the model swaps in when it is done.
+  fixtures::TempDir home;
+  StudioApp app{StudioOptions{home.path(), 640, 400, 96}};
+  ASSERT_TRUE(app.options().backgroundOperations);
+  drawStroke(app, circlePoints(320, 200, 90));
+  ASSERT_TRUE(app.command("create"));
+  ASSERT_NE(app.job(), nullptr) << "Create runs as a background job";
+  EXPECT_EQ(app.job()->label, "Creating");
+  EXPECT_EQ(app.statusLine(), "Creating...");
+  EXPECT_EQ(app.document().operations.size(), 0u) << "nothing recorded until it is done";
+  drawStroke(app, circlePoints(100, 100, 30));  // while busy: refused with a note, not drawn
+  app.waitForJob();
+  EXPECT_EQ(app.job(), nullptr);
+  ASSERT_EQ(app.document().operations.size(), 1u);
+  EXPECT_EQ(app.document().operations[0].type, "create");
+  EXPECT_EQ(app.document().operations[0].strokes.size(), 1u) << "the stroke drawn while busy is not a contour of it";
+  EXPECT_NE(app.model().find("body"), std::nullopt);
+  // A refused Create in the background: the message comes when it ends, nothing changes.
+  const std::uint64_t before = app.model().digest();
+  drawStroke(app, circlePoints(600, 380, 5));  // a scribble, too small
+  drawStroke(app, fixtures::figureEight(60, 320, 200));
+  app.command("create");
+  app.waitForJob();
+  EXPECT_NE(app.errorMessage().find("crosses itself"), std::string::npos) << app.errorMessage();
+  EXPECT_EQ(app.model().digest(), before);
+  EXPECT_EQ(app.document().operations.size(), 1u);
+}
 
 TEST_F(StudioTest, ACircleAndCreateMakeASphere) {
   drawStroke(app, circlePoints(320, 200, 90));
@@ -58,7 +88,7 @@ TEST_F(StudioTest, SaveAndOpenRoundTripThroughTheDocument) {
   EXPECT_FALSE(std::filesystem::exists(app.recoveryPath())) << "a save removes the recovery file";
   EXPECT_TRUE(model::Document::load(path).view.has_value()) << "the view is saved with the document";
 
-  StudioApp other{StudioOptions{home.path(), 640, 400, 96}};
+  StudioApp other{StudioOptions{home.path(), 640, 400, 96, false}};
   ASSERT_EQ(other.recentFiles().size(), 1u);
   EXPECT_EQ(other.recentFiles()[0], std::filesystem::absolute(path).lexically_normal());
   ASSERT_TRUE(other.open(path));
@@ -90,7 +120,7 @@ TEST_F(StudioTest, EveryChangeIsAutosavedAndOfferedAfterACrash) {
   ASSERT_TRUE(std::filesystem::exists(app.recoveryPath()));
   const std::uint64_t digest = app.model().digest();
   // A second session on the same home finds it (the first never shut down: a crash).
-  StudioApp next{StudioOptions{home.path(), 640, 400, 96}};
+  StudioApp next{StudioOptions{home.path(), 640, 400, 96, false}};
   ASSERT_TRUE(next.recoveryOffered());
   next.recover();
   next.waitForJob();
@@ -104,7 +134,7 @@ TEST_F(StudioTest, EveryChangeIsAutosavedAndOfferedAfterACrash) {
   app.command("create");
   ASSERT_TRUE(app.dirty());
   ASSERT_TRUE(std::filesystem::exists(app.recoveryPath())) << app.statusLine();
-  StudioApp third{StudioOptions{home.path(), 640, 400, 96}};
+  StudioApp third{StudioOptions{home.path(), 640, 400, 96, false}};
   ASSERT_TRUE(third.recoveryOffered());
   third.discardRecovery();
   EXPECT_FALSE(std::filesystem::exists(third.recoveryPath()));
@@ -134,7 +164,7 @@ TEST_F(StudioTest, LosingUnsavedChangesAsksFirst) {
   ASSERT_TRUE(app.saveAs(home / "q.json"));
   app.resolvePending(StudioApp::Answer::Discard);  // what the Save As dialog does next
   EXPECT_TRUE(app.quitRequested());
-  StudioApp other{StudioOptions{home.path(), 640, 400, 96}};
+  StudioApp other{StudioOptions{home.path(), 640, 400, 96, false}};
   drawStroke(other, circlePoints(320, 200, 90));
   other.command("create");
   other.requestNew();
@@ -151,7 +181,7 @@ TEST_F(StudioTest, OpeningALongDocumentCanBeCancelled) {
     ASSERT_TRUE(app.errorMessage().empty()) << app.errorMessage();
   }
   ASSERT_TRUE(app.saveAs(home / "long.json"));
-  StudioApp other{StudioOptions{home.path(), 640, 400, 96}};
+  StudioApp other{StudioOptions{home.path(), 640, 400, 96, false}};
   ASSERT_TRUE(other.open(home / "long.json"));
   ASSERT_NE(other.job(), nullptr);
   other.cancelJob();

@@ -18,10 +18,10 @@
 namespace cutaway::fixtures {
 
 /// A Studio of 640 x 400 view pixels (96 voxels for sketches) with its own home folder, as the
-/// tool tests drive it.
+/// tool tests drive it; operations run at once (StudioOptions::backgroundOperations off).
 struct StudioToolTest : ::testing::Test {
   TempDir home;
-  studio::StudioApp app{studio::StudioOptions{home.path(), 640, 400, 96}};
+  studio::StudioApp app{studio::StudioOptions{home.path(), 640, 400, 96, false}};
   /// Lets every camera animation finish.
   void settle() { app.update(app.now() + 10.0); }
   /// Saves `mesh` as home/NAME.ply and imports it as Studio does; false when the import fails.

@@ -35,7 +35,7 @@ std::vector<std::string> labels(const ToolControls& controls) {
 
 struct ToolInterfaceTest : ::testing::Test {
   fixtures::TempDir home;
-  StudioApp app{StudioOptions{home.path(), 640, 400, 96}};
+  StudioApp app{StudioOptions{home.path(), 640, 400, 96, false}};
   // A ball with a ball inside, in the cut explorer.
   void explore() {
     ASSERT_TRUE(fixtures::importBallInBall(app, home.path(), 32));
@@ -120,7 +120,7 @@ TEST_F(ToolInterfaceTest, TheCutExplorerPanelSetsThePlaneTheInnerModeAndTheCapGr
 }
 
 TEST_F(ToolInterfaceTest, CapImagesComeFromTheSettingsAndThePanelClearsThem) {
-  StudioApp other{StudioOptions{home.path(), 640, 400, 96}, StudioSettings{capImages(), false}};
+  StudioApp other{StudioOptions{home.path(), 640, 400, 96, false}, StudioSettings{capImages(), false}};
   other.setTool(1);
   ToolControls given = other.tool().controls(other);
   EXPECT_EQ(findControl<ToolControl::FilePath>(given, "x")->get(), home / "x.png") << "settings given at construction";

@@ -68,9 +68,9 @@ class SketchTool final : public Tool {
     op.strokes = {s};
     op.params["region"] = kRegion;
     const geometry::Camera before = app.camera();
-    if (!app.apply(std::move(op))) return;
-    // Automatic rotation: the new face turned parallel to the screen (section 3.5).
-    app.animateTo(sketch::cameraFacingCut(before, meaning.deactivate ? meaning.line : s, meaning.deactivate ? meaning.side : 1));
+    const geometry::Camera facing = sketch::cameraFacingCut(before, meaning.deactivate ? meaning.line : s, meaning.deactivate ? meaning.side : 1);
+    // Automatic rotation once it is done: the new face turned parallel to the screen (section 3.5).
+    app.applyLong(meaning.deactivate ? "Deactivating" : "Cutting", std::move(op), [&app, facing](const nlohmann::json&) { app.animateTo(facing); });
   }
 
   bool cancel(StudioApp& app) override {
@@ -164,7 +164,7 @@ class SketchTool final : public Tool {
     op.params["region"] = kRegion;
     op.params["thickness"] = double(mThickness);
     if (!hasBody(app)) op.params["resolution"] = mResolution;
-    if (app.apply(std::move(op))) reset();
+    app.applyLong("Creating", std::move(op), [this](const nlohmann::json&) { reset(); });
   }
 
   void extrudeSweep(StudioApp& app) {
@@ -195,7 +195,8 @@ class SketchTool final : public Tool {
     op.params["region"] = kRegion;
     // The camera the second stroke was drawn in, so replay does not depend on the animation.
     op.params["second_camera"] = app.camera();
-    if (app.apply(std::move(op))) reset();
+    const std::string label = op.type == "sweep" ? "Sweeping" : op.type == "loop_extrude" ? "Loop extrusion" : "Extruding";
+    app.applyLong(label, std::move(op), [this](const nlohmann::json&) { reset(); });
   }
 
   std::vector<geometry::Stroke> mContours;
