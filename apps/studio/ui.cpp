@@ -395,7 +395,11 @@ void dialogs(StudioApp& app) {
     if (!ImGui::IsPopupOpen("Working")) ImGui::OpenPopup("Working");
     if (ImGui::BeginPopupModal("Working", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
       ImGui::TextUnformatted(job->label.c_str());
-      ImGui::ProgressBar(float(job->fraction.load()), ImVec2(300, 0));
+      // Operations that report progress show a bar; the others how long they have run.
+      const float fraction = float(job->fraction.load());
+      char elapsed[32];
+      std::snprintf(elapsed, sizeof elapsed, "%.1f s", app.now() - job->started);
+      ImGui::ProgressBar(fraction, ImVec2(300, 0), fraction > 0 ? nullptr : elapsed);
       if (ImGui::Button("Cancel")) app.cancelJob();
       ImGui::EndPopup();
     }

@@ -100,6 +100,13 @@ int modelPixels(const io::Image& img) {
     for (int x = kX0; x < kX1; ++x) n += at(img, x, y).saturation() > 45;
   return n;
 }
+// The mean luma of the rectangle [x0, x1) x [y0, y1).
+double meanLuma(const io::Image& img, int x0, int y0, int x1, int y1) {
+  double sum = 0;
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x) sum += at(img, x, y).luma();
+  return sum / double((x1 - x0) * (y1 - y0));
+}
 // Pixels of the rectangle [x0, x1) x [y0, y1) whose color differs by more than 30 in a channel.
 int changedPixels(const io::Image& a, const io::Image& b, int x0, int y0, int x1, int y1) {
   int n = 0;
@@ -391,7 +398,13 @@ TEST(StudioEndToEnd, ReadmeWalkthrough) {
     studio.key("e");
     sleepMs(1200);
     studio.stroke(circle(640, 400, 100));
+    // The loop extrusion takes seconds: the window stays up and shows it busy (the Working box
+    // dims the rest of the window), then the result swaps in.
+    sleepMs(700);  // the box shows once the job has taken a quarter second, at the next frame
+    const io::Image busy = studio.screenshot("studio-busy");
     ASSERT_TRUE(studio.waitForOperations(3)) << "the loop extrusion did not happen";
+    const io::Image done = studio.screenshot("studio-loop-done");
+    EXPECT_LT(meanLuma(busy, 1040, 300, 1270, 700) + 30, meanLuma(done, 1040, 300, 1270, 700)) << "no busy indicator while the loop extrusion ran";
     studio.key("r");
     ASSERT_TRUE(studio.waitForOperations(4));
     const auto hollow = info(home / "recovery.json").at("regions")[0].at("surface");
