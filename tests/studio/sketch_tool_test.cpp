@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cutaway/geometry/mesh_topology.h"
+#include "cutaway/geometry/primitives.h"
 #include "cutaway/model/document.h"
 #include "cutaway/sketch/extrude.h"
 #include "cutaway/sketch/sketch_volume.h"
@@ -224,6 +225,32 @@ TEST_F(SketchToolTest, DeactivateThenALoopAroundAContourMakesAHollowSphere) {
   // An operation that makes no cavity says nothing of one.
   ASSERT_TRUE(app.apply(model::Operation{"rename_region", {}, std::nullopt, {{"region", "body"}, {"name", "shell"}}}));
   EXPECT_EQ(app.statusLine().find("cavity"), std::string::npos) << app.statusLine();
+}
+
+TEST_F(SketchToolTest, AnImportedMeshIsVoxelizedAndThenSketchedOn) {
+  // #17 item 13: Extrusion/Sweep on an imported closed mesh said "Create one first". Now the
+  // mesh becomes a volume (voxelize_region, recorded) and the loop extrusion hollows it.
+  ASSERT_TRUE(importSaved(geometry::makeUvSphere(1.0, 64, 32), "ball"));
+  app.frame();
+  settle();
+  const Vec3 c = app.camera().project(Vec3::Zero());
+  drawStroke(app, circlePoints(c.x(), c.y(), 35));
+  ASSERT_TRUE(app.command("extrude_sweep"));
+  ASSERT_TRUE(app.errorMessage().empty()) << app.errorMessage();
+  ASSERT_EQ(lastOp(), "voxelize_region");
+  EXPECT_EQ(app.document().operations.back().params.at("region"), "ball");
+  const double voxelized = geometry::signedVolume(*app.model().region("ball").surface);
+  EXPECT_NEAR(voxelized, 4.0 / 3.0 * M_PI, 0.05 * 4.0 / 3.0 * M_PI) << "the ball's volume, voxelized";
+  settle();
+  const Vec3 m = app.camera().project(app.camera().target);
+  drawStroke(app, circlePoints(m.x(), m.y(), 70));
+  ASSERT_EQ(lastOp(), "loop_extrude") << app.errorMessage();
+  EXPECT_EQ(app.document().operations.back().params.at("region"), "ball");
+  const geometry::Mesh& ball = *app.model().region("ball").surface;
+  EXPECT_LT(geometry::signedVolume(ball), 0.97 * voxelized) << "the loop extrusion took material out";
+  EXPECT_TRUE(geometry::analyzeTopology(ball).watertight());
+  EXPECT_EQ(app.model().find("body"), std::nullopt) << "no second solid";
+  expectReplays();
 }
 
 TEST_F(SketchToolTest, AFailedOperationShowsAMessageAndChangesNothing) {

@@ -3,6 +3,7 @@
 // model cut it, or deactivate the side their end corner turns to.
 
 #include <algorithm>
+#include <functional>
 
 #include <nlohmann/json.hpp>
 
@@ -17,7 +18,7 @@ namespace cutaway::studio {
 
 namespace {
 
-constexpr const char* kRegion = sketch::kDefaultRegion;  // the region the sketch operations edit
+constexpr const char* kRegion = sketch::kDefaultRegion;  // the region a first Create makes
 // A scribble smaller than this across (pixels) is neither a contour nor a cut: a slip of the hand.
 constexpr double kMinStrokePx = 12.0;
 
@@ -60,13 +61,14 @@ class SketchTool final : public Tool {
       app.note("Close the contour: end the stroke near where it started");
       return;
     }
+    if (voxelizeFirst(app, [this, &app, s] { stroke(app, s); })) return;
     mContours.clear();
     const sketch::CutStrokeMeaning meaning = sketch::classifyCutStroke(s);
     model::Operation op;
     op.type = meaning.deactivate ? "deactivate" : "cut";
     op.camera = app.camera();
     op.strokes = {s};
-    op.params["region"] = kRegion;
+    op.params["region"] = targetName(app);
     const geometry::Camera before = app.camera();
     const geometry::Camera facing = sketch::cameraFacingCut(before, meaning.deactivate ? meaning.line : s, meaning.deactivate ? meaning.side : 1);
     // Automatic rotation once it is done: the new face turned parallel to the screen (section 3.5).
@@ -81,7 +83,7 @@ class SketchTool final : public Tool {
 
   CommandTable commands(StudioApp& app) override {
     const bool contours = contoursCurrent(app) && !mContours.empty() && !mAwaiting;
-    const auto* body = app.model().find(kRegion) ? &app.model().region(kRegion) : nullptr;
+    const model::Region* body = target(app);
     return {
         app.appCommand("new"),
         {"create", "Create", "C", "Inflate the closed contours into a solid (nested contours leave holes)", contours, [this, &app] { create(app); }},
@@ -133,9 +135,36 @@ class SketchTool final : public Tool {
   void deactivated(StudioApp&) override { reset(); }
 
  private:
+  // The region the sketch operations edit: the sketched body, else the first shown region with
+  // a volume, else the first shown imported surface (voxelized before the first edit, #17 item
+  // 13); nullptr when there is none (Create makes the body).
+  static const model::Region* target(const StudioApp& app) {
+    const model::Model& m = app.model();
+    if (const auto i = m.find(kRegion)) return &m.regions()[*i];
+    for (const auto& r : m.regions())
+      if (r.visible && r.volume) return &r;
+    for (const auto& r : m.regions())
+      if (r.visible && r.surface && !r.surface->empty()) return &r;
+    return nullptr;
+  }
+  static std::string targetName(const StudioApp& app) {
+    const model::Region* r = target(app);
+    return r ? r->name : kRegion;
+  }
+  // Whether there is a solid to draw on (a sketched or voxelized one, or a mesh to voxelize).
   static bool hasBody(const StudioApp& app) {
-    const auto i = app.model().find(kRegion);
-    return i && app.model().regions()[*i].volume.has_value();
+    const model::Region* r = target(app);
+    return r && (r->volume || r->surface);
+  }
+  // An imported mesh becomes a volume first (voxelize_region, recorded); then `next` runs.
+  // Returns false when there is nothing to voxelize (go on at once).
+  bool voxelizeFirst(StudioApp& app, std::function<void()> next) {
+    const model::Region* r = target(app);
+    if (!r || r->volume || !r->surface) return false;
+    const std::string name = r->name;
+    app.applyLong("Voxelizing " + name, model::Operation{"voxelize_region", {}, std::nullopt, {{"region", name}, {"resolution", mResolution}}},
+                  [next = std::move(next)](const nlohmann::json&) { next(); });
+    return true;
   }
   bool contoursCurrent(const StudioApp& app) const { return mView == app.viewVersion(); }
 
@@ -148,7 +177,7 @@ class SketchTool final : public Tool {
   static void reactivate(StudioApp& app) {
     model::Operation op;
     op.type = "reactivate";
-    op.params["region"] = kRegion;
+    op.params["region"] = targetName(app);
     app.apply(std::move(op));
   }
 
@@ -157,11 +186,12 @@ class SketchTool final : public Tool {
       app.refuse("Create needs closed contours: draw one or more, then press Create");
       return;
     }
+    if (voxelizeFirst(app, [this, &app] { create(app); })) return;
     model::Operation op;
     op.type = "create";
     op.camera = mCamera;
     op.strokes = mContours;
-    op.params["region"] = kRegion;
+    op.params["region"] = targetName(app);
     op.params["thickness"] = double(mThickness);
     if (!hasBody(app)) op.params["resolution"] = mResolution;
     app.applyLong("Creating", std::move(op), [this](const nlohmann::json&) { reset(); });
@@ -173,10 +203,11 @@ class SketchTool final : public Tool {
       return;
     }
     if (!hasBody(app)) {
-      app.refuse("Extrusion/Sweep works on a solid: Create one first");
+      app.refuse("Extrusion/Sweep works on a solid: Create one first, or open or import a closed mesh");
       return;
     }
-    const volume::ScalarGrid active = sketch::activeVolume(app.model().region(kRegion));
+    if (voxelizeFirst(app, [this, &app] { extrudeSweep(app); })) return;
+    const volume::ScalarGrid active = sketch::activeVolume(*target(app));
     std::vector<sketch::SurfaceContour> projected;
     for (const auto& s : mContours) projected.push_back(sketch::projectOntoSurface(active, s, mCamera));
     mProjected = std::move(projected);
@@ -192,7 +223,7 @@ class SketchTool final : public Tool {
     op.camera = mCamera;
     op.strokes = mContours;
     op.strokes.push_back(s);
-    op.params["region"] = kRegion;
+    op.params["region"] = targetName(app);
     // The camera the second stroke was drawn in, so replay does not depend on the animation.
     op.params["second_camera"] = app.camera();
     const std::string label = op.type == "sweep" ? "Sweeping" : op.type == "loop_extrude" ? "Loop extrusion" : "Extruding";
