@@ -956,7 +956,10 @@ struct Renderer::Impl {
   GpuMesh upload(const model::Region& r) {
     const auto& mesh = *r.surface;
     // Per-corner normals: average the normals of the faces around a vertex that lie within a
-    // crease angle of this face, so boxes keep hard edges and smooth surfaces stay smooth.
+    // crease angle of this face, so boxes keep hard edges and smooth surfaces stay smooth. A
+    // cap (a plane_cut group) is flat: its corners take only its own faces, or a wall meeting it
+    // at a shallow angle tilts the normals of the long cap triangles reaching the rim (a dark
+    // wedge across a cap seen square-on, #17 item 12).
     const double creaseCos = std::cos(40.0 * M_PI / 180.0);
     const std::size_t nt = mesh.triangles.size(), nv = mesh.positions.size();
     std::vector<Vec3> faceN(nt), faceUnit(nt);
@@ -998,8 +1001,13 @@ struct Renderer::Impl {
       const int tex = textureOf(t);
       for (auto v : mesh.triangles[t]) {
         Vec3 n = Vec3::Zero();
-        for (std::uint32_t k = aroundStart[v]; k < aroundStart[v + 1]; ++k)
-          if (faceUnit[around[k]].dot(self) >= creaseCos) n += faceN[around[k]];
+        const bool cap = !mesh.groups.empty() && mesh.groups[t] >= kFirstCapGroup;
+        for (std::uint32_t k = aroundStart[v]; k < aroundStart[v + 1]; ++k) {
+          const std::uint32_t o = around[k];
+          if (cap && mesh.groups[o] != mesh.groups[t]) continue;
+          if (!cap && !mesh.groups.empty() && mesh.groups[o] >= kFirstCapGroup) continue;
+          if (faceUnit[o].dot(self) >= creaseCos) n += faceN[o];
+        }
         n = n.norm() > 0 ? Vec3(n.normalized()) : self;
         const auto& p = mesh.positions[v];
         // Bake material (or group) color times vertex color into the vertex.

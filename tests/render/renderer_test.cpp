@@ -581,3 +581,33 @@ TEST(Renderer, OneRendererSwitchesBetweenHiddenLinesXrayAndOpaque) {
   const io::Image bigDashed = renderer.renderImage(big, lines);
   EXPECT_EQ(bigDashed.rgba, render::renderHeadless(m, big, lines).rgba);
 }
+
+TEST(Renderer, ACapShadesFlatWhereAWallMeetsItAtAShallowAngle) {
+  // #17 item 12: a dark wedge crossed the organ's cap seen square-on. A wall meeting the cap's
+  // rim at 38 degrees (inside the 40-degree crease angle) tilted the normals of the long cap
+  // triangles reaching that rim. A cap (group 2) is flat, so it shades in one color.
+  geometry::Mesh m;
+  m.positions = {Vec3(-1, -1, 0), Vec3(1, -1, 0), Vec3(1, 1, 0), Vec3(-1, 1, 0), Vec3(3.364, -1, -1.847), Vec3(3.364, 1, -1.847)};
+  m.triangles = {{0, 1, 2}, {0, 2, 3}, {1, 4, 5}, {1, 5, 2}};
+  m.groups = {2, 2, 1, 1};  // the cap, then a wall sloping away from its right edge
+  model::Model model;
+  model::Region r;
+  r.name = "cut";
+  r.material.color = Color{0.8f, 0.4f, 0.3f, 1};
+  r.surface = std::make_shared<const geometry::Mesh>(m);
+  model.add(r);
+  geometry::Camera cam = geometry::Camera::framing(Vec3(-1.2, -1.2, -0.1), Vec3(1.2, 1.2, 0.1), 0, 0, 160, 160);
+  render::RenderOptions toon;  // banded: no view-dependent terms, one band for one normal
+  toon.toon = true;
+  toon.silhouettes = false;
+  const io::Image img = render::renderHeadless(model, cam, toon);
+  int lo = 255, hi = 0;
+  for (double u = -0.8; u <= 0.8; u += 0.1)
+    for (double v = -0.8; v <= 0.8; v += 0.1) {
+      const Vec3 p = cam.project(Vec3(u, v, 0));
+      const int l = luminance(img.pixel(int(p.x()), int(p.y())));
+      lo = std::min(lo, l);
+      hi = std::max(hi, l);
+    }
+  EXPECT_LE(hi - lo, 2) << "the cap is one color across";
+}
