@@ -23,6 +23,7 @@
 #include "cutaway/render/renderer.h"
 #include "cutaway/version.h"
 #include "studio_app.h"
+#include "input_queue.h"
 #include "ui.h"
 
 namespace fs = std::filesystem;
@@ -75,33 +76,25 @@ void onDrop(GLFWwindow*, int count, const char** paths) {
   for (int i = 0; i < count; ++i) gApp->requestOpen(paths[i]);
 }
 
-// Dear ImGui 1.86 samples key state once a frame, so a key pressed and released between two
-// frames (a quick tap on a slow software-rendered frame, or xdotool) would never be seen. A
-// release of a key pressed since the last frame is held back and delivered after the frame.
-struct KeyEvent {
-  GLFWwindow* window;
-  int key, scancode, action, mods;
-};
-std::vector<int> gPressedThisFrame;
-std::vector<KeyEvent> gHeldReleases;
+// Keys and characters wait in an InputQueue until Dear ImGui can tell them apart (input_queue.h):
+// each frame delivers its share before it starts, the shortcuts with the key presses.
+InputQueue gInput;
 
-void onKey(GLFWwindow* w, int key, int scancode, int action, int mods) {
-  if (action == GLFW_RELEASE && std::find(gPressedThisFrame.begin(), gPressedThisFrame.end(), key) != gPressedThisFrame.end()) {
-    gHeldReleases.push_back({w, key, scancode, action, mods});
-    return;
-  }
-  ImGui_ImplGlfw_KeyCallback(w, key, scancode, action, mods);
-  if (action == GLFW_PRESS) {
-    gPressedThisFrame.push_back(key);
-    if (gApp && gUi) handleKey(*gApp, *gUi, key, mods);
-  }
+void onKey(GLFWwindow*, int key, int scancode, int action, int mods) {
+  gInput.push(InputEvent{InputEvent::Kind::Key, key, scancode, action, mods, 0});
 }
 
-void deliverHeldReleases() {
-  gPressedThisFrame.clear();
-  std::vector<KeyEvent> held = std::move(gHeldReleases);
-  gHeldReleases.clear();
-  for (const auto& e : held) ImGui_ImplGlfw_KeyCallback(e.window, e.key, e.scancode, e.action, e.mods);
+void onChar(GLFWwindow*, unsigned codepoint) { gInput.push(InputEvent{InputEvent::Kind::Char, 0, 0, 0, 0, codepoint}); }
+
+void deliverInput(GLFWwindow* window) {
+  for (const InputEvent& e : gInput.takeFrame()) {
+    if (e.kind == InputEvent::Kind::Char) {
+      ImGui_ImplGlfw_CharCallback(window, e.codepoint);
+      continue;
+    }
+    ImGui_ImplGlfw_KeyCallback(window, e.key, e.scancode, e.action, e.mods);
+    if (e.action == GLFW_PRESS && gApp && gUi) handleKey(*gApp, *gUi, e.key, e.mods);
+  }
 }
 
 void onClose(GLFWwindow* w) {
@@ -237,7 +230,8 @@ int main(int argc, char** argv) {
     ImGui::GetStyle().FrameRounding = 3;
     ImGui_ImplGlfw_InitForOpenGL(window, true);  // chains to the callbacks above
     ImGui_ImplOpenGL3_Init("#version 330 core");
-    glfwSetKeyCallback(window, onKey);  // replaces the backend's; onKey forwards to it
+    glfwSetKeyCallback(window, onKey);  // replace the backend's: deliverInput forwards to them
+    glfwSetCharCallback(window, onChar);
 
     render::Renderer renderer;
     UiState ui;
@@ -248,8 +242,9 @@ int main(int argc, char** argv) {
     while (!app.quitRequested()) {
       // Sleep until input when nothing moves (software GL costs a core per frame).
       const double waitStart = seconds();
-      if (app.animating() || app.job()) glfwPollEvents();
+      if (app.animating() || app.job() || !gInput.empty()) glfwPollEvents();
       else glfwWaitEventsTimeout(0.25);
+      deliverInput(window);
       const double start = seconds();
       // Where a slow frame's time went (CUTAWAY_STUDIO_TRACE): the input handlers (operations
       // run from keys), the interface (operations run from buttons), the upload, the drawing.
@@ -299,7 +294,6 @@ int main(int argc, char** argv) {
         ui.screenshot.reset();
       }
       glfwSwapBuffers(window);
-      deliverHeldReleases();
       const std::string title = "Cutaway Studio - " + (app.documentPath().empty() ? std::string("untitled") : app.documentPath().filename().string()) +
                                 (app.dirty() ? " *" : "");
       if (title != windowTitle) glfwSetWindowTitle(window, (windowTitle = title).c_str());

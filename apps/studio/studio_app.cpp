@@ -448,13 +448,15 @@ void StudioApp::saveRecent() {
 }
 
 void StudioApp::startJob(std::string label, std::function<void(Job&)> work) {
-  waitForJob();
+  while (mJob) waitForJob();  // a finishing job may chain another
+  mNote.clear();  // the status line names the job now, then what is said while it runs
   mJob = std::make_unique<Job>();
   mJob->label = std::move(label);
-  mJob->started = mNow;
   Job* job = mJob.get();
   mJob->done = std::async(std::launch::async, [work, job] { work(*job); });
 }
+
+double StudioApp::Job::seconds() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(); }
 
 void StudioApp::applyLong(std::string label, model::Operation op, std::function<void(const nlohmann::json&)> done) {
   if (mOptions.backgroundOperations) return applyInBackground(std::move(label), std::move(op), std::move(done));
@@ -471,6 +473,7 @@ void StudioApp::applyInBackground(std::string label, model::Operation op, std::f
   const std::uint64_t version = mDocumentVersion;
   startJob(label, [this, label, copy, version, op = std::move(op), done = std::move(done)](Job& job) mutable {
     auto report = std::make_shared<nlohmann::json>(nlohmann::json::object());
+    auto cancelled = [this, label, &job] { job.finish = [this, label] { note(label + ": cancelled, nothing was changed"); }; };
     try {
       copy->apply(std::move(op), report.get(), [&job](double f, std::string_view) {
         job.fraction = std::clamp(f, 0.0, 1.0);
@@ -478,9 +481,10 @@ void StudioApp::applyInBackground(std::string label, model::Operation op, std::f
       });
     } catch (const Error& e) {
       if (e.code() != ErrorCode::Cancelled) throw;  // refused when the job finishes, with its pixel
-      job.finish = [this, label] { note(label + ": cancelled, nothing was changed"); };
-      return;
+      return cancelled();
     }
+    // An operation without progress reports cannot stop early: Cancel drops its result.
+    if (job.cancel) return cancelled();
     // Measured here, off the UI thread: the surfaces the job made.
     auto measured = std::make_shared<std::vector<Cavities>>(measureCavities(copy->model(), {}));
     job.finish = [this, copy, version, report, done, measured] {
@@ -565,7 +569,8 @@ void StudioApp::update(double now) {
   }
   if (mJob && mJob->done.valid() && mJob->done.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
     std::unique_ptr<Job> job = std::move(mJob);
-    if (mSettings.trace) std::fprintf(stderr, "%s: done after %.0f ms\n", job->label.c_str(), (now - job->started) * 1e3);
+    mNote.clear();  // notes said while it ran ("... waits until it is done") are over
+    if (mSettings.trace) std::fprintf(stderr, "%s: done after %.0f ms\n", job->label.c_str(), job->seconds() * 1e3);
     try {
       job->done.get();
       const auto t0 = std::chrono::steady_clock::now();
@@ -584,7 +589,7 @@ void StudioApp::update(double now) {
 
 void StudioApp::mouseDown(MouseButton button, double x, double y) {
   if (mDragButton) return;
-  if (mJob && button == MouseButton::Left) return note(mJob->label + "... (Esc cancels): the next stroke waits for it");
+  if (mJob) return note(mJob->label + "... (Esc cancels): strokes and the view wait until it is done");
   mDragButton = button;
   mLast = Vec2(x, y);
   if (button != MouseButton::Left) {
@@ -668,6 +673,7 @@ void StudioApp::mouseUp(MouseButton button, double x, double y) {
 }
 
 void StudioApp::scroll(double steps) {
+  if (mJob) return;  // the view waits, as strokes do: a chained operation uses it
   mAnimation.stop();
   zoom(mCamera, steps);
   ++mViewVersion;
@@ -688,6 +694,7 @@ void StudioApp::cancel() {
 
 void StudioApp::setTool(std::size_t index) {
   if (index >= mTools.size() || index == mToolIndex) return;
+  if (mJob) return note(mJob->label + "... (Esc cancels): the tool changes when it is done");
   tool().deactivated(*this);
   mToolIndex = index;
   tool().activated(*this);
@@ -725,6 +732,10 @@ Command StudioApp::appCommand(const std::string& name) {
 }
 
 bool StudioApp::command(const std::string& name) {
+  if (mJob && name != "quit") {
+    note(mJob->label + "... (Esc cancels): '" + name + "' waits until it is done");
+    return true;
+  }
   if (runCommand(appCommands(), name)) return true;
   try {
     return runCommand(tool().commands(*this), name);
@@ -735,7 +746,7 @@ bool StudioApp::command(const std::string& name) {
 }
 
 std::string StudioApp::statusLine() const {
-  if (mJob) return mJob->label + "...";
+  if (mJob) return mNote.empty() ? mJob->label + "..." : mNote;
   if (!mNote.empty()) return mNote;
   return tool().hint(*this);
 }

@@ -5,6 +5,7 @@
 /// feeds it GLFW events and ui.cpp draws it; tests drive it directly.
 
 #include <atomic>
+#include <chrono>
 #include <filesystem>
 #include <functional>
 #include <future>
@@ -129,7 +130,9 @@ class StudioApp {
   // ------------------------------------------------------------------ long work
   struct Job {
     std::string label;
-    double started = 0;  ///< now() when it began: the window shows it busy after a quarter second
+    std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();
+    /// How long it has run: the window shows it busy after a quarter second.
+    double seconds() const;
     std::atomic<double> fraction{0};
     std::atomic<bool> cancel{false};
     std::future<void> done;

@@ -168,9 +168,10 @@ void toolbar(StudioApp& app) {
   ImGui::Separator();
   for (const Command& b : app.tool().commands(app)) {
     if (b.label.empty()) continue;
-    if (!b.enabled) ImGui::BeginDisabled();
+    const bool enabled = b.enabled && !app.job();  // a second Create while one runs would record it twice
+    if (!enabled) ImGui::BeginDisabled();
     if (ImGui::Button(b.label.c_str(), ImVec2(-1, 30))) app.command(b.name);
-    if (!b.enabled) ImGui::EndDisabled();
+    if (!enabled) ImGui::EndDisabled();
     if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
       ImGui::SetTooltip("%s%s%s%s", b.tooltip.c_str(), b.shortcut.empty() ? "" : "  (", b.shortcut.c_str(), b.shortcut.empty() ? "" : ")");
   }
@@ -391,14 +392,14 @@ void dialogs(StudioApp& app) {
     saveAsDialog(app);
   }
   // A job shows on the status line at once, and in this box once it has taken a quarter second.
-  if (StudioApp::Job* job = app.job(); job && app.now() - job->started >= 0.25) {
+  if (StudioApp::Job* job = app.job(); job && job->seconds() >= 0.25) {
     if (!ImGui::IsPopupOpen("Working")) ImGui::OpenPopup("Working");
     if (ImGui::BeginPopupModal("Working", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
       ImGui::TextUnformatted(job->label.c_str());
       // Operations that report progress show a bar; the others how long they have run.
       const float fraction = float(job->fraction.load());
       char elapsed[32];
-      std::snprintf(elapsed, sizeof elapsed, "%.1f s", app.now() - job->started);
+      std::snprintf(elapsed, sizeof elapsed, "%.1f s", job->seconds());
       ImGui::ProgressBar(fraction, ImVec2(300, 0), fraction > 0 ? nullptr : elapsed);
       if (ImGui::Button("Cancel")) app.cancelJob();
       ImGui::EndPopup();

@@ -9,6 +9,8 @@
 
 #include "cutaway/geometry/mesh_topology.h"
 #include "cutaway/model/document.h"
+#include "cutaway/io/mesh_io.h"
+#include "cutaway/geometry/primitives.h"
 #include "fixtures/mesh_fixtures.h"
 #include "studio/studio_test_util.h"
 
@@ -58,6 +60,31 @@ TEST(StudioBackground, CreateRunsOffTheUiThreadAndSwapsInWhenDone) {
   EXPECT_NE(app.errorMessage().find("crosses itself"), std::string::npos) << app.errorMessage();
   EXPECT_EQ(app.model().digest(), before);
   EXPECT_EQ(app.document().operations.size(), 1u);
+}
+
+TEST(StudioBackground, AnImportedMeshIsVoxelizedThenTheExtrusionGoesOn) {
+  // The chained jobs: Extrusion/Sweep on an imported mesh voxelizes it in the background; when
+  // that is done the extrusion goes on (the view turns edge-on, waiting for the second stroke).
+  fixtures::TempDir home;
+  StudioApp app{StudioOptions{home.path(), 640, 400, 96}};
+  const geometry::Mesh ball = geometry::makeUvSphere(1.0, 48, 24);
+  io::saveMesh(home / "ball.ply", {io::MeshPart{"ball", &ball}});
+  ASSERT_TRUE(app.importMesh(home / "ball.ply"));
+  app.waitForJob();
+  app.frame();
+  app.update(app.now() + 10);
+  const Vec3 c = app.camera().project(Vec3::Zero());
+  drawStroke(app, circlePoints(c.x(), c.y(), 35));
+  ASSERT_TRUE(app.command("extrude_sweep"));
+  ASSERT_NE(app.job(), nullptr);
+  EXPECT_EQ(app.job()->label, "Voxelizing ball");
+  EXPECT_TRUE(app.command("new")) << "a command while busy waits (with a note), it does not run";
+  EXPECT_NE(app.statusLine().find("waits"), std::string::npos) << app.statusLine();
+  app.waitForJob();
+  ASSERT_EQ(app.document().operations.size(), 2u) << "New did not run while busy";
+  EXPECT_EQ(app.document().operations.back().type, "voxelize_region");
+  EXPECT_TRUE(app.animating()) << "the extrusion went on: the view turns the contour edge-on";
+  EXPECT_NE(app.statusLine().find("silhouette"), std::string::npos) << app.statusLine();
 }
 
 TEST_F(StudioTest, ACircleAndCreateMakeASphere) {

@@ -149,17 +149,31 @@ class CutExplorerTool final : public Tool {
     out.push_back({"", ToolControl::Separator{}});
     out.push_back({"Inner structures", ToolControl::Text{}});
     for (const auto& m : kInnerModes)
-      out.push_back({m.label, ToolControl::Radio{[this, mode = m.mode] { return mInner == mode; }, [this, mode = m.mode] { changeCutter(mInner, mode); }}, m.tooltip});
+      out.push_back({m.label, ToolControl::Radio{[this, mode = m.mode] { return mInner == mode; }, [this, mode = m.mode] {
+                                                   mInnerChosen = true;
+                                                   changeCutter(mInner, mode);
+                                                 }},
+                     m.tooltip});
     out.push_back({"", ToolControl::Separator{}});
     out.push_back({"Cap texture (x, y, z images)", ToolControl::Text{}});
     for (std::size_t k = 0; k < 3; ++k) {
       const std::string axis(1, char('x' + k));
       out.push_back({axis, ToolControl::FilePath{"Cap image on the " + axis + " = 0 plane", {".png", ".jpg", ".jpeg", ".bmp", ".tga"},
-                                                 [this, k] { return mImages[k]; }, [this, k](auto& p) { changeCutter(mImages[k], p); }},
+                                                 [this, k] { return mImages[k]; }, [this, k](auto& p) {
+                                                   mImagesChosen = true;
+                                                   changeCutter(mImages[k], p);
+                                                 }},
                      "The picture of the model's inside on the " + axis + " = 0 plane (cuts-in-organs section 4): the cap blends the three"});
     }
-    out.push_back({"Use region colors", ToolControl::Button{[this] { changeCutter(mImages, {}); }}, "Drop the cap images: caps take their region's color"});
-    out.push_back({"Cap grid", ToolControl::IntSlider{32, 1024, "%d texels", [this] { return mGrid; }, [this](int v) { changeCutter(mGrid, v); }},
+    out.push_back({"Use region colors", ToolControl::Button{[this] {
+                                           mImagesChosen = true;
+                                           changeCutter(mImages, {});
+                                         }},
+                   "Drop the cap images: caps take their region's color"});
+    out.push_back({"Cap grid", ToolControl::IntSlider{32, 1024, "%d texels", [this] { return mGrid; }, [this](int v) {
+                                                        mGridChosen = true;
+                                                        changeCutter(mGrid, v);
+                                                      }},
                    "The cap texture's size (N x N texels): finer shows the images' detail, coarser cuts faster"});
     return out;
   }
@@ -185,29 +199,30 @@ class CutExplorerTool final : public Tool {
   void invalidate() { mStale = true; }
 
   // The explorer shows what Apply records: a document whose last cut has cap images (and a
-  // grid and inner mode) cuts with them too, unless images were chosen here or given to Studio.
-  // Paths resolve against the document's folder, as replay does.
+  // grid and inner mode) cuts with them too, unless images were given to Studio or a setting
+  // was chosen in the panel. Paths resolve against the document's folder, as replay does.
   void adoptDocumentCut(const StudioApp& app) {
-    const bool chosenHere = mImages != mAdoptedImages && mImages != mSettingsImages;
-    if (chosenHere) return;
     const auto& ops = app.document().operations;
     const auto last = std::find_if(ops.rbegin(), ops.rend(), [](const model::Operation& op) { return op.type == "plane_cut"; });
-    std::array<std::filesystem::path, 3> images = mSettingsImages;
+    cut::CutSettings s;
     if (last != ops.rend()) {
       try {
-        const cut::CutSettings s = cut::readCutSettings(last->params);
-        if (s.capImages && mSettingsImages[0].empty()) {
-          const std::filesystem::path dir = app.documentPath().empty() ? std::filesystem::path() : app.documentPath().parent_path();
-          for (std::size_t k = 0; k < 3; ++k) images[k] = (*s.capImages)[k].is_absolute() || dir.empty() ? (*s.capImages)[k] : dir / (*s.capImages)[k];
-          mGrid = s.capGrid;
-        }
-        if (s.fillInner) mInner = *s.fillInner ? InnerMode::Filled : InnerMode::Hollow;
+        s = cut::readCutSettings(last->params);
       } catch (const Error&) {
         // A cut that does not read does not replay either; the document's load said so.
       }
     }
-    if (images != mImages) changeCutter(mImages, images);
-    mAdoptedImages = images;
+    if (!mImagesChosen && mSettingsImages[0].empty()) {
+      std::array<std::filesystem::path, 3> images;
+      if (s.capImages) {
+        const std::filesystem::path dir = app.documentPath().empty() ? std::filesystem::path() : app.documentPath().parent_path();
+        for (std::size_t k = 0; k < 3; ++k) images[k] = (*s.capImages)[k].is_absolute() || dir.empty() ? (*s.capImages)[k] : dir / (*s.capImages)[k];
+      }
+      if (images != mImages) changeCutter(mImages, images);
+    }
+    if (!mGridChosen && s.capImages && std::clamp(s.capGrid, 32, 1024) != mGrid) changeCutter(mGrid, std::clamp(s.capGrid, 32, 1024));
+    const InnerMode inner = !s.fillInner ? InnerMode::PerRegion : *s.fillInner ? InnerMode::Filled : InnerMode::Hollow;
+    if (!mInnerChosen && inner != mInner) changeCutter(mInner, inner);
   }
   // Settings that change what the cutter prepares.
   void invalidateCutter() {
@@ -403,7 +418,7 @@ class CutExplorerTool final : public Tool {
   InnerMode mInner = InnerMode::PerRegion;
   std::array<std::filesystem::path, 3> mImages;
   std::array<std::filesystem::path, 3> mSettingsImages;  // app.settings().capImages last seen
-  std::array<std::filesystem::path, 3> mAdoptedImages;   // the images adoptDocumentCut() last set
+  bool mImagesChosen = false, mGridChosen = false, mInnerChosen = false;  // set in the panel: no document overrides them
   int mGrid = 256;
   bool mStale = true;
   std::uint64_t mKey = 0;
