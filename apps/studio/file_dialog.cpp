@@ -33,7 +33,41 @@ bool shown(const fs::directory_entry& e, const std::vector<std::string>& exts) {
   return std::find(exts.begin(), exts.end(), ext) != exts.end();
 }
 
+int completeCallback(ImGuiInputTextCallbackData* data) {
+  const DialogState& s = *state();
+  const std::string done = completePath(s.dir, std::string(data->Buf, std::size_t(data->BufTextLen)), s.request.extensions);
+  if (done.size() != std::size_t(data->BufTextLen)) {
+    data->DeleteChars(0, data->BufTextLen);
+    data->InsertChars(0, done.c_str());
+  }
+  return 0;
+}
+
 }  // namespace
+
+std::string completePath(const fs::path& dir, const std::string& typed, const std::vector<std::string>& extensions) {
+  const std::size_t slash = typed.find_last_of('/');
+  const std::string head = slash == std::string::npos ? std::string() : typed.substr(0, slash + 1);
+  const std::string stem = slash == std::string::npos ? typed : typed.substr(slash + 1);
+  const fs::path where = head.empty() ? dir : (fs::path(head).is_absolute() ? fs::path(head) : dir / head);
+  std::vector<std::string> names;  // matching entries, folders with their "/"
+  std::error_code ec;
+  for (fs::directory_iterator it(where, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string n = it->path().filename().string();
+    if (!n.starts_with(stem) || (n.starts_with(".") && !stem.starts_with("."))) continue;
+    std::error_code e2;
+    if (it->is_directory(e2)) names.push_back(n + "/");
+    else if (shown(*it, extensions)) names.push_back(n);
+  }
+  if (names.empty()) return typed;
+  std::string common = names.front();
+  for (const std::string& n : names) {
+    std::size_t k = 0;
+    while (k < common.size() && k < n.size() && common[k] == n[k]) ++k;
+    common.resize(k);
+  }
+  return common.size() > stem.size() ? head + common : typed;
+}
 
 void requestFile(FileRequest request) {
   DialogState s;
@@ -57,7 +91,13 @@ bool drawFileDialog() {
   ImGui::SetNextWindowSize(ImVec2(620, 440), ImGuiCond_Appearing);
   bool open = true;
   std::optional<fs::path> chosen;
-  if (ImGui::BeginPopupModal(id, &open)) {
+  ImVec4 bg = ImGui::GetStyleColorVec4(ImGuiCol_PopupBg);
+  bg.w = 1.0f;  // opaque: the model does not show through the list
+  ImGui::PushStyleColor(ImGuiCol_PopupBg, bg);
+  const bool shownNow = ImGui::BeginPopupModal(id, &open);
+  ImGui::PopStyleColor();
+  if (shownNow) {
+    if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape))) open = false;
     ImGui::TextUnformatted(s.request.title.c_str());
     ImGui::TextDisabled("%s", s.dir.string().c_str());
     if (ImGui::Button("Up") && s.dir.has_parent_path()) s.dir = s.dir.parent_path();
@@ -90,12 +130,23 @@ bool drawFileDialog() {
       ImGui::SetKeyboardFocusHere();  // type a name (or a whole path) at once
       s.focusName = false;
     }
-    const bool enter = ImGui::InputText("##name", s.name, sizeof(s.name), ImGuiInputTextFlags_EnterReturnsTrue);
+    ImGui::PushStyleVar(ImGuiStyleVar_FrameBorderSize, 1.0f);  // the field shows even when empty
+    const bool enter = ImGui::InputTextWithHint("##name", "file name or path (Tab completes)", s.name, sizeof(s.name),
+                                                ImGuiInputTextFlags_EnterReturnsTrue | ImGuiInputTextFlags_CallbackCompletion, completeCallback);
+    ImGui::PopStyleVar();
     ImGui::SameLine();
     if ((ImGui::Button(s.request.save ? "Save" : "Open") || enter) && std::strlen(s.name) > 0) {
       fs::path p = fs::path(s.name).is_absolute() ? fs::path(s.name) : s.dir / s.name;
-      if (!s.request.save && !fs::exists(p, ec)) s.problem = "No such file: " + p.string();
-      else chosen = p;
+      if (!s.request.save && !fs::exists(p, ec)) {
+        s.problem = "No such file: " + p.string();
+        s.focusName = true;  // type the name again at once
+      } else if (fs::is_directory(p, ec)) {
+        s.dir = p;  // a folder typed or completed: look inside it
+        s.name[0] = 0;
+        s.focusName = true;
+      } else {
+        chosen = p;
+      }
     }
     ImGui::SameLine();
     if (ImGui::Button("Cancel")) open = false;

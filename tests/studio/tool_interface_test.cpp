@@ -12,6 +12,7 @@
 #include "cutaway/io/mesh_io.h"
 #include "fixtures/mesh_fixtures.h"
 #include "studio/studio_test_util.h"
+#include "file_dialog.h"
 #include "studio_app.h"
 
 namespace cutaway::studio {
@@ -180,6 +181,30 @@ TEST_F(ToolInterfaceTest, EveryControlHasALabelAndATooltip) {
   check("empty document");
   ASSERT_TRUE(fixtures::importBallInBall(app, home.path(), 32));
   check("a ball in a ball");
+}
+
+}  // namespace
+}  // namespace cutaway::studio
+
+namespace cutaway::studio {
+namespace {
+
+TEST(FileDialog, TabCompletesNamesAndFolders) {
+  fixtures::TempDir dir;
+  std::filesystem::create_directories(dir / "models" / "fruit");
+  for (const char* n : {"models/peach.json", "models/pear.json", "models/pebble.ply", "models/.hidden.json", "models/notes.txt"})
+    std::ofstream(dir / n) << "{}";
+  const std::vector<std::string> docs{".json"};
+  EXPECT_EQ(completePath(dir.path(), "mo", docs), "models/") << "a folder completes with its slash";
+  EXPECT_EQ(completePath(dir.path(), "models/pe", docs), "models/pea") << "the prefix peach and pear share (pebble.ply is not shown)";
+  EXPECT_EQ(completePath(dir.path(), "models/pe", {}), "models/pe") << "with all files, pebble too: nothing more in common";
+  EXPECT_EQ(completePath(dir.path(), "models/peac", docs), "models/peach.json");
+  EXPECT_EQ(completePath(dir.path(), "models/f", docs), "models/fruit/");
+  EXPECT_EQ(completePath(dir.path(), "models/.h", docs), "models/.hidden.json") << "hidden files when asked for";
+  EXPECT_EQ(completePath(dir.path(), "models/x", docs), "models/x") << "nothing matches: unchanged";
+  EXPECT_EQ(completePath(dir.path(), (dir / "models" / "no").string(), docs), (dir / "models" / "no").string()) << "an absolute path: notes.txt is not a document";
+  EXPECT_EQ(completePath(dir.path(), (dir / "models" / "pea").string(), docs), (dir / "models" / "pea").string());
+  EXPECT_EQ(completePath(dir.path(), (dir / "models" / "peac").string(), docs), (dir / "models" / "peach.json").string());
 }
 
 }  // namespace
