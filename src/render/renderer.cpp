@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <numeric>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -581,16 +582,16 @@ constexpr std::uint32_t kFirstPoint = 1, kLastPoint = 2;
 // walls, kFirstCapGroup + p the cap on plane p (the renderer reads them without the cut module).
 constexpr std::uint32_t kFirstCapGroup = 2;
 
-// The planes of a plane_cut's caps on a surface, each with its unit normal toward the removed
-// side: a cap is counter-clockwise seen from there (docs/cut.md), so the sum of its triangles'
-// area vectors points there. A group past the walls whose triangles do not all lie within
-// `tolerance` of one plane (an imported mesh's own groups) is no cap.
-std::vector<geometry::Plane> capPlanes(const geometry::Mesh& mesh, double tolerance) {
+// The plane of each group past the walls (index group - kFirstCapGroup) that is a plane_cut's
+// cap, with its unit normal toward the removed side: a cap is counter-clockwise seen from there
+// (docs/cut.md), so the sum of its triangles' area vectors points there. A group whose
+// triangles do not all lie within `tolerance` of one plane (an imported mesh's own groups, one
+// per OBJ object) is no cap: nullopt.
+std::vector<std::optional<geometry::Plane>> capGroupPlanes(const geometry::Mesh& mesh, double tolerance) {
   if (mesh.groups.size() != mesh.triangles.size()) return {};
   struct Sum {
     Vec3 area = Vec3::Zero(), moment = Vec3::Zero();  // sums of area vectors, of area-weighted centroids
     double weight = 0;
-    bool planar = true;
   };
   std::vector<Sum> sums;
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
@@ -604,25 +605,27 @@ std::vector<geometry::Plane> capPlanes(const geometry::Mesh& mesh, double tolera
     sums[g].moment += n.norm() * (a + b + c) / 3.0;
     sums[g].weight += n.norm();
   }
-  std::vector<geometry::Plane> planes(sums.size());
+  std::vector<std::optional<geometry::Plane>> planes(sums.size());
   for (std::size_t g = 0; g < sums.size(); ++g) {
     const double norm = sums[g].area.norm();
-    if (!(norm > 0) || !(sums[g].weight > 0)) {
-      sums[g].planar = false;
-      continue;
-    }
-    planes[g].normal = sums[g].area / norm;
-    planes[g].offset = -planes[g].normal.dot(sums[g].moment / sums[g].weight);
+    if (!(norm > 0) || !(sums[g].weight > 0)) continue;
+    const Vec3 n = sums[g].area / norm;
+    planes[g] = geometry::Plane{n, -n.dot(sums[g].moment / sums[g].weight)};
   }
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
     if (mesh.groups[t] < kFirstCapGroup) continue;
-    const std::size_t g = mesh.groups[t] - kFirstCapGroup;
+    auto& plane = planes[mesh.groups[t] - kFirstCapGroup];
     for (const auto v : mesh.triangles[t])
-      if (sums[g].planar && !(std::abs(planes[g].normal.dot(mesh.positions[v]) + planes[g].offset) <= tolerance)) sums[g].planar = false;
+      if (plane && !(std::abs(plane->normal.dot(mesh.positions[v]) + plane->offset) <= tolerance)) plane.reset();
   }
+  return planes;
+}
+
+// The planes of the caps on a surface (capGroupPlanes without the groups that are no cap).
+std::vector<geometry::Plane> capPlanes(const geometry::Mesh& mesh, double tolerance) {
   std::vector<geometry::Plane> caps;
-  for (std::size_t g = 0; g < sums.size(); ++g)
-    if (sums[g].planar) caps.push_back(planes[g]);
+  for (const auto& p : capGroupPlanes(mesh, tolerance))
+    if (p) caps.push_back(*p);
   return caps;
 }
 
@@ -977,6 +980,11 @@ struct Renderer::Impl {
       for (std::size_t t = 0; t < nt; ++t)
         for (auto v : mesh.triangles[t]) around[fill[v]++] = std::uint32_t(t);
     }
+    const geometry::Box3 box = mesh.bounds();
+    const std::vector<std::optional<geometry::Plane>> caps = capGroupPlanes(mesh, 1e-6 * (box.hi - box.lo).norm());
+    auto isCap = [&](std::size_t t) {
+      return !caps.empty() && mesh.groups[t] >= kFirstCapGroup && mesh.groups[t] - kFirstCapGroup < caps.size() && caps[mesh.groups[t] - kFirstCapGroup];
+    };
     // Untextured triangles first, then those of each textured group: one draw call each.
     auto textureOf = [&](std::size_t t) -> int {
       if (mesh.groups.empty()) return -1;
@@ -1001,11 +1009,10 @@ struct Renderer::Impl {
       const int tex = textureOf(t);
       for (auto v : mesh.triangles[t]) {
         Vec3 n = Vec3::Zero();
-        const bool cap = !mesh.groups.empty() && mesh.groups[t] >= kFirstCapGroup;
+        const bool cap = isCap(t);
         for (std::uint32_t k = aroundStart[v]; k < aroundStart[v + 1]; ++k) {
           const std::uint32_t o = around[k];
-          if (cap && mesh.groups[o] != mesh.groups[t]) continue;
-          if (!cap && !mesh.groups.empty() && mesh.groups[o] >= kFirstCapGroup) continue;
+          if (cap ? mesh.groups[o] != mesh.groups[t] : isCap(o)) continue;
           if (faceUnit[o].dot(self) >= creaseCos) n += faceN[o];
         }
         n = n.norm() > 0 ? Vec3(n.normalized()) : self;
@@ -1033,7 +1040,7 @@ struct Renderer::Impl {
     GpuMesh g;
     g.source = r.surface.get();
     g.keepAlive = r.surface;
-    g.bounds = mesh.bounds();
+    g.bounds = box;
     g.color = r.material.color;
     g.groupColors = r.groupColors;
     g.indexCount = GLsizei(nt * 3);
