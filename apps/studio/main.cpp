@@ -210,11 +210,12 @@ int main(int argc, char** argv) {
     options.sketchResolution = resolution;
     StudioApp app(options, settings);
     gApp = &app;
-    // A Document opens in the background (the window shows its progress); meshes import at once.
+    // The tool first: tools wait while a job runs, and a Document opens in the background (the
+    // window shows its progress); meshes import at once.
+    if (cutTool) app.setTool(1);
     if (!documents.empty()) app.open(documents[0]);
     for (const auto& f : meshes) app.importMesh(f);
     if (!meshes.empty()) app.frame();
-    if (cutTool) app.setTool(1);
 
     glfwSetMouseButtonCallback(window, onMouseButton);
     glfwSetCursorPosCallback(window, onCursor);
