@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "cutaway/error.h"
 #include "cutaway/geometry/mesh_topology.h"
@@ -12,19 +13,38 @@ namespace cutaway::cut {
 namespace {
 Color darker(const Color& c, float f) { return Color{c.r * f, c.g * f, c.b * f, c.a}; }
 
-// A point just inside a closed surface: its first proper triangle's centroid moved inward along
+// A point just inside a closed surface: its first proper triangle's (off the caps) centroid moved inward along
 // the normal by a hair of the mesh's size (a vertex itself can lie on a neighbour's surface, as
 // the parts of a divided region share theirs).
 Vec3 insidePoint(const geometry::Mesh& mesh) {
-  // Inward is against the normal of an outward-wound mesh, along it for an inverted one.
+  // Inward is against the normal of an outward-wound mesh, along it for an inverted one. Not
+  // under a cap of an earlier cut: there its parent has a hole (the section belongs to it).
   const double eps = (geometry::signedVolume(mesh) < 0 ? -1e-5 : 1e-5) * (mesh.bounds().hi - mesh.bounds().lo).norm();
-  for (const auto& t : mesh.triangles) {
-    const Vec3 &a = mesh.positions[t[0]], &b = mesh.positions[t[1]], &c = mesh.positions[t[2]];
-    const Vec3 n = (b - a).cross(c - a);
-    if (n.norm() > 1e-3 * eps * eps) return (a + b + c) / 3.0 - eps * n.normalized();
-  }
+  const bool grouped = mesh.groups.size() == mesh.triangles.size();
+  for (int pass = grouped ? 0 : 1; pass < 2; ++pass)
+    for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
+      if (pass == 0 && mesh.groups[i] >= kGroupCap) continue;
+      const auto& t = mesh.triangles[i];
+      const Vec3 &a = mesh.positions[t[0]], &b = mesh.positions[t[1]], &c = mesh.positions[t[2]];
+      const Vec3 n = (b - a).cross(c - a);
+      if (n.norm() > 1e-3 * eps * eps) return (a + b + c) / 3.0 - eps * n.normalized();
+    }
   return mesh.positions[mesh.triangles[0][0]];
 }
+
+// A region's surface without the walls an earlier cut left around its inner regions: what
+// contains them. After a filled cut an inner region sits in its parent's cavity, outside the
+// parent's solid, yet inside this hull (its outer surface and caps; the caps' holes where the
+// inner sections are count little at a point beside the inner region's wall).
+geometry::Mesh hull(const geometry::Mesh& mesh) {
+  if (mesh.groups.size() != mesh.triangles.size()) return mesh;
+  geometry::Mesh h;
+  h.positions = mesh.positions;
+  for (std::size_t i = 0; i < mesh.triangles.size(); ++i)
+    if (mesh.groups[i] != kGroupInner) h.triangles.push_back(mesh.triangles[i]);
+  return h;
+}
+
 }  // namespace
 
 struct ModelCutter::Impl {
@@ -84,16 +104,27 @@ ModelCutter::ModelCutter(const model::Model& model, ModelCutOptions options) : m
   }
   // Each region's parent: the smallest region that contains it. A region inside none (a part
   // of a partition beside the others, or one in another's cavity) is cut as a solid of its own.
+  // A region in a cavity an earlier cut left in a bigger one (inside its hull, not its solid)
+  // is that region's inner structure too: hollow or filled as asked, but no child of its cutter
+  // (the cavity is in its solid already).
   std::vector<std::size_t> parent(n, SIZE_MAX);
+  std::vector<bool> inCavity(n, false);
+  std::vector<std::optional<geometry::Mesh>> hulls(n);  // made when first needed
   for (std::size_t i = 1; i < n; ++i) {
     const Vec3 probe = insidePoint(*meshes[i]);
     for (std::size_t j = 0; j < n; ++j) {
       if (j == i || volumes[j] <= volumes[i]) continue;
-      if (geometry::windingNumber(*meshes[j], probe) > 0.5 && (parent[i] == SIZE_MAX || volumes[j] < volumes[parent[i]])) parent[i] = j;
+      if (geometry::windingNumber(*meshes[j], probe) > 0.5) {
+        if (parent[i] == SIZE_MAX || volumes[j] < volumes[parent[i]]) parent[i] = j;
+      } else if (std::find(meshes[j]->groups.begin(), meshes[j]->groups.end(), std::uint32_t(kGroupInner)) != meshes[j]->groups.end()) {
+        if (!hulls[j]) hulls[j] = hull(*meshes[j]);
+        if (geometry::windingNumber(*hulls[j], probe) > 0.5) inCavity[i] = true;
+      }
     }
   }
   auto filled = [&](std::size_t i) {
-    return i == 0 || parent[i] == SIZE_MAX || (m.options.fillInner ? *m.options.fillInner : !model.region(m.names[i]).hollowWhenCut);
+    const bool inner = parent[i] != SIZE_MAX || inCavity[i];
+    return i == 0 || !inner || (m.options.fillInner ? *m.options.fillInner : !model.region(m.names[i]).hollowWhenCut);
   };
   m.cutters.resize(n);
   for (std::size_t i = 0; i < n; ++i) {

@@ -78,3 +78,31 @@ TEST(ModelCutter, RegionsInsideNoOtherAreCutOnTheirOwn) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(ModelCutter, AHollowFlagSetAfterACutHollowsTheNextCut) {
+  // #17 item 7: organ-cut.json's vessels set hollow after its cut changed nothing in the cut
+  // explorer. After a filled cut the inner region sits in its parent's cavity, outside the
+  // parent's solid, so it was taken for a region beside it and cut filled whatever its flag.
+  Model m = fruit();
+  applyOperation(m, op("set_flags", {{"region", "seed"}, {"hollow_when_cut", false}}));
+  applyOperation(m, op("plane_cut", {{"planes", {{0, 0, 1, -0.5}}}}));  // away from the seed: all stay whole inside
+  ASSERT_TRUE(m.region("seed").visible);
+  applyOperation(m, op("set_flags", {{"region", "seed"}, {"hollow_when_cut", true}}));
+  Model hollow = m;
+  cut::ModelCutter(hollow).cut({cut::Plane{Vec3(1, 0, 0), 0.0}}, hollow);
+  EXPECT_FALSE(hollow.region("seed").visible) << "hollow: only the cavity wall in the flesh";
+  EXPECT_TRUE(geometry::analyzeTopology(*hollow.region("flesh").surface).watertight());
+  // Filled, the seed is its own half; either way the flesh keeps half its volume.
+  Model filled = m;
+  cut::ModelCutOptions fill;
+  fill.fillInner = true;
+  cut::ModelCutter(filled, fill).cut({cut::Plane{Vec3(1, 0, 0), 0.0}}, filled);
+  ASSERT_TRUE(filled.region("seed").visible);
+  const double seed = geometry::signedVolume(*m.region("seed").surface);
+  EXPECT_NEAR(geometry::signedVolume(*filled.region("seed").surface), 0.5 * seed, 0.01 * seed);
+  EXPECT_NEAR(geometry::signedVolume(*hollow.region("flesh").surface), geometry::signedVolume(*filled.region("flesh").surface), 1e-6);
+}
+
+}  // namespace
