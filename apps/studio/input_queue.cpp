@@ -4,18 +4,31 @@
 
 namespace cutaway::studio {
 
+bool editsText(const InputEvent& e) {
+  // GLFW's Escape .. End (Enter, Tab, BackSpace, Insert, Delete, the arrows, Page Up/Down,
+  // Home, End) and keypad Enter; any key with Ctrl or Super (Ctrl+A, Ctrl+V).
+  constexpr int kEscape = 256, kEnd = 269, kKeypadEnter = 335, kModControl = 0x2, kModSuper = 0x8;
+  return e.kind == InputEvent::Kind::Key && ((e.key >= kEscape && e.key <= kEnd) || e.key == kKeypadEnter || (e.mods & (kModControl | kModSuper)));
+}
+
+bool typesOnly(const InputEvent& e) {
+  // GLFW's printable keys are below 256 (Space 32 .. the world keys 161, 162).
+  constexpr int kFirstNonPrintable = 256, kModControl = 0x2, kModSuper = 0x8;
+  return e.kind == InputEvent::Kind::Key && e.key < kFirstNonPrintable && !(e.mods & (kModControl | kModSuper));
+}
+
 std::vector<InputEvent> InputQueue::takeFrame() {
   std::vector<InputEvent> frame;
   std::vector<int> keys;  // the keys with an event this frame
-  bool anyKey = false;
+  bool edited = false;    // an editing key is in this frame
   while (!mPending.empty()) {
     const InputEvent& e = mPending.front();
     if (e.kind == InputEvent::Kind::Char) {
-      if (anyKey) break;  // read before the keys of its frame: it waits for the next
-    } else {
+      if (edited) break;  // read before the frame's keys: it waits for the next
+    } else if (!typesOnly(e)) {
       if (std::find(keys.begin(), keys.end(), e.key) != keys.end()) break;  // one event of a key a frame
       keys.push_back(e.key);
-      anyKey = true;
+      edited = edited || editsText(e);
     }
     frame.push_back(e);
     mPending.pop_front();

@@ -18,13 +18,25 @@ struct InputEvent {
   unsigned codepoint = 0;                           ///< Char: the typed character
 };
 
+/// Whether a key event moves the caret or edits text (BackSpace, Delete, Enter, Tab, Esc, the
+/// arrows, Home, End, Page Up/Down, Insert, or any key with Ctrl or Super): characters typed
+/// after it must reach the field in a later frame.
+bool editsText(const InputEvent& e);
+
+/// Whether a key event only types (a printable key without Ctrl or Super): any number of them
+/// go in one frame.
+bool typesOnly(const InputEvent& e);
+
 class InputQueue {
  public:
   void push(const InputEvent& e) { mPending.push_back(e); }
   bool empty() const { return mPending.empty(); }
   std::size_t size() const { return mPending.size(); }
   /// Removes and returns, in order, the events one frame can take: at most one event of each
-  /// key, and no character after a key event; the rest wait for the next frame, in order.
+  /// key but the keys that only type (typesOnly: Dear ImGui reads their characters, and
+  /// Studio's shortcuts run as each press is delivered), and no character after a key that
+  /// edits text (editsText); the rest wait for the next frame, in order. Typing runs at many
+  /// characters a frame; a BackSpace costs two frames (its press, its release).
   std::vector<InputEvent> takeFrame();
 
  private:

@@ -210,12 +210,14 @@ int main(int argc, char** argv) {
     options.sketchResolution = resolution;
     StudioApp app(options, settings);
     gApp = &app;
-    // The tool first: tools wait while a job runs, and a Document opens in the background (the
-    // window shows its progress); meshes import at once.
-    if (cutTool) app.setTool(1);
+    // A Document opens in the background (the window shows its progress; tools wait meanwhile,
+    // so the cut explorer comes first); meshes import at once, and the explorer's first plane
+    // faces the framed view.
+    if (cutTool && !documents.empty()) app.setTool(1);
     if (!documents.empty()) app.open(documents[0]);
     for (const auto& f : meshes) app.importMesh(f);
     if (!meshes.empty()) app.frame();
+    if (cutTool && documents.empty()) app.setTool(1);
 
     glfwSetMouseButtonCallback(window, onMouseButton);
     glfwSetCursorPosCallback(window, onCursor);

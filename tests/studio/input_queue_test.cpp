@@ -24,6 +24,22 @@ void imguiFrame(std::string& text, const std::vector<InputEvent>& events) {
     if (e.kind == InputEvent::Kind::Key && e.key == kBackspace && e.action == kPress && !text.empty()) text.pop_back();
 }
 
+TEST(InputQueue, LettersTypeSeveralCharactersAFrame) {
+  // "cat" typed between two frames: key down, character, key up for each letter. Only an
+  // editing key holds characters back, so the word arrives in one frame.
+  InputQueue q;
+  for (char c : std::string("cat")) {
+    q.push(keyEvent(65 + (c - 'a'), kPress));
+    q.push(charEvent(c));
+    q.push(keyEvent(65 + (c - 'a'), kRelease));
+  }
+  EXPECT_EQ(q.takeFrame().size(), 9u) << "the keys that only type hold nothing back";
+  EXPECT_TRUE(q.empty());
+  EXPECT_FALSE(editsText(keyEvent(65, kPress)));
+  EXPECT_TRUE(editsText(keyEvent(kBackspace, kPress)));
+  EXPECT_TRUE(editsText(InputEvent{InputEvent::Kind::Key, 65, 0, kPress, 0x2, 0})) << "Ctrl+A";
+}
+
 TEST(InputQueue, EachFrameTakesOneEventOfAKeyAndNoCharacterAfterAKey) {
   InputQueue q;
   q.push(charEvent('a'));
@@ -52,7 +68,13 @@ TEST(InputQueue, AHundredFastEventsAllReachTheField) {
   std::vector<InputEvent> typed;
   std::string expected;
   for (int round = 0; round < 8; ++round) {
-    for (char c : std::string("cutaway")) typed.push_back(charEvent(c)), expected += c;
+    // As a keyboard (and xdotool) types: the letter's key goes down, its character, the key up.
+    for (char c : std::string("cutaway")) {
+      typed.push_back(keyEvent(65 + (c - 'a'), kPress));
+      typed.push_back(charEvent(c));
+      typed.push_back(keyEvent(65 + (c - 'a'), kRelease));
+      expected += c;
+    }
     for (int i = 0; i < 3; ++i) {
       typed.push_back(keyEvent(kBackspace, kPress));
       typed.push_back(keyEvent(kBackspace, kRelease));
@@ -70,7 +92,7 @@ TEST(InputQueue, AHundredFastEventsAllReachTheField) {
   int frames = 0;
   while (!q.empty() && frames < 1000) imguiFrame(field, q.takeFrame()), ++frames;
   EXPECT_EQ(field, expected);
-  EXPECT_LE(frames, 8 * (2 * 3 + 2)) << "about two frames a BackSpace";
+  EXPECT_LE(frames, 8 * (2 * 3 + 1) + 1) << "two frames a BackSpace, the letters at once";
 }
 
 }  // namespace

@@ -216,6 +216,7 @@ class Studio {
     xdo("type --delay 20 '" + path.string() + "'");
     key("Return");
     for (int i = 0; i < 50 && !fs::exists(path); ++i) sleepMs(100);
+    if (!fs::exists(path)) screenshot("studio-choose-failed");  // what the window showed instead
     return fs::exists(path);
   }
   /// Waits until the window title is `title` (Studio sets it after the frame that changed it).
