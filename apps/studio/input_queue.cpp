@@ -21,11 +21,18 @@ std::vector<InputEvent> InputQueue::takeFrame() {
   std::vector<InputEvent> frame;
   std::vector<int> keys;  // the keys with an event this frame
   bool edited = false;    // an editing key is in this frame
+  bool typed = false;     // a character is in this frame
+  // GLFW's Ctrl and Super keys (left and right) and its modifier bits for them.
+  constexpr int kLeftControl = 341, kLeftSuper = 343, kRightControl = 345, kRightSuper = 347, kModControl = 0x2, kModSuper = 0x8;
   while (!mPending.empty()) {
     const InputEvent& e = mPending.front();
     if (e.kind == InputEvent::Kind::Char) {
       if (edited) break;  // read before the frame's keys: it waits for the next
+      typed = true;
     } else if (!typesOnly(e)) {
+      // With Ctrl or Super down at the frame's start a text field drops the frame's characters.
+      const bool ctrl = e.key == kLeftControl || e.key == kRightControl || e.key == kLeftSuper || e.key == kRightSuper || (e.mods & (kModControl | kModSuper));
+      if (typed && ctrl) break;
       if (std::find(keys.begin(), keys.end(), e.key) != keys.end()) break;  // one event of a key a frame
       keys.push_back(e.key);
       edited = edited || editsText(e);

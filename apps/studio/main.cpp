@@ -81,6 +81,9 @@ void onDrop(GLFWwindow*, int count, const char** paths) {
 InputQueue gInput;
 
 void onKey(GLFWwindow*, int key, int scancode, int action, int mods) {
+  // Repeats of a held key: Dear ImGui repeats from the key's down time itself and the backend
+  // ignores them; queued, each would take a frame and hold back what follows.
+  if (action == GLFW_REPEAT) return;
   gInput.push(InputEvent{InputEvent::Kind::Key, key, scancode, action, mods, 0});
 }
 

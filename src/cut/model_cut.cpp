@@ -112,11 +112,16 @@ ModelCutter::ModelCutter(const model::Model& model, ModelCutOptions options) : m
   std::vector<std::optional<geometry::Mesh>> hulls(n);  // made when first needed
   for (std::size_t i = 1; i < n; ++i) {
     const Vec3 probe = insidePoint(*meshes[i]);
+    const geometry::Box3 box = meshes[i]->bounds();
     for (std::size_t j = 0; j < n; ++j) {
-      if (j == i || volumes[j] <= volumes[i]) continue;
-      if (geometry::windingNumber(*meshes[j], probe) > 0.5) {
+      if (j == i) continue;
+      // A solid holding i has more volume; a hull holding it (a thin skin left by a cut may have
+      // less material than what it holds) has i's bounds within its own.
+      const geometry::Box3 around = meshes[j]->bounds();
+      const bool encloses = (around.lo.array() <= box.lo.array()).all() && (around.hi.array() >= box.hi.array()).all();
+      if (volumes[j] > volumes[i] && geometry::windingNumber(*meshes[j], probe) > 0.5) {
         if (parent[i] == SIZE_MAX || volumes[j] < volumes[parent[i]]) parent[i] = j;
-      } else if (std::find(meshes[j]->groups.begin(), meshes[j]->groups.end(), std::uint32_t(kGroupInner)) != meshes[j]->groups.end()) {
+      } else if (encloses && std::find(meshes[j]->groups.begin(), meshes[j]->groups.end(), std::uint32_t(kGroupInner)) != meshes[j]->groups.end()) {
         if (!hulls[j]) hulls[j] = hull(*meshes[j]);
         if (geometry::windingNumber(*hulls[j], probe) > 0.5) inCavity[i] = true;
       }

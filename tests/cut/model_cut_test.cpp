@@ -103,6 +103,12 @@ TEST(ModelCutter, AHollowFlagSetAfterACutHollowsTheNextCut) {
   const double seed = geometry::signedVolume(*m.region("seed").surface);
   EXPECT_NEAR(geometry::signedVolume(*filled.region("seed").surface), 0.5 * seed, 0.01 * seed);
   EXPECT_NEAR(geometry::signedVolume(*hollow.region("flesh").surface), geometry::signedVolume(*filled.region("flesh").surface), 1e-6);
+  // The rind keeps less material than the flesh it holds after the first cut: a hollow flesh
+  // is still found inside it.
+  applyOperation(m, op("set_flags", {{"region", "flesh"}, {"hollow_when_cut", true}}));
+  ASSERT_LT(geometry::signedVolume(*m.region("rind").surface), geometry::signedVolume(*m.region("flesh").surface));
+  cut::ModelCutter(m).cut({cut::Plane{Vec3(1, 0, 0), 0.0}}, m);
+  EXPECT_FALSE(m.region("flesh").visible) << "hollow: only the cavity wall in the rind";
 }
 
 }  // namespace

@@ -40,6 +40,18 @@ TEST(InputQueue, LettersTypeSeveralCharactersAFrame) {
   EXPECT_TRUE(editsText(InputEvent{InputEvent::Kind::Key, 65, 0, kPress, 0x2, 0})) << "Ctrl+A";
 }
 
+TEST(InputQueue, ACtrlPressWaitsForTheFrameAfterTypedCharacters) {
+  // 'a' then Ctrl+S between two frames: with Ctrl down at the frame's start a text field drops
+  // the frame's characters, so the Ctrl press goes in the next frame.
+  constexpr int kLeftControl = 341, kS = 83;
+  InputQueue q;
+  q.push(charEvent('a'));
+  q.push(keyEvent(kLeftControl, kPress));
+  q.push(InputEvent{InputEvent::Kind::Key, kS, 0, kPress, 0x2, 0});
+  EXPECT_EQ(q.takeFrame().size(), 1u);
+  EXPECT_EQ(q.takeFrame().size(), 2u) << "Ctrl, then S with Ctrl, together";
+}
+
 TEST(InputQueue, EachFrameTakesOneEventOfAKeyAndNoCharacterAfterAKey) {
   InputQueue q;
   q.push(charEvent('a'));
