@@ -73,22 +73,14 @@ uniform int uSolid;  // 1: the base color is the solid texture's voxel at the wo
 uniform sampler3D uSolidTex;
 uniform vec3 uSolidScale;  // world to texture coordinates: vWorld * uSolidScale + uSolidOffset
 uniform vec3 uSolidOffset;
-// Depth peeling (the hidden layers): 1 keeps only fragments more than uPeelGap behind the
-// layer in front, whose eye depth is channel uPrevChannel of uPrevDepth (0: nothing there).
-uniform int uPeel;
-uniform sampler2D uPrevDepth;
-uniform int uPrevChannel;
-uniform float uPeelGap;
+uniform int uPeel;  // 1: a peeled layer (kPeel's test)
 layout(location = 0) out vec4 outColor;
 layout(location = 1) out vec4 outNormalDepth;
 void main() {
   // Sampled before the peel's discard: mipmapped lookups need the neighbours' derivatives.
   vec3 base = uColor.rgb * (uTextured == 1 ? texture(uTex, vUv).rgb
                              : uSolid == 1 ? texture(uSolidTex, vWorld * uSolidScale + uSolidOffset).rgb : vColor.rgb);
-  if (uPeel == 1) {
-    float prev = texelFetch(uPrevDepth, ivec2(gl_FragCoord.xy), 0)[uPrevChannel];
-    if (prev <= 0.0 || -vPos.z <= prev + uPeelGap) discard;
-  }
+  if (uPeel == 1 && !behindLayerInFront(-vPos.z)) discard;
   vec3 n = normalize(vNormal);
   vec3 v = normalize(-vPos);
   bool back = !gl_FrontFacing;
@@ -100,18 +92,25 @@ void main() {
 }
 )";
 
-// A peeled layer's depth alone (hidden lines without X-ray): the surfaces more than uPeelGap
-// behind the layer in front (channel uPrevChannel of uPrevDepth), no shading.
-const char* kPeelFs = R"(#version 330 core
-in vec3 vPos;
+// Depth peeling (the hidden layers): a layer keeps only fragments more than uPeelGap behind
+// the layer in front, whose eye depth is channel uPrevChannel of uPrevDepth (0: nothing there).
+const char* kPeel = R"(
 uniform sampler2D uPrevDepth;
 uniform int uPrevChannel;
 uniform float uPeelGap;
+bool behindLayerInFront(float depth) {
+  float prev = texelFetch(uPrevDepth, ivec2(gl_FragCoord.xy), 0)[uPrevChannel];
+  return prev > 0.0 && depth > prev + uPeelGap;
+}
+)";
+
+// A peeled layer's depth alone (hidden lines without X-ray), no shading.
+const char* kPeelFsMain = R"(
+in vec3 vPos;
 layout(location = 0) out vec4 outColor;
 layout(location = 1) out vec4 outNormalDepth;
 void main() {
-  float prev = texelFetch(uPrevDepth, ivec2(gl_FragCoord.xy), 0)[uPrevChannel];
-  if (prev <= 0.0 || -vPos.z <= prev + uPeelGap) discard;
+  if (!behindLayerInFront(-vPos.z)) discard;
   outColor = vec4(0.0);
   outNormalDepth = vec4(-vPos.z);
 }
@@ -315,7 +314,8 @@ void main() {
 
 constexpr int kGlyphsPerInstance = 16384;  // quads: 65536 vertices, 16-bit indices
 
-std::string geometryFs() { return std::string("#version 330 core\n") + kShading + kGeometryFsMain; }
+std::string geometryFs() { return std::string("#version 330 core\n") + kShading + kPeel + kGeometryFsMain; }
+std::string peelFs() { return std::string("#version 330 core\n") + kPeel + kPeelFsMain; }
 std::string capsuleVs() { return std::string("#version 330 core\n") + kParticleCommon + kCapsuleMain; }
 std::string capsuleFs() { return std::string("#version 330 core\n") + kShading + kCapsuleFsMain; }
 std::string billboardVs() { return std::string("#version 330 core\n") + kParticleCommon + kBillboardMain; }
@@ -1334,7 +1334,7 @@ Renderer::Renderer() : mImpl(std::make_unique<Impl>()) {
   if (epoxy_gl_version() < 33)
     throw Error(ErrorCode::Unsupported, std::string("OpenGL 3.3 is required, the context offers ") + version);
   mImpl->geometryProgram = link(kGeometryVs, geometryFs().c_str());
-  mImpl->peelProgram = link(kGeometryVs, kPeelFs);
+  mImpl->peelProgram = link(kGeometryVs, peelFs().c_str());
   mImpl->compositeProgram(1, true, false, false, 0, false, false);  // Studio's first frame; compile errors show at once
   mImpl->capsuleProgram = link(capsuleVs().c_str(), capsuleFs().c_str());
   mImpl->billboardProgram = link(billboardVs().c_str(), kBillboardFs);
