@@ -288,7 +288,7 @@ int main(int argc, char** argv) {
         ro.particles = render::ParticleDisplay(app.particles);
         ro.supersample = 1;  // interactive: one sample per pixel keeps llvmpipe fluid
         renderer.draw(app.camera(), ro, 0);
-        glFinish();
+        if (settings.trace) glFinish();  // the drawing's own time (else the swap waits for it)
         drawn = seconds();
       } catch (const std::exception& e) {
         app.error(std::string("Drawing failed: ") + e.what());

@@ -471,7 +471,9 @@ void StudioApp::applyInBackground(std::string label, model::Operation op, std::f
   // keeps drawing the current model and a cancel or an error leaves it as it was.
   auto copy = std::make_shared<model::History>(*mHistory);
   const std::uint64_t version = mDocumentVersion;
-  startJob(label, [this, label, copy, version, op = std::move(op), done = std::move(done)](Job& job) mutable {
+  // The surfaces already measured (unchanged ones are not measured again on the job's thread).
+  std::vector<Cavities> known = mCavities;
+  startJob(label, [this, label, copy, version, known = std::move(known), op = std::move(op), done = std::move(done)](Job& job) mutable {
     auto report = std::make_shared<nlohmann::json>(nlohmann::json::object());
     auto cancelled = [this, label, &job] { job.finish = [this, label] { note(label + ": cancelled, nothing was changed"); }; };
     try {
@@ -486,7 +488,7 @@ void StudioApp::applyInBackground(std::string label, model::Operation op, std::f
     // An operation without progress reports cannot stop early: Cancel drops its result.
     if (job.cancel) return cancelled();
     // Measured here, off the UI thread: the surfaces the job made.
-    auto measured = std::make_shared<std::vector<Cavities>>(measureCavities(copy->model(), {}));
+    auto measured = std::make_shared<std::vector<Cavities>>(measureCavities(copy->model(), known));
     job.finish = [this, copy, version, report, done, measured] {
       if (mDocumentVersion != version) return note("The document changed while the operation ran: nothing was changed");
       mHistory = std::make_unique<model::History>(std::move(*copy));
