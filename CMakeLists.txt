@@ -11,6 +11,7 @@ option(CUTAWAY_PCH "Precompile the common third-party headers (faster builds)" O
 option(CUTAWAY_UNITY_TESTS "Compile the test sources in batches of 6 (half the compile time of a fresh build; turn OFF when editing tests one at a time)" ON)
 option(CUTAWAY_BUILD_TOOLS "Build the example data generators (tools/)" ON)
 option(CUTAWAY_WITH_POISSON "Build the Poisson reconstruction of pasted point clouds (CGAL; minutes of compile time under the sanitizers)" ON)
+option(CUTAWAY_WITH_OPENVDB "Write .vdb volume files (needs libopenvdb-dev; without it .vdb export says so and the rest builds)" ON)
 option(CUTAWAY_BUILD_STUDIO_WINDOW "Build Studio's window executable and its end-to-end test (the logic and its tests build without)" ON)
 
 set(CMAKE_CXX_STANDARD 20)
@@ -44,6 +45,21 @@ find_library(TINYOBJ_LIBRARY tinyobjloader_double REQUIRED)
 find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)
 find_library(TINYGLTF_LIBRARY tinygltf REQUIRED)
 find_library(STB_LIBRARY stb REQUIRED)
+find_package(ZLIB REQUIRED)  # gzip-encoded NRRD volumes
+set(CUTAWAY_VDB_SOURCE src/io/vdb_unavailable.cpp)
+if(CUTAWAY_WITH_OPENVDB)
+  # Debian's FindOpenVDB.cmake also asks for Boost.Iostreams' CMake files, which
+  # libopenvdb-dev does not bring: the header and the library are all the writer needs.
+  find_path(OPENVDB_INCLUDE_DIR openvdb/openvdb.h)
+  find_library(OPENVDB_LIBRARY openvdb)
+  find_library(TBB_LIBRARY tbb)
+  find_library(IMATH_LIBRARY Imath)  # OpenVDB's half floats
+  if(OPENVDB_INCLUDE_DIR AND OPENVDB_LIBRARY AND TBB_LIBRARY AND IMATH_LIBRARY)
+    set(CUTAWAY_VDB_SOURCE src/io/vdb.cpp)
+  else()
+    message(STATUS "OpenVDB not found (libopenvdb-dev): .vdb export is left out of this build")
+  endif()
+endif()
 
 # ---------------------------------------------------------------- core modules
 configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/cutaway/version.h @ONLY)
@@ -88,13 +104,18 @@ cutaway_module(volume SOURCES src/volume/surface_extraction.cpp src/volume/dista
   PUBLIC cutaway::geometry)
 cutaway_module(io
   SOURCES src/io/atomic_file.cpp src/io/mesh_io.cpp src/io/obj.cpp src/io/ply.cpp src/io/stl.cpp src/io/gltf.cpp
-          src/io/image.cpp src/io/volume_file.cpp src/io/json_file.cpp
+          src/io/image.cpp src/io/volume_file.cpp src/io/json_file.cpp src/io/nrrd.cpp ${CUTAWAY_VDB_SOURCE}
   PUBLIC cutaway::volume cutaway::geometry nlohmann_json::nlohmann_json
-  PRIVATE ${TINYOBJ_LIBRARY} ${TINYGLTF_LIBRARY} ${STB_LIBRARY})
+  PRIVATE ${TINYOBJ_LIBRARY} ${TINYGLTF_LIBRARY} ${STB_LIBRARY} ZLIB::ZLIB)
+if(CUTAWAY_VDB_SOURCE STREQUAL "src/io/vdb.cpp")
+  target_include_directories(cutaway_io SYSTEM PRIVATE ${OPENVDB_INCLUDE_DIR})
+  target_link_libraries(cutaway_io PRIVATE ${OPENVDB_LIBRARY} ${TBB_LIBRARY} ${IMATH_LIBRARY})
+  set_source_files_properties(src/io/vdb.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+endif()
 target_include_directories(cutaway_io SYSTEM PRIVATE ${STB_INCLUDE_DIR} ${TINYOBJ_INCLUDE_DIR} ${TINYGLTF_INCLUDE_DIR})
 cutaway_module(model
   SOURCES src/model/model.cpp src/model/derived.cpp src/model/params.cpp src/model/document.cpp src/model/history.cpp
-          src/model/operation.cpp src/model/region_operations.cpp src/model/model_export.cpp src/model/particles.cpp
+          src/model/operation.cpp src/model/region_operations.cpp src/model/model_export.cpp src/model/volume_export.cpp src/model/particles.cpp
   PUBLIC cutaway::io cutaway::volume cutaway::geometry nlohmann_json::nlohmann_json)
 cutaway_module(sketch
   SOURCES src/sketch/inflate.cpp src/sketch/sketch_volume.cpp src/sketch/sketch_operations.cpp src/sketch/extrude.cpp
@@ -105,7 +126,7 @@ cutaway_module(cut
   PUBLIC cutaway::model)
 cutaway_module(section
   SOURCES src/section/section_plane.cpp src/section/plane_raster.cpp src/section/division.cpp src/section/partition.cpp
-          src/section/section_operations.cpp src/section/section_query.cpp src/section/distance_cache.cpp
+          src/section/section_operations.cpp src/section/section_query.cpp src/section/distance_cache.cpp src/section/label_import.cpp
   PUBLIC cutaway::sketch cutaway::model)
 cutaway_module(paint
   SOURCES src/paint/guide_field.cpp src/paint/particle_synthesis.cpp src/paint/solid_texture.cpp src/paint/region_paint.cpp
@@ -222,6 +243,7 @@ if(CUTAWAY_BUILD_TESTS)
     tests/io/mesh_io_test.cpp
     tests/io/image_test.cpp
     tests/io/volume_file_test.cpp
+    tests/io/nrrd_test.cpp
     tests/sketch/inflate_test.cpp
     tests/sketch/sketch_operations_test.cpp
     tests/sketch/extrude_test.cpp
@@ -235,6 +257,7 @@ if(CUTAWAY_BUILD_TESTS)
     tests/section/distance_cache_test.cpp
     tests/section/division_test.cpp
     tests/section/section_cut_test.cpp
+    tests/section/label_import_test.cpp
     tests/paint/particle_synthesis_test.cpp
     tests/paint/paint_operations_test.cpp
     tests/deform/arap_2d_test.cpp
@@ -270,7 +293,7 @@ if(CUTAWAY_BUILD_TESTS)
   add_executable(cutaway-tests ${CUTAWAY_TEST_SOURCES})
   target_compile_definitions(cutaway-tests PRIVATE CUTAWAY_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_include_directories(cutaway-tests PRIVATE tests)
-  target_link_libraries(cutaway-tests PRIVATE cutaway_test_environment cutaway::core GTest::gtest GTest::gtest_main ${MPFR_LIBRARY} ${GMP_LIBRARY})
+  target_link_libraries(cutaway-tests PRIVATE cutaway_test_environment cutaway::core GTest::gtest GTest::gtest_main ${MPFR_LIBRARY} ${GMP_LIBRARY} ZLIB::ZLIB)
   # The triangulation tests compare against CGAL's own constrained Delaunay triangulation.
   target_include_directories(cutaway-tests SYSTEM PRIVATE ${CGAL_INCLUDE_DIR})
   cutaway_test_flags(cutaway-tests)
@@ -341,6 +364,18 @@ if(CUTAWAY_BUILD_TESTS)
   endif()
 endif()
 
+# ---------------------------------------------------------------- real clients
+# Blender, OpenVDB's Python module and NumPy open what `cutaway run --export` writes (label
+# "clients": `ctest --preset clients`; the default runs skip it). Each is skipped with a message
+# where its client is not installed.
+if(CUTAWAY_BUILD_TESTS)
+  foreach(client blender openvdb numpy)
+    add_test(NAME clients.${client}
+             COMMAND ${CMAKE_SOURCE_DIR}/tests/clients/run_client.sh ${client} $<TARGET_FILE:cutaway> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/clients/${client})
+    set_tests_properties(clients.${client} PROPERTIES LABELS clients SKIP_RETURN_CODE 77 TIMEOUT 300)
+  endforeach()
+endif()
+
 # ---------------------------------------------------------------- benchmarks
 if(CUTAWAY_BUILD_BENCH)
   find_package(benchmark REQUIRED)
@@ -373,8 +408,8 @@ if(CUTAWAY_FUZZ)
   foreach(module ${CUTAWAY_MODULES})
     target_compile_options(${module} PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
   endforeach()
-  set(CUTAWAY_FUZZ_NAMES obj ply stl gltf document)
-  foreach(index RANGE 4)
+  set(CUTAWAY_FUZZ_NAMES obj ply stl gltf document nrrd)
+  foreach(index RANGE 5)
     list(GET CUTAWAY_FUZZ_NAMES ${index} name)
     add_executable(fuzz-${name} fuzz/fuzz_loaders.cpp)
     target_compile_definitions(fuzz-${name} PRIVATE CUTAWAY_FUZZ_TARGET=${index})

@@ -8,6 +8,7 @@
 
 #include "cutaway/error.h"
 #include "cutaway/io/mesh_io.h"
+#include "cutaway/io/nrrd.h"
 #include "cutaway/model/document.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -20,7 +21,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 #elif CUTAWAY_FUZZ_TARGET == 2
     cutaway::io::parseStl(bytes, "fuzz.stl").validate();
 #elif CUTAWAY_FUZZ_TARGET == 3
-    cutaway::io::parseGltf(bytes, "fuzz.glb").validate();
+    cutaway::io::parseGltfScene(bytes, "fuzz.glb").mesh.validate();  // embedded images decoded too
+#elif CUTAWAY_FUZZ_TARGET == 5
+    cutaway::io::parseNrrd(bytes, "fuzz.nrrd");
 #else
     auto j = nlohmann::json::parse(bytes, nullptr, /*allow_exceptions=*/false);
     if (!j.is_discarded()) cutaway::model::Document::fromJson(j, "fuzz.json");

@@ -17,6 +17,7 @@ packages=(
   libepoxy-dev libegl-dev libegl1 libegl-mesa0 libgl1-mesa-dri libgl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libglfw3-dev libimgui-dev
+  zlib1g-dev libopenvdb-dev
   xvfb xauth xdotool x11-apps
 )
 

@@ -1,6 +1,8 @@
 #include "commands.h"
 
 #include <algorithm>
+#include <cmath>
+#include <map>
 #include <unistd.h>
 
 #include <cstdio>
@@ -14,9 +16,12 @@
 #include "cutaway/io/atomic_file.h"
 #include "cutaway/io/image.h"
 #include "cutaway/io/mesh_io.h"
+#include "cutaway/io/nrrd.h"
 #include "cutaway/io/volume_file.h"
 #include "cutaway/model/document.h"
 #include "cutaway/model/model_export.h"
+#include "cutaway/model/region_operations.h"
+#include "cutaway/model/volume_export.h"
 #include "cutaway/render/renderer.h"
 #include "cutaway/timing.h"
 
@@ -62,9 +67,10 @@ Loaded load(const fs::path& path) {
   } else {
     model::Region r;
     r.name = path.stem().string().empty() ? "mesh" : path.stem().string();
-    geometry::Mesh mesh = io::loadMesh(path);
-    if (mesh.normals.empty()) mesh.computeNormals();
-    r.surface = std::make_shared<const geometry::Mesh>(std::move(mesh));
+    io::MeshScene scene = io::loadMeshScene(path);
+    if (scene.mesh.normals.empty()) scene.mesh.computeNormals();
+    r.surface = std::make_shared<const geometry::Mesh>(std::move(scene.mesh));
+    model::applyFileMaterials(r, scene.materials);  // a glb's colors and textures, as written
     l.model.add(std::move(r));
   }
   return l;
@@ -202,6 +208,52 @@ json regionsJson(const model::Model& model) {
 
 }  // namespace
 
+// cutaway info on a NRRD volume: its lattice and, for a label map, each label's voxels and name.
+static int infoNrrd(const fs::path& path, const InfoArgs& args, json& out) {
+  const io::NrrdVolume v = io::loadNrrd(path);
+  Vec3 spacing;
+  for (int a = 0; a < 3; ++a) spacing[a] = v.directions.col(a).norm();
+  out["kind"] = "nrrd";
+  out["type"] = io::nrrdTypeName(v.type);
+  out["dims"] = {v.dims.x(), v.dims.y(), v.dims.z()};
+  out["components"] = v.components;
+  out["spacing"] = {spacing.x(), spacing.y(), spacing.z()};
+  out["origin"] = {v.origin.x(), v.origin.y(), v.origin.z()};
+  std::map<std::pair<int, double>, std::size_t> counts;
+  double lo = 1e300, hi = -1e300;
+  for (std::size_t i = 0; i < v.voxelCount(); ++i)
+    for (int c = 0; c < v.components; ++c) {
+      const double x = v.value(i, c);
+      lo = std::min(lo, x), hi = std::max(hi, x);
+      if (counts.size() <= 1000 && x != 0 && x == std::floor(x)) ++counts[{c, x}];
+    }
+  out["min"] = lo;
+  out["max"] = hi;
+  json labels = json::array();
+  std::map<std::pair<int, double>, std::string> names;  // a Slicer segmentation's, by (layer, value)
+  for (const auto& s : io::slicerSegments(v)) names[{s.layer, double(s.labelValue)}] = s.name;
+  const bool labelMap = v.components == 1 || v.componentKind == "list";
+  if (labelMap && counts.size() <= 1000)
+    for (const auto& [key, n] : counts) {
+      json l = {{"value", key.second}, {"layer", key.first}, {"voxels", n}, {"volume", double(n) * std::abs(v.directions.determinant())}};
+      if (const auto it = names.find(key); it != names.end()) l["name"] = it->second;
+      labels.push_back(l);
+    }
+  out["labels"] = labels;
+  if (args.json) {
+    std::cout << out.dump() << "\n";
+    return 0;
+  }
+  std::cout << path.string() << ": NRRD " << out["type"].get<std::string>() << " volume " << v.dims.x() << " x " << v.dims.y() << " x " << v.dims.z()
+            << (v.components > 1 ? " x " + std::to_string(v.components) + " components" : std::string()) << ", spacing " << spacing.x() << " " << spacing.y()
+            << " " << spacing.z() << "\n  values " << lo << " .. " << hi << "\n";
+  for (const auto& l : labels)
+    std::cout << "  label " << l["value"].get<double>() << (l.contains("name") ? " '" + l["name"].get<std::string>() + "'" : std::string()) << ": "
+              << l["voxels"].get<std::size_t>() << " voxels, volume " << l["volume"].get<double>() << "\n";
+  if (!labels.empty()) std::cout << "  import it as regions: an import_labels operation (docs/document-format.md), or cutaway-studio " << path.string() << "\n";
+  return 0;
+}
+
 int runInfo(const InfoArgs& args) {
   const fs::path path = args.file;
   json out{{"file", path.string()}};
@@ -233,6 +285,7 @@ int runInfo(const InfoArgs& args) {
     }
     return 0;
   }
+  if (path.extension() == ".nrrd" || path.extension() == ".nhdr") return infoNrrd(path, args, out);
   if (path.extension() == ".cvol") {
     volume::ScalarGrid g = io::loadVolume(path);
     double lo = 1e300, hi = -1e300;
@@ -268,15 +321,29 @@ int runInfo(const InfoArgs& args) {
               << out["inside_volume"].get<double>() << "\n";
     return 0;
   }
-  geometry::Mesh mesh = io::loadMesh(path);
+  const io::MeshScene scene = io::loadMeshScene(path);
   out["kind"] = "mesh";
-  out.update(meshJson(mesh));
+  out.update(meshJson(scene.mesh));
+  if (!scene.materials.empty()) {  // a glTF's: each surface group's base color and texture
+    json materials = json::array();
+    for (const auto& m : scene.materials) {
+      json j = {{"name", m.name}, {"color", {m.color.r, m.color.g, m.color.b, m.color.a}}};
+      if (m.texture) j["texture"] = {m.texture->width, m.texture->height};
+      materials.push_back(j);
+    }
+    out["materials"] = materials;
+  }
   if (args.json) {
     std::cout << out.dump() << "\n";
     return 0;
   }
   std::cout << path.string() << ": triangle mesh\n";
   printMesh(out, "  ");
+  if (out.contains("materials"))
+    for (const auto& m : out["materials"])
+      std::cout << "  material '" << m["name"].get<std::string>() << "'"
+                << (m.contains("texture") ? " textured " + std::to_string(m["texture"][0].get<int>()) + " x " + std::to_string(m["texture"][1].get<int>()) : std::string())
+                << "\n";
   return 0;
 }
 
@@ -288,8 +355,10 @@ int runRun(const RunArgs& args) {
     std::string f;
     while (std::getline(ss, f, ','))
       if (!f.empty()) {
-        if (f != "obj" && f != "ply" && f != "stl" && f != "glb" && f != "png" && f != "particles")
-          throw Error(ErrorCode::InvalidArgument, "--export: unknown format '" + f + "' (use obj, ply, stl, glb, png, particles)");
+        if (f != "obj" && f != "ply" && f != "stl" && f != "glb" && f != "png" && f != "particles" && f != "nrrd" && f != "vdb")
+          throw Error(ErrorCode::InvalidArgument, "--export: unknown format '" + f + "' (use obj, ply, stl, glb, png, particles, nrrd, vdb)");
+        if (f == "vdb" && !model::vdbExportAvailable())
+          throw Error(ErrorCode::Unsupported, "--export vdb: this build of cutaway writes no OpenVDB (.vdb) files (build it with libopenvdb-dev installed, CUTAWAY_WITH_OPENVDB=ON)");
         formats.push_back(f);
       }
   }
@@ -310,6 +379,21 @@ int runRun(const RunArgs& args) {
     Loaded l = load(p);
     jobs.push_back({p, std::move(l), msSince(t)});
   }
+  // The file each format writes for a document.
+  auto targetOf = [&](const fs::path& doc, const std::string& f) {
+    const std::string stem = doc.stem().string();
+    return fs::path(args.outDir) / (f == "particles" ? stem + ".particles.ply" : f == "nrrd" ? stem + ".seg.nrrd" : stem + "." + f);
+  };
+  // Volumes: each model checked (its lattice only) before anything is written.
+  model::VolumeExportOptions volumeOptions;
+  volumeOptions.maxResolution = args.volumeResolution;
+  for (const auto& job : jobs)
+    for (const auto& f : formats)
+      if (f == "nrrd" || f == "vdb") try {
+          model::checkVolumeExport(job.loaded.model, targetOf(job.path, f), volumeOptions);
+        } catch (const Error& e) {
+          throw Error(e.code(), "--export " + args.exports + ": '" + job.path.string() + "': " + e.what());
+        }
   if (std::find(formats.begin(), formats.end(), "particles") != formats.end())
     for (const auto& job : jobs) {
       bool any = false;
@@ -325,10 +409,9 @@ int runRun(const RunArgs& args) {
   json docs = json::array();
   for (auto& job : jobs) {
     json outputs = json::array();
-    const std::string stem = job.path.stem().string();
     double exportMs = 0, renderMs = 0;
     for (const auto& f : formats) {
-      const fs::path target = fs::path(args.outDir) / (f == "particles" ? stem + ".particles.ply" : stem + "." + f);
+      const fs::path target = targetOf(job.path, f);
       std::vector<std::string> extra;
       auto t = Clock::now();
       if (f == "png") {
@@ -342,6 +425,12 @@ int runRun(const RunArgs& args) {
         renderMs += msSince(t);
       } else if (f == "particles") {
         model::exportParticles(job.loaded.model, target);
+        exportMs += msSince(t);
+      } else if (f == "nrrd" || f == "vdb") {
+        model::VolumeExportOptions vo = volumeOptions;
+        vo.progress = consoleProgress(target.filename().string());
+        for (const auto& file : model::exportVolumes(job.loaded.model, target, vo))
+          if (file != target) extra.push_back(file.string());  // the colors beside the labels
         exportMs += msSince(t);
       } else {
         for (const auto& file : model::exportModel(job.loaded.model, target))

@@ -18,6 +18,7 @@ struct RunArgs {
   std::string exports = "glb,png";
   std::string size = "960x720";
   std::string particles = "none";  ///< none, billboards or meshes
+  int volumeResolution = 512;  ///< nrrd/vdb: voxels along the model's longest side at most
   bool json = false;
 };
 

@@ -26,7 +26,14 @@ int main(int argc, char** argv) {
   auto* runCmd = app.add_subcommand("run", "Replay Documents headless and export the resulting Models");
   runCmd->add_option("DOC", run.documents, "Document files (.json)")->required();
   runCmd->add_option("--out", run.outDir, "output folder (created if missing)")->required();
-  runCmd->add_option("--export", run.exports, "comma-separated formats: obj,ply,stl,glb,png")->capture_default_str();
+  runCmd->add_option("--export", run.exports,
+                     "comma-separated formats: obj,ply,stl,glb (meshes), png (a render), particles (PLY points), nrrd (label map .seg.nrrd and "
+                     "colors .rgba.nrrd, for 3D Slicer), vdb (signed distance and color grids, for Blender)")
+      ->capture_default_str();
+  runCmd->add_option("--volume-resolution", run.volumeResolution,
+                     "nrrd, vdb: voxels along the volume's longest side at most, padding included (the regions' own voxel when that gives fewer)")
+      ->check(CLI::Range(8, 512))
+      ->capture_default_str();
   runCmd->add_option("--size", run.size, "PNG size WxH in pixels")->capture_default_str();
   runCmd->add_option("--particles", run.particles, "color particles in the PNG: none|billboards|meshes")->capture_default_str();
   runCmd->add_flag("--json", run.json, "print one JSON object with the figures of the run on stdout");

@@ -11,6 +11,7 @@
 
 #include "commands.h"
 #include "cutaway/error.h"
+#include "cutaway/io/atomic_file.h"
 #include "cutaway/io/mesh_io.h"
 #include "cutaway/repeat/paste.h"
 #include "cutaway/repeat/reconstruct.h"
@@ -58,11 +59,7 @@ geometry::Stroke parseStroke(const std::string& s) {
   return geometry::Stroke(std::move(points));
 }
 
-std::string lowerExtension(const std::string& path) {
-  std::string e = std::filesystem::path(path).extension().string();
-  for (char& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return e;
-}
+using io::lowerExtension;
 
 }  // namespace
 

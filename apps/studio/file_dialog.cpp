@@ -6,6 +6,8 @@
 #include <cstring>
 #include <optional>
 
+#include "cutaway/io/atomic_file.h"
+
 namespace cutaway::studio {
 
 namespace fs = std::filesystem;
@@ -28,9 +30,7 @@ std::optional<DialogState>& state() {
 
 bool shown(const fs::directory_entry& e, const std::vector<std::string>& exts) {
   if (exts.empty()) return true;
-  std::string ext = e.path().extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  return std::find(exts.begin(), exts.end(), ext) != exts.end();
+  return std::find(exts.begin(), exts.end(), io::lowerExtension(e.path())) != exts.end();
 }
 
 int completeCallback(ImGuiInputTextCallbackData* data) {

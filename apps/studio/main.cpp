@@ -132,7 +132,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> files;
   bool cutTool = false;
   std::string capImages, home, size = "1280x800";
-  cli.add_option("files", files, "a Document (.json) to open, or meshes (.obj .ply .stl .glb) to import: the first is the outer surface")->check(CLI::ExistingFile);
+  cli.add_option("files", files, "a Document (.json) to open, or meshes (.obj .ply .stl .glb) or label maps (.nrrd: a region per label) to import: the first is the outer surface")->check(CLI::ExistingFile);
   cli.add_flag("--cut", cutTool, "start in the cut explorer");
   cli.add_option("--cap-images", capImages, "X.png,Y.png,Z.png: cap texture images on the x, y and z planes (cut explorer)");
   cli.add_option("--home", home, "folder for the recovery file and recent files (default ~/.local/state/cutaway-studio)");
@@ -175,9 +175,7 @@ int main(int argc, char** argv) {
 
   std::vector<std::string> documents, meshes;
   for (const auto& f : files) {
-    std::string ext = fs::path(f).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-    (ext == ".json" ? documents : meshes).push_back(f);
+    (io::lowerExtension(f) == ".json" ? documents : meshes).push_back(f);
   }
   if (documents.size() > 1 || (!documents.empty() && !meshes.empty())) {
     std::cerr << "cutaway-studio: give one Document (.json) or any number of meshes, not both\n";

@@ -12,6 +12,7 @@
 #include "cutaway/geometry/mesh_topology.h"
 #include "cutaway/io/atomic_file.h"
 #include "cutaway/model/model_export.h"
+#include "cutaway/model/volume_export.h"
 
 namespace cutaway::studio {
 
@@ -26,10 +27,14 @@ fs::path defaultHome() {
   return fs::temp_directory_path() / "cutaway-studio";
 }
 
+using io::lowerExtension;
+
+bool isLabelFile(const fs::path& p) { return lowerExtension(p) == ".nrrd" || lowerExtension(p) == ".nhdr"; }
+
+// What Import reads: meshes, and label maps (one region per label).
 bool isMeshFile(const fs::path& p) {
-  std::string ext = p.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  return ext == ".obj" || ext == ".ply" || ext == ".stl" || ext == ".glb" || ext == ".gltf";
+  const std::string ext = lowerExtension(p);
+  return ext == ".obj" || ext == ".ply" || ext == ".stl" || ext == ".glb" || ext == ".gltf" || isLabelFile(p);
 }
 
 // Paths inside operations are resolved from the document's folder; a document saved somewhere
@@ -354,8 +359,17 @@ bool StudioApp::importMesh(const fs::path& path) {
     return false;
   }
   model::Operation op;
-  op.type = "import_mesh";
   op.params["path"] = fs::absolute(path).lexically_normal().string();
+  if (isLabelFile(path)) {  // a label map: one region per label, voxelized and extracted (seconds)
+    op.type = "import_labels";
+    applyLong("Importing the labels of " + path.filename().string(), std::move(op), [this, path](const nlohmann::json& report) {
+      frame();
+      note("Imported " + std::to_string(report.value("labels", nlohmann::json::array()).size()) + " labels of " + path.string() + " as regions");
+    });
+    return true;
+  }
+  op.type = "import_mesh";
+  while (mJob) waitForJob();  // a label map importing in the background comes first, not discarded
   op.params["name"] = model().uniqueName(path.stem().string().empty() ? "mesh" : path.stem().string());
   if (!apply(std::move(op))) return false;
   frame();
@@ -363,15 +377,46 @@ bool StudioApp::importMesh(const fs::path& path) {
   return true;
 }
 
+namespace {
+std::string exportedNote(const fs::path& path, std::size_t files) {
+  return "Exported " + path.string() +
+         (files > 1 ? " (and " + std::to_string(files - 1) + " more files beside it: " + (lowerExtension(path) == ".nrrd" ? "the colors" : "material, textures") + ")"
+                    : std::string());
+}
+}  // namespace
+
 bool StudioApp::exportModel(const fs::path& path) {
+  const std::string ext = lowerExtension(path);
+  const bool volumes = ext == ".nrrd" || ext == ".vdb";
+  if (volumes && mOptions.backgroundOperations) {
+    // Voxelizing takes a second or more: a background job with progress and Cancel, on a copy
+    // of what is shown (its surfaces shared). What would be refused is refused at once.
+    auto shown = std::make_shared<const model::Model>(displayModel());
+    try {
+      model::checkVolumeExport(*shown, path);
+    } catch (const std::exception& e) {
+      error(e.what());
+      return false;
+    }
+    startJob("Exporting " + path.filename().string(), [this, shown, path](Job& job) {
+      model::VolumeExportOptions o;
+      o.progress = [&job](double f, std::string_view) {
+        job.fraction = std::clamp(f, 0.0, 1.0);
+        return !job.cancel;
+      };
+      const std::size_t files = model::exportVolumes(*shown, path, o).size();
+      job.finish = [this, path, files] { note(exportedNote(path, files)); };
+    });
+    return true;
+  }
   std::vector<fs::path> written;
   try {
-    written = model::exportModel(displayModel(), path);
+    written = volumes ? model::exportVolumes(displayModel(), path) : model::exportModel(displayModel(), path);
   } catch (const std::exception& e) {
     error(e.what());
     return false;
   }
-  note("Exported " + path.string() + (written.size() > 1 ? " (and " + std::to_string(written.size() - 1) + " more files beside it: material, textures)" : std::string()));
+  note(exportedNote(path, written.size()));
   return true;
 }
 

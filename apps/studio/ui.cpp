@@ -80,10 +80,12 @@ void saveAsDialog(StudioApp& app) {
                }});
 }
 void importDialog(StudioApp& app) {
-  requestFile({"Import a mesh as a new region", {".obj", ".ply", ".stl", ".glb", ".gltf"}, false, "", [&app](const fs::path& p) { app.importMesh(p); }});
+  requestFile({"Import a mesh as a new region, or a label map (.nrrd, a 3D Slicer segmentation) as a region per label",
+               {".obj", ".ply", ".stl", ".glb", ".gltf", ".nrrd", ".nhdr"}, false, "", [&app](const fs::path& p) { app.importMesh(p); }});
 }
 void exportDialog(StudioApp& app) {
-  requestFile({"Export the model (.obj .ply .stl .glb by extension)", {".obj", ".ply", ".stl", ".glb"}, true, app.exportName(),
+  requestFile({"Export the model by extension: meshes .obj .ply .stl .glb, volumes .nrrd (label map and colors) .vdb",
+               {".obj", ".ply", ".stl", ".glb", ".nrrd", ".vdb"}, true, app.exportName(),
                [&app](const fs::path& p) { app.exportModel(p); }});
 }
 void screenshotDialog(UiState& ui) {
@@ -473,7 +475,7 @@ const std::vector<std::pair<const char*, const char*>>& shortcutList() {
       {"Ctrl+Z, Ctrl+Shift+Z", "undo, redo (Ctrl+Y too)"},
       {"Ctrl+N / Ctrl+O", "new document / open (documents and meshes; or drop files on the window)"},
       {"Ctrl+S / Ctrl+Shift+S", "save / save as"},
-      {"Ctrl+I / Ctrl+E", "import a mesh / export obj, ply, stl or glb"},
+      {"Ctrl+I / Ctrl+E", "import a mesh or label map / export obj, ply, stl, glb, nrrd or vdb"},
       {"F12", "screenshot to PNG"},
       {"F1", "this list"},
       {"Ctrl+Q", "quit"},
@@ -499,8 +501,11 @@ bool handleKey(StudioApp& app, UiState& ui, int key, int mods) {
     return true;
   }
   // Text fields and the other dialogs keep their keys.
-  // (io.WantTextInput alone lags a frame behind a dialog that just closed.)
-  const bool typing = fileDialogOpen() || (ImGui::GetIO().WantTextInput && ImGui::IsAnyItemActive());
+  // (io.WantTextInput alone lags a frame behind a dialog that just closed, and behind a field
+  // clicked in the last frame: the active text field's id says it at once.)
+  const ImGuiContext& g = *ImGui::GetCurrentContext();
+  const bool editing = g.ActiveId != 0 && g.ActiveId == g.InputTextState.ID;
+  const bool typing = fileDialogOpen() || editing || (ImGui::GetIO().WantTextInput && ImGui::IsAnyItemActive());
   if (typing || ImGui::GetTopMostPopupModal()) {
     if (app.settings().trace) std::fprintf(stderr, "key %d left to the dialog or text field\n", key);
     return false;

@@ -479,6 +479,11 @@ PlaneCutter::PlaneCutter(Mesh outer, std::vector<Mesh> inners) : mImpl(std::make
   mImpl->combined = outer;
   mImpl->combined.clearAttributes();
   mImpl->combined.groups.assign(outer.triangles.size(), kGroupOuter);
+  // The cavity walls an earlier cut left in the outer mesh stay walls (its old caps become
+  // outer surface): a later cut still finds the hull around a region in that cavity.
+  if (outer.groups.size() == outer.triangles.size())
+    for (std::size_t t = 0; t < outer.triangles.size(); ++t)
+      if (outer.groups[t] == kGroupInner) mImpl->combined.groups[t] = kGroupInner;
   for (std::size_t i = 0; i < inners.size(); ++i) {
     const Vec3 probe = inners[i].positions[inners[i].triangles[0][0]];
     if (geometry::windingNumber(outer, probe) < 0.5)

@@ -1,5 +1,7 @@
 #include "cutaway/io/atomic_file.h"
 
+#include <cctype>
+
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -45,6 +47,12 @@ void writeFileAtomic(const std::filesystem::path& path, std::string_view data) {
   }
   if (::close(fd) != 0) fail("close failed");
   if (::rename(tmp.c_str(), path.c_str()) != 0) fail("rename failed");
+}
+
+std::string lowerExtension(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
 }
 
 std::string readFile(const std::filesystem::path& path) {

@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cstring>
 #include <limits>
+#include <map>
+#include <memory>
 #include <set>
 #include <sstream>
 
@@ -86,7 +88,56 @@ Eigen::Matrix4d nodeMatrix(const tinygltf::Node& n) {
   return t.matrix();
 }
 
-void appendMesh(const tinygltf::Model& m, int meshIndex, const Eigen::Matrix4d& xf, geometry::Mesh& out, const std::string& name) {
+// Materials of the primitives read, one per surface group (scene loading only), with each
+// image decoded once.
+struct MaterialReader {
+  const tinygltf::Model& model;
+  std::string name;
+  std::filesystem::path baseDir;
+  std::vector<GroupMaterial>* out = nullptr;
+  std::map<int, std::shared_ptr<const Image>> images;
+
+  std::shared_ptr<const Image> image(int index) {
+    if (index < 0 || std::size_t(index) >= model.images.size()) fail(name, "texture refers to missing image " + std::to_string(index));
+    if (auto it = images.find(index); it != images.end()) return it->second;
+    const tinygltf::Image& img = model.images[std::size_t(index)];
+    const std::string what = name + " image " + std::to_string(index);
+    std::string bytes;
+    if (img.bufferView >= 0) {
+      if (std::size_t(img.bufferView) >= model.bufferViews.size()) fail(name, "image " + std::to_string(index) + " refers to a missing bufferView");
+      const auto& bv = model.bufferViews[std::size_t(img.bufferView)];
+      if (bv.buffer < 0 || std::size_t(bv.buffer) >= model.buffers.size() || bv.byteOffset + bv.byteLength > model.buffers[std::size_t(bv.buffer)].data.size())
+        fail(name, "image " + std::to_string(index) + "'s bufferView is out of its buffer");
+      const auto& data = model.buffers[std::size_t(bv.buffer)].data;
+      bytes.assign(reinterpret_cast<const char*>(data.data() + bv.byteOffset), bv.byteLength);
+    } else if (!img.uri.empty() && img.uri.rfind("data:", 0) != 0 && img.uri.find("..") == std::string::npos) {
+      bytes = readFile(baseDir / img.uri);
+    } else {
+      fail(name, "image " + std::to_string(index) + " has no data Cutaway reads (a bufferView, or a file beside the glTF)");
+    }
+    return images[index] = std::make_shared<const Image>(decodeImage(bytes, what));
+  }
+
+  void add(const tinygltf::Primitive& prim, const std::string& group) {
+    if (!out) return;
+    GroupMaterial g;
+    g.name = group;
+    if (prim.material >= 0 && std::size_t(prim.material) < model.materials.size()) {
+      const auto& mat = model.materials[std::size_t(prim.material)];
+      const auto& f = mat.pbrMetallicRoughness.baseColorFactor;
+      if (f.size() == 4) g.color = Color{float(f[0]), float(f[1]), float(f[2]), float(f[3])};
+      const int t = mat.pbrMetallicRoughness.baseColorTexture.index;
+      if (t >= 0) {
+        if (std::size_t(t) >= model.textures.size()) fail(name, "material " + std::to_string(prim.material) + " refers to missing texture " + std::to_string(t));
+        g.texture = image(model.textures[std::size_t(t)].source);
+      }
+    }
+    out->push_back(std::move(g));
+  }
+};
+
+void appendMesh(const tinygltf::Model& m, int meshIndex, const Eigen::Matrix4d& xf, geometry::Mesh& out, const std::string& name,
+                MaterialReader& materials) {
   if (meshIndex < 0 || std::size_t(meshIndex) >= m.meshes.size()) fail(name, "node refers to missing mesh " + std::to_string(meshIndex));
   const auto& mesh = m.meshes[std::size_t(meshIndex)];
   const Mat3 lin = xf.topLeftCorner<3, 3>();
@@ -125,7 +176,7 @@ void appendMesh(const tinygltf::Model& m, int meshIndex, const Eigen::Matrix4d& 
       std::vector<double> ix = readAccessor(m, prim.indices, 1, name, what + " indices");
       idx.reserve(ix.size());
       for (double v : ix) {
-        if (!(v >= 0 && v < double(nv))) fail(name, what + " index " + std::to_string(static_cast<long long>(v)) + " is out of range (" + std::to_string(nv) + " vertices)");
+        if (!(v >= 0 && v < double(nv))) fail(name, what + " index " + std::to_string(v) + " is out of range (" + std::to_string(nv) + " vertices)");
         idx.push_back(std::uint32_t(v));
       }
     } else {
@@ -143,51 +194,63 @@ void appendMesh(const tinygltf::Model& m, int meshIndex, const Eigen::Matrix4d& 
       group = m.materials[std::size_t(prim.material)].name;
     part.groupNames = {group};
     out.append(part);
+    materials.add(prim, group);
   }
 }
 
 void visit(const tinygltf::Model& m, int node, const Eigen::Matrix4d& parent, std::set<int>& path, geometry::Mesh& out,
-           const std::string& name) {
+           const std::string& name, MaterialReader& materials) {
   if (node < 0 || std::size_t(node) >= m.nodes.size()) fail(name, "scene refers to missing node " + std::to_string(node));
   if (path.count(node) || path.size() > 64) fail(name, "node " + std::to_string(node) + " is part of a cycle or too deep a hierarchy");
   path.insert(node);
   const auto& n = m.nodes[std::size_t(node)];
   const Eigen::Matrix4d xf = parent * nodeMatrix(n);
-  if (n.mesh >= 0) appendMesh(m, n.mesh, xf, out, name);
-  for (int c : n.children) visit(m, c, xf, path, out, name);
+  if (n.mesh >= 0) appendMesh(m, n.mesh, xf, out, name, materials);
+  for (int c : n.children) visit(m, c, xf, path, out, name, materials);
   path.erase(node);
 }
 
 }  // namespace
 
-geometry::Mesh parseGltf(std::string_view bytes, const std::string& name, const std::filesystem::path& baseDir) {
+MeshScene parseGltfScene(std::string_view bytes, const std::string& name, const std::filesystem::path& baseDir, bool withMaterials) {
   tinygltf::TinyGLTF loader;
-  loader.SetImageLoader(skipImage, nullptr);
+  loader.SetImageLoader(skipImage, nullptr);  // images decode below, with limits, when asked
   tinygltf::Model model;
   std::string err, warn;
   if (bytes.size() > std::numeric_limits<unsigned int>::max()) fail(name, "file too large");
   const bool binary = bytes.size() >= 4 && bytes.substr(0, 4) == "glTF";
-  bool ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()),
-                                                 static_cast<unsigned int>(bytes.size()), baseDir.string())
-                   : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(), static_cast<unsigned int>(bytes.size()),
-                                                baseDir.string());
+  bool ok = false;
+  try {  // tinygltf's JSON layer throws on some malformed input (found by fuzzing)
+    ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()),
+                                              static_cast<unsigned int>(bytes.size()), baseDir.string())
+                : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(), static_cast<unsigned int>(bytes.size()), baseDir.string());
+  } catch (const std::exception& e) {
+    ok = false;
+    err = e.what();
+  }
   if (!ok) {
     while (!err.empty() && (err.back() == '\n' || err.back() == '\r')) err.pop_back();
     fail(name, std::string("not a readable glTF file (") + (err.empty() ? "unknown error" : err) + ")");
   }
-  geometry::Mesh out;
+  MeshScene scene;
+  MaterialReader materials{model, name, baseDir, withMaterials ? &scene.materials : nullptr, {}};
+  geometry::Mesh& out = scene.mesh;
   std::set<int> path;
   if (!model.scenes.empty()) {
     const int s = model.defaultScene >= 0 && std::size_t(model.defaultScene) < model.scenes.size() ? model.defaultScene : 0;
-    for (int n : model.scenes[std::size_t(s)].nodes) visit(model, n, Eigen::Matrix4d::Identity(), path, out, name);
+    for (int n : model.scenes[std::size_t(s)].nodes) visit(model, n, Eigen::Matrix4d::Identity(), path, out, name, materials);
   } else {
-    for (int i = 0; i < int(model.meshes.size()); ++i) appendMesh(model, i, Eigen::Matrix4d::Identity(), out, name);
+    for (int i = 0; i < int(model.meshes.size()); ++i) appendMesh(model, i, Eigen::Matrix4d::Identity(), out, name, materials);
   }
   if (out.groupNames.size() <= 1) {
     out.groups.clear();
     out.groupNames.clear();
   }
-  return out;
+  return scene;
+}
+
+geometry::Mesh parseGltf(std::string_view bytes, const std::string& name, const std::filesystem::path& baseDir) {
+  return parseGltfScene(bytes, name, baseDir, false).mesh;
 }
 
 void saveGlb(const std::filesystem::path& path, const std::vector<MeshPart>& parts) {
@@ -228,7 +291,8 @@ void saveGlb(const std::filesystem::path& path, const std::vector<MeshPart>& par
   std::vector<std::string> objects;
   for (const auto& part : parts) {
     const auto& m = *part.mesh;
-    if (m.triangles.empty()) continue;
+    if (m.positions.empty()) continue;
+    const bool points = m.triangles.empty();  // a point cloud (painted particles): mode POINTS
     std::vector<float> pos;
     pos.reserve(m.positions.size() * 3);
     Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = Eigen::Vector3d::Constant(-1e300);
@@ -240,13 +304,13 @@ void saveGlb(const std::filesystem::path& path, const std::vector<MeshPart>& par
       hi = hi.cwiseMax(pf);
     }
     tinygltf::Primitive prim;
-    prim.mode = TINYGLTF_MODE_TRIANGLES;
+    prim.mode = points ? TINYGLTF_MODE_POINTS : TINYGLTF_MODE_TRIANGLES;
     int posAcc = addAccessor(addView(pos.data(), pos.size() * 4, TINYGLTF_TARGET_ARRAY_BUFFER), TINYGLTF_COMPONENT_TYPE_FLOAT,
                              TINYGLTF_TYPE_VEC3, m.positions.size());
     model.accessors[std::size_t(posAcc)].minValues = {lo.x(), lo.y(), lo.z()};
     model.accessors[std::size_t(posAcc)].maxValues = {hi.x(), hi.y(), hi.z()};
     prim.attributes["POSITION"] = posAcc;
-    if (!m.normals.empty()) {
+    if (!m.normals.empty() && !points) {
       prim.attributes["NORMAL"] = addAccessor(addView(m.normals.data(), m.normals.size() * 12, TINYGLTF_TARGET_ARRAY_BUFFER),
                                               TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, m.normals.size());
     }
@@ -258,8 +322,9 @@ void saveGlb(const std::filesystem::path& path, const std::vector<MeshPart>& par
       prim.attributes["TEXCOORD_0"] = addAccessor(addView(m.uvs.data(), m.uvs.size() * 8, TINYGLTF_TARGET_ARRAY_BUFFER),
                                                   TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, m.uvs.size());
     }
-    prim.indices = addAccessor(addView(m.triangles.data(), m.triangles.size() * 12, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER),
-                               TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, m.triangles.size() * 3);
+    if (!points)
+      prim.indices = addAccessor(addView(m.triangles.data(), m.triangles.size() * 12, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER),
+                                 TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, m.triangles.size() * 3);
     tinygltf::Material mat;
     mat.name = part.name;
     mat.pbrMetallicRoughness.baseColorFactor = {part.color.r, part.color.g, part.color.b, part.color.a};

@@ -10,18 +10,23 @@
 
 namespace cutaway::io {
 
-Image loadImage(const std::filesystem::path& path) {
-  const std::string bytes = readFile(path);
+Image decodeImage(std::string_view bytes, const std::string& name, std::size_t maxPixels) {
+  if (bytes.size() > 1u << 30) throw Error(ErrorCode::FileFormat, name + ": image too large (" + std::to_string(bytes.size()) + " bytes)");
   int w = 0, h = 0, n = 0;
-  if (bytes.size() > 1u << 30) throw Error(ErrorCode::FileFormat, path.string() + ": image file too large");
+  // The header first: a small file may claim a huge picture.
+  if (!stbi_info_from_memory(reinterpret_cast<const stbi_uc*>(bytes.data()), int(bytes.size()), &w, &h, &n))
+    throw Error(ErrorCode::FileFormat, name + ": not a readable image (" + std::string(stbi_failure_reason()) + ")");
+  if (w <= 0 || h <= 0 || std::size_t(w) * std::size_t(h) > maxPixels)
+    throw Error(ErrorCode::FileFormat, name + ": image of " + std::to_string(w) + " x " + std::to_string(h) + " pixels is over the limit of " + std::to_string(maxPixels));
   stbi_uc* data = stbi_load_from_memory(reinterpret_cast<const stbi_uc*>(bytes.data()), int(bytes.size()), &w, &h, &n, 4);
-  if (!data)
-    throw Error(ErrorCode::FileFormat, path.string() + ": not a readable image (" + std::string(stbi_failure_reason()) + ")");
+  if (!data) throw Error(ErrorCode::FileFormat, name + ": not a readable image (" + std::string(stbi_failure_reason()) + ")");
   Image img(w, h);
   std::memcpy(img.rgba.data(), data, img.rgba.size());
   stbi_image_free(data);
   return img;
 }
+
+Image loadImage(const std::filesystem::path& path) { return decodeImage(readFile(path), path.string()); }
 
 std::string encodePng(const Image& image) {
   if (image.width <= 0 || image.height <= 0 || image.rgba.size() != std::size_t(image.width) * std::size_t(image.height) * 4)

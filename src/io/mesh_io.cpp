@@ -9,8 +9,7 @@
 namespace cutaway::io {
 
 MeshFormat meshFormatFromPath(const std::filesystem::path& path) {
-  std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  const std::string ext = lowerExtension(path);
   if (ext == ".obj") return MeshFormat::Obj;
   if (ext == ".ply") return MeshFormat::Ply;
   if (ext == ".stl") return MeshFormat::Stl;
@@ -19,29 +18,42 @@ MeshFormat meshFormatFromPath(const std::filesystem::path& path) {
                                          "' (supported: .obj, .ply, .stl, .glb, .gltf)");
 }
 
-geometry::Mesh loadMesh(const std::filesystem::path& path) {
+MeshScene loadMeshScene(const std::filesystem::path& path) {
   const MeshFormat format = meshFormatFromPath(path);
   const std::string bytes = readFile(path);
   const std::string name = path.string();
-  geometry::Mesh mesh;
+  MeshScene scene;
   switch (format) {
-    case MeshFormat::Obj: mesh = parseObj(bytes, name); break;
-    case MeshFormat::Ply: mesh = parsePly(bytes, name); break;
-    case MeshFormat::Stl: mesh = geometry::weldVertices(parseStl(bytes, name)); break;
-    case MeshFormat::Gltf: mesh = parseGltf(bytes, name, path.parent_path()); break;
+    case MeshFormat::Obj: scene.mesh = parseObj(bytes, name); break;
+    case MeshFormat::Ply: scene.mesh = parsePly(bytes, name); break;
+    case MeshFormat::Stl: scene.mesh = geometry::weldVertices(parseStl(bytes, name)); break;
+    case MeshFormat::Gltf: scene = parseGltfScene(bytes, name, path.parent_path()); break;
   }
   try {
-    mesh.validate();
+    scene.mesh.validate();
   } catch (const Error& e) {
     throw Error(ErrorCode::FileFormat, name + ": " + e.what());
   }
-  return mesh;
+  return scene;
+}
+
+geometry::Mesh loadMesh(const std::filesystem::path& path) {
+  const MeshFormat format = meshFormatFromPath(path);
+  if (format == MeshFormat::Gltf) {
+    const std::string bytes = readFile(path);
+    geometry::Mesh mesh = parseGltf(bytes, path.string(), path.parent_path());  // images not decoded
+    try {
+      mesh.validate();
+    } catch (const Error& e) {
+      throw Error(ErrorCode::FileFormat, path.string() + ": " + e.what());
+    }
+    return mesh;
+  }
+  return loadMeshScene(path).mesh;
 }
 
 std::vector<std::filesystem::path> saveMesh(const std::filesystem::path& path, const std::vector<MeshPart>& parts) {
-  std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  if (ext == ".gltf")
+  if (lowerExtension(path) == ".gltf")
     throw Error(ErrorCode::FileFormat, "'" + path.string() + "': write binary glTF (.glb) instead of .gltf");
   switch (meshFormatFromPath(path)) {
     case MeshFormat::Obj: return saveObj(path, parts);

@@ -26,6 +26,7 @@ void Region::digest(Digest& d) const {
     for (const Vec3* x : {&t.origin, &t.u, &t.v})
       for (int a = 0; a < 3; ++a) d.value((*x)[a]);
     for (int a = 0; a < 2; ++a) d.value(t.lo[a]), d.value(t.hi[a]);
+    if (t.meshUvs) d.string("mesh-uvs");  // absent for plane-mapped textures: older digests hold
   }
   d.value(deactivatedParts.size());
   for (const auto& m : deactivatedParts) {

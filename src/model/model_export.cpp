@@ -27,8 +27,11 @@ void addGroupParts(const Region& r, ExportScene& scene) {
     part.color = g < r.groupColors.size() ? r.groupColors[g] : r.material.color;
     for (const auto& t : r.groupTextures) {
       if (t.group != g || !t.image) continue;
-      mesh.uvs.resize(mesh.positions.size());
-      for (std::size_t v = 0; v < mesh.positions.size(); ++v) mesh.uvs[v] = t.uv(mesh.positions[v]);
+      if (t.meshUvs && mesh.uvs.size() != mesh.positions.size()) continue;  // the surface lost its coordinates (a cut): plain color
+      if (!t.meshUvs) {
+        mesh.uvs.resize(mesh.positions.size());
+        for (std::size_t v = 0; v < mesh.positions.size(); ++v) mesh.uvs[v] = t.uv(mesh.positions[v]);
+      }
       part.texture = t.image;
     }
     part.mesh = std::make_shared<const geometry::Mesh>(std::move(mesh));
@@ -58,9 +61,29 @@ ExportScene exportScene(const Model& model) {
   return scene;
 }
 
+namespace {
+// A glb carries the shown regions' painted particles too: each as its sample points in its
+// color, one POINTS primitive per region ("<region>-particles").
+void addParticleParts(const Model& model, ExportScene& scene) {
+  for (const auto& r : model.regions()) {
+    const auto set = r.derived.get<ParticleSet>();
+    if (!set || !r.visible || r.deactivated || set->particles.empty()) continue;
+    geometry::Mesh points;
+    for (std::size_t i = 0; i < set->particles.size(); ++i)
+      for (const Vec3& p : set->worldPoints(i)) {
+        points.positions.push_back(p);
+        points.colors.push_back(set->particles[i].color);
+      }
+    const std::string name = r.name + "-particles";
+    scene.parts.push_back(ExportScene::Part{name, std::make_shared<const geometry::Mesh>(std::move(points)), Color{1, 1, 1, 1}, nullptr, name});
+  }
+}
+}  // namespace
+
 std::vector<std::filesystem::path> exportModel(const Model& model, const std::filesystem::path& path) {
-  const ExportScene scene = exportScene(model);
+  ExportScene scene = exportScene(model);
   if (scene.parts.empty()) throw Error(ErrorCode::InvalidArgument, "nothing to export to '" + path.string() + "': no visible region has a surface");
+  if (io::lowerExtension(path) == ".glb") addParticleParts(model, scene);
   return io::saveMesh(path, scene.meshParts());
 }
 

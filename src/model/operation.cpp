@@ -4,6 +4,9 @@
 #include <mutex>
 
 #include "cutaway/error.h"
+#include "cutaway/hash.h"
+#include "cutaway/io/atomic_file.h"
+#include "cutaway/model/params.h"
 
 namespace cutaway::model {
 
@@ -61,6 +64,41 @@ void applyOperation(Model& model, const Operation& op, const OperationContext& c
   Model next = model;
   handler(next, op, ctx);
   model = std::move(next);
+}
+
+std::string fileDigest(std::string_view bytes) {
+  Digest d;
+  d.bytes(bytes.data(), bytes.size());
+  return d.hex();
+}
+
+void requireFileDigest(std::string_view bytes, const std::filesystem::path& file, const std::string& expected) {
+  const std::string actual = fileDigest(bytes);
+  if (actual != expected)
+    throw Error(ErrorCode::FileFormat, "'" + file.string() + "' changed since the document was written (digest " + actual + ", expected " + expected + ")");
+}
+
+namespace {
+std::filesystem::path resolvedPath(const Params& p, const OperationContext& ctx) {
+  std::filesystem::path path = p.string("path");
+  if (path.is_relative() && !ctx.baseDir.empty()) path = ctx.baseDir / path;
+  return path;
+}
+}  // namespace
+
+std::filesystem::path inputFile(const Operation& op, const OperationContext& ctx) {
+  Params p(op.params);
+  const std::filesystem::path path = resolvedPath(p, ctx);
+  if (p.has("digest")) requireFileDigest(io::readFile(path), path, p.string("digest"));
+  return path;
+}
+
+std::string readInputFile(const Operation& op, const OperationContext& ctx, std::filesystem::path& path) {
+  Params p(op.params);
+  path = resolvedPath(p, ctx);
+  std::string bytes = io::readFile(path);
+  if (p.has("digest")) requireFileDigest(bytes, path, p.string("digest"));
+  return bytes;
 }
 
 }  // namespace cutaway::model

@@ -64,20 +64,15 @@ void addPrimitive(Model& model, const Operation& op, const OperationContext&) {
 
 void importMesh(Model& model, const Operation& op, const OperationContext& ctx) {
   Params p(op.params);
-  std::filesystem::path path = p.string("path");
-  if (path.is_relative() && !ctx.baseDir.empty()) path = ctx.baseDir / path;
-  // The document remembers the file's digest, so a changed file cannot silently change replay.
-  if (p.has("digest")) {
-    Digest d;
-    std::string bytes = io::readFile(path);
-    d.bytes(bytes.data(), bytes.size());
-    if (d.hex() != p.string("digest"))
-      throw Error(ErrorCode::FileFormat, "'" + path.string() + "' changed since the document was written (digest " +
-                                             d.hex() + ", expected " + p.string("digest") + ")");
+  const std::filesystem::path path = inputFile(op, ctx);
+  io::MeshScene scene = io::loadMeshScene(path);
+  if (scene.mesh.empty()) throw Error(ErrorCode::FileFormat, "'" + path.string() + "' holds no triangles");
+  addSurfaceRegion(model, p, std::move(scene.mesh), path.stem().string());
+  // The file's own materials (a glb's colors and textures), unless the operation names a color.
+  if (!p.has("color")) {
+    const std::string added = model.regions().back().name;
+    applyFileMaterials(model.region(added), scene.materials);
   }
-  Mesh mesh = io::loadMesh(path);
-  if (mesh.empty()) throw Error(ErrorCode::FileFormat, "'" + path.string() + "' holds no triangles");
-  addSurfaceRegion(model, p, std::move(mesh), path.stem().string());
 }
 
 void setMaterial(Model& model, const Operation& op, const OperationContext&) {
@@ -141,6 +136,23 @@ void transformRegion(Model& model, const Operation& op, const OperationContext&)
 }
 
 }  // namespace
+
+void applyFileMaterials(Region& region, const std::vector<io::GroupMaterial>& materials) {
+  if (materials.empty()) return;
+  region.material.color = materials.front().color;
+  region.groupColors.clear();
+  region.groupTextures.clear();
+  if (materials.size() > 1 || (region.surface && !region.surface->groups.empty()))
+    for (const auto& m : materials) region.groupColors.push_back(m.color);
+  for (std::size_t g = 0; g < materials.size(); ++g)
+    if (materials[g].texture && region.surface && region.surface->uvs.size() == region.surface->positions.size()) {
+      GroupTexture t;
+      t.group = std::uint32_t(g);
+      t.image = materials[g].texture;
+      t.meshUvs = true;
+      region.groupTextures.push_back(std::move(t));
+    }
+}
 
 void registerRegionOperations() {
   registerOperation("add_primitive", addPrimitive);

@@ -1022,9 +1022,7 @@ struct Renderer::Impl {
         const Color& base = !mesh.groups.empty() && mesh.groups[t] < r.groupColors.size() ? r.groupColors[mesh.groups[t]] : r.material.color;
         const Color c{vc.r * base.r, vc.g * base.g, vc.b * base.b, vc.a * base.a};
         Eigen::Vector2f uv(0, 0);
-        if (tex >= 0) {
-          uv = r.groupTextures[std::size_t(tex)].uv(p);
-        }
+        if (tex >= 0) uv = r.groupTextures[std::size_t(tex)].uvOf(mesh, v);
         const float vtx[kFloats] = {float(p.x()), float(p.y()), float(p.z()), float(n.x()), float(n.y()), float(n.z()), c.r, c.g, c.b, c.a, uv.x(), uv.y()};
         std::uint32_t id = firstOf[v];
         while (id != kNone && !std::equal(vtx, vtx + kFloats, data.data() + std::size_t(id) * kFloats)) id = nextOf[id];

@@ -7,11 +7,14 @@
 #include <algorithm>
 
 #include "cutaway/error.h"
+#include "cutaway/io/atomic_file.h"
+#include "cutaway/io/nrrd.h"
 #include "cutaway/geometry/mesh_topology.h"
 #include "cutaway/model/operation.h"
 #include "cutaway/model/params.h"
 #include "cutaway/section/distance_cache.h"
 #include "cutaway/section/division.h"
+#include "cutaway/section/label_import.h"
 #include "cutaway/section/partition.h"
 #include "cutaway/section/section_plane.h"
 #include "cutaway/section/section_query.h"
@@ -60,6 +63,61 @@ void voxelizeRegion(Model& model, const Operation& op, const OperationContext& c
     j["dims"] = {d.x(), d.y(), d.z()};
     j["inside_voxels"] = report.insideVoxels;
     j["disagreeing_voxels"] = report.disagreeingVoxels;
+    j["ms"] = {{"total", msSince(start)}};
+  }
+}
+
+// import_labels: a label map (NRRD, a 3D Slicer segmentation) becomes one region per label, on
+// one lattice, their surfaces extracted and smoothed together.
+void importLabels(Model& model, const Operation& op, const OperationContext& ctx) {
+  const auto start = Clock::now();
+  Params p(op.params);
+  std::filesystem::path path;
+  const std::string bytes = model::readInputFile(op, ctx, path);
+  const io::NrrdVolume file = io::parseNrrd(bytes, path.string(), path.parent_path());
+  std::string dataDigest;  // a .nhdr's data file's
+  if (!file.dataFile.empty()) {
+    const std::string data = io::readFile(file.dataFile);
+    dataDigest = model::fileDigest(data);
+    if (p.has("data_digest")) model::requireFileDigest(data, file.dataFile, p.string("data_digest"));
+  }
+  LabelImportOptions o;
+  o.resolution = p.integer("resolution", 0, 0, volume::kMaxGridResolution);
+  o.smoothing = p.integer("smoothing", 1, 0, 4);
+  if (p.has("labels")) {
+    const auto& j = op.params.at("labels");
+    if (!j.is_array()) throw Error(ErrorCode::InvalidArgument, "parameter 'labels' must be an array of label values");
+    for (const auto& v : j) {
+      if (!v.is_number_integer()) throw Error(ErrorCode::InvalidArgument, "parameter 'labels' must hold whole numbers, got " + v.dump());
+      o.labels.push_back(v.get<long long>());
+    }
+  }
+  o.progress = ctx.progress;
+  const int smooth = p.integer("smooth_iterations", 10, 0, 100);
+  const std::string prefix = p.string("prefix", "");
+  std::vector<ImportedLabel> labels = labelVolumes(file, path.string(), o);
+  std::vector<std::string> names;
+  nlohmann::json report = nlohmann::json::array();
+  for (auto& l : labels) {
+    Region r;
+    r.name = model.uniqueName(prefix + l.name);
+    r.material.color = l.color.value_or(partColor(model.size()));
+    r.volume = std::move(l.volume);
+    names.push_back(r.name);
+    report.push_back({{"value", l.value}, {"layer", l.layer}, {"region", r.name}, {"file_voxels", l.fileVoxels}});
+    model.add(std::move(r));
+  }
+  rebuildPartition(model, names, smooth);
+  if (ctx.report) {
+    auto& j = *ctx.report;
+    j["labels"] = report;
+    const auto& d = model.region(names.front()).volume->dims();
+    j["dims"] = {d.x(), d.y(), d.z()};
+    j["voxel_size"] = model.region(names.front()).volume->transform().voxelSize;
+    if (!p.has("digest")) {  // the file's bytes (and a .nhdr's data file's), so a replay notices a change
+      j["record"] = {{"digest", model::fileDigest(bytes)}};
+      if (!file.dataFile.empty()) j["record"]["data_digest"] = dataDigest;
+    }
     j["ms"] = {{"total", msSince(start)}};
   }
 }
@@ -241,6 +299,7 @@ void divideOp(Model& model, const Operation& op, const OperationContext& ctx) {
 
 void registerSectionOperations() {
   model::registerOperation("voxelize_region", voxelizeRegion);
+  model::registerOperation("import_labels", importLabels);
   model::registerOperation("split", split);
   model::registerOperation("divide", divideOp);
   model::registerOperation("unsplit", unsplit);

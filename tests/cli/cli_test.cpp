@@ -12,6 +12,7 @@
 #include "cutaway/repeat/reconstruct.h"
 #include "cutaway/io/atomic_file.h"
 #include "cutaway/io/image.h"
+#include "cutaway/model/volume_export.h"
 #include "cutaway/io/mesh_io.h"
 #include "cutaway/io/volume_file.h"
 #include "cutaway/geometry/mesh_topology.h"
@@ -92,6 +93,39 @@ TEST(Cli, RunReplaysAndExportsEveryFormat) {
   std::vector<std::string> outputs = d["outputs"].get<std::vector<std::string>>();
   EXPECT_NE(std::find(outputs.begin(), outputs.end(), (dir / "out" / "demo.mtl").string()), outputs.end());
   for (const auto& o : outputs) EXPECT_TRUE(std::filesystem::exists(o)) << o;
+}
+
+TEST(Cli, RunExportsVolumesThatInfoReadsBack) {
+  fixtures::TempDir dir;
+  std::ofstream(dir / "demo.json") << kDoc;
+  auto r = runCli("run " + q(dir / "demo.json") + " --out " + q(dir / "out") + " --export nrrd --volume-resolution 48 --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto outputs = nlohmann::json::parse(r.out)["documents"][0]["outputs"].get<std::vector<std::string>>();
+  ASSERT_EQ(outputs.size(), 2u);
+  EXPECT_EQ(outputs[0], (dir / "out" / "demo.seg.nrrd").string());
+  EXPECT_EQ(outputs[1], (dir / "out" / "demo.rgba.nrrd").string());
+  auto info = runCli("info --json " + q(outputs[0]));
+  ASSERT_EQ(info.code, 0) << info.out;
+  const auto j = nlohmann::json::parse(info.out);
+  EXPECT_EQ(j["kind"], "nrrd");
+  ASSERT_EQ(j["labels"].size(), 2u);  // one label per region, named after it
+  for (const auto& l : j["labels"]) EXPECT_GT(l["voxels"].get<int>(), 100);
+  EXPECT_TRUE(j["labels"][0].contains("name"));
+  EXPECT_EQ(runCli("run " + q(dir / "demo.json") + " --out " + q(dir / "o3") + " --export nrrd --volume-resolution 2").code, 2);
+  // A model with nothing to voxelize is refused before the render is written.
+  std::ofstream(dir / "hidden.json") << R"({"format": "cutaway-document", "version": 1, "operations": [
+    {"op": "add_primitive", "params": {"shape": "sphere", "name": "s"}},
+    {"op": "set_flags", "params": {"region": "s", "visible": false}}]})";
+  auto hidden = runCli("run " + q(dir / "hidden.json") + " --out " + q(dir / "o5") + " --export png,nrrd --size 64x48");
+  EXPECT_EQ(hidden.code, 2) << hidden.out;
+  EXPECT_NE(hidden.out.find("hidden.json"), std::string::npos) << hidden.out;
+  EXPECT_FALSE(std::filesystem::exists(dir / "o5" / "hidden.png"));
+  if (!model::vdbExportAvailable()) {
+    auto v = runCli("run " + q(dir / "demo.json") + " --out " + q(dir / "o4") + " --export vdb");
+    EXPECT_EQ(v.code, 2);
+    EXPECT_NE(v.out.find("OpenVDB"), std::string::npos) << v.out;
+    EXPECT_FALSE(std::filesystem::exists(dir / "o4"));
+  }
 }
 
 TEST(Cli, TruncatedFileExitsWith2AndNamesIt) {

@@ -5,6 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
+#include "cutaway/cut/plane_cut.h"
 #include "cutaway/error.h"
 #include "cutaway/geometry/mesh_topology.h"
 #include "cutaway/model/history.h"
@@ -109,6 +112,39 @@ TEST(ModelCutter, AHollowFlagSetAfterACutHollowsTheNextCut) {
   ASSERT_LT(geometry::signedVolume(*m.region("rind").surface), geometry::signedVolume(*m.region("flesh").surface));
   cut::ModelCutter(m).cut({cut::Plane{Vec3(1, 0, 0), 0.0}}, m);
   EXPECT_FALSE(m.region("flesh").visible) << "hollow: only the cavity wall in the rind";
+}
+
+TEST(ModelCutter, AHollowFlagSetAfterACutThroughTheSeedHollowsTheNextCut) {
+  // The first cut goes through the seed (filled): the seed's probe point must avoid its own cap
+  // to be found inside the flesh's hull at the next cut.
+  Model m = fruit();
+  applyOperation(m, op("set_flags", {{"region", "seed"}, {"hollow_when_cut", false}}));
+  applyOperation(m, op("plane_cut", {{"planes", {{0, 0, 1, -0.1}}}}));
+  ASSERT_TRUE(m.region("seed").visible);
+  const auto& seed = *m.region("seed").surface;
+  ASSERT_GT(std::count_if(seed.groups.begin(), seed.groups.end(), [](std::uint32_t g) { return g >= cut::kGroupCap; }), 0) << "the seed has a cap";
+  applyOperation(m, op("set_flags", {{"region", "seed"}, {"hollow_when_cut", true}}));
+  applyOperation(m, op("plane_cut", {{"planes", {{1, 0, 0, 0}}}}));
+  EXPECT_FALSE(m.region("seed").visible) << "hollow: only the cavity wall in the flesh";
+  EXPECT_TRUE(geometry::analyzeTopology(*m.region("flesh").surface).watertight());
+}
+
+TEST(ModelCutter, CavityWallsStayWallsSoAHollowFlagHoldsForAThirdCut) {
+  // Two filled cuts that miss the seed, then the seed set hollow: the third cut, through it,
+  // still finds the seed in the flesh's cavity (the walls kept their group through the second
+  // cut) and leaves only its cavity wall.
+  Model m = fruit();
+  applyOperation(m, op("set_flags", {{"region", "seed"}, {"hollow_when_cut", false}}));
+  applyOperation(m, op("plane_cut", {{"planes", {{0, 0, 1, -0.5}}}}));
+  applyOperation(m, op("plane_cut", {{"planes", {{0, 1, 0, -0.5}}}}));
+  ASSERT_TRUE(m.region("seed").visible);
+  const auto& flesh = *m.region("flesh").surface;
+  ASSERT_EQ(flesh.groups.size(), flesh.triangles.size());
+  EXPECT_NE(std::count(flesh.groups.begin(), flesh.groups.end(), std::uint32_t(cut::kGroupInner)), 0) << "the seed's cavity wall is still a wall";
+  applyOperation(m, op("set_flags", {{"region", "seed"}, {"hollow_when_cut", true}}));
+  applyOperation(m, op("plane_cut", {{"planes", {{1, 0, 0, 0}}}}));
+  EXPECT_FALSE(m.region("seed").visible) << "hollow: only the cavity wall in the flesh";
+  EXPECT_TRUE(geometry::analyzeTopology(*m.region("flesh").surface).watertight());
 }
 
 }  // namespace

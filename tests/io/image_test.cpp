@@ -38,3 +38,17 @@ TEST(Image, BrokenFileIsNamed) {
     EXPECT_NE(std::string(e.what()).find("bad.png"), std::string::npos);
   }
 }
+
+TEST(Image, DecodingRefusesAPictureOverTheLimitBeforeDecodingIt) {
+  io::Image img(100, 80);
+  const std::string png = io::encodePng(img);
+  EXPECT_EQ(io::decodeImage(png, "ok.png").width, 100);
+  try {
+    io::decodeImage(png, "big.png", 5000);
+    ADD_FAILURE() << "decoded over the limit";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::FileFormat);
+    EXPECT_NE(std::string(e.what()).find("big.png: image of 100 x 80 pixels is over the limit"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(io::decodeImage("not a picture", "junk.png"), Error);
+}

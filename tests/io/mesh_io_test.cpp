@@ -7,6 +7,7 @@
 #include "cutaway/error.h"
 #include "cutaway/geometry/mesh_topology.h"
 #include "cutaway/io/atomic_file.h"
+#include "cutaway/io/image.h"
 #include "fixtures/mesh_fixtures.h"
 
 using namespace cutaway;
@@ -79,6 +80,41 @@ TEST(MeshIo, GlbRoundTripKeepsCountsAndPositionsToFloatPrecision) {
   ASSERT_EQ(r.groupNames.size(), 2u);
   EXPECT_EQ(r.groupNames[1], "b");
   EXPECT_EQ(analyzeTopology(r).genus(), 1);  // sphere genus 0 + torus genus 1
+}
+
+TEST(MeshIo, GlbSceneKeepsEachGroupsColorTextureAndCoordinates) {
+  fixtures::TempDir dir;
+  Mesh a = fixtures::standardTorus();
+  Mesh b = coloredSphere();
+  b.uvs.resize(b.positions.size());
+  for (std::size_t i = 0; i < b.uvs.size(); ++i) b.uvs[i] = Eigen::Vector2f(float(i % 7) / 7.f, float(i % 5) / 5.f);
+  io::Image tex(3, 2);
+  for (std::size_t i = 0; i < tex.rgba.size(); ++i) tex.rgba[i] = std::uint8_t(40 * i);
+  io::saveGlb(dir / "s.glb", {io::MeshPart{"plain", &a, Color{0.2f, 0.4f, 0.6f, 1}}, io::MeshPart{"textured", &b, Color{1, 1, 1, 1}, &tex}});
+  const io::MeshScene scene = io::loadMeshScene(dir / "s.glb");
+  ASSERT_EQ(scene.materials.size(), 2u);
+  EXPECT_EQ(scene.materials[0].name, "plain");
+  EXPECT_FLOAT_EQ(scene.materials[0].color.g, 0.4f);
+  EXPECT_EQ(scene.materials[0].texture, nullptr);
+  ASSERT_NE(scene.materials[1].texture, nullptr);
+  EXPECT_EQ(scene.materials[1].texture->rgba, tex.rgba);
+  ASSERT_EQ(scene.mesh.uvs.size(), scene.mesh.positions.size());
+  EXPECT_EQ(scene.mesh.uvs[a.positions.size() + 3], b.uvs[3]);
+  // loadMesh reads the same geometry and decodes no image.
+  EXPECT_EQ(io::loadMesh(dir / "s.glb").triangleCount(), scene.mesh.triangleCount());
+}
+
+TEST(MeshIo, AGlbThatTinygltfThrowsOnIsAFileFormatError) {
+  // Found by fuzzing the scene loader: tinygltf's JSON layer threw std::out_of_range, which left
+  // the loaders as an internal error (exit 1) instead of a message naming the file.
+  const std::string bytes = io::readFile(std::filesystem::path(CUTAWAY_SOURCE_DIR) / "fuzz/corpus/gltf/tinygltf-throws.glb");
+  for (bool materials : {false, true}) try {
+      materials ? (void)io::parseGltfScene(bytes, "thrown.glb") : (void)io::parseGltf(bytes, "thrown.glb");
+      ADD_FAILURE() << "read";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ErrorCode::FileFormat);
+      EXPECT_NE(std::string(e.what()).find("thrown.glb"), std::string::npos) << e.what();
+    }
 }
 
 TEST(MeshIo, StlRoundTripWeldsBackToAClosedMesh) {

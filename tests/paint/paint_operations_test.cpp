@@ -7,10 +7,13 @@
 
 #include "cutaway/error.h"
 #include "cutaway/io/atomic_file.h"
+#include "cutaway/io/mesh_io.h"
 #include "cutaway/model/document.h"
 #include "cutaway/model/history.h"
 #include "cutaway/model/model_export.h"
 #include "cutaway/paint/solid_texture.h"
+#include "fixtures/glb_check.h"
+#include "fixtures/mesh_fixtures.h"
 #include "section/section_test_util.h"
 
 using namespace cutaway;
@@ -186,4 +189,19 @@ TEST(PaintOperations, ParticlesExportAsAPointCloud) {
   EXPECT_NE(bytes.find("element vertex " + std::to_string(n) + "\n"), std::string::npos);
   EXPECT_EQ(bytes.size() - (header + 11), n * (8 * 4 + 4 + 2 * 4 + 4));  // 47 bytes a particle
   std::filesystem::remove(path);
+}
+
+TEST(PaintOperations, AGlbCarriesTheParticlesAsColoredPoints) {
+  model::Model m = paintedBall();
+  multiply(m);
+  fixtures::TempDir dir;
+  model::exportModel(m, dir / "ball.glb");
+  const fixtures::GlbSummary glb = fixtures::checkGlb(dir / "ball.glb");
+  const auto set = m.region("ball").derived.get<model::ParticleSet>();
+  std::size_t points = 0;
+  for (std::size_t i = 0; i < set->particles.size(); ++i) points += set->worldPoints(i).size();
+  EXPECT_EQ(glb.points, points);
+  EXPECT_GT(glb.triangles, 0u);
+  // Read back as a surface, the points add nothing.
+  EXPECT_EQ(io::loadMesh(dir / "ball.glb").triangleCount(), m.region("ball").surface->triangleCount());
 }

@@ -7,9 +7,11 @@
 
 #include "cutaway/geometry/primitives.h"
 #include "cutaway/model/document.h"
+#include "cutaway/model/model_export.h"
 #include "cutaway/model/operation.h"
 #include "cutaway/model/particles.h"
 #include "cutaway/volume/color_grid.h"
+#include "fixtures/mesh_fixtures.h"
 
 using namespace cutaway;
 
@@ -160,6 +162,42 @@ const std::uint8_t* pixelAt(const io::Image& img, const geometry::Camera& cam, c
   return img.pixel(int(s.x()), int(s.y()));
 }
 }  // namespace
+
+TEST(Renderer, AGlbWithTexturedCapsRendersAsItWasWritten) {
+  // #11 item 7: a cut sphere whose cap carries a red/blue texture, exported as glb and read back
+  // (import_mesh, and cutaway render's loader): the cap draws textured, as the model did.
+  model::Model m = cutSphere(Color{0.3f, 0.8f, 0.3f, 1});
+  auto halves = std::make_shared<io::Image>(8, 8);
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 8; ++x) {
+      std::uint8_t* p = halves->pixel(x, y);
+      p[0] = x < 4 ? 255 : 0, p[2] = x < 4 ? 0 : 255, p[3] = 255;
+    }
+  model::Region& r = m.region("ball");
+  ASSERT_GE(r.groupColors.size(), 3u);
+  r.groupTextures = {model::GroupTexture{2, halves, Vec3::Zero(), Vec3::UnitX(), Vec3::UnitY(), Vec2(-1, -1), Vec2(1, 1)}};
+  fixtures::TempDir dir;
+  model::exportModel(m, dir / "cut.glb");
+  model::Model back;
+  model::applyOperation(back, model::Operation{"import_mesh", {}, std::nullopt, {{"path", (dir / "cut.glb").string()}}});
+  const model::Region& b = back.regions()[0];
+  ASSERT_EQ(b.groupTextures.size(), 1u);
+  EXPECT_TRUE(b.groupTextures[0].meshUvs);
+  EXPECT_EQ(b.groupTextures[0].image->rgba, halves->rgba) << "the embedded PNG decodes to the same pixels";
+  const geometry::Camera cam = geometry::Camera::framing(Vec3(-1, -1, -1), Vec3(1, 1, 1), 0, 0, 96, 96);  // from +z: the cap faces it
+  const io::Image a = render::renderHeadless(m, cam), c = render::renderHeadless(back, cam);
+  for (const Vec3& at : {Vec3(-0.5, 0, 0), Vec3(0.5, 0, 0)}) {
+    const auto *pa = pixelAt(a, cam, at), *pc = pixelAt(c, cam, at);
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(int(pa[k]), int(pc[k]), 12) << "at x = " << at.x() << " channel " << k;
+  }
+  EXPECT_GT(int(pixelAt(c, cam, Vec3(-0.5, 0, 0))[0]), int(pixelAt(c, cam, Vec3(-0.5, 0, 0))[2]) + 60) << "red half";
+  EXPECT_GT(int(pixelAt(c, cam, Vec3(0.5, 0, 0))[2]), int(pixelAt(c, cam, Vec3(0.5, 0, 0))[0]) + 60) << "blue half";
+  // The whole picture: the glb draws what the model drew (edges of the cap aside).
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < a.rgba.size(); i += 4)
+    differ += std::abs(int(a.rgba[i]) - int(c.rgba[i])) + std::abs(int(a.rgba[i + 2]) - int(c.rgba[i + 2])) > 60;
+  EXPECT_LT(differ, a.rgba.size() / 4 / 50) << "pixels that differ";
+}
 
 TEST(Renderer, SolidTextureColorsTheCutFace) {
   model::Model m = cutSphere(Color{0.3f, 0.8f, 0.3f, 1});

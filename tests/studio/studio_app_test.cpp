@@ -248,6 +248,33 @@ TEST_F(StudioTest, ExportWritesWhatIsShown) {
   EXPECT_FALSE(app.errorMessage().empty());
 }
 
+TEST(StudioBackground, AVolumeExportImportsBackAsOneRegionPerLabel) {
+  // Export the sketched body as a label map (.nrrd, with its colors beside it), then import
+  // that file: a background job makes a region per label, recorded as import_labels.
+  fixtures::TempDir home;
+  StudioApp app{StudioOptions{home.path(), 640, 400, 64}};
+  drawStroke(app, circlePoints(320, 200, 90));
+  app.command("create");
+  app.waitForJob();
+  ASSERT_EQ(app.model().size(), 1u);
+  ASSERT_TRUE(app.exportModel(home / "blob.seg.nrrd")) << app.errorMessage();
+  ASSERT_NE(app.job(), nullptr) << "voxelizing runs in the background";
+  EXPECT_EQ(app.job()->label, "Exporting blob.seg.nrrd");
+  app.waitForJob();
+  EXPECT_NE(app.statusLine().find("the colors"), std::string::npos) << app.statusLine();
+  EXPECT_TRUE(std::filesystem::exists(home / "blob.rgba.nrrd"));
+  const double volume = std::abs(geometry::signedVolume(*app.model().regions()[0].surface));
+  ASSERT_TRUE(app.importMesh(home / "blob.seg.nrrd"));
+  app.waitForJob();
+  app.frame();
+  ASSERT_EQ(app.model().size(), 2u) << app.errorMessage();
+  EXPECT_EQ(app.document().operations.back().type, "import_labels");
+  const auto& back = app.model().regions()[1];
+  ASSERT_TRUE(back.surface);
+  EXPECT_NEAR(std::abs(geometry::signedVolume(*back.surface)), volume, 0.05 * volume);
+  EXPECT_NE(app.statusLine().find("Imported 1 labels"), std::string::npos) << app.statusLine();
+}
+
 TEST_F(StudioTest, RightDragOrbitsMiddlePansWheelZooms) {
   const geometry::Camera c0 = app.camera();
   app.mouseDown(MouseButton::Right, 100, 100);

@@ -475,15 +475,31 @@ TEST(StudioEndToEnd, ReadmeWalkthrough) {
   const auto cutInfo = info(saved).at("regions")[0].at("surface");
   EXPECT_TRUE(cutInfo.at("watertight").get<bool>()) << cutInfo.dump();
   {
-    // 7. Reopen it, export a glb, quit.
+    // 7. Reopen it, turn the view, step back in the History, export a glb, quit.
     Studio studio(home.path(), {saved.string()});
     ASSERT_TRUE(studio.started());
     ASSERT_TRUE(studio.waitForTitle("Cutaway Studio - hollow.json")) << "the document did not open";
     sleepMs(1000);
-    EXPECT_GT(modelPixels(studio.screenshot("studio-reopened")), 5000);
+    const io::Image reopened = studio.screenshot("studio-reopened");
+    EXPECT_GT(modelPixels(reopened), 5000);
+    // 7a. Numpad 1 turns the view to the front (animated): the picture changes.
+    studio.key("KP_1");
+    sleepMs(1500);
+    EXPECT_GT(changedPixels(reopened, studio.screenshot("studio-front"), 340, 100, 940, 700), 3000) << "Numpad 1 did not turn the view";
+    // 7b. A click on "2. deactivate" in the History panel (one region above it) steps back to
+    //     it: the autosave holds the two operations applied.
+    studio.xdo("mousemove 1080 144");
+    sleepMs(600);
+    studio.xdo("click 1");
+    EXPECT_TRUE(studio.waitForOperations(2, 15000)) << "a click in the History did not step back";
+    studio.screenshot("studio-history-step-back");
     ASSERT_TRUE(studio.chooseFile("ctrl+e", glb)) << "Export did not write " << glb;
     sleepMs(1000);
+    // The step back is an unsaved change: quitting asks first; D discards it.
     studio.key("ctrl+q");
+    sleepMs(1000);
+    studio.screenshot("studio-quit-asks");
+    studio.key("d");
     EXPECT_EQ(studio.waitForExit(), 0);
   }
   const auto exported = info(glb);

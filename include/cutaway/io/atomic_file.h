@@ -11,6 +11,10 @@ namespace cutaway::io {
 /// case `path` is untouched. Creates no directories.
 void writeFileAtomic(const std::filesystem::path& path, std::string_view data);
 
+/// The file name's extension in lower case, with its dot (".glb"), empty when it has none: what
+/// every reader and writer chooses its format by.
+std::string lowerExtension(const std::filesystem::path& path);
+
 /// Reads a whole file; throws Error(FileNotFound) naming the path when it cannot be opened.
 std::string readFile(const std::filesystem::path& path);
 

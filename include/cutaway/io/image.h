@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <string_view>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,10 @@ struct Image {
 /// Loads a PNG (or any format stb_image reads) as RGBA; throws Error(FileNotFound/FileFormat)
 /// naming the file.
 Image loadImage(const std::filesystem::path& path);
+/// Decodes image file bytes (PNG, JPEG, ...) as RGBA, refusing pictures of more than
+/// `maxPixels` before decoding them (untrusted files: a glTF's embedded images). Throws
+/// Error(FileFormat) naming `name`.
+Image decodeImage(std::string_view bytes, const std::string& name, std::size_t maxPixels = std::size_t(1) << 26);
 /// PNG file bytes of an image; throws Error(InvalidArgument) for an inconsistent image.
 std::string encodePng(const Image& image);
 /// Writes a PNG atomically; throws Error(Io) naming the file.

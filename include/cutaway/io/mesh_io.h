@@ -5,6 +5,7 @@
 /// what is wrong; they never crash on broken or truncated input. Writers are atomic.
 
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -30,6 +31,27 @@ geometry::Mesh parsePly(std::string_view bytes, const std::string& name);
 geometry::Mesh parseStl(std::string_view bytes, const std::string& name);
 /// Parses .glb or .gltf bytes; external buffers resolve from `baseDir`; images are skipped.
 geometry::Mesh parseGltf(std::string_view bytes, const std::string& name, const std::filesystem::path& baseDir = {});
+
+/// A surface group's material as the file gives it: glTF's base color factor and base-color
+/// texture (the group's vertices carry its texture coordinates, Mesh::uvs).
+struct GroupMaterial {
+  std::string name;
+  Color color{0.8f, 0.8f, 0.8f, 1.0f};
+  std::shared_ptr<const struct Image> texture;  ///< null: plain color
+};
+
+/// A mesh file with its materials: `materials[g]` is triangle group g's (group 0's alone when the
+/// mesh has no groups); empty where the format or the file has none (PLY, STL, OBJ for now).
+struct MeshScene {
+  geometry::Mesh mesh;
+  std::vector<GroupMaterial> materials;
+};
+
+/// Loads a mesh file as loadMesh() does, with its materials; glTF's embedded images (and
+/// image files beside a .gltf) are decoded with a size limit (io::decodeImage).
+MeshScene loadMeshScene(const std::filesystem::path& path);
+/// Parses .glb or .gltf bytes with, when `withMaterials`, each primitive's material.
+MeshScene parseGltfScene(std::string_view bytes, const std::string& name, const std::filesystem::path& baseDir = {}, bool withMaterials = true);
 
 /// One named, colored mesh of a multi-part export (a Model's regions).
 struct MeshPart {

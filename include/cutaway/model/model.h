@@ -38,12 +38,19 @@ struct ScreenMask {
 Eigen::Vector2f planeTextureUv(const Vec2& q, const Vec2& lo, const Vec2& hi);
 
 /// A texture on the triangles of one surface group, mapped by a plane frame: the texture
-/// coordinate of point p is ((p - origin) . (u, v) - lo) / (hi - lo), v flipped (a cut cap).
+/// coordinate of point p is ((p - origin) . (u, v) - lo) / (hi - lo), v flipped (a cut cap);
+/// or, with `meshUvs`, by the surface's own texture coordinates (an imported glTF's).
 struct GroupTexture {
   std::uint32_t group = 0;
   std::shared_ptr<const io::Image> image;
   Vec3 origin = Vec3::Zero(), u = Vec3::UnitX(), v = Vec3::UnitY();
   Vec2 lo = Vec2::Zero(), hi = Vec2::Ones();
+  bool meshUvs = false;  ///< use Mesh::uvs (where the surface has them) instead of the plane frame
+
+  /// Texture coordinate of vertex `vertex` of `mesh` (the surface this texture is on).
+  Eigen::Vector2f uvOf(const geometry::Mesh& mesh, std::size_t vertex) const {
+    return meshUvs && mesh.uvs.size() == mesh.positions.size() ? mesh.uvs[vertex] : uv(mesh.positions[vertex]);
+  }
 
   /// Coordinates of p in the plane frame (origin, u, v).
   Vec2 planePoint(const Vec3& p) const { return Vec2((p - origin).dot(u), (p - origin).dot(v)); }

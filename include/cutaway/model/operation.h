@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "cutaway/model/document.h"
@@ -34,6 +35,21 @@ using OperationHandler = std::function<void(Model& model, const Operation& op, c
 /// The camera `op`'s strokes were drawn in; throws Error(InvalidArgument) naming the operation
 /// type when it has none.
 const geometry::Camera& requireCamera(const Operation& op);
+
+/// The input file an operation reads (its "path" parameter, resolved from ctx.baseDir when
+/// relative). When the operation has a "digest" parameter (the file's, recorded when it was
+/// first applied), throws Error(FileFormat) if the file's bytes have changed since, so a
+/// changed file cannot silently change a replay; Error(FileNotFound) when it is missing.
+std::filesystem::path inputFile(const Operation& op, const OperationContext& ctx);
+/// The same, reading the file once: its bytes, checked against "digest" as inputFile() does;
+/// `path` receives the resolved path.
+std::string readInputFile(const Operation& op, const OperationContext& ctx, std::filesystem::path& path);
+
+/// The digest a Document records for a file's bytes (16 hex digits).
+std::string fileDigest(std::string_view bytes);
+/// Throws Error(FileFormat) naming `file` when `bytes` no longer have the digest `expected`
+/// (the file changed since the document was written).
+void requireFileDigest(std::string_view bytes, const std::filesystem::path& file, const std::string& expected);
 
 /// Registers a handler for `type` (replacing any earlier one).
 void registerOperation(const std::string& type, OperationHandler handler);
