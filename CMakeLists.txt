@@ -254,6 +254,7 @@ if(CUTAWAY_BUILD_TESTS)
     tests/cut/cut_operations_test.cpp
     tests/cut/cut_settings_test.cpp
     tests/cut/plane_steps_test.cpp
+    tests/cut/cut_caps_test.cpp
     tests/section/distance_cache_test.cpp
     tests/section/division_test.cpp
     tests/section/section_cut_test.cpp

@@ -4,6 +4,8 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <map>
+#include <memory>
 #include <span>
 
 #include "cutaway/cut/cap_texture.h"
@@ -127,3 +129,64 @@ static void BM_Cut_Octant(benchmark::State& state) {
   state.counters["allocs_per_cut"] = double(allocationCount() - before) / double(state.iterations());
 }
 BENCHMARK(BM_Cut_Octant)->Unit(benchmark::kMillisecond);
+
+// The same organ at scan size (cut-at-scale issue): a body with 72 vessels subdivided 1, 2 and
+// 3 times (82k, 327k and 1.31M triangles); the cut's cost should grow no faster than that.
+namespace {
+struct ScaledCutter {
+  std::unique_ptr<cut::PlaneCutter> cutter;
+  std::size_t triangles = 0;
+};
+const ScaledCutter& scaledCutter(int levels) {
+  static std::map<int, ScaledCutter> cutters;
+  ScaledCutter& c = cutters[levels];
+  if (!c.cutter) {
+    const auto o = fixtures::scaledOrgan(levels);
+    c.triangles = o.triangles();
+    c.cutter = std::make_unique<cut::PlaneCutter>(o.outer, o.vessels);
+  }
+  return c;
+}
+}  // namespace
+
+static void BM_Cut_GeometryAtScale(benchmark::State& state) {
+  const ScaledCutter& scaled = scaledCutter(int(state.range(0)));
+  const cut::PlaneCutter& cutter = *scaled.cutter;
+  cut::CutResult r;
+  const cut::CutOptions options;
+  for (int k = 0; k < 3; ++k) {
+    const cut::Plane plane = planeAt(k);
+    cutter.cut(std::span(&plane, 1), options, r);
+  }
+  int i = 0;
+  for (auto _ : state) {
+    const cut::Plane plane = planeAt(i++);
+    cutter.cut(std::span(&plane, 1), options, r);
+    benchmark::DoNotOptimize(r.solid.triangles.data());
+  }
+  state.counters["input_triangles"] = double(scaled.triangles);
+  state.counters["cap_points"] = double(r.stats.intersectionPoints);
+}
+BENCHMARK(BM_Cut_GeometryAtScale)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
+
+// A drag step's geometry at scan size: only the caps (PlaneCutter::cutCaps), from the triangles
+// the index finds near the plane, while the renderer clips the surfaces.
+static void BM_Cut_CapsAtScale(benchmark::State& state) {
+  const ScaledCutter& scaled = scaledCutter(int(state.range(0)));
+  cut::CapsResult r;
+  for (int k = 0; k < 3; ++k) {
+    const cut::Plane plane = planeAt(k);
+    scaled.cutter->cutCaps(std::span(&plane, 1), r);
+  }
+  int i = 0;
+  for (auto _ : state) {
+    const cut::Plane plane = planeAt(i++);
+    scaled.cutter->cutCaps(std::span(&plane, 1), r);
+    benchmark::DoNotOptimize(r.caps.triangles.data());
+  }
+  state.counters["input_triangles"] = double(scaled.triangles);
+  state.counters["touched_triangles"] = double(r.touchedTriangles);
+  state.counters["candidates"] = double(r.candidateTriangles);
+  state.counters["cap_triangles"] = double(r.stats.capTriangles);
+}
+BENCHMARK(BM_Cut_CapsAtScale)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);

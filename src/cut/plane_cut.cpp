@@ -403,18 +403,25 @@ void collectPlaneLineEdges(std::span<const PlaneData> pd, SplitMesh& cur, Worksp
 // 4. triangulated into the cap (triangulateCap).
 // Points are created once per edge and plane, caps reuse the surface's boundary vertices and
 // the points where two planes' lines pierce the surface, so the result is watertight by
-// construction. The result is left in ws.cur (valid until the next call), each plane's loops
-// in ws.loops.
-const Mesh& cutByPlanes(const Mesh& in, const EdgeTable& firstEdges, std::span<const Plane> planes, CapStats& stats, Workspace& ws) {
+// construction. Vertices within `eps` of a plane (onPlaneEps) are on it. The result is left in
+// ws.cur (valid until the next call), each plane's loops in ws.loops.
+// Signed distances this close to zero count as on a plane (snapped per vertex, which keeps the
+// topology consistent): 1e-12 of the mesh's size.
+double onPlaneEps(const Mesh& m) {
+  const geometry::Box3 box = m.bounds();
+  return 1e-12 * std::max(1.0, (box.hi - box.lo).norm());
+}
+
+// A plane with its normal made unit, as every pass and the caps' index read it.
+PlaneData unitPlane(const Plane& plane) {
+  const double len = plane.normal.norm();
+  return {plane.normal / len, plane.offset / len, planeFrame(plane)};
+}
+
+const Mesh& cutByPlanes(const Mesh& in, const EdgeTable& firstEdges, std::span<const Plane> planes, double eps, CapStats& stats, Workspace& ws) {
   const std::size_t np = planes.size();
   std::array<PlaneData, 3> pd;
-  for (std::size_t p = 0; p < np; ++p) {
-    const double len = planes[p].normal.norm();
-    pd[p] = {planes[p].normal / len, planes[p].offset / len, planeFrame(planes[p])};
-  }
-  const geometry::Box3 box = in.bounds();
-  // Values this close to zero are on the plane; snapping per vertex keeps the topology consistent.
-  const double eps = 1e-12 * std::max(1.0, (box.hi - box.lo).norm());
+  for (std::size_t p = 0; p < np; ++p) pd[p] = unitPlane(planes[p]);
   const std::uint8_t allSides = std::uint8_t((1u << np) - 1);
 
   loadInput(in, ws.cur);
@@ -454,14 +461,209 @@ void copyInto(const Mesh& m, Mesh& out) {
 
 }  // namespace
 
+// ---------------------------------------------------------------- the caps alone (a dragged plane)
+
+namespace {
+
+// The triangles of a mesh by their extent along one direction `axis`: bucket b holds every
+// triangle whose extent (relative to `center`) overlaps [mLo + b w, mLo + (b + 1) w). A plane
+// whose unit normal n is near the axis only meets triangles whose extent reaches within
+// |n - axis| R of its offset, R the mesh's radius about the center.
+class SlabIndex {
+ public:
+  bool built() const { return !mStart.empty(); }
+  const Vec3& axis() const { return mAxis; }
+  double radius() const { return mRadius; }
+
+  void build(const Mesh& m, const Vec3& axis) {
+    mAxis = axis;
+    geometry::Box3 box = m.bounds();
+    mCenter = box.center();
+    mRadius = 0;
+    for (const Vec3& p : m.positions) mRadius = std::max(mRadius, (p - mCenter).norm());
+    const std::size_t buckets = std::clamp<std::size_t>(m.triangles.size() / 32, 1, 1u << 16);
+    mLo = -mRadius;
+    mWidth = std::max(2 * mRadius / double(buckets), 1e-300);
+    mStart.assign(buckets + 1, 0);
+    forEachBucket(m, [&](std::uint32_t, std::size_t b) { ++mStart[b + 1]; });
+    for (std::size_t b = 0; b < buckets; ++b) mStart[b + 1] += mStart[b];
+    mTriangles.resize(mStart.back());
+    mCursor.assign(mStart.begin(), mStart.end() - 1);
+    forEachBucket(m, [&](std::uint32_t t, std::size_t b) { mTriangles[mCursor[b]++] = t; });
+  }
+
+  // Appends to `out` the triangles whose extent reaches within `slack` of where the plane
+  // n . x + d = 0 (n unit, n . axis > 0) crosses the axis through the center, skipping and
+  // marking those whose stamp is `epoch` already.
+  void addCandidates(const Vec3& n, double d, double slack, std::vector<std::uint32_t>& stamp, std::uint32_t epoch,
+                     std::vector<std::uint32_t>& out) const {
+    const double t0 = -(n.dot(mCenter) + d);
+    const double reach = (n - mAxis).norm() * mRadius + slack;
+    const auto buckets = std::ptrdiff_t(mStart.size() - 1);
+    const std::ptrdiff_t b0 = std::max<std::ptrdiff_t>(0, bucketOf(t0 - reach));
+    const std::ptrdiff_t b1 = std::min<std::ptrdiff_t>(buckets - 1, bucketOf(t0 + reach));
+    for (std::ptrdiff_t b = b0; b <= b1; ++b)
+      for (std::uint32_t k = mStart[std::size_t(b)]; k < mStart[std::size_t(b) + 1]; ++k) {
+        const std::uint32_t t = mTriangles[k];
+        if (stamp[t] == epoch) continue;
+        stamp[t] = epoch;
+        out.push_back(t);
+      }
+  }
+
+ private:
+  std::ptrdiff_t bucketOf(double x) const {
+    const double b = std::floor((x - mLo) / mWidth);
+    return std::ptrdiff_t(std::clamp(b, -1.0, double(mStart.size())));
+  }
+
+  template <class F>
+  void forEachBucket(const Mesh& m, F&& f) const {
+    const auto last = std::ptrdiff_t(mStart.size() - 2);
+    for (std::uint32_t t = 0; t < m.triangles.size(); ++t) {
+      const Tri& tri = m.triangles[t];
+      double lo = 1e300, hi = -1e300;
+      for (auto v : tri) {
+        const double x = mAxis.dot(m.positions[v] - mCenter);
+        lo = std::min(lo, x), hi = std::max(hi, x);
+      }
+      const std::ptrdiff_t b0 = std::clamp<std::ptrdiff_t>(bucketOf(lo), 0, last), b1 = std::clamp<std::ptrdiff_t>(bucketOf(hi), 0, last);
+      for (std::ptrdiff_t b = b0; b <= b1; ++b) f(t, std::size_t(b));
+    }
+  }
+
+  Vec3 mAxis = Vec3::Zero(), mCenter = Vec3::Zero();
+  double mRadius = 0, mLo = 0, mWidth = 1;
+  std::vector<std::uint32_t> mStart, mTriangles, mCursor;
+};
+
+// The caps' working state: the index, the triangles touching the planes as a mesh of their
+// own (vertices numbered in the input's order, so the cut of it numbers, chains and
+// triangulates the cap points exactly as the full cut does) and that cut's workspace.
+struct CapsWorkspace {
+  std::array<SlabIndex, 3> indexes;  // up to one per plane direction
+  std::array<std::uint64_t, 3> lastUse{};  // when each index last served, to replace the oldest
+  std::uint64_t clock = 0;
+  std::vector<std::uint32_t> stamp;  // per input triangle: the round that offered it
+  std::uint32_t epoch = 0;
+  std::vector<std::uint32_t> candidates, used, vertexMap, capVertex;
+  Mesh touched;
+  Workspace ws;
+};
+
+// The index whose axis is within about 3 degrees of unit normal n (either way), built along n
+// in place of the longest unused one when there is none.
+const SlabIndex& indexFor(const Mesh& in, const Vec3& n, CapsWorkspace& cw) {
+  const double nearCos = std::cos(0.05);
+  std::size_t pick = SIZE_MAX;
+  for (std::size_t k = 0; k < cw.indexes.size() && pick == SIZE_MAX; ++k)
+    if (cw.indexes[k].built() && std::abs(n.dot(cw.indexes[k].axis())) > nearCos) pick = k;
+  if (pick == SIZE_MAX) {
+    pick = std::size_t(std::min_element(cw.lastUse.begin(), cw.lastUse.end()) - cw.lastUse.begin());
+    cw.indexes[pick].build(in, n);
+  }
+  cw.lastUse[pick] = ++cw.clock;
+  return cw.indexes[pick];
+}
+
+// The triangles of `in` that touch one of the planes (a vertex within eps of it or vertices on
+// both sides), ascending, into cw.candidates. Returns how many the indexes offered.
+std::size_t touchingTriangles(const Mesh& in, std::span<const PlaneData> pd, double eps, CapsWorkspace& cw) {
+  cw.candidates.clear();
+  if (cw.stamp.size() != in.triangles.size()) cw.stamp.assign(in.triangles.size(), 0), cw.epoch = 0;
+  if (++cw.epoch == 0) {  // wrapped: clear the stamps
+    std::fill(cw.stamp.begin(), cw.stamp.end(), 0);
+    cw.epoch = 1;
+  }
+  for (const PlaneData& p : pd) {
+    const SlabIndex& index = indexFor(in, p.n, cw);
+    // The axis may point either way along the plane's normal: the same plane.
+    const bool flip = p.n.dot(index.axis()) < 0;
+    const double slack = 1e-9 * index.radius() + 2 * eps;
+    index.addCandidates(flip ? Vec3(-p.n) : p.n, flip ? -p.d : p.d, slack, cw.stamp, cw.epoch, cw.candidates);
+  }
+  const std::size_t offered = cw.candidates.size();
+  std::size_t kept = 0;
+  for (const std::uint32_t t : cw.candidates) {
+    bool touches = false;
+    for (const PlaneData& p : pd) {
+      double lo = 1e300, hi = -1e300;
+      for (auto v : in.triangles[t]) {
+        const double s = p.n.dot(in.positions[v]) + p.d;
+        lo = std::min(lo, s), hi = std::max(hi, s);
+      }
+      touches = touches || (lo <= eps && hi >= -eps);
+    }
+    if (touches) cw.candidates[kept++] = t;
+  }
+  cw.candidates.resize(kept);
+  std::sort(cw.candidates.begin(), cw.candidates.end());
+  return offered;
+}
+
+// The touching triangles as a mesh (groups kept), their vertices numbered in ascending input
+// order; cw.used lists the input vertex of each.
+void touchedMesh(const Mesh& in, CapsWorkspace& cw) {
+  cw.used.clear();
+  for (const std::uint32_t t : cw.candidates)
+    for (auto v : in.triangles[t]) cw.used.push_back(v);
+  std::sort(cw.used.begin(), cw.used.end());
+  cw.used.erase(std::unique(cw.used.begin(), cw.used.end()), cw.used.end());
+  if (cw.vertexMap.size() != in.positions.size()) cw.vertexMap.assign(in.positions.size(), kNone);
+  Mesh& m = cw.touched;
+  m.clearAttributes();
+  m.positions.clear();
+  m.triangles.clear();
+  m.groups.clear();
+  for (std::size_t k = 0; k < cw.used.size(); ++k) {
+    cw.vertexMap[cw.used[k]] = std::uint32_t(k);
+    m.positions.push_back(in.positions[cw.used[k]]);
+  }
+  for (const std::uint32_t t : cw.candidates) {
+    const Tri& tri = in.triangles[t];
+    m.triangles.push_back({cw.vertexMap[tri[0]], cw.vertexMap[tri[1]], cw.vertexMap[tri[2]]});
+    m.groups.push_back(in.groups[t]);
+  }
+  for (const std::uint32_t v : cw.used) cw.vertexMap[v] = kNone;  // ready for the next call
+}
+
+// The cap triangles of the cut mesh `cut` (groups kGroupCap and up) into `caps`, with only
+// their vertices.
+void extractCaps(const Mesh& cut, std::vector<std::uint32_t>& capVertex, Mesh& caps) {
+  caps.clearAttributes();
+  caps.positions.clear();
+  caps.triangles.clear();
+  caps.groups.clear();
+  capVertex.assign(cut.positions.size(), kNone);
+  for (std::size_t t = 0; t < cut.triangles.size(); ++t) {
+    if (cut.groups[t] < kGroupCap) continue;
+    Tri out;
+    for (int k = 0; k < 3; ++k) {
+      std::uint32_t& id = capVertex[cut.triangles[t][k]];
+      if (id == kNone) {
+        id = std::uint32_t(caps.positions.size());
+        caps.positions.push_back(cut.positions[cut.triangles[t][k]]);
+      }
+      out[k] = id;
+    }
+    caps.triangles.push_back(out);
+    caps.groups.push_back(cut.groups[t]);
+  }
+}
+
+}  // namespace
+
 struct PlaneCutter::Impl {
   Mesh combined;  // outer + inners, inners oriented by nesting parity; groups per CutGroup
   EdgeTable combinedEdges;
+  double combinedEps = 0;  // onPlaneEps(combined)
   std::vector<Mesh> inners;  // outward oriented, for fillInner
   std::vector<EdgeTable> innerEdges;
+  std::vector<double> innerEps;
   std::vector<std::uint32_t> innerOfTriangle;
   Workspace ws;
   std::vector<Mesh> innerBuffers;  // each inner solid's buffers between cuts
+  CapsWorkspace caps;
 };
 
 PlaneCutter::PlaneCutter(Mesh outer, std::vector<Mesh> inners) : mImpl(std::make_unique<Impl>()) {
@@ -500,10 +702,12 @@ PlaneCutter::PlaneCutter(Mesh outer, std::vector<Mesh> inners) : mImpl(std::make
     mImpl->innerOfTriangle.insert(mImpl->innerOfTriangle.end(), m.triangles.size(), std::uint32_t(i));
   }
   mImpl->combinedEdges = buildEdgeTable(mImpl->combined);
+  mImpl->combinedEps = onPlaneEps(mImpl->combined);
   for (auto& m : inners) {
     m.clearAttributes();
     m.groups.assign(m.triangles.size(), kGroupOuter);
     mImpl->innerEdges.push_back(buildEdgeTable(m));
+    mImpl->innerEps.push_back(onPlaneEps(m));
   }
   mImpl->inners = std::move(inners);
 }
@@ -520,21 +724,28 @@ CutResult PlaneCutter::cut(const std::vector<Plane>& planes, const CutOptions& o
   return r;
 }
 
-void PlaneCutter::cut(std::span<const Plane> planes, const CutOptions& options, CutResult& r) const {
+namespace {
+// The frames of 1 to 3 planes; throws naming a bad count or plane.
+void planeFrames(std::span<const Plane> planes, std::vector<PlaneFrame>& frames) {
   if (planes.empty() || planes.size() > 3)
     throw Error(ErrorCode::InvalidArgument, "a cut takes 1 to 3 planes, got " + std::to_string(planes.size()));
-  std::array<PlaneFrame, 3> frames;
+  std::array<PlaneFrame, 3> f;
   for (std::size_t p = 0; p < planes.size(); ++p) {
     try {
-      frames[p] = planeFrame(planes[p]);
+      f[p] = planeFrame(planes[p]);
     } catch (const Error& e) {
       throw Error(ErrorCode::InvalidArgument, "plane " + std::to_string(p + 1) + ": " + e.what());
     }
   }
+  frames.assign(f.begin(), f.begin() + std::ptrdiff_t(planes.size()));
+}
+}  // namespace
+
+void PlaneCutter::cut(std::span<const Plane> planes, const CutOptions& options, CutResult& r) const {
+  planeFrames(planes, r.frames);
   Impl& m = *mImpl;
-  r.frames.assign(frames.begin(), frames.begin() + std::ptrdiff_t(planes.size()));
   r.stats = CapStats{};
-  cutByPlanes(m.combined, m.combinedEdges, planes, r.stats, m.ws);
+  cutByPlanes(m.combined, m.combinedEdges, planes, m.combinedEps, r.stats, m.ws);
   // The solid and the workspace trade buffers (both hold the largest mesh of the cut).
   std::swap(r.solid, m.ws.cur.mesh);
   // Each inner solid has buffers of its own, lent to the result and taken back on the next cut.
@@ -546,12 +757,28 @@ void PlaneCutter::cut(std::span<const Plane> planes, const CutOptions& options, 
   m.innerBuffers.resize(m.inners.size());
   for (std::size_t i = 0; i < m.inners.size(); ++i) {
     CapStats ignored;
-    const Mesh& solid = cutByPlanes(m.inners[i], m.innerEdges[i], planes, ignored, m.ws);
+    const Mesh& solid = cutByPlanes(m.inners[i], m.innerEdges[i], planes, m.innerEps[i], ignored, m.ws);
     if (solid.empty()) continue;
     copyInto(solid, m.innerBuffers[i]);
     r.inner.push_back(std::move(m.innerBuffers[i]));
     r.innerIndex.push_back(i);
   }
+}
+
+void PlaneCutter::cutCaps(std::span<const Plane> planes, CapsResult& r) const {
+  planeFrames(planes, r.frames);
+  Impl& m = *mImpl;
+  CapsWorkspace& cw = m.caps;
+  std::array<PlaneData, 3> pd;
+  for (std::size_t p = 0; p < planes.size(); ++p) pd[p] = unitPlane(planes[p]);
+  r.candidateTriangles = touchingTriangles(m.combined, std::span<const PlaneData>(pd.data(), planes.size()), m.combinedEps, cw);
+  r.touchedTriangles = cw.candidates.size();
+  touchedMesh(m.combined, cw);
+  r.stats = CapStats{};
+  // The touched triangles' edge ids differ from the whole mesh's, but ids only pair the two
+  // triangles of an edge; the order of everything the caps read is the input's.
+  const Mesh& cutTouched = cutByPlanes(cw.touched, buildEdgeTable(cw.touched), planes, m.combinedEps, r.stats, cw.ws);
+  extractCaps(cutTouched, cw.capVertex, r.caps);
 }
 
 CutResult cutMeshes(const Mesh& outer, const std::vector<Mesh>& inners, const std::vector<Plane>& planes, const CutOptions& options) {
@@ -564,7 +791,7 @@ Mesh cutAndCap(const Mesh& closedMesh, const Plane& plane, CapStats* stats) {
   Mesh m = closedMesh;
   m.clearAttributes(geometry::KeepGroups::Yes);
   if (m.groups.size() != m.triangles.size()) m.groups.assign(m.triangles.size(), kGroupOuter);
-  cutByPlanes(m, buildEdgeTable(m), std::span<const Plane>(&plane, 1), stats ? *stats : local, ws);
+  cutByPlanes(m, buildEdgeTable(m), std::span<const Plane>(&plane, 1), onPlaneEps(m), stats ? *stats : local, ws);
   return std::move(ws.cur.mesh);
 }
 
@@ -573,7 +800,7 @@ PlaneLoops sectionLoops(const Mesh& closedMesh, const Plane& plane, std::vector<
   geometry::requireClosedManifold(closedMesh, "mesh");
   CapStats stats;
   Workspace ws;
-  cutByPlanes(closedMesh, buildEdgeTable(closedMesh), std::span<const Plane>(&plane, 1), stats, ws);
+  cutByPlanes(closedMesh, buildEdgeTable(closedMesh), std::span<const Plane>(&plane, 1), onPlaneEps(closedMesh), stats, ws);
   if (sectionMesh) *sectionMesh = std::move(ws.cur.mesh.positions);
   return std::move(ws.loops[0]);
 }

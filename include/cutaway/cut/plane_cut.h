@@ -52,6 +52,18 @@ struct CutResult {
   CapStats stats;
 };
 
+/// The caps of a cut without its surfaces, for a plane being dragged (PlaneCutter::cutCaps).
+struct CapsResult {
+  /// The cap triangles a full cut puts on the planes, bit for bit and in the same order, groups
+  /// kGroupCap + plane; positions are only the caps' vertices.
+  geometry::Mesh caps;
+  std::vector<PlaneFrame> frames;
+  /// As cut()'s: the split points, cap triangles, loops and holes.
+  CapStats stats;
+  std::size_t touchedTriangles = 0;  ///< input triangles touching a plane: the work done
+  std::size_t candidateTriangles = 0;  ///< triangles the index offered (>= touchedTriangles)
+};
+
 /// A prepared cutter: holds the input meshes and their connectivity, so repeated cuts (a plane
 /// dragged in Studio) reuse them. Inputs must be closed, consistently oriented 2-manifolds.
 class PlaneCutter {
@@ -71,6 +83,13 @@ class PlaneCutter {
   /// cuts of about the same size (a dragged plane) allocate nothing once warmed up. On a throw
   /// `result` is unspecified. Uses mutable scratch state: one thread at a time per cutter.
   void cut(std::span<const Plane> planes, const CutOptions& options, CutResult& result) const;
+
+  /// Only the caps of cut(planes) (the solid's kGroupCap triangles), computed from the
+  /// triangles that touch a plane. They are found through an index of the triangles by their
+  /// extent along one direction, built on the first call and again when a plane turns more
+  /// than about 3 degrees from it, so a dragged plane costs what crosses it, not the mesh.
+  /// Throws as cut(). Uses mutable scratch state: one thread at a time per cutter.
+  void cutCaps(std::span<const Plane> planes, CapsResult& result) const;
 
   std::size_t innerCount() const;
 
