@@ -1,6 +1,7 @@
 #include "cutaway/geometry/mesh_topology.h"
 
 #include "cutaway/error.h"
+#include "cutaway/geometry/vertex_buckets.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -31,23 +32,35 @@ struct EdgeUse {
   bool forward;
 };
 
-// Sorting the uses groups each undirected edge; cheaper than a hash map for large meshes.
+// The uses ordered by undirected edge, then triangle: a counting sort by the lower vertex
+// (geometry/vertex_buckets.h), then each vertex's few uses ordered by the upper one. Linear;
+// sorting all uses took most of a million-triangle check.
 std::vector<EdgeUse> edgeUses(const Mesh& mesh) {
   std::vector<EdgeUse> uses;
   uses.reserve(mesh.triangles.size() * 3);
+  std::size_t vertices = mesh.positions.size();  // or more, for a mesh not validated yet
   for (std::uint32_t t = 0; t < mesh.triangles.size(); ++t) {
     const Tri& tri = mesh.triangles[t];
     for (int k = 0; k < 3; ++k) {
       std::uint32_t a = tri[k], b = tri[(k + 1) % 3];
       if (a == b) continue;
       std::uint32_t lo = std::min(a, b), hi = std::max(a, b);
+      vertices = std::max(vertices, std::size_t(hi) + 1);
       uses.push_back({(std::uint64_t(lo) << 32) | hi, t, a < b});
     }
   }
-  std::sort(uses.begin(), uses.end(), [](const EdgeUse& x, const EdgeUse& y) {
-    return x.key != y.key ? x.key < y.key : x.tri < y.tri;
-  });
-  return uses;
+  VertexBuckets buckets;
+  bucketByVertex(uses.size(), vertices, [&](std::size_t e) { return std::uint32_t(uses[e].key >> 32); }, buckets);
+  std::vector<EdgeUse> sorted(uses.size());
+  for (std::size_t k = 0; k < uses.size(); ++k) sorted[k] = uses[buckets.order[k]];  // stable: by triangle within a vertex
+  for (std::size_t v = 0; v < vertices; ++v) {
+    // Insertion sort by the upper vertex; stable, so each edge's uses stay in triangle order.
+    EdgeUse* b = sorted.data() + buckets.start[v];
+    EdgeUse* e = sorted.data() + buckets.start[v + 1];
+    for (EdgeUse* x = b + 1; x < e; ++x)
+      for (EdgeUse* y = x; y > b && (y - 1)->key > y->key; --y) std::swap(*(y - 1), *y);
+  }
+  return sorted;
 }
 
 // Calls f(first, n) for each undirected edge with its n uses first[0..n).
