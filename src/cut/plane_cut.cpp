@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numeric>
 #include <string>
+#include <utility>
 
 #include "cutaway/cut/cap_loops.h"
 #include "cutaway/cut/plane_split.h"
@@ -475,18 +476,34 @@ class SlabIndex {
   const Vec3& axis() const { return mAxis; }
   double radius() const { return mRadius; }
 
+  // Buckets about as wide as the triangles' mean extent along the axis (each triangle in one
+  // to three of them), widened while slivers would make the entries more than 8 per triangle.
+  // A mesh whose size overflows a double gets one bucket.
   void build(const Mesh& m, const Vec3& axis) {
     mAxis = axis;
-    geometry::Box3 box = m.bounds();
+    const geometry::Box3 box = m.bounds();
     mCenter = box.center();
     mRadius = 0;
     for (const Vec3& p : m.positions) mRadius = std::max(mRadius, (p - mCenter).norm());
-    const std::size_t buckets = std::clamp<std::size_t>(m.triangles.size() / 32, 1, 1u << 16);
+    double extent = 0;
+    for (const Tri& tri : m.triangles) {
+      const auto [lo, hi] = span(m, tri);
+      extent += hi - lo;
+    }
+    extent /= double(std::max<std::size_t>(1, m.triangles.size()));
+    std::size_t buckets = 1;
+    if (std::isfinite(mRadius) && mRadius > 0 && extent > 0) buckets = std::size_t(std::clamp(2 * mRadius / extent, 1.0, double(1u << 20)));
     mLo = -mRadius;
-    mWidth = std::max(2 * mRadius / double(buckets), 1e-300);
-    mStart.assign(buckets + 1, 0);
+    while (true) {
+      mWidth = buckets > 1 ? 2 * mRadius / double(buckets) : 0;
+      mStart.assign(buckets + 1, 0);
+      std::size_t entries = 0;
+      forEachBucket(m, [&](std::uint32_t, std::size_t) { ++entries; });
+      if (buckets == 1 || entries <= 8 * m.triangles.size()) break;
+      buckets = std::max<std::size_t>(1, buckets / 4);
+    }
     forEachBucket(m, [&](std::uint32_t, std::size_t b) { ++mStart[b + 1]; });
-    for (std::size_t b = 0; b < buckets; ++b) mStart[b + 1] += mStart[b];
+    for (std::size_t b = 0; b + 1 < mStart.size(); ++b) mStart[b + 1] += mStart[b];
     mTriangles.resize(mStart.back());
     mCursor.assign(mStart.begin(), mStart.end() - 1);
     forEachBucket(m, [&](std::uint32_t t, std::size_t b) { mTriangles[mCursor[b]++] = t; });
@@ -500,8 +517,9 @@ class SlabIndex {
     const double t0 = -(n.dot(mCenter) + d);
     const double reach = (n - mAxis).norm() * mRadius + slack;
     const auto buckets = std::ptrdiff_t(mStart.size() - 1);
-    const std::ptrdiff_t b0 = std::max<std::ptrdiff_t>(0, bucketOf(t0 - reach));
-    const std::ptrdiff_t b1 = std::min<std::ptrdiff_t>(buckets - 1, bucketOf(t0 + reach));
+    std::ptrdiff_t b0 = std::max<std::ptrdiff_t>(0, bucketOf(t0 - reach));
+    std::ptrdiff_t b1 = std::min<std::ptrdiff_t>(buckets - 1, bucketOf(t0 + reach));
+    if (!std::isfinite(t0) || !std::isfinite(reach)) b0 = 0, b1 = buckets - 1;  // no bound: every triangle
     for (std::ptrdiff_t b = b0; b <= b1; ++b)
       for (std::uint32_t k = mStart[std::size_t(b)]; k < mStart[std::size_t(b) + 1]; ++k) {
         const std::uint32_t t = mTriangles[k];
@@ -512,21 +530,29 @@ class SlabIndex {
   }
 
  private:
+  // The bucket of axis coordinate x, -1 below the first and size() - 1 past the last; with
+  // one bucket (mWidth 0) always 0.
   std::ptrdiff_t bucketOf(double x) const {
+    if (!(mWidth > 0)) return 0;
     const double b = std::floor((x - mLo) / mWidth);
-    return std::ptrdiff_t(std::clamp(b, -1.0, double(mStart.size())));
+    if (std::isnan(b)) return 0;
+    return std::ptrdiff_t(std::clamp(b, -1.0, double(mStart.size() - 1)));
+  }
+
+  std::pair<double, double> span(const Mesh& m, const Tri& tri) const {
+    double lo = 1e300, hi = -1e300;
+    for (auto v : tri) {
+      const double x = mAxis.dot(m.positions[v] - mCenter);
+      lo = std::min(lo, x), hi = std::max(hi, x);
+    }
+    return {lo, hi};
   }
 
   template <class F>
   void forEachBucket(const Mesh& m, F&& f) const {
     const auto last = std::ptrdiff_t(mStart.size() - 2);
     for (std::uint32_t t = 0; t < m.triangles.size(); ++t) {
-      const Tri& tri = m.triangles[t];
-      double lo = 1e300, hi = -1e300;
-      for (auto v : tri) {
-        const double x = mAxis.dot(m.positions[v] - mCenter);
-        lo = std::min(lo, x), hi = std::max(hi, x);
-      }
+      const auto [lo, hi] = span(m, m.triangles[t]);
       const std::ptrdiff_t b0 = std::clamp<std::ptrdiff_t>(bucketOf(lo), 0, last), b1 = std::clamp<std::ptrdiff_t>(bucketOf(hi), 0, last);
       for (std::ptrdiff_t b = b0; b <= b1; ++b) f(t, std::size_t(b));
     }
@@ -592,7 +618,9 @@ std::size_t touchingTriangles(const Mesh& in, std::span<const PlaneData> pd, dou
         const double s = p.n.dot(in.positions[v]) + p.d;
         lo = std::min(lo, s), hi = std::max(hi, s);
       }
-      touches = touches || (lo <= eps && hi >= -eps);
+      // Twice the pass's tolerance: a triangle kept in excess changes nothing, so the test need
+      // not round exactly as the pass does.
+      touches = touches || (lo <= 2 * eps && hi >= -2 * eps);
     }
     if (touches) cw.candidates[kept++] = t;
   }

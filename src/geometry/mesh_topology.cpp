@@ -38,14 +38,15 @@ struct EdgeUse {
 std::vector<EdgeUse> edgeUses(const Mesh& mesh) {
   std::vector<EdgeUse> uses;
   uses.reserve(mesh.triangles.size() * 3);
-  std::size_t vertices = mesh.positions.size();  // or more, for a mesh not validated yet
+  const std::size_t vertices = mesh.positions.size();
   for (std::uint32_t t = 0; t < mesh.triangles.size(); ++t) {
     const Tri& tri = mesh.triangles[t];
     for (int k = 0; k < 3; ++k) {
       std::uint32_t a = tri[k], b = tri[(k + 1) % 3];
       if (a == b) continue;
       std::uint32_t lo = std::min(a, b), hi = std::max(a, b);
-      vertices = std::max(vertices, std::size_t(hi) + 1);
+      if (hi >= vertices)
+        throw Error(ErrorCode::InvalidArgument, "triangle " + std::to_string(t) + " uses vertex " + std::to_string(hi) + " of " + std::to_string(vertices));
       uses.push_back({(std::uint64_t(lo) << 32) | hi, t, a < b});
     }
   }
@@ -54,9 +55,14 @@ std::vector<EdgeUse> edgeUses(const Mesh& mesh) {
   std::vector<EdgeUse> sorted(uses.size());
   for (std::size_t k = 0; k < uses.size(); ++k) sorted[k] = uses[buckets.order[k]];  // stable: by triangle within a vertex
   for (std::size_t v = 0; v < vertices; ++v) {
-    // Insertion sort by the upper vertex; stable, so each edge's uses stay in triangle order.
+    // By the upper vertex, stably, so each edge's uses stay in triangle order: an insertion
+    // sort for the usual few, a merge sort for a fan of many.
     EdgeUse* b = sorted.data() + buckets.start[v];
     EdgeUse* e = sorted.data() + buckets.start[v + 1];
+    if (e - b > 32) {
+      std::stable_sort(b, e, [](const EdgeUse& x, const EdgeUse& y) { return x.key < y.key; });
+      continue;
+    }
     for (EdgeUse* x = b + 1; x < e; ++x)
       for (EdgeUse* y = x; y > b && (y - 1)->key > y->key; --y) std::swap(*(y - 1), *y);
   }

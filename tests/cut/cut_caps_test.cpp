@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <span>
 #include <vector>
 
@@ -79,11 +80,21 @@ TEST(CutCaps, ADraggedPlaneThroughAnOrganWithVesselsGetsTheFullCutsCaps) {
   // Turned far: a new index along the new normal, and the caps still agree.
   expectCapsOfFullCut(cutter, {cut::Plane{Vec3(1.0, -0.3, 0.2), 0.05}}, caps);
   EXPECT_LT(caps.candidateTriangles, organ.triangles() / 5);
-  // Back to the first direction, which still has its index.
+  // Back to the first direction, turned slightly (within its index's reach), and with the
+  // normal against the index's axis (the mirrored plane, the other side removed).
   expectCapsOfFullCut(cutter, {cut::Plane{Vec3(0.1, 0.2, 1.0), 0.1}}, caps);
-  // Turned slightly (within the index's reach) and flipped (the same plane, the other side).
   expectCapsOfFullCut(cutter, {cut::Plane{Vec3(0.12, 0.21, 1.0), 0.1}}, caps);
   expectCapsOfFullCut(cutter, {cut::Plane{Vec3(-0.1, -0.2, -1.0), 0.1}}, caps);
+  // More directions than indexes: the oldest index is replaced, and a direction seen before
+  // is indexed again when it comes back.
+  for (const Vec3& n : {Vec3(0, 1, 0), Vec3(1, 0, 0), Vec3(0, 0, 1), Vec3(1, 1, 0), Vec3(0, 1, 0), Vec3(1, 0, 1)}) {
+    expectCapsOfFullCut(cutter, {cut::Plane{n, 0.03}}, caps);
+    EXPECT_LT(caps.candidateTriangles, organ.triangles() / 5) << n.transpose();
+  }
+  // Near the ends of the index's range: the plane grazes the body.
+  const geometry::Box3 box = organ.outer.bounds();
+  expectCapsOfFullCut(cutter, {cut::Plane{Vec3(0, 0, 1), -(box.hi.z() - 0.02)}}, caps);
+  expectCapsOfFullCut(cutter, {cut::Plane{Vec3(0, 0, -1), box.lo.z() + 0.02}}, caps);
 }
 
 TEST(CutCaps, PlanesThroughVerticesAndSeveralPlanesAgreeWithTheFullCut) {
@@ -96,6 +107,19 @@ TEST(CutCaps, PlanesThroughVerticesAndSeveralPlanesAgreeWithTheFullCut) {
   expectCapsOfFullCut(cutter, {cut::Plane{Vec3(0, 1, 0), 0}, cut::Plane{Vec3(1, 0, 0), 0.1}}, caps);
   expectCapsOfFullCut(cutter, {cut::Plane{Vec3(1, 0, 0), 0}, cut::Plane{Vec3(0, 1, 0), 0}, cut::Plane{Vec3(0, 0, 1), 0}}, caps);
   EXPECT_EQ(caps.caps.groups.back(), cut::kGroupCap + 2);  // the octant's third cap
+  // An octant whose corner (0.5, 0.1, 0.1) is in the material: the three caps meet there at a
+  // point the cut adds.
+  const std::vector<cut::Plane> corner{cut::Plane{Vec3(1, 0, 0), -0.5}, cut::Plane{Vec3(0, 1, 0), -0.1}, cut::Plane{Vec3(0, 0, 1), -0.1}};
+  expectCapsOfFullCut(cutter, corner, caps);
+  EXPECT_EQ(std::count_if(caps.caps.positions.begin(), caps.caps.positions.end(),
+                          [](const Vec3& p) { return (p - Vec3(0.5, 0.1, 0.1)).norm() < 1e-12; }),
+            1);
+
+  // Long slivers along the axis (a tall cylinder's sides span the whole index, which then
+  // widens its buckets): still exact.
+  const cut::PlaneCutter tall(geometry::makeCylinder(0.2, 50.0, 64), {});
+  expectCapsOfFullCut(tall, {cut::Plane{Vec3(0, 1, 0.05), 0.3}}, caps);
+  EXPECT_EQ(caps.stats.loops, 1u);
 
   const cut::PlaneCutter torus(geometry::makeTorus(1.0, 0.35, 48, 24), {});
   expectCapsOfFullCut(torus, {cut::Plane{Vec3(0, 0, 1), 0.05}}, caps);
