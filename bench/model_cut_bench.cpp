@@ -82,3 +82,22 @@ static void BM_ModelCut_DragStepScanSized(benchmark::State& state) {
   state.counters["triangles"] = double(scanSized().triangleCount());
 }
 BENCHMARK(BM_ModelCut_DragStepScanSized)->Unit(benchmark::kMillisecond)->Iterations(10)->Repetitions(3)->ReportAggregatesOnly(true);
+
+// The drag step with the caps alone (ModelCutter::cutCaps; the renderer clips the surfaces) at
+// scan size: the organ's caps and the vessels' own, side by side.
+static void BM_ModelCut_CapsStepScanSized(benchmark::State& state) {
+  const cut::ModelCutter cutter(scanSized());
+  cut::ModelCaps caps;
+  double d = -0.2;
+  std::size_t touched = 0;
+  cutter.cutCaps({cut::Plane{Vec3(0.1, 0.2, 1.0), d}}, caps);  // the indexes, built on first use
+  for (auto _ : state) {
+    cutter.cutCaps({cut::Plane{Vec3(0.1, 0.2, 1.0), d}}, caps);
+    d = d > 0.2 ? -0.2 : d + 0.01;
+    touched = caps.touchedTriangles;
+    benchmark::DoNotOptimize(caps.regions.data());
+  }
+  state.counters["triangles"] = double(scanSized().triangleCount());
+  state.counters["touched"] = double(touched);
+}
+BENCHMARK(BM_ModelCut_CapsStepScanSized)->Unit(benchmark::kMillisecond)->Iterations(20)->Repetitions(3)->ReportAggregatesOnly(true);

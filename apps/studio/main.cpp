@@ -285,6 +285,7 @@ int main(int argc, char** argv) {
         if (app.xray) ro.xray = 0.4f;
         ro.particles = render::ParticleDisplay(app.particles);
         ro.supersample = 1;  // interactive: one sample per pixel keeps llvmpipe fluid
+        ro.clipPlanes = app.displayClipPlanes();
         renderer.draw(app.camera(), ro, 0);
         if (settings.trace) glFinish();  // the drawing's own time (else the swap waits for it)
         drawn = seconds();

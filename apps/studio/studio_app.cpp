@@ -85,6 +85,8 @@ const model::Model& StudioApp::displayModel() const {
   return model();
 }
 
+std::vector<geometry::Plane> StudioApp::displayClipPlanes() const { return tool().clipPlanes(*this); }
+
 bool StudioApp::apply(model::Operation op, nlohmann::json* report) {
   // Only the trace needs the operation after a failed apply; keep a copy just then.
   std::optional<model::Operation> traced;

@@ -57,6 +57,8 @@ class StudioApp {
   const model::Document& document() const { return mHistory->document(); }
   /// What the view shows: the current tool's preview, or the Document's model.
   const model::Model& displayModel() const;
+  /// The planes the renderer clips displayModel() by (a cut being dragged); read after it.
+  std::vector<geometry::Plane> displayClipPlanes() const;
   /// Counts every change of displayModel() (for caching on the GPU side).
   std::uint64_t displayVersion() const { return mDisplayVersion; }
   void touchDisplay() { ++mDisplayVersion; }

@@ -3,6 +3,7 @@
 /// StudioApp owns; tools read what they need in Tool::settingsChanged() and ignore the rest.
 
 #include <array>
+#include <cstddef>
 #include <filesystem>
 
 namespace cutaway::studio {
@@ -14,6 +15,10 @@ struct StudioSettings {
   /// Print every stroke, every refused operation and the keys left to dialogs on stderr
   /// (main.cpp sets it from $CUTAWAY_STUDIO_TRACE).
   bool trace = false;
+  /// While a cutting plane is dragged in a model of at least this many triangles, the cut
+  /// explorer computes only the caps and has the renderer clip the surfaces (the full cut
+  /// comes on release); smaller models are cut whole on every step.
+  std::size_t capsOnlyDragTriangles = 250000;
   bool operator==(const StudioSettings&) const = default;
 };
 

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "command.h"
+#include "cutaway/geometry/plane.h"
 #include "cutaway/geometry/stroke.h"
 #include "cutaway/model/model.h"
 #include "tool_control.h"
@@ -87,6 +88,8 @@ class Tool {
   virtual void settingsChanged(StudioApp& app) {}
   /// A model to show instead of the Document's (a live preview), or nullptr.
   virtual const model::Model* preview(const StudioApp& app) const { return nullptr; }
+  /// Planes the renderer clips the preview by (RenderOptions::clipPlanes); read after preview().
+  virtual std::vector<geometry::Plane> clipPlanes(const StudioApp& app) const { return {}; }
 };
 
 /// Every tool, in toolbar order.

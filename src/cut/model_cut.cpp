@@ -6,6 +6,7 @@
 
 #include "cutaway/error.h"
 #include "cutaway/geometry/mesh_topology.h"
+#include "cutaway/parallel.h"
 #include "cutaway/timing.h"
 
 namespace cutaway::cut {
@@ -57,7 +58,11 @@ struct ModelCutter::Impl {
   // Scratch kept between cuts (a dragged plane): the cuts' and the textures' working buffers.
   // What goes into the Model is copied out of them, as the Model shares immutable meshes.
   mutable std::vector<CutResult> results;
+  mutable std::vector<CapsResult> capsResults;
   mutable CapTexturer texturer;
+  std::vector<Color> colors;  // each region's material color when prepared
+  std::vector<bool> hollow;  // inner regions cut() shows as their parent's cavity wall
+  std::vector<std::size_t> parentOf;  // the region whose cutter holds each one's wall (SIZE_MAX: none)
 
   std::vector<std::shared_ptr<const geometry::Mesh>> cutSolids(const std::vector<Plane>& planes) const;
   std::vector<model::GroupTexture> textureCaps(const geometry::Mesh& solid, const std::vector<Plane>& planes, const CapMaterial& material,
@@ -101,6 +106,7 @@ ModelCutter::ModelCutter(const model::Model& model, ModelCutOptions options) : m
     meshes.push_back(surface.get());
     volumes.push_back(std::abs(geometry::signedVolume(*surface)));
     m.solidTextures.push_back(model.region(name).derived.get<volume::SolidTexture>());
+    m.colors.push_back(model.region(name).material.color);
   }
   // Each region's parent: the smallest region that contains it. A region inside none (a part
   // of a partition beside the others, or one in another's cavity) is cut as a solid of its own.
@@ -132,7 +138,10 @@ ModelCutter::ModelCutter(const model::Model& model, ModelCutOptions options) : m
     return i == 0 || !inner || (m.options.fillInner ? *m.options.fillInner : !model.region(m.names[i]).hollowWhenCut);
   };
   m.cutters.resize(n);
+  m.hollow.assign(n, false);
+  m.parentOf = parent;
   for (std::size_t i = 0; i < n; ++i) {
+    m.hollow[i] = !filled(i);
     if (!filled(i)) continue;
     std::vector<geometry::Mesh> children;
     for (std::size_t c = 0; c < n; ++c)
@@ -171,6 +180,12 @@ std::vector<std::shared_ptr<const geometry::Mesh>> ModelCutter::Impl::cutSolids(
   return solids;
 }
 
+namespace {
+Color capColorOf(const ModelCutOptions& options, const Color& regionColor, bool outer) {
+  return outer && options.capColor ? *options.capColor : darker(regionColor, 0.85f);
+}
+}  // namespace
+
 // Step 2: the cap textures of one region's solid, one per plane that has a cap: from the three
 // images (the outer region) or from the region's solid texture.
 std::vector<model::GroupTexture> ModelCutter::Impl::textureCaps(const geometry::Mesh& solid, const std::vector<Plane>& planes,
@@ -199,7 +214,7 @@ void ModelCutter::Impl::applyToRegions(const std::vector<std::shared_ptr<const g
       r.visible = false;  // hollow (its wall is in the parent's solid) or cut away entirely
       continue;
     }
-    const Color capColor = i == 0 && options.capColor ? *options.capColor : darker(r.material.color, 0.85f);
+    const Color capColor = capColorOf(options, r.material.color, i == 0);
     const Color wallColor = i == 0 && options.wallColor ? *options.wallColor : darker(r.material.color, 0.55f);
     r.surface = solids[i];
     r.groupColors = {r.material.color, wallColor};
@@ -238,6 +253,65 @@ void ModelCutter::cut(const std::vector<Plane>& planes, model::Model& model, Mod
     report->geometryMs = geometryMs;
     report->textureMs = textureMs;
   }
+}
+
+}  // namespace cutaway::cut
+
+namespace cutaway::cut {
+
+void addCaps(const ModelCaps& caps, model::Model& model) {
+  for (const auto& [name, wall] : caps.hollow)
+    if (model.find(name)) model.region(name).material.color = wall;
+  for (const auto& rc : caps.regions) {
+    model::Region r;
+    r.name = model.uniqueName(rc.region + " caps");
+    r.material.color = rc.color;
+    r.surface = rc.caps;
+    r.groupColors.assign(kGroupCap + 3, rc.color);
+    r.groupTextures = rc.textures;
+    model.add(std::move(r));
+  }
+}
+
+void ModelCutter::cutCaps(const std::vector<Plane>& planes, ModelCaps& out) const {
+  const Impl& m = *mImpl;
+  const std::size_t n = m.names.size();
+  m.capsResults.resize(n);
+  const auto t0 = Clock::now();
+  // Each cutter has its own scratch: the regions run side by side.
+  parallelFor(n, [&](std::size_t i) {
+    if (m.cutters[i]) m.cutters[i]->cutCaps(planes, m.capsResults[i]);
+  });
+  out.regions.clear();
+  out.hollow.clear();
+  out.touchedTriangles = 0;
+  out.geometryMs = msSince(t0);
+  const auto t1 = Clock::now();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!m.cutters[i]) continue;
+    const CapsResult& r = m.capsResults[i];
+    out.touchedTriangles += r.touchedTriangles;
+    if (r.caps.triangles.empty()) continue;
+    ModelCaps::RegionCaps rc;
+    rc.region = m.names[i];
+    rc.caps = std::make_shared<const geometry::Mesh>(r.caps);
+    rc.color = capColorOf(m.options, m.colors[i], i == 0);
+    CapMaterial material;
+    if (i == 0 && m.images)
+      material.images = m.images.get();
+    else if (m.solidTextures[i])
+      material.grid = &m.solidTextures[i]->grid;
+    if (material.images || material.grid) rc.textures = m.textureCaps(*rc.caps, planes, material, nullptr);
+    out.regions.push_back(std::move(rc));
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!m.hollow[i]) continue;
+    // cut() draws the wall in the parent's wall color; a region in no cutter keeps its own.
+    const std::size_t p = m.parentOf[i] != SIZE_MAX ? m.parentOf[i] : i;
+    const Color wall = p == 0 && m.options.wallColor ? *m.options.wallColor : darker(m.colors[p], 0.55f);
+    out.hollow.emplace_back(m.names[i], wall);
+  }
+  out.textureMs = msSince(t1);
 }
 
 }  // namespace cutaway::cut

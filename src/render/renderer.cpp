@@ -80,7 +80,7 @@ void main() {
   // Sampled before the peel's discard: mipmapped lookups need the neighbours' derivatives.
   vec3 base = uColor.rgb * (uTextured == 1 ? texture(uTex, vUv).rgb
                              : uSolid == 1 ? texture(uSolidTex, vWorld * uSolidScale + uSolidOffset).rgb : vColor.rgb);
-  if (uPeel == 1 && !behindLayerInFront(-vPos.z)) discard;
+  if (clipped(vWorld) || (uPeel == 1 && !behindLayerInFront(-vPos.z))) discard;
   vec3 n = normalize(vNormal);
   vec3 v = normalize(-vPos);
   bool back = !gl_FrontFacing;
@@ -104,13 +104,28 @@ bool behindLayerInFront(float depth) {
 }
 )";
 
+// Clip planes (RenderOptions::clipPlanes): a fragment is removed where it lies on the positive
+// side of every plane by more than uClipTol.
+const char* kClip = R"(
+uniform vec4 uClip[3];
+uniform int uClipCount;
+uniform float uClipTol;
+bool clipped(vec3 w) {
+  if (uClipCount == 0) return false;
+  for (int i = 0; i < uClipCount; ++i)
+    if (dot(uClip[i].xyz, w) + uClip[i].w <= uClipTol) return false;
+  return true;
+}
+)";
+
 // A peeled layer's depth alone (hidden lines without X-ray), no shading.
 const char* kPeelFsMain = R"(
 in vec3 vPos;
+in vec3 vWorld;
 layout(location = 0) out vec4 outColor;
 layout(location = 1) out vec4 outNormalDepth;
 void main() {
-  if (!behindLayerInFront(-vPos.z)) discard;
+  if (clipped(vWorld) || !behindLayerInFront(-vPos.z)) discard;
   outColor = vec4(0.0);
   outNormalDepth = vec4(-vPos.z);
 }
@@ -314,8 +329,8 @@ void main() {
 
 constexpr int kGlyphsPerInstance = 16384;  // quads: 65536 vertices, 16-bit indices
 
-std::string geometryFs() { return std::string("#version 330 core\n") + kShading + kPeel + kGeometryFsMain; }
-std::string peelFs() { return std::string("#version 330 core\n") + kPeel + kPeelFsMain; }
+std::string geometryFs() { return std::string("#version 330 core\n") + kShading + kPeel + kClip + kGeometryFsMain; }
+std::string peelFs() { return std::string("#version 330 core\n") + kPeel + kClip + kPeelFsMain; }
 std::string capsuleVs() { return std::string("#version 330 core\n") + kParticleCommon + kCapsuleMain; }
 std::string capsuleFs() { return std::string("#version 330 core\n") + kShading + kCapsuleFsMain; }
 std::string billboardVs() { return std::string("#version 330 core\n") + kParticleCommon + kBillboardMain; }
@@ -1155,6 +1170,7 @@ struct Renderer::Impl {
   }
 
   void drawSurfaces(const geometry::Camera& camera, const RenderOptions& options, GLuint program);
+  void setClipPlanes(GLuint program, const std::vector<geometry::Plane>& planes) const;
   void drawParticleMeshes(const geometry::Camera& camera, const RenderOptions& options);
   void drawGhosts();
   void drawBillboards(const geometry::Camera& camera);
@@ -1163,12 +1179,27 @@ struct Renderer::Impl {
                  unsigned targetFbo);
 };
 
+void Renderer::Impl::setClipPlanes(GLuint program, const std::vector<geometry::Plane>& planes) const {
+  if (planes.size() > 3) throw Error(ErrorCode::InvalidArgument, "at most 3 clip planes, got " + std::to_string(planes.size()));
+  float clip[12] = {};
+  for (std::size_t k = 0; k < planes.size(); ++k) {
+    const double len = planes[k].normal.norm();
+    if (!(len > 0) || !std::isfinite(planes[k].offset)) throw Error(ErrorCode::InvalidArgument, "clip plane " + std::to_string(k + 1) + " has no direction");
+    for (int c = 0; c < 3; ++c) clip[4 * k + std::size_t(c)] = float(planes[k].normal[c] / len);
+    clip[4 * k + 3] = float(planes[k].offset / len);
+  }
+  glUniform4fv(glGetUniformLocation(program, "uClip"), 3, clip);
+  glUniform1i(glGetUniformLocation(program, "uClipCount"), int(planes.size()));
+  glUniform1f(glGetUniformLocation(program, "uClipTol"), float(1e-5 * sceneSize));
+}
+
 void Renderer::Impl::drawSurfaces(const geometry::Camera& camera, const RenderOptions& options, GLuint gp) {
   setCamera(gp, camera);
   glUniform1i(glGetUniformLocation(gp, "uToon"), options.toon ? 1 : 0);
   setColor(gp, "uColor", Color{1, 1, 1, 1});  // colors are baked into the vertices
   glUniform1i(glGetUniformLocation(gp, "uTex"), 3);
   glUniform1i(glGetUniformLocation(gp, "uSolidTex"), 5);
+  setClipPlanes(gp, options.clipPlanes);
   for (const auto& m : meshes) {
     const GpuSolid* solid = m.solid >= 0 ? &solids[std::size_t(m.solid)] : nullptr;
     glUniform1i(glGetUniformLocation(gp, "uSolid"), solid ? 1 : 0);

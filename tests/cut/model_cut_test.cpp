@@ -148,3 +148,47 @@ TEST(ModelCutter, CavityWallsStayWallsSoAHollowFlagHoldsForAThirdCut) {
 }
 
 }  // namespace
+
+// The caps alone (a dragged plane's step) are, region by region, the cap triangles of the full
+// cut, in its cap colors; hollow regions are named with their wall color.
+TEST(ModelCutter, CapsAloneAreTheFullCutsCapsRegionByRegion) {
+  Model source = fruit();
+  source.region("flesh").material.color = Color{0.9f, 0.5f, 0.2f, 1.0f};
+  const cut::ModelCutter cutter(source);
+  cut::ModelCaps caps;
+  for (double d : {-0.5, 0.0, 0.25, 0.9}) {
+    const std::vector<cut::Plane> planes{{Vec3(0.3, 1.0, -0.2), d}};
+    Model full = source;
+    cutter.cut(planes, full);
+    cutter.cutCaps(planes, caps);
+    std::size_t withCaps = 0;
+    for (const Region& r : full.regions()) {
+      if (!r.visible || !r.surface) continue;
+      std::vector<Vec3> expected;
+      for (std::size_t t = 0; t < r.surface->triangles.size(); ++t)
+        if (r.surface->groups[t] >= cut::kGroupCap)
+          for (auto v : r.surface->triangles[t]) expected.push_back(r.surface->positions[v]);
+      const auto it = std::find_if(caps.regions.begin(), caps.regions.end(), [&](const auto& c) { return c.region == r.name; });
+      if (expected.empty()) {
+        EXPECT_TRUE(it == caps.regions.end()) << r.name << " at " << d;
+        continue;
+      }
+      ++withCaps;
+      ASSERT_TRUE(it != caps.regions.end()) << r.name << " at " << d;
+      std::vector<Vec3> got;
+      for (const auto& t : it->caps->triangles)
+        for (auto v : t) got.push_back(it->caps->positions[v]);
+      EXPECT_EQ(got, expected) << r.name << " at " << d;
+      ASSERT_GT(r.groupColors.size(), std::size_t(cut::kGroupCap));
+      EXPECT_EQ(it->color.r, r.groupColors[cut::kGroupCap].r) << r.name;
+    }
+    EXPECT_EQ(caps.regions.size(), withCaps) << d;
+    // The seed is hollow when cut: shown as the flesh's cavity wall.
+    ASSERT_EQ(caps.hollow.size(), 1u);
+    EXPECT_EQ(caps.hollow[0].first, "seed");
+    EXPECT_FLOAT_EQ(caps.hollow[0].second.r, 0.9f * 0.55f);
+  }
+  // A plane that misses: no caps, no throw.
+  cutter.cutCaps({{Vec3(0, 1, 0), -5.0}}, caps);
+  EXPECT_TRUE(caps.regions.empty());
+}

@@ -4,7 +4,10 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 
+#include "cutaway/cut/model_cut.h"
 #include "cutaway/geometry/primitives.h"
 #include "cutaway/model/document.h"
 #include "cutaway/model/model_export.h"
@@ -648,4 +651,51 @@ TEST(Renderer, ACapShadesFlatWhereAWallMeetsItAtAShallowAngle) {
       hi = std::max(hi, l);
     }
   EXPECT_LE(hi - lo, 2) << "the cap is one color across";
+}
+
+// A dragged cut's view: the whole surfaces clipped by the plane and the caps alone
+// (ModelCutter::cutCaps, addCaps) look like the full cut.
+TEST(Renderer, ClippedSurfacesWithTheCapsAloneLookLikeTheFullCut) {
+  model::Model fruit;
+  model::applyOperation(fruit, model::Operation{"add_primitive", {}, std::nullopt, {{"shape", "sphere"}, {"name", "rind"}, {"radius", 1.0}, {"color", {0.3, 0.6, 0.2}}}});
+  model::applyOperation(fruit, model::Operation{"add_primitive", {}, std::nullopt, {{"shape", "sphere"}, {"name", "flesh"}, {"radius", 0.8}, {"color", {0.95, 0.6, 0.3}}}});
+  model::applyOperation(fruit, model::Operation{"add_primitive", {}, std::nullopt, {{"shape", "sphere"}, {"name", "seed"}, {"radius", 0.3}, {"hollow_when_cut", true}}});
+  const std::vector<cut::Plane> planes{{Vec3(0.2, 0.1, 1.0), -0.1}};
+  const cut::ModelCutter cutter(fruit);
+  model::Model full = fruit;
+  cutter.cut(planes, full);
+  cut::ModelCaps caps;
+  cutter.cutCaps(planes, caps);
+  model::Model clipped = fruit;
+  cut::addCaps(caps, clipped);
+  ASSERT_EQ(clipped.size(), fruit.size() + 2);  // the rind's and the flesh's caps
+
+  const geometry::Camera cam = geometry::Camera::framing(Vec3(-1, -1, -1), Vec3(1, 1, 1), 25, 20, 160, 160);
+  render::RenderOptions options;
+  options.silhouettes = false;  // the cap rims are creases in one, smooth in the other
+  const io::Image a = render::renderHeadless(full, cam, options);
+  options.clipPlanes = planes;
+  const io::Image b = render::renderHeadless(clipped, cam, options);
+  render::RenderOptions unclippedOptions = options;
+  unclippedOptions.clipPlanes.clear();
+  const io::Image c = render::renderHeadless(clipped, cam, unclippedOptions);
+  int differ = 0, differUnclipped = 0, model = 0;
+  for (int y = 0; y < 160; ++y)
+    for (int x = 0; x < 160; ++x) {
+      const int la = luminance(a.pixel(x, y)), lb = luminance(b.pixel(x, y)), lc = luminance(c.pixel(x, y));
+      const auto* pa = a.pixel(x, y);
+      model += std::abs(int(pa[0]) - int(pa[2])) > 30 || la < 150;  // not the grey-blue background
+      differ += std::abs(la - lb) > 40;
+      differUnclipped += std::abs(la - lc) > 40;
+    }
+  RecordProperty("model_pixels", model);
+  RecordProperty("differing_clipped", differ);
+  RecordProperty("differing_unclipped", differUnclipped);
+  if (const char* dir = std::getenv("CUTAWAY_TEST_IMAGES")) {
+    io::savePng(std::filesystem::path(dir) / "clip-full.png", a);
+    io::savePng(std::filesystem::path(dir) / "clip-caps.png", b);
+  }
+  ASSERT_GT(model, 4000);
+  EXPECT_LT(differ, model / 25) << "clipped + caps shows what the cut shows";
+  EXPECT_GT(differUnclipped, model / 10) << "without the clip the rind hides the caps";
 }

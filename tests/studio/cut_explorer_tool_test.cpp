@@ -185,5 +185,37 @@ TEST_F(CutExplorerTest, HollowInnerStructuresLeaveHolesInTheCap) {
   EXPECT_TRUE(t.watertight());
 }
 
+
+TEST_F(CutExplorerTest, ABigModelIsDraggedWithTheCapsAloneAndCutWholeOnRelease) {
+  const geometry::Camera& cam = app.camera();
+  const Vec2 c = cam.project(Vec3::Zero()).head<2>();
+  // A small model is cut whole on every drag step.
+  app.mouseDown(MouseButton::Left, c.x(), c.y());
+  app.mouseMove(c.x() + 10, c.y() + 10);
+  EXPECT_TRUE(app.displayClipPlanes().empty());
+  EXPECT_FALSE(app.displayModel().find("outer caps").has_value());
+  app.mouseUp(MouseButton::Left, c.x() + 10, c.y() + 10);
+  // Counted as big: while the handle is held, the surfaces stay whole, clipped by the plane,
+  // and only the caps are made, as regions of their own.
+  StudioSettings settings = app.settings();
+  settings.capsOnlyDragTriangles = 0;
+  app.setSettings(settings);
+  app.mouseDown(MouseButton::Left, c.x(), c.y());
+  app.mouseMove(c.x() + 25, c.y() + 25);
+  const model::Model& dragged = app.displayModel();
+  ASSERT_EQ(app.displayClipPlanes().size(), 1u);
+  ASSERT_TRUE(dragged.find("outer caps").has_value());
+  EXPECT_TRUE(dragged.find("inner caps").has_value()) << "the filled inner ball's section";
+  EXPECT_EQ(dragged.region("outer").surface, app.model().region("outer").surface) << "not cut while dragged";
+  EXPECT_GT(dragged.region("outer caps").surface->triangleCount(), 0u);
+  // Released: the full cut, nothing clipped.
+  app.mouseUp(MouseButton::Left, c.x() + 25, c.y() + 25);
+  const model::Model& rest = app.displayModel();
+  EXPECT_TRUE(app.displayClipPlanes().empty());
+  EXPECT_FALSE(rest.find("outer caps").has_value());
+  EXPECT_NE(rest.region("outer").surface, app.model().region("outer").surface);
+  EXPECT_TRUE(geometry::analyzeTopology(*rest.region("outer").surface).watertight());
+}
+
 }  // namespace
 }  // namespace cutaway::studio

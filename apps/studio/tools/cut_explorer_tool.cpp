@@ -100,6 +100,7 @@ class CutExplorerTool final : public Tool {
   void pointerUp(StudioApp& app, const Vec2& p) override {
     pointerDrag(app, p);
     mDrag = Drag::None;
+    if (mClipped) invalidate();  // the full cut, now that the plane rests
   }
 
   void stroke(StudioApp& app, const geometry::Stroke& s) override {
@@ -188,6 +189,10 @@ class CutExplorerTool final : public Tool {
   const model::Model* preview(const StudioApp& app) const override {
     auto* self = const_cast<CutExplorerTool*>(this);
     return self->ensurePreview(app) ? &*mPreview : nullptr;
+  }
+
+  std::vector<geometry::Plane> clipPlanes(const StudioApp&) const override {
+    return mClipped && mPreview ? mPreviewPlanes : std::vector<geometry::Plane>{};
   }
 
  private:
@@ -304,8 +309,18 @@ class CutExplorerTool final : public Tool {
     try {
       if (!mCutter) mCutter.emplace(app.model(), cutterOptions());
       model::Model m = app.model();
-      mCutter->cut(mPlanes, m);
+      // A big model while the plane is dragged: only the caps, the surfaces clipped by the
+      // renderer (what crosses the plane, not the whole model, per step).
+      const bool capsOnly = mDrag != Drag::None && app.model().triangleCount() >= app.settings().capsOnlyDragTriangles;
+      if (capsOnly) {
+        mCutter->cutCaps(mPlanes, mCaps);
+        cut::addCaps(mCaps, m);
+      } else {
+        mCutter->cut(mPlanes, m);
+      }
       mPreview = std::move(m);
+      mClipped = capsOnly;
+      mPreviewPlanes = mPlanes;
     } catch (const std::exception& e) {
       mProblem = e.what();
       // Keep showing the last good cut while the plane is dragged through a bad position.
@@ -424,6 +439,9 @@ class CutExplorerTool final : public Tool {
   std::uint64_t mKey = 0;
   std::optional<model::Model> mPreview;
   std::optional<cut::ModelCutter> mCutter;
+  cut::ModelCaps mCaps;  // the caps of a dragged plane (kept: its buffers)
+  bool mClipped = false;  // mPreview is the model with caps alone, to be clipped by mPreviewPlanes
+  std::vector<cut::Plane> mPreviewPlanes;
   std::string mProblem;
 };
 

@@ -41,6 +41,30 @@ struct ModelCutReport {
   double textureMs = 0;            ///< the cap textures
 };
 
+/// The caps alone of a Model's cut (ModelCutter::cutCaps), for a plane being dragged: the
+/// surfaces stay whole, for a renderer that clips them by the planes.
+struct ModelCaps {
+  struct RegionCaps {
+    std::string region;  ///< the cut region the caps close
+    /// The region's cap triangles as cut() makes them, bit for bit (groups kGroupCap + plane).
+    std::shared_ptr<const geometry::Mesh> caps;
+    Color color;  ///< the cap color cut() gives the region
+    std::vector<model::GroupTexture> textures;  ///< cut()'s cap textures, where it has any
+  };
+  std::vector<RegionCaps> regions;  ///< filled regions the planes cross
+  /// Hollow inner regions (shown by cut() as their parent's cavity wall) and the wall color
+  /// a clipped view draws their surface in.
+  std::vector<std::pair<std::string, Color>> hollow;
+  std::size_t touchedTriangles = 0;  ///< triangles read, over all regions
+  double geometryMs = 0, textureMs = 0;
+};
+
+/// What a clipped view of a dragged cut shows (the model as prepared, drawn with the planes as
+/// RenderOptions::clipPlanes): adds to `model` a region "<name> caps" (a name not used yet) per
+/// entry of caps.regions, in its cap color and textures, and gives the hollow regions their
+/// wall color. The surfaces are left whole.
+void addCaps(const ModelCaps& caps, model::Model& model);
+
 class ModelCutter {
  public:
   /// Prepares the cut of `model`'s regions. Throws Error(InvalidArgument) naming a missing
@@ -58,6 +82,12 @@ class ModelCutter {
   /// call to call (only the meshes handed to `model` are allocated), so one thread at a time.
   /// `report`, when given, receives the cut's figures.
   void cut(const std::vector<Plane>& planes, model::Model& model, ModelCutReport* report = nullptr) const;
+
+  /// Only the caps of cut(planes), each filled region's from the triangles touching the planes
+  /// (PlaneCutter::cutCaps), the regions in parallel. A drag step at scan size costs what the
+  /// planes cross, not the model. Throws as cut() for bad planes; a plane set that misses or
+  /// removes everything gives no caps. One thread at a time.
+  void cutCaps(const std::vector<Plane>& planes, ModelCaps& out) const;
 
  private:
   struct Impl;

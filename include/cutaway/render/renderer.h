@@ -12,6 +12,7 @@
 #include <memory>
 
 #include "cutaway/geometry/camera.h"
+#include "cutaway/geometry/plane.h"
 #include "cutaway/io/image.h"
 #include "cutaway/model/model.h"
 
@@ -49,6 +50,10 @@ struct RenderOptions {
   /// each one more pass over the surfaces), in [1, 3]. Layers closer than 0.2% of the model's
   /// size to the one in front count as one (a boundary two partition regions share).
   int hiddenLayers = 2;
+  /// Up to three planes that clip the surfaces as a cut would: what lies where every plane's
+  /// n . x + d > 0 is not drawn (within a hair of the scene's size, so caps on the planes
+  /// stay). A dragged cut shows the whole surfaces clipped and only its caps computed.
+  std::vector<geometry::Plane> clipPlanes;
 };
 
 /// What a Renderer has sent to the GPU since it was made (the caches' test: setModel() of an
