@@ -24,4 +24,13 @@ void resizePrefaulted(std::vector<T>& v, std::size_t n) {
   v.resize(n);
 }
 
+/// v.reserve(n), mapping newly allocated storage in one call before it is first written.
+template <class T>
+void reservePrefaulted(std::vector<T>& v, std::size_t n) {
+  if (n > v.capacity()) {
+    v.reserve(n);
+    prefault(v.data(), v.capacity() * sizeof(T));
+  }
+}
+
 }  // namespace cutaway

@@ -11,6 +11,7 @@
 #include "cutaway/error.h"
 #include "cutaway/geometry/mesh_topology.h"
 #include "cutaway/geometry/triangulate.h"
+#include "cutaway/memory.h"
 
 namespace cutaway::cut {
 
@@ -60,6 +61,7 @@ class PlanePass {
   // which keeps the topology consistent).
   void signedDistances(const Vec3& n, double d, double eps) {
     const auto& positions = mIn.mesh.positions;
+    reservePrefaulted(mS.s, positions.size());
     mS.s.resize(positions.size());
     mOnPlane.assign(mIn.onPlane.begin(), mIn.onPlane.end());
     for (std::size_t v = 0; v < positions.size(); ++v) {
@@ -79,15 +81,27 @@ class PlanePass {
     next.groups.clear();
     mOut.onPlane.clear();
     mOut.side.clear();
+    reservePrefaulted(mS.edgeOut, mEdges.edgeCount);
     mS.edgeOut.assign(mEdges.edgeCount, kNone);
     if (!mLast) {
       next.positions.assign(mIn.mesh.positions.begin(), mIn.mesh.positions.end());
       mOut.onPlane.assign(mOnPlane.begin(), mOnPlane.end());
     } else {
+      reservePrefaulted(mS.vertexOut, mIn.mesh.positions.size());
       mS.vertexOut.assign(mIn.mesh.positions.size(), kNone);
     }
     mNextEdges.cornerEdge.clear();
     mLocalEdge = std::uint32_t(2 * mEdges.edgeCount);
+    // Room for the whole input and some split triangles up front, its pages mapped at once:
+    // growing by doubling copied a million-triangle mesh several times over on a first cut (a
+    // one-shot `cutaway cut`), and on a virtual machine each first write to a page traps.
+    const std::size_t triangles = mIn.mesh.triangles.size() + mIn.mesh.triangles.size() / 16 + 64;
+    reservePrefaulted(next.triangles, triangles);
+    reservePrefaulted(next.groups, triangles);
+    reservePrefaulted(mOut.side, triangles);
+    reservePrefaulted(next.positions, mIn.mesh.positions.size() + mIn.mesh.positions.size() / 16 + 64);
+    reservePrefaulted(mOut.onPlane, next.positions.capacity());
+    if (!mLast) reservePrefaulted(mNextEdges.cornerEdge, 3 * triangles);
   }
 
   std::uint32_t vertex(std::uint32_t v) {
@@ -336,6 +350,9 @@ struct Workspace {
 void loadInput(const Mesh& in, SplitMesh& cur) {
   Mesh& m = cur.mesh;
   m.clearAttributes();
+  reservePrefaulted(m.positions, in.positions.size());
+  reservePrefaulted(m.triangles, in.triangles.size());
+  reservePrefaulted(m.groups, in.triangles.size());
   m.positions.assign(in.positions.begin(), in.positions.end());
   m.triangles.assign(in.triangles.begin(), in.triangles.end());
   if (in.groups.size() == in.triangles.size())
