@@ -770,6 +770,7 @@ struct Renderer::Impl {
     std::vector<Draw> draws;
     std::vector<GLuint> textures;
     int solid = -1;  // index into solids of the region's solid texture, or -1 (set by each setModel)
+    bool capsOnly = false;  // every triangle on a cut plane (a dragged cut's caps, cut::addCaps)
     geometry::Box3 bounds;
   };
   // A region's solid texture as a 3D texture, nearest filtering, the background beyond it.
@@ -1051,6 +1052,8 @@ struct Renderer::Impl {
       }
     }
     GpuMesh g;
+    g.capsOnly = nt > 0;
+    for (std::size_t t = 0; t < nt && g.capsOnly; ++t) g.capsOnly = isCap(t);
     g.source = r.surface.get();
     g.keepAlive = r.surface;
     g.bounds = box;
@@ -1171,6 +1174,7 @@ struct Renderer::Impl {
 
   void drawSurfaces(const geometry::Camera& camera, const RenderOptions& options, GLuint program);
   void setClipPlanes(GLuint program, const std::vector<geometry::Plane>& planes) const;
+  void setClipTolerance(GLuint program, const GpuMesh& mesh) const;
   void drawParticleMeshes(const geometry::Camera& camera, const RenderOptions& options);
   void drawGhosts();
   void drawBillboards(const geometry::Camera& camera);
@@ -1190,7 +1194,13 @@ void Renderer::Impl::setClipPlanes(GLuint program, const std::vector<geometry::P
   }
   glUniform4fv(glGetUniformLocation(program, "uClip"), 3, clip);
   glUniform1i(glGetUniformLocation(program, "uClipCount"), int(planes.size()));
-  glUniform1f(glGetUniformLocation(program, "uClipTol"), float(1e-5 * sceneSize));
+}
+
+// Caps on the clip planes are kept a hair beyond them; every other surface is clipped a hair
+// before them, so that none of it pokes through a cap it nearly touches (a vessel grazing the
+// plane would z-fight with the organ's cap).
+void Renderer::Impl::setClipTolerance(GLuint program, const GpuMesh& mesh) const {
+  glUniform1f(glGetUniformLocation(program, "uClipTol"), float((mesh.capsOnly ? 1e-5 : -1e-5) * sceneSize));
 }
 
 void Renderer::Impl::drawSurfaces(const geometry::Camera& camera, const RenderOptions& options, GLuint gp) {
@@ -1201,6 +1211,7 @@ void Renderer::Impl::drawSurfaces(const geometry::Camera& camera, const RenderOp
   glUniform1i(glGetUniformLocation(gp, "uSolidTex"), 5);
   setClipPlanes(gp, options.clipPlanes);
   for (const auto& m : meshes) {
+    if (!options.clipPlanes.empty()) setClipTolerance(gp, m);
     const GpuSolid* solid = m.solid >= 0 ? &solids[std::size_t(m.solid)] : nullptr;
     glUniform1i(glGetUniformLocation(gp, "uSolid"), solid ? 1 : 0);
     if (solid) {
