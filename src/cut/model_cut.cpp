@@ -140,13 +140,21 @@ ModelCutter::ModelCutter(const model::Model& model, ModelCutOptions options) : m
   m.cutters.resize(n);
   m.hollow.assign(n, false);
   m.parentOf = parent;
+  // Each mesh a cutter uses is checked once, naming its region (a region is one cutter's outer
+  // mesh and its parent's inner one).
+  std::vector<bool> checked(n, false);
+  auto check = [&](std::size_t i) {
+    if (!checked[i]) geometry::requireClosedManifold(*meshes[i], "region '" + m.names[i] + "'");
+    checked[i] = true;
+  };
   for (std::size_t i = 0; i < n; ++i) {
     m.hollow[i] = !filled(i);
     if (!filled(i)) continue;
+    check(i);
     std::vector<geometry::Mesh> children;
     for (std::size_t c = 0; c < n; ++c)
-      if (parent[c] == i) children.push_back(*meshes[c]);
-    m.cutters[i].emplace(*meshes[i], std::move(children));
+      if (parent[c] == i) check(c), children.push_back(*meshes[c]);
+    m.cutters[i].emplace(*meshes[i], std::move(children), PlaneCutter::Checked{});
   }
   if (m.options.capGrid < 1 || m.options.capGrid > 4096)
     throw Error(ErrorCode::InvalidArgument, "cap grid must be in [1, 4096], got " + std::to_string(m.options.capGrid));

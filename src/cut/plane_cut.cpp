@@ -714,6 +714,14 @@ struct PlaneCutter::Impl {
 PlaneCutter::PlaneCutter(Mesh outer, std::vector<Mesh> inners) : mImpl(std::make_unique<Impl>()) {
   geometry::requireClosedManifold(outer, "outer mesh");
   for (std::size_t i = 0; i < inners.size(); ++i) geometry::requireClosedManifold(inners[i], "inner mesh " + std::to_string(i + 1));
+  prepare(std::move(outer), std::move(inners));
+}
+
+PlaneCutter::PlaneCutter(Mesh outer, std::vector<Mesh> inners, Checked) : mImpl(std::make_unique<Impl>()) {
+  prepare(std::move(outer), std::move(inners));
+}
+
+void PlaneCutter::prepare(Mesh outer, std::vector<Mesh> inners) {
   // Orient every input outward, then flip the inner ones that sit at odd nesting depth.
   auto outward = [](Mesh& m) {
     if (geometry::signedVolume(m) < 0)

@@ -71,6 +71,11 @@ class PlaneCutter {
   /// Throws Error(InvalidArgument) naming the mesh ("outer", "inner 2") that is empty, not
   /// closed, not manifold, not consistently oriented, or has non-finite coordinates.
   PlaneCutter(geometry::Mesh outer, std::vector<geometry::Mesh> inners);
+  /// Marks inputs that passed geometry::requireClosedManifold already.
+  struct Checked {};
+  /// As above without checking the inputs again (ModelCutter checks each region once, though a
+  /// region is one cutter's outer mesh and another's inner one; a check is most of preparing).
+  PlaneCutter(geometry::Mesh outer, std::vector<geometry::Mesh> inners, Checked);
   ~PlaneCutter();
   PlaneCutter(PlaneCutter&&) noexcept;
   PlaneCutter& operator=(PlaneCutter&&) noexcept;
@@ -94,6 +99,7 @@ class PlaneCutter {
   std::size_t innerCount() const;
 
  private:
+  void prepare(geometry::Mesh outer, std::vector<geometry::Mesh> inners);
   struct Impl;
   std::unique_ptr<Impl> mImpl;
 };
