@@ -268,8 +268,14 @@ void ModelCutter::cut(const std::vector<Plane>& planes, model::Model& model, Mod
 namespace cutaway::cut {
 
 void addCaps(const ModelCaps& caps, model::Model& model) {
-  for (const auto& [name, wall] : caps.hollow)
-    if (model.find(name)) model.region(name).material.color = wall;
+  for (const auto& [name, wall] : caps.hollow) {
+    if (!model.find(name)) continue;
+    model::Region& r = model.region(name);
+    r.material.color = wall;
+    r.groupColors.assign(r.groupColors.size(), wall);  // a region cut before draws by its groups
+  }
+  for (const auto& name : caps.hidden)
+    if (model.find(name)) model.region(name).visible = false;
   for (const auto& rc : caps.regions) {
     model::Region r;
     r.name = model.uniqueName(rc.region + " caps");
@@ -312,10 +318,17 @@ void ModelCutter::cutCaps(const std::vector<Plane>& planes, ModelCaps& out) cons
     if (material.images || material.grid) rc.textures = m.textureCaps(*rc.caps, planes, material, nullptr);
     out.regions.push_back(std::move(rc));
   }
+  out.hidden.clear();
   for (std::size_t i = 0; i < n; ++i) {
     if (!m.hollow[i]) continue;
-    // cut() draws the wall in the parent's wall color; a region in no cutter keeps its own.
-    const std::size_t p = m.parentOf[i] != SIZE_MAX ? m.parentOf[i] : i;
+    // A hollow region in no cutter (in a cavity an earlier cut left, or in a hollow parent):
+    // cut() hides it, its wall being in another region's surface already.
+    if (m.parentOf[i] == SIZE_MAX || !m.cutters[m.parentOf[i]]) {
+      out.hidden.push_back(m.names[i]);
+      continue;
+    }
+    // cut() draws the wall in the parent's wall color.
+    const std::size_t p = m.parentOf[i];
     const Color wall = p == 0 && m.options.wallColor ? *m.options.wallColor : darker(m.colors[p], 0.55f);
     out.hollow.emplace_back(m.names[i], wall);
   }

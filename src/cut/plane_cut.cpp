@@ -84,6 +84,9 @@ class PlanePass {
     reservePrefaulted(mS.edgeOut, mEdges.edgeCount);
     mS.edgeOut.assign(mEdges.edgeCount, kNone);
     if (!mLast) {
+      const std::size_t room = mIn.mesh.positions.size() + mIn.mesh.positions.size() / 16 + 64;
+      reservePrefaulted(next.positions, room);  // before the copy: reserving after it copied again
+      reservePrefaulted(mOut.onPlane, room);
       next.positions.assign(mIn.mesh.positions.begin(), mIn.mesh.positions.end());
       mOut.onPlane.assign(mOnPlane.begin(), mOnPlane.end());
     } else {

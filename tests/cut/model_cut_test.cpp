@@ -188,6 +188,12 @@ TEST(ModelCutter, CapsAloneAreTheFullCutsCapsRegionByRegion) {
     EXPECT_EQ(caps.hollow[0].first, "seed");
     EXPECT_FLOAT_EQ(caps.hollow[0].second.r, 0.9f * 0.55f);
   }
+  // The clipped view's model: the seed drawn as the flesh's wall, by its groups too.
+  Model clipped = source;
+  clipped.region("seed").groupColors = {Color{1, 1, 1, 1}, Color{1, 1, 1, 1}};
+  cut::addCaps(caps, clipped);
+  EXPECT_FLOAT_EQ(clipped.region("seed").groupColors[1].r, 0.9f * 0.55f);
+  EXPECT_TRUE(caps.hidden.empty());
   // A plane that misses: no caps, no throw.
   cutter.cutCaps({{Vec3(0, 1, 0), -5.0}}, caps);
   EXPECT_TRUE(caps.regions.empty());

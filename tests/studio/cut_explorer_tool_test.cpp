@@ -215,6 +215,17 @@ TEST_F(CutExplorerTest, ABigModelIsDraggedWithTheCapsAloneAndCutWholeOnRelease) 
   EXPECT_FALSE(rest.find("outer caps").has_value());
   EXPECT_NE(rest.region("outer").surface, app.model().region("outer").surface);
   EXPECT_TRUE(geometry::analyzeTopology(*rest.region("outer").surface).watertight());
+  // A drag the tool never sees end (another tool took the mouse up) does not stay clipped.
+  app.command("reset_planes");  // the handle back at the center
+  app.mouseDown(MouseButton::Left, c.x(), c.y());
+  app.mouseMove(c.x() + 30, c.y() + 30);
+  app.displayModel();  // the frame's preview, which sets the clip planes
+  ASSERT_EQ(app.displayClipPlanes().size(), 1u);
+  app.setTool(0);
+  app.setTool(1);
+  app.displayModel();
+  EXPECT_TRUE(app.displayClipPlanes().empty());
+  EXPECT_FALSE(app.displayModel().find("outer caps").has_value());
 }
 
 }  // namespace

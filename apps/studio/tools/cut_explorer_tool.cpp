@@ -56,6 +56,7 @@ class CutExplorerTool final : public Tool {
   }
 
   bool pointerDown(StudioApp& app, const Vec2& p) override {
+    endDrag();  // a drag the tool never saw end (its mouse up went to another tool)
     if (mPlanes.empty()) return false;
     const Gizmo g = gizmo(app, mSelected);
     if ((p - g.tip).norm() <= 12) mDrag = Drag::Turn;
@@ -99,9 +100,10 @@ class CutExplorerTool final : public Tool {
 
   void pointerUp(StudioApp& app, const Vec2& p) override {
     pointerDrag(app, p);
-    mDrag = Drag::None;
-    if (mClipped) invalidate();  // the full cut, now that the plane rests
+    endDrag();
   }
+
+  void deactivated(StudioApp&) override { endDrag(); }
 
   void stroke(StudioApp& app, const geometry::Stroke& s) override {
     if (s.closed()) {
@@ -202,6 +204,12 @@ class CutExplorerTool final : public Tool {
   };
 
   void invalidate() { mStale = true; }
+
+  // The plane rests: a preview of the caps alone gives way to the full cut.
+  void endDrag() {
+    mDrag = Drag::None;
+    if (mClipped) invalidate();
+  }
 
   // The explorer shows what Apply records: a document whose last cut has cap images (and a
   // grid and inner mode) cuts with them too, unless images were given to Studio or a setting

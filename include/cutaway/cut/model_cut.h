@@ -55,6 +55,8 @@ struct ModelCaps {
   /// Hollow inner regions (shown by cut() as their parent's cavity wall) and the wall color
   /// a clipped view draws their surface in.
   std::vector<std::pair<std::string, Color>> hollow;
+  /// Hollow regions cut() hides (their wall is in another region's surface already).
+  std::vector<std::string> hidden;
   std::size_t touchedTriangles = 0;  ///< triangles read, over all regions
   double geometryMs = 0, textureMs = 0;
 };
