@@ -192,6 +192,9 @@ namespace {
 Color capColorOf(const ModelCutOptions& options, const Color& regionColor, bool outer) {
   return outer && options.capColor ? *options.capColor : darker(regionColor, 0.85f);
 }
+Color wallColorOf(const ModelCutOptions& options, const Color& regionColor, bool outer) {
+  return outer && options.wallColor ? *options.wallColor : darker(regionColor, 0.55f);
+}
 }  // namespace
 
 // Step 2: the cap textures of one region's solid, one per plane that has a cap: from the three
@@ -223,7 +226,7 @@ void ModelCutter::Impl::applyToRegions(const std::vector<std::shared_ptr<const g
       continue;
     }
     const Color capColor = capColorOf(options, r.material.color, i == 0);
-    const Color wallColor = i == 0 && options.wallColor ? *options.wallColor : darker(r.material.color, 0.55f);
+    const Color wallColor = wallColorOf(options, r.material.color, i == 0);
     r.surface = solids[i];
     r.groupColors = {r.material.color, wallColor};
     for (std::size_t k = 0; k < planeCount; ++k) r.groupColors.push_back(capColor);
@@ -329,7 +332,7 @@ void ModelCutter::cutCaps(const std::vector<Plane>& planes, ModelCaps& out) cons
     }
     // cut() draws the wall in the parent's wall color.
     const std::size_t p = m.parentOf[i];
-    const Color wall = p == 0 && m.options.wallColor ? *m.options.wallColor : darker(m.colors[p], 0.55f);
+    const Color wall = wallColorOf(m.options, m.colors[p], p == 0);
     out.hollow.emplace_back(m.names[i], wall);
   }
   out.textureMs = msSince(t1);

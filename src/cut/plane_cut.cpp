@@ -83,10 +83,14 @@ class PlanePass {
     mOut.side.clear();
     reservePrefaulted(mS.edgeOut, mEdges.edgeCount);
     mS.edgeOut.assign(mEdges.edgeCount, kNone);
+    // Room for the whole input and some split points and triangles up front, its pages mapped
+    // at once: growing by doubling copied a million-triangle mesh several times over on a first
+    // cut (a one-shot `cutaway cut`), and on a virtual machine each first write to a page traps.
+    // Reserved before the earlier passes copy the vertices in (after, it would copy them again).
+    const std::size_t vertices = mIn.mesh.positions.size() + mIn.mesh.positions.size() / 16 + 64;
+    reservePrefaulted(next.positions, vertices);
+    reservePrefaulted(mOut.onPlane, vertices);
     if (!mLast) {
-      const std::size_t room = mIn.mesh.positions.size() + mIn.mesh.positions.size() / 16 + 64;
-      reservePrefaulted(next.positions, room);  // before the copy: reserving after it copied again
-      reservePrefaulted(mOut.onPlane, room);
       next.positions.assign(mIn.mesh.positions.begin(), mIn.mesh.positions.end());
       mOut.onPlane.assign(mOnPlane.begin(), mOnPlane.end());
     } else {
@@ -95,15 +99,10 @@ class PlanePass {
     }
     mNextEdges.cornerEdge.clear();
     mLocalEdge = std::uint32_t(2 * mEdges.edgeCount);
-    // Room for the whole input and some split triangles up front, its pages mapped at once:
-    // growing by doubling copied a million-triangle mesh several times over on a first cut (a
-    // one-shot `cutaway cut`), and on a virtual machine each first write to a page traps.
     const std::size_t triangles = mIn.mesh.triangles.size() + mIn.mesh.triangles.size() / 16 + 64;
     reservePrefaulted(next.triangles, triangles);
     reservePrefaulted(next.groups, triangles);
     reservePrefaulted(mOut.side, triangles);
-    reservePrefaulted(next.positions, mIn.mesh.positions.size() + mIn.mesh.positions.size() / 16 + 64);
-    reservePrefaulted(mOut.onPlane, next.positions.capacity());
     if (!mLast) reservePrefaulted(mNextEdges.cornerEdge, 3 * triangles);
   }
 
