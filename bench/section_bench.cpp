@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cutaway/geometry/primitives.h"
+#include "cutaway/memory.h"
 #include "cutaway/model/operation.h"
 #include "cutaway/section/distance_cache.h"
 #include "cutaway/volume/distance_transform.h"
@@ -50,7 +51,8 @@ nlohmann::json circlePoints(double cx, double r) {
 static void BM_SignedDistanceTransform(benchmark::State& state) {
   const int n = int(state.range(0));
   const auto mask = ballMask(n);
-  std::vector<float> out(mask.size());
+  std::vector<float> out;
+  resizePrefaulted(out, mask.size());  // as signedDistanceField's workspace is (huge pages where the system has them)
   volume::DistanceTransform edt;
   edt.signedDistance(volume::Index3(n, n, n), mask.data(), 1.0, out.data());  // buffers mapped once
   for (auto _ : state) {

@@ -1,6 +1,7 @@
 #include "cutaway/section/partition.h"
 
 #include <algorithm>
+#include <array>
 #include <cstring>
 
 #include "cutaway/error.h"
@@ -29,22 +30,34 @@ std::pair<ScalarGrid, ScalarGrid> splitVolume(const ScalarGrid& v, const volume:
   // was stays shared, so the region's extraction cache still holds for it.
   ScalarGrid a = v, b = v;
   const double h = v.transform().voxelSize;
+  // A field value of exactly 0 would put marching-cubes vertices of several edges on one voxel
+  // center (a pinch); it counts as a hair outside the first part, inside the second.
+  const float hair = float(1e-6 * h);
+  constexpr int n = ScalarGrid::kBrickSize;
+  const Index3 last = v.dims() - Index3::Ones();
   parallelFor(v.brickCount(), [&](std::size_t brick) {
     if (outsideBrick(v, brick)) return;  // outside: outside in both
-    // A field value of exactly 0 would put marching-cubes vertices of several edges on one
-    // voxel center (a pinch); it counts as a hair outside the first part, inside the second.
-    const float hair = float(1e-6 * h);
-    auto part = [&](ScalarGrid& g, float sign) {
-      volume::rewriteBrickAt(g, brick, [&](const Index3& voxel, float p) {
-        const Index3 q = voxel.cwiseMin(v.dims() - Index3::Ones());  // a border brick's voxels past the grid read its border
-        float d = field.at(q.x(), q.y(), q.z());
-        if (d == 0) d = hair;
-        return std::clamp(std::max(p, sign * d), -band, band);
-      });
-    };
+    const Index3 base = v.brickCoord(brick) * n;
+    const auto* data = v.brickData(brick);
+    const float uniform = v.brickValue(brick);
+    std::array<float, ScalarGrid::kBrickVoxels> inA, inB;
+    for (int k = 0; k < n; ++k)
+      for (int j = 0; j < n; ++j) {
+        // A border brick's voxels past the grid read its border.
+        const Index3 row = Index3(base.x(), base.y() + j, base.z() + k).cwiseMin(last);
+        const float* d = &field.values[field.index(row.x(), row.y(), row.z())];
+        for (int i = 0; i < n; ++i) {
+          const int o = ScalarGrid::voxelOffset(i, j, k);
+          const float p = data ? (*data)[std::size_t(o)] : uniform;
+          float f = d[std::min(i, last.x() - base.x())];
+          if (f == 0) f = hair;
+          inA[std::size_t(o)] = std::clamp(std::max(p, f), -band, band);
+          inB[std::size_t(o)] = std::clamp(std::max(p, -f), -band, band);
+        }
+      }
     // Each task writes only its own brick's slot in each grid.
-    part(a, 1.0f);
-    part(b, -1.0f);
+    volume::storeBrick(a, brick, inA);
+    volume::storeBrick(b, brick, inB);
   }, 16);
   return {std::move(a), std::move(b)};
 }

@@ -204,8 +204,11 @@ constexpr int kBlock = ScalarGrid::kBrickSize;  // cells per block side, matchin
 }  // namespace
 
 namespace detail {
+// The key of a vertex no other block shares (inside the block, or a loop's center).
+inline constexpr std::uint64_t kInterior = ~std::uint64_t(0);
+
 struct BlockMesh {
-  std::vector<std::uint64_t> keys;  // global edge key per local vertex
+  std::vector<std::uint64_t> keys;  // global edge key per local vertex, kInterior where no other block has it
   std::vector<Vec3> positions;
   std::vector<Tri> triangles;
 };
@@ -299,8 +302,7 @@ struct Extraction {
     constexpr int n = kBlock + 1;
     float v[n][n][n];
     for (int z = 0; z < n; ++z)
-      for (int y = 0; y < n; ++y)
-        for (int x = 0; x < n; ++x) v[z][y][x] = grid.get(c0.x() + x, c0.y() + y, c0.z() + z);
+      for (int y = 0; y < n; ++y) grid.getRow(c0.x(), c0.y() + y, c0.z() + z, n, v[z][y]);
     auto result = std::make_shared<BlockMesh>();
     BlockMesh& o = *result;
     // Each of the block's edges' vertex, by the edge's place in the block (a flat table kept by
@@ -342,19 +344,22 @@ struct Extraction {
               const Vec3 pa(x + (a & 1), y + ((a >> 1) & 1), z + ((a >> 2) & 1));
               const Vec3 pc(x + (c & 1), y + ((c >> 1) & 1), z + ((c >> 2) & 1));
               o.positions.push_back(grid.transform().toWorld(pa + s * (pc - pa)));
-              o.keys.push_back(l.edgeKey(x + (a & 1), y + ((a >> 1) & 1), z + ((a >> 2) & 1), axis));
+              // Shared with a neighbouring block where the edge lies on one of the block's faces.
+              const int ex = lx + (a & 1), ey = ly + ((a >> 1) & 1), ez = lz + ((a >> 2) & 1);
+              const bool onFace = (axis != 0 && (ex == 0 || ex == kBlock)) || (axis != 1 && (ey == 0 || ey == kBlock)) || (axis != 2 && (ez == 0 || ez == kBlock));
+              o.keys.push_back(onFace ? l.edgeKey(x + (a & 1), y + ((a >> 1) & 1), z + ((a >> 2) & 1), axis) : kInterior);
             }
             return local[slot];
           };
-          // A loop without a fan apex gets a vertex of the cell's own at its center (its key
-          // outside the edge keys' range, so no other cell shares it).
+          // A loop without a fan apex gets a vertex of the cell's own at its center (no other
+          // cell shares it).
           std::uint32_t centers[4] = {};
           for (std::size_t j = 0; j < cell.centers.size(); ++j) {
             Vec3 sum = Vec3::Zero();
             for (const std::uint8_t e : cell.centers[j]) sum += o.positions[edgeVertex(e)];
             centers[j] = std::uint32_t(o.positions.size());
             o.positions.push_back(sum / double(cell.centers[j].size()));
-            o.keys.push_back((std::uint64_t(1) << 63) | (l.edgeKey(x, y, z, 0) / 3 * 4 + j));
+            o.keys.push_back(kInterior);
           }
           for (const auto& t : cell.triangles) {
             Tri tri{};
@@ -405,33 +410,47 @@ struct Extraction {
     cache.mExtracted = extracted;
   }
 
-  // One mesh of the blocks: vertices on block borders are shared through their global edge keys.
+  // One mesh of the blocks: vertices on block faces are shared through their global edge keys.
+  // Vertices are numbered in order of first appearance, block by block; only the shared ones
+  // are looked up (serially, in that order), then the blocks are copied in parallel.
   static geometry::Mesh merge(const std::vector<std::shared_ptr<const BlockMesh>>& out) {
-    geometry::Mesh mesh;
-    std::size_t totalV = 0, totalT = 0;
-    for (const auto& o : out) {
-      if (!o) continue;
-      totalV += o->positions.size();
-      totalT += o->triangles.size();
+    std::vector<const BlockMesh*> blocks;
+    for (const auto& o : out)
+      if (o) blocks.push_back(o.get());
+    std::vector<std::size_t> firstT(blocks.size() + 1, 0);
+    std::size_t totalV = 0, shared = 0;
+    for (std::size_t b = 0; b < blocks.size(); ++b) {
+      totalV += blocks[b]->positions.size();
+      firstT[b + 1] = firstT[b] + blocks[b]->triangles.size();
+      for (const std::uint64_t k : blocks[b]->keys) shared += k != kInterior;
     }
-    mesh.positions.reserve(totalV);
-    mesh.triangles.reserve(totalT);
-    prefault(mesh.positions.data(), totalV * sizeof(Vec3));
-    prefault(mesh.triangles.data(), totalT * sizeof(Tri));
-    EdgeKeyIndex global(totalV);
-    std::vector<std::uint32_t> remap;
-    for (const auto& block : out) {
-      if (!block) continue;
-      const BlockMesh& o = *block;
-      remap.resize(o.positions.size());
+    // Each block's vertices' numbers in the mesh; `fresh` marks a vertex's first appearance.
+    std::vector<std::size_t> firstV(blocks.size() + 1, 0);
+    std::vector<std::uint32_t> remap(totalV);
+    std::vector<char> fresh(totalV);
+    EdgeKeyIndex global(shared);
+    std::uint32_t next = 0;
+    for (std::size_t b = 0; b < blocks.size(); ++b) {
+      const BlockMesh& o = *blocks[b];
+      firstV[b + 1] = firstV[b] + o.positions.size();
       for (std::size_t i = 0; i < o.positions.size(); ++i) {
-        const std::uint32_t next = std::uint32_t(mesh.positions.size());
-        const std::uint32_t id = global.find(o.keys[i], next);
-        if (id == next) mesh.positions.push_back(o.positions[i]);
-        remap[i] = id;
+        const std::uint32_t id = o.keys[i] == kInterior ? next : global.find(o.keys[i], next);
+        fresh[firstV[b] + i] = id == next;
+        remap[firstV[b] + i] = id;
+        next += id == next;
       }
-      for (const auto& t : o.triangles) mesh.triangles.push_back({remap[t[0]], remap[t[1]], remap[t[2]]});
     }
+    geometry::Mesh mesh;
+    resizePrefaulted(mesh.positions, next);
+    resizePrefaulted(mesh.triangles, firstT.back());
+    parallelFor(blocks.size(), [&](std::size_t b) {
+      const BlockMesh& o = *blocks[b];
+      const std::uint32_t* map = &remap[firstV[b]];
+      for (std::size_t i = 0; i < o.positions.size(); ++i)
+        if (fresh[firstV[b] + i]) mesh.positions[map[i]] = o.positions[i];
+      Tri* t = &mesh.triangles[firstT[b]];
+      for (const Tri& s : o.triangles) *t++ = Tri{map[s[0]], map[s[1]], map[s[2]]};
+    }, 16);
     return mesh;
   }
 };
@@ -453,46 +472,71 @@ geometry::Mesh extractSurface(const ScalarGrid& grid, const ExtractOptions& opti
   return mesh;
 }
 
+namespace {
+
+// Taubin smoothing's working memory, kept by the calling thread from call to call (up to 4M
+// vertices, about 110 MB): on the 2-core CI VM a fresh page costs more than the smoothing does
+// on it (a 1.3M-triangle partition spent 80 of its 210 ms mapping the neighbour lists).
+struct TaubinWorkspace {
+  std::vector<std::uint32_t> start, fill, adj, count, neighbours;
+  std::vector<Vec3> next;
+};
+
+// Each vertex's neighbours, sorted and without repeats: those of v are
+// neighbours[count[v] .. count[v + 1]). Each corner adds its triangle's two other vertices to
+// its vertex's list in adj (start[v] .. start[v + 1]), sorted and made unique in place.
+void vertexNeighbours(const geometry::Mesh& mesh, TaubinWorkspace& w) {
+  const std::size_t nv = mesh.positions.size();
+  resizePrefaulted(w.start, nv + 1);
+  std::fill(w.start.begin(), w.start.end(), 0u);
+  for (const Tri& t : mesh.triangles)
+    for (auto v : t) w.start[v + 1] += 2;
+  std::partial_sum(w.start.begin(), w.start.end(), w.start.begin());
+  resizePrefaulted(w.fill, nv);
+  std::copy(w.start.begin(), w.start.end() - 1, w.fill.begin());
+  resizePrefaulted(w.adj, w.start.back());
+  for (const Tri& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t at = w.fill[t[k]];
+      w.fill[t[k]] = at + 2;
+      w.adj[at] = t[(k + 1) % 3];
+      w.adj[at + 1] = t[(k + 2) % 3];
+    }
+  resizePrefaulted(w.count, nv + 1);
+  w.count[0] = 0;
+  parallelFor(nv, [&](std::size_t v) {
+    auto b = w.adj.begin() + w.start[v], e = w.adj.begin() + w.start[v + 1];
+    std::sort(b, e);
+    w.count[v + 1] = std::uint32_t(std::unique(b, e) - b);
+  }, 4096);
+  // Compacted (each edge was listed twice or more): the steps read half the memory.
+  std::partial_sum(w.count.begin(), w.count.end(), w.count.begin());
+  resizePrefaulted(w.neighbours, w.count[nv]);
+  parallelFor(nv, [&](std::size_t v) {
+    std::copy(w.adj.begin() + w.start[v], w.adj.begin() + w.start[v] + (w.count[v + 1] - w.count[v]), w.neighbours.begin() + w.count[v]);
+  }, 4096);
+}
+
+}  // namespace
+
 void taubinSmooth(geometry::Mesh& mesh, int iterations, double lambda, double mu) {
   const std::size_t nv = mesh.positions.size();
   if (nv == 0 || iterations <= 0) return;
-  // Neighbours as a compressed adjacency list: each corner contributes its two triangle
-  // neighbours, then each vertex's short list is deduplicated in place.
-  // Counted and filled by all threads (atomic slots): the order within a vertex's list varies
-  // from run to run, and the sort below makes it one again.
-  std::vector<std::uint32_t> start(nv + 1, 0);
-  const std::size_t nt = mesh.triangles.size();
-  parallelFor(nt, [&](std::size_t t) {
-    for (auto v : mesh.triangles[t]) std::atomic_ref<std::uint32_t>(start[v + 1]).fetch_add(2, std::memory_order_relaxed);
-  }, 8192);
-  std::partial_sum(start.begin(), start.end(), start.begin());
-  std::vector<std::uint32_t> adj, fill(start.begin(), start.end() - 1);
-  resizePrefaulted(adj, start.back());
-  parallelFor(nt, [&](std::size_t ti) {
-    const Tri& t = mesh.triangles[ti];
-    for (int k = 0; k < 3; ++k) {
-      const std::uint32_t at = std::atomic_ref<std::uint32_t>(fill[t[k]]).fetch_add(2, std::memory_order_relaxed);
-      adj[at] = t[(k + 1) % 3];
-      adj[at + 1] = t[(k + 2) % 3];
-    }
-  }, 8192);
-  std::vector<std::uint32_t> count(nv);
-  parallelFor(nv, [&](std::size_t v) {
-    auto b = adj.begin() + start[v], e = adj.begin() + start[v + 1];
-    std::sort(b, e);
-    count[v] = std::uint32_t(std::unique(b, e) - b);
-  }, 4096);
-  std::vector<Vec3> next;
+  thread_local TaubinWorkspace kept;
+  TaubinWorkspace once;
+  TaubinWorkspace& w = nv <= (std::size_t(1) << 22) ? kept : once;
+  vertexNeighbours(mesh, w);
+  std::vector<Vec3>& next = w.next;
   resizePrefaulted(next, nv);
   auto step = [&](double factor) {
     parallelFor(nv, [&](std::size_t v) {
-      const std::uint32_t b = start[v], e = start[v] + count[v];
+      const std::uint32_t b = w.count[v], e = w.count[v + 1];
       if (b == e) {
         next[v] = mesh.positions[v];
         return;
       }
       Vec3 avg = Vec3::Zero();
-      for (std::uint32_t k = b; k < e; ++k) avg += mesh.positions[adj[k]];
+      for (std::uint32_t k = b; k < e; ++k) avg += mesh.positions[w.neighbours[k]];
       avg /= double(e - b);
       next[v] = mesh.positions[v] + factor * (avg - mesh.positions[v]);
     }, 4096);
@@ -502,6 +546,7 @@ void taubinSmooth(geometry::Mesh& mesh, int iterations, double lambda, double mu
     step(lambda);
     step(mu);
   }
+  // An even number of swaps: the mesh has its own buffer back and the workspace keeps its own.
 }
 
 }  // namespace cutaway::volume

@@ -116,3 +116,33 @@ TEST(DistanceTransform, SignedDistanceFieldKeepsTheGridsBandValues) {
   // Off the band the transform's distances step with the voxels: a rougher gradient.
   EXPECT_NEAR(f.gradient(c + Vec3(0.3, 0, 0)).x(), 1.0, 0.15);
 }
+
+TEST(DistanceTransform, SignedDistanceFieldIsTheMasksTransformWithTheBandKept) {
+  // The field's own values are the mask (< 0 inside; 0 and NaN outside), read as the row pass
+  // goes: the same as the byte mask's transform, with the grid's values kept within the band.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> value(-0.3f, 0.3f);
+  const double h = 0.1;
+  for (const Index3 d : {Index3(21, 17, 19), Index3(33, 1, 7), Index3(5, 40, 3)}) {
+    volume::ScalarGrid g(d, 1.0f, {Vec3::Zero(), h});
+    std::vector<std::uint8_t> inside(std::size_t(d.prod()));
+    for (int k = 0; k < d.z(); ++k)
+      for (int j = 0; j < d.y(); ++j)
+        for (int i = 0; i < d.x(); ++i) {
+          const float v = (i + j + k) % 13 == 0 ? 0.0f : (i * j) % 17 == 5 ? std::nanf("") : value(rng);
+          g.set(i, j, k, v);
+          inside[at(d, i, j, k)] = v < 0;
+        }
+    std::vector<float> expected(inside.size());
+    DistanceTransform().signedDistance(d, inside.data(), h, expected.data());
+    const DenseField f = volume::signedDistanceField(g);
+    const float keep = float(1.5 * h);
+    for (int k = 0; k < d.z(); ++k)
+      for (int j = 0; j < d.y(); ++j)
+        for (int i = 0; i < d.x(); ++i) {
+          const float v = g.get(i, j, k);
+          const float want = std::abs(v) < keep ? v : expected[at(d, i, j, k)];
+          ASSERT_EQ(f.at(i, j, k), want) << i << " " << j << " " << k << " of " << d.transpose();
+        }
+  }
+}

@@ -29,6 +29,23 @@ TEST(Grid, SetAndGetAcrossBricksWithNonMultipleDims) {
   EXPECT_THROW(g.set(17, 0, 0, 1), Error);
 }
 
+TEST(Grid, GetRowReadsWhatGetReadsAcrossBricksUniformBricksAndOutside) {
+  ScalarGrid g(Index3(19, 5, 6), 7.5f);
+  for (int k = 0; k < 6; ++k)
+    for (int j = 0; j < 5; ++j)
+      for (int i = 0; i < 19; ++i)
+        if (i < 8 || i > 12) g.set(i, j, k, float(i + 100 * j + 1000 * k));  // bricks 1 of each row stay partly background
+  g.setBrickUniform(g.brickIndex(1, 0, 0), -2.0f);
+  for (int k = -1; k <= 6; ++k)
+    for (int j = -1; j <= 5; ++j)
+      for (int i = -10; i <= 20; ++i)
+        for (int count : {1, 3, 9, 30}) {
+          std::vector<float> row(std::size_t(count), 0.0f);
+          g.getRow(i, j, k, count, row.data());
+          for (int x = 0; x < count; ++x) ASSERT_EQ(row[std::size_t(x)], g.get(i + x, j, k)) << i << " " << j << " " << k << " count " << count;
+        }
+}
+
 TEST(Grid, CopyOnWriteSharesUntilWritten) {
   ScalarGrid a(Index3(64, 64, 64), 0.0f);
   for (int i = 0; i < 64; ++i) a.set(i, i, i, float(i));  // 8 bricks on the diagonal

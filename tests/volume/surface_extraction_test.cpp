@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <random>
+#include <thread>
 
 #include "cutaway/geometry/mesh_topology.h"
 #include "fixtures/mesh_fixtures.h"
@@ -176,6 +177,21 @@ TEST(SurfaceExtraction, TaubinSmoothingKeepsVolumeAndTopology) {
   geometry::Mesh laplace = extractSurface(g);
   taubinSmooth(laplace, 10, 0.5, -0.0);  // plain Laplacian shrinks
   EXPECT_LT(geometry::signedVolume(laplace), geometry::signedVolume(m));
+}
+
+TEST(SurfaceExtraction, TaubinSmoothingOfAMeshIsTheSameAfterSmoothingALargerOne) {
+  // The smoothing keeps its working memory from call to call: a smaller mesh after a larger one
+  // must not read the larger one's neighbour lists. The same mesh smoothed on a fresh thread
+  // (fresh memory) is the reference, to the bit.
+  ScalarGrid big = sampled(64, 2.0, [](const Vec3& p) { return p.norm() - 0.8; });
+  ScalarGrid small = sampled(40, 2.0, [](const Vec3& p) { return std::max(std::abs(p.x()), p.norm() - 0.3) - 0.5; });
+  geometry::Mesh reference = extractSurface(small);
+  std::thread([&] { taubinSmooth(reference, 10); }).join();
+  geometry::Mesh large = extractSurface(big), m = extractSurface(small);
+  taubinSmooth(large, 10);
+  taubinSmooth(m, 10);
+  ASSERT_EQ(m.positions.size(), reference.positions.size());
+  for (std::size_t v = 0; v < m.positions.size(); ++v) ASSERT_EQ(m.positions[v], reference.positions[v]) << "vertex " << v;
 }
 
 TEST(SurfaceExtraction, CacheReextractsOnlyTouchedBlocksAndGivesTheSameSurface) {

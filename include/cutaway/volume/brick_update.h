@@ -19,6 +19,27 @@ namespace cutaway::volume {
 template <class T, class F>
 std::size_t rewriteBrick(Grid<T>& grid, std::size_t b, F&& value);
 
+/// Stores `next` (Grid<T>::voxelOffset order) as brick b of `grid` the way rewriteBrick does:
+/// unchanged values leave the brick as it was, equal values make it uniform. Returns how many
+/// voxels changed value.
+template <class T>
+std::size_t storeBrick(Grid<T>& grid, std::size_t b, const std::array<T, Grid<T>::kBrickVoxels>& next) {
+  const auto* data = grid.brickData(b);
+  const T uniform = grid.brickValue(b);
+  std::size_t changed = 0;
+  if (data) {
+    for (std::size_t o = 0; o < next.size(); ++o) changed += next[o] != (*data)[o];
+  } else {
+    for (std::size_t o = 0; o < next.size(); ++o) changed += next[o] != uniform;
+  }
+  bool same = true;
+  for (std::size_t o = 0; o < next.size(); ++o) same &= next[o] == next[0];
+  if (changed == 0) return 0;
+  if (same) grid.setBrickUniform(b, next[0]);
+  else std::copy(next.begin(), next.end(), grid.writableBrick(b).begin());
+  return changed;
+}
+
 /// rewriteBrick with value(voxel, old) -> T, voxel the voxel's integer coordinates (those of a
 /// border brick's voxels past dims() included): for rewrites that read other grids by index.
 template <class T, class F>
@@ -28,22 +49,13 @@ std::size_t rewriteBrickAt(Grid<T>& grid, std::size_t b, F&& value) {
   const auto* data = grid.brickData(b);
   const T uniform = grid.brickValue(b);
   std::array<T, Grid<T>::kBrickVoxels> next;
-  std::size_t changed = 0;
-  bool same = true;
   for (int k = 0; k < n; ++k)
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) {
         const int o = Grid<T>::voxelOffset(i, j, k);
-        const T old = data ? (*data)[std::size_t(o)] : uniform;
-        const T v = value(Index3(base.x() + i, base.y() + j, base.z() + k), old);
-        next[std::size_t(o)] = v;
-        if (v != old) ++changed;
-        if (v != next[0]) same = false;
+        next[std::size_t(o)] = value(Index3(base.x() + i, base.y() + j, base.z() + k), data ? (*data)[std::size_t(o)] : uniform);
       }
-  if (changed == 0) return 0;
-  if (same) grid.setBrickUniform(b, next[0]);
-  else std::copy(next.begin(), next.end(), grid.writableBrick(b).begin());
-  return changed;
+  return storeBrick(grid, b, next);
 }
 
 template <class T, class F>

@@ -18,9 +18,10 @@ namespace cutaway::volume {
 /// grid of at most kMaxGridResolution voxels per axis).
 inline constexpr float kNoFeature = 1e20f;
 
-/// Distance transforms that keep their working memory (the boundary mask here, each pool
-/// thread's line buffers in the thread) from call to call, so a repeated transform (a division,
-/// a re-synthesis) allocates nothing after the first. One call at a time per object.
+/// Distance transforms whose working memory (each pool thread's line buffers) is kept from call
+/// to call, so a repeated transform (a division, a re-synthesis) allocates nothing after the
+/// first. The row pass finds a mask's boundary voxels as it reads each row: no grid-sized
+/// buffer besides the output. One call at a time per object.
 class DistanceTransform {
  public:
   /// Squared Euclidean distance, in voxel units, from every voxel to the nearest voxel whose
@@ -33,13 +34,10 @@ class DistanceTransform {
   /// with a face neighbour of the other kind) plus half a voxel; within about half a voxel of
   /// the distance to the voxelized boundary. Writes dims.prod() values into `out`.
   void signedDistance(const Index3& dims, const std::uint8_t* inside, double voxelSize, float* out);
-
- private:
-  std::vector<std::uint8_t> mBoundary;
 };
 
 /// Signed distance field of a signed grid's zero level (< 0 inside, world units); the calling
-/// thread keeps its working memory (about 5 bytes a voxel, grids up to 256^3) for the next call:
+/// thread keeps its working memory (4 bytes a voxel, grids up to 256^3) for the next call:
 /// exact Euclidean distance transform of its inside voxels, with the grid's own values kept
 /// where they lie within `band` voxels of the surface (they are sub-voxel accurate there).
 DenseField signedDistanceField(const ScalarGrid& grid, double band = 1.5);

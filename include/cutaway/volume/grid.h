@@ -9,6 +9,7 @@
 /// EDT at 512^3).
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <memory>
 #include <string>
@@ -86,6 +87,28 @@ class Grid {
     if (!inside(i, j, k)) return mBackground;
     const Slot& s = mSlots[brickIndex(i >> kBrickLog2, j >> kBrickLog2, k >> kBrickLog2)];
     return s.data ? (*s.data)[voxelOffset(i, j, k)] : s.uniform;
+  }
+  /// The values of `count` voxels from (i, j, k) along +x, into out[0 .. count): get() of each,
+  /// a brick at a time.
+  void getRow(int i, int j, int k, int count, T* out) const {
+    if (j < 0 || k < 0 || j >= mDims.y() || k >= mDims.z()) {
+      std::fill(out, out + count, mBackground);
+      return;
+    }
+    const int end = i + count;
+    for (int x = i; x < end;) {
+      if (x < 0 || x >= mDims.x()) {
+        const int stop = x < 0 ? std::min(0, end) : end;
+        std::fill(out + (x - i), out + (stop - i), mBackground);
+        x = stop;
+        continue;
+      }
+      const int stop = std::min({end, mDims.x(), ((x >> kBrickLog2) + 1) << kBrickLog2});
+      const Slot& s = mSlots[brickIndex(x >> kBrickLog2, j >> kBrickLog2, k >> kBrickLog2)];
+      if (s.data) std::copy_n(s.data->begin() + voxelOffset(x, j, k), stop - x, out + (x - i));
+      else std::fill(out + (x - i), out + (stop - i), s.uniform);
+      x = stop;
+    }
   }
   /// Sets voxel (i, j, k); throws Error(InvalidArgument) outside the grid.
   void set(int i, int j, int k, T v) {
