@@ -202,6 +202,7 @@ if(CUTAWAY_BUILD_STUDIO AND CUTAWAY_BUILD_RENDER)
     apps/studio/tool.cpp
     ${CUTAWAY_STUDIO_TOOL_SOURCES}
     apps/studio/file_dialog.cpp
+    apps/studio/native_chooser.cpp
     apps/studio/input_queue.cpp
     apps/studio/control_panel.cpp
     apps/studio/ui.cpp
@@ -332,7 +333,7 @@ if(CUTAWAY_BUILD_TESTS)
     add_executable(cutaway-studio-tests tests/studio/studio_app_test.cpp tests/studio/view_navigation_test.cpp
                                         tests/studio/sketch_tool_test.cpp tests/studio/cut_explorer_tool_test.cpp tests/studio/section_tool_test.cpp tests/studio/paint_tool_test.cpp
                                         tests/studio/deform_tool_test.cpp tests/studio/copy_paste_tool_test.cpp tests/studio/tool_interface_test.cpp
-                                        tests/studio/input_queue_test.cpp)
+                                        tests/studio/input_queue_test.cpp tests/studio/native_chooser_test.cpp)
     target_include_directories(cutaway-studio-tests PRIVATE tests)
     target_link_libraries(cutaway-studio-tests PRIVATE cutaway_test_environment cutaway_studio_lib GTest::gtest GTest::gtest_main)
     cutaway_test_flags(cutaway-studio-tests)

@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <cstring>
+#include <memory>
 #include <optional>
 
 #include "cutaway/io/atomic_file.h"
+#include "native_chooser.h"
 
 namespace cutaway::studio {
 
@@ -21,6 +23,8 @@ struct DialogState {
   bool justOpened = true;
   bool focusName = true;
   std::string problem;
+  std::unique_ptr<ChooserProcess> native;  // the desktop's chooser, while it is open
+  std::string nativeName;
 };
 
 std::optional<DialogState>& state() {
@@ -74,8 +78,48 @@ void requestFile(FileRequest request) {
   s.dir = fs::current_path();
   std::snprintf(s.name, sizeof(s.name), "%s", request.defaultName.c_str());
   s.request = std::move(request);
+  const ChooserKind kind = chooserKind();
+  if (kind != ChooserKind::Builtin) {
+    s.nativeName = chooserName(kind);
+    auto process = std::make_unique<ChooserProcess>();
+    if (process->start(chooserCommand(kind, s.request, s.dir))) s.native = std::move(process);
+    else s.problem = "The desktop's file chooser (" + s.nativeName + ") did not start; choose here instead.";
+  }
   state() = std::move(s);
 }
+
+namespace {
+
+// While the desktop's chooser is open: a note over the dimmed window, Esc or Cancel ends it.
+// Returns the chosen path, or sets `open` false when it was cancelled; falls back to the
+// dialog below (with the reason) when it failed.
+std::optional<fs::path> pollNative(DialogState& s, bool& open) {
+  switch (s.native->poll()) {
+    case ChooserProcess::Outcome::Chosen: return s.native->path();
+    case ChooserProcess::Outcome::Cancelled: open = false; return std::nullopt;
+    case ChooserProcess::Outcome::Failed:
+      s.problem = "The desktop's file chooser (" + s.nativeName + ") failed: " + s.native->problem() + "; choose here instead.";
+      s.native.reset();
+      s.justOpened = true;
+      return std::nullopt;
+    case ChooserProcess::Outcome::Running: break;
+  }
+  const char* id = "Choosing a file##cutaway-native-chooser";
+  if (!ImGui::IsPopupOpen(id)) ImGui::OpenPopup(id);
+  if (ImGui::BeginPopupModal(id, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    ImGui::Text("%s", s.request.title.c_str());
+    ImGui::TextDisabled("Choose in the desktop's file chooser (%s) window.", s.nativeName.c_str());
+    if (ImGui::Button("Cancel") || ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape))) {
+      s.native->stop();
+      open = false;
+    }
+    if (!open) ImGui::CloseCurrentPopup();
+    ImGui::EndPopup();
+  }
+  return std::nullopt;
+}
+
+}  // namespace
 
 bool fileDialogOpen() { return state().has_value(); }
 
@@ -83,6 +127,17 @@ bool drawFileDialog() {
   auto& st = state();
   if (!st) return false;
   DialogState& s = *st;
+  if (s.native) {
+    bool open = true;
+    const std::optional<fs::path> chosen = pollNative(s, open);
+    if (chosen || !open) {
+      FileRequest req = std::move(s.request);
+      st.reset();
+      if (chosen && req.chosen) req.chosen(*chosen);
+      return st.has_value();
+    }
+    if (s.native) return true;
+  }
   const char* id = "Choose a file##cutaway-file-dialog";
   if (s.justOpened) {
     ImGui::OpenPopup(id);

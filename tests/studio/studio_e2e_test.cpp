@@ -134,6 +134,9 @@ class Studio {
  public:
   Studio(const fs::path& home, const std::vector<std::string>& args) : mHome(home) {
     std::vector<std::string> argv{CUTAWAY_STUDIO_PATH, "--home", home.string(), "--size", "1280x800"};
+    // Studio's own file dialog, which xdotool drives here, even where zenity or kdialog is
+    // installed (native_chooser.h).
+    setenv("CUTAWAY_FILE_CHOOSER", "builtin", 1);
     // Sanitizer builds run unoptimized: a coarser sketch volume keeps them within the timeouts.
     if (const char* r = std::getenv("CUTAWAY_E2E_RESOLUTION")) argv.insert(argv.end(), {"--resolution", r});
     argv.insert(argv.end(), args.begin(), args.end());
