@@ -300,6 +300,13 @@ if(CUTAWAY_BUILD_TESTS)
   target_include_directories(cutaway-tests SYSTEM PRIVATE ${CGAL_INCLUDE_DIR})
   cutaway_test_flags(cutaway-tests)
   gtest_discover_tests(cutaway-tests DISCOVERY_TIMEOUT 60)
+  # Replay fuzzing with a seeded engine (fuzz/document_generator.h): label `fuzz`, which the
+  # README's test command does not run (ctest --preset release -L fuzz runs it).
+  add_executable(cutaway-replay-fuzz tests/fuzz/replay_fuzz_main.cpp)
+  target_include_directories(cutaway-replay-fuzz PRIVATE fuzz)
+  target_link_libraries(cutaway-replay-fuzz PRIVATE cutaway::core)
+  add_test(NAME replay_fuzz COMMAND cutaway-replay-fuzz 300 1 8 WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+  set_tests_properties(replay_fuzz PROPERTIES LABELS fuzz TIMEOUT 3600)
   # The model layer alone: links cutaway::model and below, no sketch or cut object, and replays
   # documents of region operations (proof that model knows none of the modules above it).
   add_executable(cutaway-model-tests tests/model/document_test.cpp tests/model/history_test.cpp
@@ -419,6 +426,10 @@ if(CUTAWAY_FUZZ)
     target_link_options(fuzz-${name} PRIVATE -fsanitize=fuzzer,address,undefined)
     target_link_libraries(fuzz-${name} PRIVATE cutaway::core)
   endforeach()
+  add_executable(fuzz-replay fuzz/fuzz_replay.cpp)
+  target_compile_options(fuzz-replay PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(fuzz-replay PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(fuzz-replay PRIVATE cutaway::core)
   add_executable(fuzz-triangulate fuzz/fuzz_triangulate.cpp)
   target_compile_options(fuzz-triangulate PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_options(fuzz-triangulate PRIVATE -fsanitize=fuzzer,address,undefined)

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <optional>
 #include <string>
 
@@ -243,6 +244,16 @@ Stroke Stroke::resampled(double spacing) const {
                 "resample spacing must be a positive number of pixels, got " + std::to_string(spacing));
   }
   if (mPoints.size() < 2) return *this;
+  // A stroke millions of pixels long is no hand's (and would make the loop below step by
+  // less than its rounding far from the start, never ending).
+  constexpr double kMaxPoints = 1e6;
+  const double total = length();
+  if (!(total / spacing <= kMaxPoints)) {
+    char what[160];
+    std::snprintf(what, sizeof what, "stroke is %.6g pixels long: too long to resample every %.6g pixels (at most %.0f points)", total,
+                  spacing, kMaxPoints);
+    throw Error(ErrorCode::InvalidStroke, what);
+  }
   std::vector<Vec2> src = mPoints;
   if (mClosed) src.push_back(mPoints.front());
   std::vector<Vec2> out{src.front()};

@@ -1,5 +1,6 @@
 #include "cutaway/model/operation.h"
 
+#include <cstdio>
 #include <map>
 #include <mutex>
 
@@ -45,6 +46,25 @@ std::vector<std::string> operationTypes() {
   return names;
 }
 
+void requireStrokesInView(const Operation& op) {
+  if (!op.camera) return;
+  const double w = op.camera->width, h = op.camera->height;
+  for (std::size_t s = 0; s < op.strokes.size(); ++s) {
+    const auto& pts = op.strokes[s].points();
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      const Vec2& q = pts[i];
+      // A hand dragging past the window's edge goes a little beyond it; a whole view's width or
+      // height beyond is not a stroke drawn in this view.
+      if (q.allFinite() && q.x() >= -w && q.x() <= 2 * w && q.y() >= -h && q.y() <= 2 * h) continue;
+      char at[96];
+      std::snprintf(at, sizeof at, "(%.6g, %.6g)", q.x(), q.y());
+      throw Error(ErrorCode::InvalidStroke, "stroke " + std::to_string(s + 1) + ", point " + std::to_string(i) + " at pixel " + at +
+                                                " lies far outside the " + std::to_string(op.camera->width) + " x " +
+                                                std::to_string(op.camera->height) + " view it was drawn in");
+    }
+  }
+}
+
 void applyOperation(Model& model, const Operation& op, const OperationContext& ctx) {
   OperationHandler handler;
   {
@@ -59,6 +79,7 @@ void applyOperation(Model& model, const Operation& op, const OperationContext& c
     }
     handler = it->second;
   }
+  requireStrokesInView(op);
   // Work on a copy so a throwing handler leaves the model untouched; copies are cheap
   // (shared surfaces, copy-on-write volume bricks).
   Model next = model;

@@ -35,6 +35,19 @@ TEST(Stroke, ResampleClosedStrokeKeepsPerimeter) {
   EXPECT_NEAR(double(r.size()), 2 * M_PI * 50 / 5.0, 2.0);
 }
 
+TEST(Stroke, ResamplingAnAstronomicallyLongStrokeIsRefusedNotLoopedOver) {
+  // Found by the replay fuzzing: far from the start, t += spacing stopped changing t.
+  const Stroke far({{1e-12, 1.35e30}, {2, 2}, {300, 300}});
+  try {
+    (void)far.resampled(2.0);
+    FAIL() << "resampled";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::InvalidStroke);
+    EXPECT_NE(std::string(e.what()).find("too long to resample"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(Stroke({{0, 0}, {1e6, 0}}).resampled(1.0).size(), 1000001u) << "a million pixels at 1 px is the limit";
+}
+
 TEST(Stroke, SmoothingShrinksNoiseButKeepsOpenEnds) {
   std::vector<Vec2> p;
   for (int i = 0; i <= 100; ++i) p.emplace_back(i, (i % 2) ? 1.0 : -1.0);

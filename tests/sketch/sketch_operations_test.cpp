@@ -87,6 +87,28 @@ TEST(SketchOperations, CutRemovesTheLeftOfTheStrokeAndLeavesAFlatFace) {
   EXPECT_GT(onFace, 50u);
 }
 
+TEST(SketchOperations, AStrokeFarOutsideItsViewIsRefusedAndChangesNothing) {
+  // The replay fuzzing's case (#11): an extrusion whose second stroke runs from pixel
+  // (1e30, 1e30) to (2, 2) used to replay and change the model.
+  History h;
+  h.apply(sketchOp("create", {roundStroke(100)}));
+  const std::uint64_t before = h.model().digest();
+  const Operation far = sketchOp("extrude", {roundStroke(30), Stroke({{1e30, 1e30}, {2, 2}})});
+  try {
+    h.apply(far);
+    FAIL() << "the extrusion was applied";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::InvalidStroke);
+    EXPECT_NE(std::string(e.what()).find("stroke 2, point 0 at pixel (1e+30, 1e+30) lies far outside the 400 x 400 view"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(h.model().digest(), before);
+  // Past the window's edge by less than a view (a hand dragging out of the window) is a stroke.
+  EXPECT_NO_THROW(requireStrokesInView(sketchOp("cut", {Stroke({{230, 390}, {230, -300}})})));
+  EXPECT_THROW(requireStrokesInView(sketchOp("cut", {Stroke({{230, 390}, {230, -401}})})), Error);
+  EXPECT_THROW(requireStrokesInView(sketchOp("cut", {Stroke({{230, 390}, {801, 20}})})), Error);
+}
+
 TEST(SketchOperations, DeactivateKeepsTheVolumeAndReactivateRestoresTheSurface) {
   History h;
   h.apply(sketchOp("create", {roundStroke(100)}));

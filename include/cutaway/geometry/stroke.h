@@ -55,7 +55,9 @@ class Stroke {
   /// infinite coordinates, or zero length.
   void validate(std::size_t minPoints = 2) const;
 
-  /// New stroke with points spaced `spacing` pixels apart along the arc (spacing > 0).
+  /// New stroke with points spaced `spacing` pixels apart along the arc (spacing > 0). Throws
+  /// Error(InvalidArgument) for a bad spacing, Error(InvalidStroke) when that would take more
+  /// than a million points (a stroke of non-finite or astronomical length).
   Stroke resampled(double spacing) const;
   /// New stroke with `iterations` passes of a [1/4, 1/2, 1/4] filter; ends stay fixed when open.
   Stroke smoothed(int iterations = 1) const;

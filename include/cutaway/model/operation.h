@@ -59,4 +59,10 @@ std::vector<std::string> operationTypes();
 /// Throws Error(InvalidArgument) for an unknown type.
 void applyOperation(Model& model, const Operation& op, const OperationContext& ctx = {});
 
+/// Throws Error(InvalidStroke) naming the stroke, point and pixel when a stroke point of `op`
+/// is not finite or lies more than a whole view's width or height outside op.camera's
+/// viewport (a hand dragging past the window's edge stays well within that). applyOperation
+/// calls it before the handler; operations without a camera are not checked.
+void requireStrokesInView(const Operation& op);
+
 }  // namespace cutaway::model
