@@ -79,6 +79,7 @@ void applyOperation(Model& model, const Operation& op, const OperationContext& c
     }
     handler = it->second;
   }
+  if (op.camera) op.camera->validate();  // before any handler projects through it
   requireStrokesInView(op);
   // Work on a copy so a throwing handler leaves the model untouched; copies are cheap
   // (shared surfaces, copy-on-write volume bricks).

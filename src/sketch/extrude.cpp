@@ -19,6 +19,9 @@ namespace {
 
 // The first point where the ray enters the zero level of the grid's distance field.
 bool rayHit(const ScalarGrid& grid, const geometry::Ray& ray, Vec3& hit) {
+  // A ray of a degenerate camera (not finite, or no direction) hits nothing; found by the replay
+  // fuzzing, where it marched forever.
+  if (!ray.origin.allFinite() || !ray.direction.allFinite() || !(ray.direction.norm() > 0)) return false;
   const geometry::Box3 box = grid.bounds();
   double t0 = 0, t1 = 1e300;
   for (int a = 0; a < 3; ++a) {
@@ -34,7 +37,11 @@ bool rayHit(const ScalarGrid& grid, const geometry::Ray& ray, Vec3& hit) {
   if (t0 > t1) return false;
   const double step = 0.5 * grid.transform().voxelSize;
   double prevT = t0, prev = grid.sample(ray.origin + t0 * ray.direction);
-  for (double t = t0 + step; t <= t1 + step; t += step) {
+  // The box's span in steps (a few thousand); a bound, since t += step stops moving t that is
+  // far larger than the step.
+  const double steps = (t1 - t0) / step + 2;
+  double taken = 0;
+  for (double t = t0 + step; t <= t1 + step && taken <= steps; t += step, ++taken) {
     const double v = grid.sample(ray.origin + t * ray.direction);
     if (prev >= 0 && v < 0) {
       double lo = prevT, hi = t;

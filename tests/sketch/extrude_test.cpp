@@ -76,6 +76,11 @@ TEST(Extrude, ContourProjectsOntoTheSurfaceAndRotationShowsItEdgeOn) {
   EXPECT_TRUE(sketch::isExtrusionStroke(cam2, contour, uStroke(a, b, -60)));
   EXPECT_FALSE(sketch::isExtrusionStroke(cam2, contour, Stroke({a, a + Vec2(0, -150)})));
   EXPECT_THROW(sketch::projectOntoSurface(sketch::activeVolume(h.model().region("body")), circleStroke(20, 30, 30), frontCamera()), Error);
+  // A camera whose eye is its target casts rays without a direction: the contour misses (the
+  // replay fuzzing found the ray march never ending there).
+  geometry::Camera blind = frontCamera();
+  blind.eye = blind.target;
+  EXPECT_THROW(sketch::projectOntoSurface(sketch::activeVolume(h.model().region("body")), circleStroke(40), blind), Error);
 }
 
 TEST(Extrude, OutwardAddsAProtuberance) {

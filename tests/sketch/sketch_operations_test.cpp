@@ -107,6 +107,17 @@ TEST(SketchOperations, AStrokeFarOutsideItsViewIsRefusedAndChangesNothing) {
   EXPECT_NO_THROW(requireStrokesInView(sketchOp("cut", {Stroke({{230, 390}, {230, -300}})})));
   EXPECT_THROW(requireStrokesInView(sketchOp("cut", {Stroke({{230, 390}, {230, -401}})})), Error);
   EXPECT_THROW(requireStrokesInView(sketchOp("cut", {Stroke({{230, 390}, {801, 20}})})), Error);
+  // A Create through a camera whose eye is its target (replay fuzzing) is refused as a camera
+  // problem, not as the grid that could not be placed.
+  Operation blind = sketchOp("create", {roundStroke(60)});
+  blind.camera->eye = blind.camera->target;
+  try {
+    h.apply(blind);
+    FAIL() << "applied";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("eye and target coincide"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(h.model().digest(), before);
 }
 
 TEST(SketchOperations, DeactivateKeepsTheVolumeAndReactivateRestoresTheSurface) {

@@ -56,7 +56,8 @@ void registerOperation(const std::string& type, OperationHandler handler);
 /// Names of all registered operation types, sorted.
 std::vector<std::string> operationTypes();
 /// Applies one operation with the strong guarantee: on any exception `model` is unchanged.
-/// Throws Error(InvalidArgument) for an unknown type.
+/// Throws Error(InvalidArgument) for an unknown type or an invalid camera (Camera::validate),
+/// and what requireStrokesInView throws, before the handler runs.
 void applyOperation(Model& model, const Operation& op, const OperationContext& ctx = {});
 
 /// Throws Error(InvalidStroke) naming the stroke, point and pixel when a stroke point of `op`
