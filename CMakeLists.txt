@@ -301,7 +301,7 @@ if(CUTAWAY_BUILD_TESTS)
   cutaway_test_flags(cutaway-tests)
   gtest_discover_tests(cutaway-tests DISCOVERY_TIMEOUT 60)
   # Replay fuzzing with a seeded engine (fuzz/document_generator.h): label `fuzz`, which the
-  # README's test command does not run (ctest --preset release -L fuzz runs it).
+  # README's test command does not run (ctest --preset replay-fuzz runs it).
   add_executable(cutaway-replay-fuzz tests/fuzz/replay_fuzz_main.cpp)
   target_include_directories(cutaway-replay-fuzz PRIVATE fuzz)
   target_link_libraries(cutaway-replay-fuzz PRIVATE cutaway::core)

@@ -5,6 +5,7 @@
 // (fuzz/fuzz_replay.cpp, bytes decide) and the seeded runner (tests/fuzz/replay_fuzz_main.cpp,
 // ctest label `fuzz`, a random engine decides).
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -64,6 +65,13 @@ class Generator {
   int pick(int n) { return n <= 0 ? 0 : int(mS.next() % std::uint32_t(n)); }
   double unit() { return double(mS.next()) / 4294967296.0; }
   double range(double lo, double hi) { return lo + (hi - lo) * unit(); }
+
+  // A whole number from number(): past int's range and not-a-number become its limits (the
+  // parameter checks then see a huge value; a cast of inf or NaN would be undefined).
+  static int whole(double v) {
+    if (std::isnan(v)) return std::numeric_limits<int>::min();
+    return int(std::clamp(v, -2e9, 2e9));
+  }
 
   // A number around a typical value, now and then at or past a parameter's limits.
   double number(double typical) {
@@ -171,7 +179,7 @@ class Generator {
                                                                                                                : 0;
     for (int i = 0; i < strokes + (pick(10) == 0 ? pick(3) - 1 : 0); ++i) op.strokes.push_back(stroke());
     auto& p = op.params;
-    if (op.type == "create" || op.type == "voxelize_region") p["resolution"] = pick(8) == 0 ? int(number(40)) : 16 + pick(33);
+    if (op.type == "create" || op.type == "voxelize_region") p["resolution"] = pick(8) == 0 ? whole(number(40)) : 16 + pick(33);
     if (pick(3) != 0 || op.type == "voxelize_region" || op.type == "set_material" || op.type == "remove_region" || op.type == "transform_region")
       p["region"] = region();
     if (op.type == "split" && !op.strokes.empty() && pick(2)) {  // a straight line across the view
@@ -183,7 +191,7 @@ class Generator {
       p["shape"] = shapes[pick(5)];
       p["name"] = region();
       if (pick(2)) p["radius"] = number(0.5);
-      if (pick(4) == 0) p["segments"] = int(number(16));
+      if (pick(4) == 0) p["segments"] = whole(number(16));
     }
     if (op.type == "divide" || (op.type == "split" && pick(2))) {
       p["plane"] = plane();

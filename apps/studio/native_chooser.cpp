@@ -6,6 +6,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
@@ -43,6 +45,21 @@ std::string patterns(const std::vector<std::string>& extensions) {
     if (upper != e) out += " *" + upper;
   }
   return out;
+}
+
+// Everything readable now from a non-blocking pipe, appended to `into`.
+void drain(int fd, std::string& into) {
+  char buf[4096];
+  for (ssize_t n; fd >= 0 && (n = read(fd, buf, sizeof buf)) > 0;) into.append(buf, std::size_t(n));
+}
+
+// GTK (zenity) and Qt (kdialog) exit 1 when they cannot open the display, as on a cancel; they
+// say so on standard error.
+bool couldNotOpenDisplay(const std::string& errors) {
+  std::string lower = errors;
+  for (char& c : lower) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return lower.find("cannot open display") != std::string::npos || lower.find("could not connect to display") != std::string::npos ||
+         lower.find("cannot connect to x server") != std::string::npos;
 }
 
 }  // namespace
@@ -88,27 +105,36 @@ std::vector<std::string> chooserCommand(ChooserKind kind, const FileRequest& req
 
 bool ChooserProcess::start(const std::vector<std::string>& argv) {
   stop();
-  int fds[2];
-  if (argv.empty() || pipe2(fds, O_CLOEXEC) != 0) return false;
+  int out[2], err[2];
+  if (argv.empty() || pipe2(out, O_CLOEXEC) != 0) return false;
+  if (pipe2(err, O_CLOEXEC) != 0) {
+    close(out[0]);
+    close(out[1]);
+    return false;
+  }
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_adddup2(&fa, fds[1], 1);
-  posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);  // toolkits' warnings
+  posix_spawn_file_actions_adddup2(&fa, out[1], 1);
+  posix_spawn_file_actions_adddup2(&fa, err[1], 2);  // toolkits' warnings, read for a display failure
   std::vector<std::string> args = argv;
   std::vector<char*> cargv;
   for (auto& a : args) cargv.push_back(a.data());
   cargv.push_back(nullptr);
   const int rc = posix_spawnp(&mPid, cargv[0], &fa, nullptr, cargv.data(), environ);
   posix_spawn_file_actions_destroy(&fa);
-  close(fds[1]);
+  close(out[1]);
+  close(err[1]);
   if (rc != 0) {
-    close(fds[0]);
+    close(out[0]);
+    close(err[0]);
     mPid = -1;
     return false;
   }
-  fcntl(fds[0], F_SETFL, fcntl(fds[0], F_GETFL) | O_NONBLOCK);
-  mOut = fds[0];
+  for (int fd : {out[0], err[0]}) fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) | O_NONBLOCK);
+  mOut = out[0];
+  mErr = err[0];
   mOutput.clear();
+  mErrors.clear();
   mPath.clear();
   mProblem.clear();
   return true;
@@ -116,36 +142,48 @@ bool ChooserProcess::start(const std::vector<std::string>& argv) {
 
 ChooserProcess::Outcome ChooserProcess::poll() {
   if (mPid < 0) return mPath.empty() ? Outcome::Failed : Outcome::Chosen;
-  char buf[4096];
-  for (ssize_t n; mOut >= 0 && (n = read(mOut, buf, sizeof buf)) > 0;) mOutput.append(buf, std::size_t(n));
+  drain(mOut, mOutput);
+  drain(mErr, mErrors);
   int status = 0;
   const pid_t done = waitpid(mPid, &status, WNOHANG);
   if (done == 0) return Outcome::Running;
-  for (ssize_t n; mOut >= 0 && (n = read(mOut, buf, sizeof buf)) > 0;) mOutput.append(buf, std::size_t(n));
-  close(mOut);
-  mOut = -1;
+  const int waitError = done < 0 ? errno : 0;
+  drain(mOut, mOutput);
+  drain(mErr, mErrors);
+  for (int* fd : {&mOut, &mErr}) {
+    if (*fd >= 0) close(*fd);
+    *fd = -1;
+  }
   mPid = -1;
   const std::string line = mOutput.substr(0, mOutput.find('\n'));
-  if (done > 0 && WIFEXITED(status) && WEXITSTATUS(status) == 1) return Outcome::Cancelled;
-  if (done > 0 && WIFEXITED(status) && WEXITSTATUS(status) == 0 && !line.empty()) {
+  const bool exited = done > 0 && WIFEXITED(status);
+  if (exited && WEXITSTATUS(status) == 1 && !couldNotOpenDisplay(mErrors)) return Outcome::Cancelled;
+  // Its exit status is lost where something else reaped it (SIGCHLD ignored): what it printed
+  // still says what was chosen.
+  if (((exited && WEXITSTATUS(status) == 0) || waitError == ECHILD) && !line.empty()) {
     mPath = line;
     return Outcome::Chosen;
   }
-  mProblem = done < 0                                   ? std::string("lost track of it: ") + std::strerror(errno)
-             : WIFSIGNALED(status)                       ? "it was ended by signal " + std::to_string(WTERMSIG(status))
-             : WIFEXITED(status) && WEXITSTATUS(status) == 0 ? std::string("it named no file")
-                                                         : "it exited with code " + std::to_string(WEXITSTATUS(status));
+  const std::string said = mErrors.substr(0, std::min(mErrors.find('\n'), std::size_t(160)));
+  mProblem = waitError ? std::string("lost track of it: ") + std::strerror(waitError)
+             : couldNotOpenDisplay(mErrors) ? "it could not open the display (" + said + ")"
+             : WIFSIGNALED(status)          ? "it was ended by signal " + std::to_string(WTERMSIG(status))
+             : WEXITSTATUS(status) == 0     ? std::string("it named no file")
+                                            : "it exited with code " + std::to_string(WEXITSTATUS(status));
   return Outcome::Failed;
 }
 
 void ChooserProcess::stop() {
   if (mPid > 0) {
     kill(mPid, SIGKILL);  // nothing of it needs saving
-    waitpid(mPid, nullptr, 0);
+    while (waitpid(mPid, nullptr, 0) < 0 && errno == EINTR) {
+    }
     mPid = -1;
   }
-  if (mOut >= 0) close(mOut);
-  mOut = -1;
+  for (int* fd : {&mOut, &mErr}) {
+    if (*fd >= 0) close(*fd);
+    *fd = -1;
+  }
 }
 
 ChooserProcess::~ChooserProcess() { stop(); }

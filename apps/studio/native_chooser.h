@@ -36,11 +36,16 @@ class ChooserProcess {
  public:
   enum class Outcome { Running, Chosen, Cancelled, Failed };
 
+  ChooserProcess() = default;
+  ChooserProcess(const ChooserProcess&) = delete;  // owns a process and its pipes
+  ChooserProcess& operator=(const ChooserProcess&) = delete;
+
   /// Starts argv[0] (looked up on the PATH); false when it cannot be started.
   bool start(const std::vector<std::string>& argv);
   /// Reads what the process wrote so far and whether it ended, without waiting. Chosen: it
-  /// printed a path and exited 0; Cancelled: it exited 1 (the user closed it); Failed: any
-  /// other end (a crash, a missing display, no path printed).
+  /// printed a path and exited 0; Cancelled: it exited 1 (the user closed it) without saying it
+  /// could not open the display (GTK exits 1 then too); Failed: any other end (a crash, a
+  /// missing display, no path printed).
   Outcome poll();
   /// The path it printed (its first line), after Chosen.
   const std::filesystem::path& path() const { return mPath; }
@@ -52,8 +57,8 @@ class ChooserProcess {
 
  private:
   pid_t mPid = -1;
-  int mOut = -1;
-  std::string mOutput;
+  int mOut = -1, mErr = -1;
+  std::string mOutput, mErrors;
   std::filesystem::path mPath;
   std::string mProblem;
 };

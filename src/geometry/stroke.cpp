@@ -250,8 +250,8 @@ Stroke Stroke::resampled(double spacing) const {
   const double total = length();
   if (!(total / spacing <= kMaxPoints)) {
     char what[160];
-    std::snprintf(what, sizeof what, "stroke is %.6g pixels long: too long to resample every %.6g pixels (at most %.0f points)", total,
-                  spacing, kMaxPoints);
+    std::snprintf(what, sizeof what, "a stroke %.6g long is too long to resample every %.6g (more than %.0f points)", total, spacing,
+                  kMaxPoints);
     throw Error(ErrorCode::InvalidStroke, what);
   }
   std::vector<Vec2> src = mPoints;

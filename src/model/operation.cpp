@@ -48,16 +48,29 @@ std::vector<std::string> operationTypes() {
 
 void requireStrokesInView(const Operation& op) {
   if (!op.camera) return;
-  const double w = op.camera->width, h = op.camera->height;
+  // A later stage's strokes may be drawn in a view of their own (the sketch operations'
+  // `second_camera`, recorded by Studio when the window changed size in between): a point
+  // within either view counts. A second camera that does not parse is its handler's to report.
+  std::vector<geometry::Camera> views{*op.camera};
+  if (op.params.contains("second_camera")) {
+    try {
+      views.push_back(op.params.at("second_camera").get<geometry::Camera>());
+    } catch (const std::exception&) {
+    }
+  }
+  // A hand dragging past the window's edge goes a little beyond it; a whole view's width or
+  // height beyond is not a stroke drawn in that view.
+  auto inView = [&](const Vec2& q) {
+    for (const auto& v : views)
+      if (q.allFinite() && q.x() >= -v.width && q.x() <= 2.0 * v.width && q.y() >= -v.height && q.y() <= 2.0 * v.height) return true;
+    return false;
+  };
   for (std::size_t s = 0; s < op.strokes.size(); ++s) {
     const auto& pts = op.strokes[s].points();
     for (std::size_t i = 0; i < pts.size(); ++i) {
-      const Vec2& q = pts[i];
-      // A hand dragging past the window's edge goes a little beyond it; a whole view's width or
-      // height beyond is not a stroke drawn in this view.
-      if (q.allFinite() && q.x() >= -w && q.x() <= 2 * w && q.y() >= -h && q.y() <= 2 * h) continue;
+      if (inView(pts[i])) continue;
       char at[96];
-      std::snprintf(at, sizeof at, "(%.6g, %.6g)", q.x(), q.y());
+      std::snprintf(at, sizeof at, "(%.6g, %.6g)", pts[i].x(), pts[i].y());
       throw Error(ErrorCode::InvalidStroke, "stroke " + std::to_string(s + 1) + ", point " + std::to_string(i) + " at pixel " + at +
                                                 " lies far outside the " + std::to_string(op.camera->width) + " x " +
                                                 std::to_string(op.camera->height) + " view it was drawn in");

@@ -327,6 +327,9 @@ DenseField signedDistanceField(const ScalarGrid& grid, double band) {
   thread_local std::vector<float> kept;
   std::vector<float> once;
   std::vector<float>& d = n <= (std::size_t(1) << 24) ? kept : once;
+  // The output becomes the field's storage: one of another grid's size would make the field
+  // hold more memory than its voxels (the distance cache budgets by voxels).
+  if (d.capacity() != n) std::vector<float>().swap(d);
   resizePrefaulted(d, n);
   const float keep = float(band * f.transform.voxelSize);
   const float* values = f.values.data();

@@ -107,6 +107,11 @@ TEST(SketchOperations, AStrokeFarOutsideItsViewIsRefusedAndChangesNothing) {
   EXPECT_NO_THROW(requireStrokesInView(sketchOp("cut", {Stroke({{230, 390}, {230, -300}})})));
   EXPECT_THROW(requireStrokesInView(sketchOp("cut", {Stroke({{230, 390}, {230, -401}})})), Error);
   EXPECT_THROW(requireStrokesInView(sketchOp("cut", {Stroke({{230, 390}, {801, 20}})})), Error);
+  // A later stage drawn in a larger view of its own (the window grew: second_camera) is within
+  // that view.
+  Operation grown = sketchOp("extrude", {roundStroke(30), Stroke({{230, 390}, {1900, 20}})});
+  grown.params["second_camera"] = frontCamera(1000);
+  EXPECT_NO_THROW(requireStrokesInView(grown));
   // A Create through a camera whose eye is its target (replay fuzzing) is refused as a camera
   // problem, not as the grid that could not be placed.
   Operation blind = sketchOp("create", {roundStroke(60)});

@@ -116,8 +116,9 @@ TEST(NativeChooser, TheProcessSaysChosenCancelledOrFailedAndCanBeStopped) {
   fixtures::TempDir dir;
   script(dir.path(), "picks", "echo \"$@\" > \"" + (dir.path() / "args").string() + "\"; echo /home/me/peach.json");
   script(dir.path(), "closes", "exit 1");
-  script(dir.path(), "breaks", "echo 'Gtk-WARNING: cannot open display' >&2; exit 255");
+  script(dir.path(), "breaks", "echo 'GLib-GIO-ERROR: no schema' >&2; exit 255");
   script(dir.path(), "waits", "sleep 30");
+  script(dir.path(), "no-display", "echo '(zenity:1072): Gtk-WARNING **: cannot open display: :55' >&2; exit 1");
   ChooserProcess p;
   ASSERT_TRUE(p.start({(dir.path() / "picks").string(), "--title=Open", "a b"}));
   EXPECT_EQ(waitFor(p), ChooserProcess::Outcome::Chosen);
@@ -130,6 +131,9 @@ TEST(NativeChooser, TheProcessSaysChosenCancelledOrFailedAndCanBeStopped) {
   ASSERT_TRUE(p.start({(dir.path() / "breaks").string()}));
   EXPECT_EQ(waitFor(p), ChooserProcess::Outcome::Failed);
   EXPECT_EQ(p.problem(), "it exited with code 255");
+  ASSERT_TRUE(p.start({(dir.path() / "no-display").string()}));
+  EXPECT_EQ(waitFor(p), ChooserProcess::Outcome::Failed) << "GTK exits 1 without a display, as on a cancel";
+  EXPECT_NE(p.problem().find("could not open the display"), std::string::npos) << p.problem();
   EXPECT_FALSE(p.start({(dir.path() / "missing").string()}));
   ASSERT_TRUE(p.start({(dir.path() / "waits").string()}));
   EXPECT_EQ(p.poll(), ChooserProcess::Outcome::Running);

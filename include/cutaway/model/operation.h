@@ -62,8 +62,9 @@ void applyOperation(Model& model, const Operation& op, const OperationContext& c
 
 /// Throws Error(InvalidStroke) naming the stroke, point and pixel when a stroke point of `op`
 /// is not finite or lies more than a whole view's width or height outside op.camera's
-/// viewport (a hand dragging past the window's edge stays well within that). applyOperation
-/// calls it before the handler; operations without a camera are not checked.
+/// viewport, and outside params.second_camera's too where there is one (a later stage's view;
+/// a hand dragging past the window's edge stays well within either). applyOperation calls it
+/// before the handler; operations without a camera are not checked.
 void requireStrokesInView(const Operation& op);
 
 }  // namespace cutaway::model
