@@ -15,12 +15,11 @@ namespace {
 constexpr int kBlock = 16;
 
 // The lower envelope of one line's parabolas: parabola j is rooted at v[j] with
-// fv[j] = f[v[j]] + v[j]^2 and owns the samples from z[j] to z[j + 1]; k is the last one (-1:
-// the line has no feature).
+// fv[j] = f[v[j]] + v[j]^2 and owns the samples from z[j] to z[j + 1] (the last one's z[j + 1]
+// is kNoFeature).
 struct Envelope {
   std::vector<int> v;
   std::vector<float> z, fv;
-  int k = -1;
 };
 
 // Line buffers of the calling pool thread, kept for the life of the thread.
@@ -79,12 +78,10 @@ struct EnvelopeBuilder {
     ++k;
     topV = q, topFv = fq, topZ = s;
   }
-  void finish(Envelope& e) {
-    if (k >= 0) {
-      v[k] = topV, fv[k] = topFv, z[k] = topZ;
-      z[k + 1] = kNoFeature;
-    }
-    e.k = k;
+  void finish() {
+    if (k < 0) return;
+    v[k] = topV, fv[k] = topFv, z[k] = topZ;
+    z[k + 1] = kNoFeature;
   }
 };
 
@@ -94,7 +91,7 @@ void lowerEnvelopes(const float* fa, Envelope& a, const float* fb, Envelope* b, 
   EnvelopeBuilder ba(a, half);
   if (!b) {
     for (int q = 0; q < n; ++q) ba.add(q, fa[q]);
-    ba.finish(a);
+    ba.finish();
     return;
   }
   EnvelopeBuilder bb(*b, half);
@@ -102,8 +99,8 @@ void lowerEnvelopes(const float* fa, Envelope& a, const float* fb, Envelope* b, 
     ba.add(q, fa[q]);
     bb.add(q, fb[q]);
   }
-  ba.finish(a);
-  bb.finish(*b);
+  ba.finish();
+  bb.finish();
 }
 
 // out[q] = min_p (q - p)^2 + f[p] = q^2 - 2 q v[j] + fv[j] for the parabola j owning q (exact:
@@ -323,12 +320,12 @@ DenseField signedDistanceField(const ScalarGrid& grid, double band) {
   // more than the work on it), up to 256^3 voxels (64 MB); a larger grid's memory goes back
   // after the call. The field's own values are the mask (< 0 inside); the grid's values within
   // `band` are kept as the last pass writes, and the output then becomes the field's storage
-  // (the workspace keeps the dense copy's buffer for the next call).
+  // (the workspace keeps the dense copy's buffer for the next call). So a buffer of another
+  // grid's size is dropped first: the field would hold more memory than its voxels, which the
+  // distance cache budgets by.
   thread_local std::vector<float> kept;
   std::vector<float> once;
   std::vector<float>& d = n <= (std::size_t(1) << 24) ? kept : once;
-  // The output becomes the field's storage: one of another grid's size would make the field
-  // hold more memory than its voxels (the distance cache budgets by voxels).
   if (d.capacity() != n) std::vector<float>().swap(d);
   resizePrefaulted(d, n);
   const float keep = float(band * f.transform.voxelSize);

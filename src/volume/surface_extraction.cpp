@@ -424,18 +424,19 @@ struct Extraction {
       firstT[b + 1] = firstT[b] + blocks[b]->triangles.size();
       for (const std::uint64_t k : blocks[b]->keys) shared += k != kInterior;
     }
-    // Each block's vertices' numbers in the mesh; `fresh` marks a vertex's first appearance.
+    // Each block's vertices' numbers in the mesh. A block numbers its new vertices from
+    // firstNew[b] on (an edge has one vertex in a block), so a number below it was an earlier
+    // block's.
     std::vector<std::size_t> firstV(blocks.size() + 1, 0);
-    std::vector<std::uint32_t> remap(totalV);
-    std::vector<char> fresh(totalV);
+    std::vector<std::uint32_t> remap(totalV), firstNew(blocks.size());
     EdgeKeyIndex global(shared);
     std::uint32_t next = 0;
     for (std::size_t b = 0; b < blocks.size(); ++b) {
       const BlockMesh& o = *blocks[b];
       firstV[b + 1] = firstV[b] + o.positions.size();
+      firstNew[b] = next;
       for (std::size_t i = 0; i < o.positions.size(); ++i) {
         const std::uint32_t id = o.keys[i] == kInterior ? next : global.find(o.keys[i], next);
-        fresh[firstV[b] + i] = id == next;
         remap[firstV[b] + i] = id;
         next += id == next;
       }
@@ -447,7 +448,7 @@ struct Extraction {
       const BlockMesh& o = *blocks[b];
       const std::uint32_t* map = &remap[firstV[b]];
       for (std::size_t i = 0; i < o.positions.size(); ++i)
-        if (fresh[firstV[b] + i]) mesh.positions[map[i]] = o.positions[i];
+        if (map[i] >= firstNew[b]) mesh.positions[map[i]] = o.positions[i];
       Tri* t = &mesh.triangles[firstT[b]];
       for (const Tri& s : o.triangles) *t++ = Tri{map[s[0]], map[s[1]], map[s[2]]};
     }, 16);
@@ -478,12 +479,12 @@ namespace {
 // vertices, about 110 MB): on the 2-core CI VM a fresh page costs more than the smoothing does
 // on it (a 1.3M-triangle partition spent 80 of its 210 ms mapping the neighbour lists).
 struct TaubinWorkspace {
-  std::vector<std::uint32_t> start, fill, adj, count, neighbours;
+  std::vector<std::uint32_t> start, fill, adj, offset, neighbours;
   std::vector<Vec3> next;
 };
 
 // Each vertex's neighbours, sorted and without repeats: those of v are
-// neighbours[count[v] .. count[v + 1]). Each corner adds its triangle's two other vertices to
+// neighbours[offset[v] .. offset[v + 1]). Each corner adds its triangle's two other vertices to
 // its vertex's list in adj (start[v] .. start[v + 1]), sorted and made unique in place.
 void vertexNeighbours(const geometry::Mesh& mesh, TaubinWorkspace& w) {
   const std::size_t nv = mesh.positions.size();
@@ -502,18 +503,18 @@ void vertexNeighbours(const geometry::Mesh& mesh, TaubinWorkspace& w) {
       w.adj[at] = t[(k + 1) % 3];
       w.adj[at + 1] = t[(k + 2) % 3];
     }
-  resizePrefaulted(w.count, nv + 1);
-  w.count[0] = 0;
+  resizePrefaulted(w.offset, nv + 1);
+  w.offset[0] = 0;
   parallelFor(nv, [&](std::size_t v) {
     auto b = w.adj.begin() + w.start[v], e = w.adj.begin() + w.start[v + 1];
     std::sort(b, e);
-    w.count[v + 1] = std::uint32_t(std::unique(b, e) - b);
+    w.offset[v + 1] = std::uint32_t(std::unique(b, e) - b);  // a count until the sum below
   }, 4096);
   // Compacted (each edge was listed twice or more): the steps read half the memory.
-  std::partial_sum(w.count.begin(), w.count.end(), w.count.begin());
-  resizePrefaulted(w.neighbours, w.count[nv]);
+  std::partial_sum(w.offset.begin(), w.offset.end(), w.offset.begin());
+  resizePrefaulted(w.neighbours, w.offset[nv]);
   parallelFor(nv, [&](std::size_t v) {
-    std::copy(w.adj.begin() + w.start[v], w.adj.begin() + w.start[v] + (w.count[v + 1] - w.count[v]), w.neighbours.begin() + w.count[v]);
+    std::copy(w.adj.begin() + w.start[v], w.adj.begin() + w.start[v] + (w.offset[v + 1] - w.offset[v]), w.neighbours.begin() + w.offset[v]);
   }, 4096);
 }
 
@@ -530,7 +531,7 @@ void taubinSmooth(geometry::Mesh& mesh, int iterations, double lambda, double mu
   resizePrefaulted(next, nv);
   auto step = [&](double factor) {
     parallelFor(nv, [&](std::size_t v) {
-      const std::uint32_t b = w.count[v], e = w.count[v + 1];
+      const std::uint32_t b = w.offset[v], e = w.offset[v + 1];
       if (b == e) {
         next[v] = mesh.positions[v];
         return;
